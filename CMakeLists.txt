@@ -111,9 +111,8 @@ install(TARGETS remora_runtime remora_vehicle_file ${REMORA_BUILT_IN_VEHICLES} r
 install(EXPORT RemoraTargets NAMESPACE Remora:: DESTINATION "${REMORA_INSTALL_CMAKEDIR}")
 
 file(GLOB REMORA_RUNTIME_HEADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/runtime/*.h")
-install(FILES ${REMORA_RUNTIME_HEADERS} "${PROJECT_SOURCE_DIR}/generator/vehicle_file.h"
-              "${PROJECT_SOURCE_DIR}/generator/yaml_reader.h"
-        DESTINATION "${REMORA_INSTALL_INCLUDEDIR}")
+install(FILES ${REMORA_RUNTIME_HEADERS} DESTINATION "${REMORA_INSTALL_INCLUDEDIR}")
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/runtime/vehicle_file/include/" DESTINATION include)
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/templates/" DESTINATION "${REMORA_INSTALL_TEMPLATESDIR}"
         FILES_MATCHING PATTERN "*.mustache")
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/runtime/scenarios/"

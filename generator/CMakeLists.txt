@@ -1,10 +1,3 @@
-# The vehicle file reader: yaml-cpp only, shared with the runtime.
-add_library(remora_vehicle_file STATIC yaml_reader.cpp vehicle_file.cpp)
-target_include_directories(remora_vehicle_file PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-                           $<INSTALL_INTERFACE:include/remora>)  # issue 5: installed headers
-target_link_libraries(remora_vehicle_file PUBLIC yaml-cpp PRIVATE $<BUILD_INTERFACE:remora_warnings>)
-set_target_properties(remora_vehicle_file PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
 # The symbolic derivation and code emission: the only code that links GiNaC.
 add_library(remora_symbolic STATIC
   symbols.cpp kinematics.cpp energies.cpp generalized_forces.cpp lagrange.cpp

@@ -10,7 +10,7 @@
 #include "kinematics.h"
 #include "lagrange.h"
 #include "symbols.h"
-#include "vehicle_file.h"
+#include "remora/vehicle_file/vehicle_file.h"
 
 namespace remora::gen {
 

@@ -10,7 +10,7 @@
 
 #include "emit.h"
 #include "expression_graph.h"
-#include "vehicle_file.h"
+#include "remora/vehicle_file/vehicle_file.h"
 
 #ifndef REMORA_VERSION
 #define REMORA_VERSION "unknown"

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "vehicle_file.h"
+#include "remora/vehicle_file/vehicle_file.h"
 
 namespace remora::gen {
 

@@ -1,3 +1,5 @@
+add_subdirectory(vehicle_file)
+
 # The runtime: links the generated model, Eigen, fmt — never GiNaC.
 add_library(remora_runtime STATIC dynamics_command.cpp guidance.cpp current.cpp metrics.cpp
             uncertainty.cpp scenario.cpp time_series.cpp runner.cpp paper.cpp

@@ -4,7 +4,7 @@
 
 #include "bluerov2_heavy/model.hpp"
 #include "micro_auv/model.hpp"
-#include "vehicle_file.h"
+#include "remora/vehicle_file/vehicle_file.h"
 #include "vehicle_params.h"
 
 #ifndef REMORA_VERSION

@@ -16,7 +16,7 @@
 #include "guidance.h"
 #include "thrusters.h"
 #include "uncertainty.h"
-#include "yaml_reader.h"
+#include "remora/vehicle_file/yaml_reader.h"
 
 namespace remora {
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "thrusters.h"
-#include "vehicle_file.h"
+#include "remora/vehicle_file/vehicle_file.h"
 
 namespace remora {
 

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "test_support.h"
-#include "vehicle_file.h"
+#include "remora/vehicle_file/vehicle_file.h"
 
 namespace remora::test {
 namespace {

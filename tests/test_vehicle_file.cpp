@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "vehicle_file.h"
+#include "remora/vehicle_file/vehicle_file.h"
 
 #ifndef REMORA_SOURCE_DIR
 #define REMORA_SOURCE_DIR "/work/main"

@@ -22,7 +22,7 @@
 #include "runner.h"
 #include "scenario.h"
 #include "micro_auv/model.hpp"
-#include "vehicle_file.h"
+#include "remora/vehicle_file/vehicle_file.h"
 #include "vehicle_params.h"
 
 #ifndef REMORA_SCENARIOS_DIR

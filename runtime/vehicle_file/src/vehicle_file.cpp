@@ -1,5 +1,5 @@
 // Reading and validation of vehicle description files (schema "remora-vehicle/1").
-#include "vehicle_file.h"
+#include "remora/vehicle_file/vehicle_file.h"
 
 #include <yaml-cpp/yaml.h>
 

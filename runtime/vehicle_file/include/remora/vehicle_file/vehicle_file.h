@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "yaml_reader.h"
+#include "remora/vehicle_file/yaml_reader.h"
 
 namespace remora {
 

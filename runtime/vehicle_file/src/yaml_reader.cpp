@@ -1,4 +1,4 @@
-#include "yaml_reader.h"
+#include "remora/vehicle_file/yaml_reader.h"
 
 #include <iterator>
 #include <sstream>
