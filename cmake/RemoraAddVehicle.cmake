@@ -6,7 +6,7 @@
 # generator regenerates the model on the next build.
 #
 # Works in Remora's own tree (generator target remora-gen, templates from the source tree) and
-# from an installed Remora (issue 5): find_package(Remora) sets REMORA_TEMPLATES_DIR to the
+# from an installed Remora: find_package(Remora) sets REMORA_TEMPLATES_DIR to the
 # installed templates and includes this file; the generator is then the imported
 # Remora::remora-gen, and banners show FILE relative to the calling project's source folder.
 set(REMORA_TEMPLATE_FILES banner.mustache params.hpp.mustache model.hpp.mustache model.cpp.mustache)

@@ -40,16 +40,16 @@ remora_add_test(test_generator_cli SOURCES test_generator_cli.cpp)
 target_compile_definitions(test_generator_cli PRIVATE REMORA_GEN="$<TARGET_FILE:remora-gen>")
 add_dependencies(test_generator_cli remora-gen)
 
-# --- runtime command line ---
+# --- the application's command line ---
 remora_add_test(test_dynamics_cli SOURCES test_dynamics_cli.cpp LIBS remora_oracle nlohmann_json::nlohmann_json)
 target_compile_definitions(test_dynamics_cli PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")
 add_dependencies(test_dynamics_cli remora)
 
-remora_add_test(test_scenario_file SOURCES test_scenario_file.cpp LIBS remora_runtime)
+remora_add_test(test_scenario_file SOURCES test_scenario_file.cpp LIBS remora_app)
 target_compile_definitions(test_scenario_file PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")
 add_dependencies(test_scenario_file remora)
 
-remora_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS remora_runtime)
+remora_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS remora_app)
 
 # --- boundaries: GiNaC stays in the generator ---
 add_test(NAME boundary_runtime_does_not_link_ginac
@@ -57,14 +57,26 @@ add_test(NAME boundary_runtime_does_not_link_ginac
 add_test(NAME boundary_no_ginac_include_outside_generator
          COMMAND sh -c "! grep -rIl 'ginac' '${PROJECT_SOURCE_DIR}/runtime' '${PROJECT_SOURCE_DIR}/generated' '${PROJECT_SOURCE_DIR}/templates' '${PROJECT_SOURCE_DIR}/tests/oracle'")
 
-# --- runtime ---
+# --- boundaries: the control library links Eigen and fmt only, names no vehicle, and includes
+# nothing of the application (also checked on the installed headers by .ci/test) ---
+file(GENERATE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/remora_control_links.txt"
+     CONTENT "$<TARGET_PROPERTY:remora_control,LINK_LIBRARIES>;$<TARGET_PROPERTY:remora_control,INTERFACE_LINK_LIBRARIES>")
+add_test(NAME boundary_control_library
+         COMMAND ${CMAKE_COMMAND} -DHEADERS_DIR=${PROJECT_SOURCE_DIR}/runtime/control
+                 -DLINKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/remora_control_links.txt
+                 "-DVEHICLES=micro_auv\;bluerov2_heavy\;tilted_auv"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_control_boundary.cmake)
+add_test(NAME boundary_control_does_not_link_the_application
+         COMMAND sh -c "! nm -C '$<TARGET_FILE:remora_control>' | grep -Eq 'YAML::|nlohmann|ScenarioFileError'")
+
+# --- the control library ---
 # (each is its own executable: they replace global operator new to count allocations)
-remora_add_test(test_guidance SOURCES test_guidance.cpp LIBS remora_runtime)
-remora_add_test(test_current SOURCES test_current.cpp LIBS remora_runtime)
-remora_add_test(test_metrics SOURCES test_metrics.cpp LIBS remora_runtime)
-remora_add_test(test_controller SOURCES test_controller.cpp LIBS remora_runtime tilted_auv)
-remora_add_test(test_plant SOURCES test_plant.cpp LIBS remora_runtime tilted_auv)
-remora_add_test(test_uncertainty SOURCES test_uncertainty.cpp LIBS remora_runtime tilted_auv)
+remora_add_test(test_guidance SOURCES test_guidance.cpp LIBS remora_control)
+remora_add_test(test_current SOURCES test_current.cpp LIBS remora_control)
+remora_add_test(test_metrics SOURCES test_metrics.cpp LIBS remora_control)
+remora_add_test(test_controller SOURCES test_controller.cpp LIBS remora_control micro_auv tilted_auv)
+remora_add_test(test_plant SOURCES test_plant.cpp LIBS remora_control micro_auv tilted_auv)
+remora_add_test(test_uncertainty SOURCES test_uncertainty.cpp LIBS remora_control micro_auv tilted_auv)
 
 # --- benchmarks (Google Benchmark; not a test: speed is measured, never asserted) ---
 add_executable(remora_bench bench/bench_dynamics.cpp)
@@ -75,20 +87,20 @@ add_dependencies(remora_bench remora-gen)
 set_target_properties(remora_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 
 add_executable(remora_bench_loop bench/bench_closed_loop.cpp)
-target_link_libraries(remora_bench_loop PRIVATE remora_runtime remora_oracle benchmark::benchmark remora_warnings)
+target_link_libraries(remora_bench_loop PRIVATE remora_app micro_auv remora_oracle benchmark::benchmark remora_warnings)
 target_compile_definitions(remora_bench_loop PRIVATE REMORA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(remora_bench_loop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 
-# --- figures and report (issue 4) ---
-remora_add_test(test_figures SOURCES test_figures.cpp LIBS remora_runtime nlohmann_json::nlohmann_json)
+# --- figures and report ---
+remora_add_test(test_figures SOURCES test_figures.cpp LIBS remora_app nlohmann_json::nlohmann_json)
 target_compile_definitions(test_figures PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")
 add_dependencies(test_figures remora)
 
-# --- BlueROV2 Heavy (issue 5) ---
+# --- BlueROV2 Heavy ---
 # The second real vehicle (generator/vehicles/bluerov2_heavy.yaml, built at the top level with the
 # seed): its minimum-norm allocation, and S2/S3 in closed loop. Its generated model runs through
 # the oracle tests above with the other vehicles.
-remora_add_test(test_bluerov2 SOURCES test_bluerov2.cpp LIBS remora_runtime bluerov2_heavy)
+remora_add_test(test_bluerov2 SOURCES test_bluerov2.cpp LIBS remora_app bluerov2_heavy)
 
-# --- thrusters: limits and failure (issue 5) ---
-remora_add_test(test_thrusters SOURCES test_thrusters.cpp LIBS remora_runtime tilted_auv bluerov2_heavy)
+# --- thrusters: limits and failure ---
+remora_add_test(test_thrusters SOURCES test_thrusters.cpp LIBS remora_app micro_auv tilted_auv bluerov2_heavy)

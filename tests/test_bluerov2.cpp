@@ -6,9 +6,9 @@
 //     Moore–Penrose (minimum-norm) pseudo-inverse of S(q): equal to an SVD pseudo-inverse and to
 //     S^T (S S^T)^{-1}, a right inverse (S S^+ = I) whose image lies in the row space of S
 //     ((I - S^+ S) S^+ = 0), so adding any null-space motion of the thrusters costs norm;
-//   - runtime/scenarios/bluerov2_S3.yaml completes with ASMC at the file's seed and at seeds
+//   - runtime/app/scenarios/bluerov2_S3.yaml completes with ASMC at the file's seed and at seeds
 //     1–16, finishing the route;
-//   - runtime/scenarios/bluerov2_S2.yaml holds position within the bounds stated below.
+//   - runtime/app/scenarios/bluerov2_S2.yaml holds position within the bounds stated below.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -27,9 +27,9 @@
 #include <unistd.h>
 
 #include "bluerov2_heavy/model.hpp"
-#include "controller.h"
-#include "runner.h"
-#include "scenario.h"
+#include "remora/control/controller.h"
+#include "remora/app/runner.h"
+#include "remora/app/scenario.h"
 
 namespace remora {
 namespace {
@@ -37,7 +37,7 @@ namespace {
 using Rov = bluerov2_heavy::Model;
 using RovPinv = Eigen::Matrix<double, Rov::num_thrusters, 6>;
 
-const std::string kScenarios = std::string(REMORA_SOURCE_DIR) + "/runtime/scenarios/";
+const std::string kScenarios = std::string(REMORA_SOURCE_DIR) + "/runtime/app/scenarios/";
 
 /// Two algorithms for the same pseudo-inverse in double, S of condition ~10 (singular values
 /// 2 … 0.24 at q = 0, down to ~0.1 at |theta| < 1.2): ~1e-15 expected; 1e-10 as test_controller.

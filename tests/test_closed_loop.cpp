@@ -6,13 +6,13 @@
 #include <filesystem>
 #include <string>
 
-#include "paper.h"
-#include "runner.h"
-#include "scenario.h"
+#include "remora/app/paper.h"
+#include "remora/app/runner.h"
+#include "remora/app/scenario.h"
 
 namespace {
 
-const std::string kScenarios = std::string(REMORA_SOURCE_DIR) + "/runtime/scenarios/";
+const std::string kScenarios = std::string(REMORA_SOURCE_DIR) + "/runtime/app/scenarios/";
 
 remora::Scenario scenario(const std::string& name, std::uint64_t seed,
                           remora::ControllerKind kind = remora::ControllerKind::asmc) {

@@ -2,7 +2,7 @@
 // general one, the kinematic derivatives behind qddot_d, the adaptation law (47), gain
 // validation, fixed gains, the S1a closed loop on the exact model (spec §6), an over-actuated
 // closed loop, and no heap allocation in Plant::step and update().
-#include "controller.h"
+#include "remora/control/controller.h"
 
 #include <algorithm>
 #include <cmath>
@@ -20,9 +20,9 @@
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
 
-#include "kinematics.h"
+#include "remora/control/kinematics.h"
 #include "micro_auv/model.hpp"
-#include "plant.h"
+#include "remora/control/plant.h"
 #include "tilted_auv/model.hpp"
 
 #include "allocation_counter.h"  // replaces operator new: one per test program

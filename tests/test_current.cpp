@@ -1,6 +1,6 @@
 // Gauss–Markov water current (spec §3): reproducibility, switch-on, exact discretisation,
 // stationary statistics of both noise models, direction, validation, no allocation in update().
-#include "current.h"
+#include "remora/control/current.h"
 
 #include <cmath>
 #include <cstddef>

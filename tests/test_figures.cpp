@@ -21,10 +21,10 @@
 #include <vector>
 
 #include "cli/run_command.h"
-#include "figures.h"
-#include "progress.h"
-#include "report.h"
-#include "scenario.h"
+#include "remora/app/figures.h"
+#include "remora/app/progress.h"
+#include "remora/app/report.h"
+#include "remora/app/scenario.h"
 
 namespace fs = std::filesystem;
 using remora::test::read_file;
@@ -33,7 +33,7 @@ using remora::test::ScratchDir;
 
 namespace {
 
-const fs::path kScenarios = fs::path(REMORA_SOURCE_DIR) / "runtime/scenarios";
+const fs::path kScenarios = fs::path(REMORA_SOURCE_DIR) / "runtime/app/scenarios";
 const std::vector<std::string> kScenarioNames = {"S1a", "S1b", "S2", "S3"};
 const std::vector<std::string> kControllers = {"asmc", "smc", "pd"};
 const std::vector<std::string> kRunFigures = {"velocity_linear", "velocity_angular",
@@ -98,7 +98,7 @@ bool is_svg(const fs::path& p) {
 std::string inputs_key(bool have_gnuplot) {
   std::string key = have_gnuplot ? "gnuplot\n" : "no gnuplot\n";
   std::vector<fs::path> files = {REMORA_EXE, fs::read_symlink("/proc/self/exe")};
-  for (const char* dir : {"runtime/plots", "runtime/scenarios"})
+  for (const char* dir : {"runtime/app/plots", "runtime/app/scenarios"})
     for (const auto& e : fs::directory_iterator(fs::path(REMORA_SOURCE_DIR) / dir))
       files.push_back(e.path());
   std::sort(files.begin(), files.end());

@@ -1,6 +1,6 @@
 // LOS guidance (spec §5): each branch of the LOS construction on hand-computed geometry,
 // switching, hold, degenerate segments, validation, heading sign, no allocation in update().
-#include "guidance.h"
+#include "remora/control/guidance.h"
 
 #include <cmath>
 #include <cstddef>

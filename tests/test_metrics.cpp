@@ -1,6 +1,6 @@
 // Indicators (spec §7): hand-computed integrals, RMS, kurtosis and total variation; validation;
 // no allocation in add().
-#include "metrics.h"
+#include "remora/control/metrics.h"
 
 #include <cmath>
 #include <cstddef>

@@ -1,6 +1,6 @@
 // The plant (spec §3, §6): RK4 convergence order, divergence detection (pitch singularity,
 // non-finite state), settings and state validation, time keeping.
-#include "plant.h"
+#include "remora/control/plant.h"
 
 #include <algorithm>
 #include <cmath>
@@ -19,7 +19,6 @@ namespace {
 
 using MicroPlant = Plant<micro_auv::Model>;
 using Thrust = micro_auv::Model::ThrustVector;
-constexpr double kHalfPi = 1.57079632679489661923;
 
 // The order test needs a smooth right-hand side: the quadratic damping |u| u is only C^1 at
 // u = 0 (some relative velocity crosses zero during a drift through a current), which spoils the

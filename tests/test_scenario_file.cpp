@@ -6,8 +6,8 @@
 #include <string>
 
 #include "cli/run_command.h"
-#include "runner.h"
-#include "scenario.h"
+#include "remora/app/runner.h"
+#include "remora/app/scenario.h"
 
 namespace fs = std::filesystem;
 using remora::test::read_file;
@@ -17,7 +17,7 @@ using remora::test::write_file;
 
 namespace {
 
-const fs::path kScenarios = fs::path(REMORA_SOURCE_DIR) / "runtime/scenarios";
+const fs::path kScenarios = fs::path(REMORA_SOURCE_DIR) / "runtime/app/scenarios";
 
 TEST(ScenarioFile, TheFourPaperScenariosRead) {
   for (const char* name : {"S1a", "S1b", "S2", "S3"}) {

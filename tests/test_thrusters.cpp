@@ -29,11 +29,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/run_command.h"
-#include "controller.h"
+#include "remora/control/controller.h"
 #include "micro_auv/model.hpp"
-#include "runner.h"
-#include "scenario.h"
-#include "thrusters.h"
+#include "remora/app/runner.h"
+#include "remora/app/scenario.h"
+#include "remora/control/thrusters.h"
 #include "tilted_auv/model.hpp"
 #include "bluerov2_heavy/model.hpp"
 
@@ -47,7 +47,7 @@ namespace fs = std::filesystem;
 using Micro = micro_auv::Model;
 using Tilted = tilted_auv::Model;
 
-const std::string kScenarios = std::string(REMORA_SOURCE_DIR) + "/runtime/scenarios/";
+const std::string kScenarios = std::string(REMORA_SOURCE_DIR) + "/runtime/app/scenarios/";
 constexpr double kStep = 1e-3;  // spec §6: 1 kHz
 
 /// A shipped scenario at another seed (both derived streams follow, as `remora run --seed`).
@@ -434,7 +434,7 @@ TEST(ThrusterLimitsClosedLoop, WithTheAntiWindupNoGainWindsUp) {
   EXPECT_NEAR(without.K_peak.maxCoeff(), 16.0 * 10.0, 1.0);
 }
 
-// runtime/scenarios/S3_limited.yaml (README, "What realistic thrust limits do to the paper's
+// runtime/app/scenarios/S3_limited.yaml (README, "What realistic thrust limits do to the paper's
 // S3"): S3 at seed 1 with +5 N / -4 N and T = 0.05 s runs to the end, clipped nearly all the
 // time, and the current wins; the anti-windup keeps the gains bounded.
 TEST(ThrusterLimitsClosedLoop, S3WithRealisticLimitsCompletesButLosesTheRoute) {

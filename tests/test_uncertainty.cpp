@@ -1,6 +1,6 @@
 // Parametric uncertainty (spec §6): reproducible draws, the sign and uniform factors, thruster
 // directions untouched, zeros kept, disabled = nominal, validation.
-#include "uncertainty.h"
+#include "remora/control/uncertainty.h"
 
 #include <algorithm>
 #include <cstddef>

@@ -1,4 +1,4 @@
-# An out-of-tree project that uses an installed Remora (issue 5): it generates the model of its
+# An out-of-tree project that uses an installed Remora: it generates the model of its
 # own vehicle (my_rov.yaml) at build time and closes a control loop on it.
 #
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=<Remora's install prefix>
@@ -17,7 +17,7 @@ find_package(Remora 0.1 REQUIRED)
 remora_add_vehicle(my_rov my_rov.yaml)
 
 add_executable(surge_hold main.cpp)
-target_link_libraries(surge_hold PRIVATE Remora::runtime my_rov)
+target_link_libraries(surge_hold PRIVATE Remora::control my_rov)
 
 enable_testing()
 add_test(NAME surge_hold COMMAND surge_hold)

@@ -9,10 +9,10 @@
 #include <Eigen/Core>
 #include <fmt/format.h>
 
-#include "controller.h"
-#include "kinematics.h"
 #include "my_rov/model.hpp"
-#include "plant.h"
+#include "remora/control/controller.h"
+#include "remora/control/kinematics.h"
+#include "remora/control/plant.h"
 
 int main() {
   using Model = remora::my_rov::Model;

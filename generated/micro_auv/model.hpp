@@ -630,6 +630,8 @@ struct Model {
   static constexpr std::string_view name = "micro_auv";
   static constexpr int num_thrusters = kNumThrusters;
   static constexpr int num_params = kNumParams;
+  static constexpr const auto& thruster_names = kThrusterNames;  // in tau order
+  static constexpr const auto& function_costs = kFunctionCosts;
   template <typename Scalar>
   using ParamsT = Params<Scalar>;
   using Params = remora::micro_auv::Params<double>;

@@ -8,13 +8,13 @@
 
 #include <string>
 
-#include "controller.h"
+#include "remora/control/controller.h"
 #include "micro_auv/model.hpp"
 #include "bench/ratio_reporter.h"
 #include "oracle/newton_euler.h"
-#include "plant.h"
-#include "runner.h"
-#include "scenario.h"
+#include "remora/control/plant.h"
+#include "remora/app/runner.h"
+#include "remora/app/scenario.h"
 
 namespace {
 
@@ -77,7 +77,7 @@ void newton_euler_closed_loop_step(benchmark::State& st) { closed_loop_step<Newt
 template <class Model>
 void s3_wall_time(benchmark::State& st) {
   remora::Scenario s = remora::read_scenario_file(std::string(REMORA_SOURCE_DIR) +
-                                                  "/runtime/scenarios/S3.yaml");
+                                                  "/runtime/app/scenarios/S3.yaml");
   s.set_seed(1);  // a draw that completes S3 (README)
   const typename Model::Params nominal;
   for (auto _ : st) {

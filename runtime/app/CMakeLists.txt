@@ -1,0 +1,19 @@
+# The application on top of the control library: scenario files, the closed-loop runner, the
+# paper's reproduction, figures (gnuplot), the report, and the `remora` command line. The
+# built-in vehicles reach it through one registry (src/vehicle_registry.cpp).
+add_library(remora_app STATIC
+  src/vehicle_registry.cpp src/scenario.cpp src/time_series.cpp src/runner.cpp src/paper.cpp
+  src/figures.cpp src/report.cpp src/progress.cpp src/dynamics_command.cpp)
+target_compile_definitions(remora_app PRIVATE REMORA_VERSION="${PROJECT_VERSION}")
+target_include_directories(remora_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(remora_app PUBLIC remora_control remora_vehicle_file
+                                        nlohmann_json::nlohmann_json
+                      PRIVATE ${REMORA_BUILT_IN_VEHICLES} remora_warnings)
+
+add_executable(remora cli/main.cpp)
+target_link_libraries(remora PRIVATE remora_app CLI11::CLI11 remora_warnings)
+target_compile_definitions(remora PRIVATE
+  REMORA_SCENARIOS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
+  REMORA_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
+# Where the README's commands find it: build/runtime/remora.
+set_target_properties(remora PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/runtime)

@@ -1,0 +1,399 @@
+// The closed loop of one scenario (spec §6): plant (perturbed Params, RK4), current, controller
+// (nominal Params), guidance, indicators; optionally a CSV time series and a JSON summary.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <functional>
+#include <initializer_list>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "remora/control/controller.h"
+#include "remora/control/current.h"
+#include "remora/control/guidance.h"
+#include "remora/control/kinematics.h"
+#include "remora/control/metrics.h"
+#include "remora/control/plant.h"
+#include "remora/app/scenario.h"
+#include "remora/control/thrusters.h"
+#include "remora/app/time_series.h"
+#include "remora/app/vehicle_params.h"
+#include "remora/control/uncertainty.h"
+
+namespace remora {
+
+struct RunOptions {
+  std::string out_dir;  // empty: write no files
+  /// Called about every 1 % of the run with the fraction done (progress display); may be empty.
+  std::function<void(double)> progress;
+};
+
+/// A thruster failure that happened during a run (issue 5), with the allocation after it.
+struct ThrusterFailureEvent {
+  double time = 0.0;  // [s], the step it took effect on
+  int thruster = -1;  // index in tau order
+  std::string name;
+  int allocation_rank = 6;          // of the working thrusters' B after the reconfiguration
+  std::vector<LostAxis> lost_dofs;  // the body wrench axes they cannot produce (empty: none)
+  std::string message;              // the controller's, when rank < 6
+};
+
+struct RunResult {
+  std::string scenario, controller, vehicle;
+  std::uint64_t seed = 0;
+  bool completed = true;  // false: the plant diverged, see failure
+  std::string failure;
+  double end_time = 0.0;  // [s]
+  IndicatorSummary indicators;
+  Vector6 final_q = Vector6::Zero(), final_qdot = Vector6::Zero();
+  Vector6 final_error = Vector6::Zero();  // e = q - x_d at the end
+  Vector6 final_sigma = Vector6::Zero(), final_K = Vector6::Zero();
+  double final_position_error = 0.0;  // |e_xyz| [m]
+  double K11_peak = 0.0, K11_peak_time = 0.0;
+  double sigma_settle_time = 0.0;  // after it, max_i |sigma_i| stays below 10 mu [s]
+  bool route_finished = false;
+  double distance_to_last_waypoint = 0.0;  // [m], route scenarios
+  std::vector<ParameterDraw> draw;
+  std::vector<std::string> thruster_names;
+  std::string csv_path, json_path;
+  // issue 5: thrusters as they are.
+  std::vector<ThrusterLimits> thruster_limits;  // per thruster, as the run applied them
+  bool anti_windup = true;
+  Vector6 K_peak = Vector6::Zero();  // max over the run of each K_i (the gains used)
+  /// |S(q) (tau_applied - tau_commanded)| [N and N m mixed, generalized forces], S the
+  /// controller's (nominal) full input matrix: the wrench the allocation asked for and did not
+  /// get. Max over the steps (and when), and its integral over the run.
+  double allocation_error_max = 0.0, allocation_error_max_time = 0.0;
+  double allocation_error_integral = 0.0;
+  double saturated_time = 0.0;  // [s] with at least one working thruster clipped
+  std::vector<ThrusterFailureEvent> failures;
+  AllocationStatus final_allocation;  // rank and lost axes at the end
+};
+
+/// What one sampled step of a run records in the time series. `Thrusts` is the vehicle's thrust
+/// vector type (fixed-size in the loop).
+template <class Thrusts>
+struct TimeSeriesSample {
+  double t = 0.0;                                    // [s]
+  Vector6 q = Vector6::Zero(), qdot = Vector6::Zero();  // spec §1
+  Vector6 nu = Vector6::Zero();                      // body velocity [m/s, rad/s]
+  Thrusts tau_commanded, tau_applied;                // [N]: the controller's, what the plant got
+  Vector6 sigma = Vector6::Zero(), K = Vector6::Zero();  // eq. (44), eq. (47)
+  Eigen::Vector3d v_c = Eigen::Vector3d::Zero();     // current, world frame [m/s]
+  Vector6 V_d = Vector6::Zero();                     // desired body velocity, eq. (37)
+  double waypoint = -1;                              // LOS active waypoint (-1: no route)
+  double allocation_rank = 6;                        // of the working thrusters' B
+  double allocation_error = 0.0;                     // |S(q)(tau_applied - tau_commanded)|
+};
+
+/// How a group of columns is named: listed names, a prefix numbered from 1, or a prefix followed
+/// by each thruster's name.
+struct ColumnNames {
+  std::initializer_list<const char*> listed;
+  const char* numbered = nullptr;
+  const char* per_thruster = nullptr;
+};
+
+/// The time series' columns, in order: calls visit(names, value) for each group, value a double
+/// or a vector. The one table behind both the CSV header (time_series_columns) and its rows.
+template <class Thrusts, class Visit>
+void visit_time_series_columns(const TimeSeriesSample<Thrusts>& s, Visit&& visit) {
+  visit(ColumnNames{{"t"}}, s.t);
+  visit(ColumnNames{{"x", "y", "z", "phi", "theta", "psi"}}, s.q);
+  visit(ColumnNames{{"x_dot", "y_dot", "z_dot", "phi_dot", "theta_dot", "psi_dot"}}, s.qdot);
+  visit(ColumnNames{{"u", "v", "w", "p", "q", "r"}}, s.nu);
+  visit(ColumnNames{{}, nullptr, "tau_"}, s.tau_commanded);
+  visit(ColumnNames{{}, "sigma_"}, s.sigma);
+  visit(ColumnNames{{}, "K_"}, s.K);
+  visit(ColumnNames{{"vc_x", "vc_y", "vc_z"}}, s.v_c);
+  visit(ColumnNames{{"u_d", "v_d", "w_d", "p_d", "q_d", "r_d"}}, s.V_d);
+  visit(ColumnNames{{"waypoint"}}, s.waypoint);
+  visit(ColumnNames{{}, nullptr, "tau_applied_"}, s.tau_applied);
+  visit(ColumnNames{{"allocation_rank"}}, s.allocation_rank);
+  visit(ColumnNames{{"allocation_error"}}, s.allocation_error);
+}
+
+/// The number of values of a column group's value.
+inline Eigen::Index column_count(double) { return 1; }
+template <class Derived>
+Eigen::Index column_count(const Eigen::MatrixBase<Derived>& v) { return v.size(); }
+
+/// CSV column names for a vehicle's thrusters (visit_time_series_columns): t, q, qdot, nu,
+/// tau_<name> (commanded), sigma, K, current, desired velocity, waypoint, tau_applied_<name>,
+/// allocation_rank, allocation_error.
+std::vector<std::string> time_series_columns(const std::vector<std::string>& thruster_names);
+
+/// One row of values in the order of time_series_columns; `row` holds at least that many.
+/// Returns the number written.
+template <class Thrusts>
+std::size_t time_series_row(const TimeSeriesSample<Thrusts>& s, double* row) {
+  std::size_t c = 0;
+  visit_time_series_columns(s, [&](const ColumnNames&, const auto& value) {
+    if constexpr (std::is_arithmetic_v<std::decay_t<decltype(value)>>) {
+      row[c++] = value;
+    } else {
+      for (Eigen::Index i = 0; i < value.size(); ++i) row[c++] = value(i);
+    }
+  });
+  return c;
+}
+
+/// The thruster names of a generated Model, in tau order.
+template <class Model>
+std::vector<std::string> thruster_names_of() {
+  return std::vector<std::string>(Model::thruster_names.begin(), Model::thruster_names.end());
+}
+
+/// Runs a scenario on the built-in vehicle it names (vehicle_registry.h). Throws
+/// std::invalid_argument for an unknown vehicle; the plant's divergence is reported in the result,
+/// not thrown.
+RunResult run_scenario(const Scenario& scenario, const RunOptions& options);
+
+/// The JSON summary of a run.
+std::string summary_json(const RunResult& result, const Scenario& scenario);
+
+/// The limits each thruster gets in a run: the vehicle file's (`vehicle_limits`, one per
+/// thruster, or empty: ideal) with every field the scenario's `thrusters.limits` gives replaced
+/// for every thruster. Throws std::invalid_argument naming the scenario file and the thruster
+/// when the result is invalid (e.g. a scenario dead zone above a vehicle file's maximum).
+template <int N>
+std::array<ThrusterLimits, N> resolve_thruster_limits(
+    const Scenario& s, const std::vector<ThrusterLimits>& vehicle_limits,
+    const std::vector<std::string>& thruster_names) {
+  if (!vehicle_limits.empty() && vehicle_limits.size() != static_cast<std::size_t>(N))
+    throw std::invalid_argument("run: " + std::to_string(vehicle_limits.size()) +
+                                " thruster limits for " + std::to_string(N) + " thrusters");
+  std::array<ThrusterLimits, N> limits{};
+  for (std::size_t i = 0; i < limits.size(); ++i) {
+    if (!vehicle_limits.empty()) limits[i] = vehicle_limits[i];
+    limits[i] = s.thrusters.limits.applied_to(limits[i]);
+    const std::string name = i < thruster_names.size() ? thruster_names[i] : std::to_string(i);
+    validate(limits[i], (s.file.empty() ? "scenario" : s.file) + ": thrusters.limits with the "
+                            "vehicle's: thruster '" + name + "'");
+  }
+  return limits;
+}
+
+/// The scenario's thruster failures as (step index, thruster index), by step. Throws
+/// ScenarioFileError at the entry's line for an unknown name, an index out of range, or a
+/// thruster failed twice.
+inline std::vector<std::pair<long, int>> resolve_thruster_failures(
+    const Scenario& s, int num_thrusters, const std::vector<std::string>& thruster_names,
+    const std::string& vehicle) {
+  std::vector<std::pair<long, int>> steps;
+  std::vector<bool> seen(static_cast<std::size_t>(num_thrusters), false);
+  for (const ThrusterFailure& f : s.thrusters.failures) {
+    int index = f.index;
+    if (index < 0) {
+      const auto at = std::find(thruster_names.begin(), thruster_names.end(), f.thruster);
+      if (at != thruster_names.end()) index = static_cast<int>(at - thruster_names.begin());
+    }
+    if (index < 0 || index >= num_thrusters) {
+      std::string known;
+      for (std::size_t i = 0; i < thruster_names.size(); ++i)
+        known += (i ? ", " : "") + std::to_string(i) + " " + thruster_names[i];
+      const std::string which =
+          f.index >= 0 ? std::to_string(f.index) : "'" + f.thruster + "'";
+      throw ScenarioFileError(s.file, f.line, f.field,
+                              "vehicle '" + vehicle + "' has no thruster " + which +
+                                  " (its thrusters: " + known + ")");
+    }
+    if (seen[static_cast<std::size_t>(index)])
+      throw ScenarioFileError(s.file, f.line, f.field,
+                              "thruster '" + thruster_names[static_cast<std::size_t>(index)] +
+                                  "' is failed twice");
+    seen[static_cast<std::size_t>(index)] = true;
+    // The first step k with k h >= time (a little slack for times on the grid).
+    const long k = std::max(0L, static_cast<long>(std::ceil(f.time / s.step - 1e-9)));
+    steps.emplace_back(k, index);
+  }
+  std::stable_sort(steps.begin(), steps.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  return steps;
+}
+
+/// The closed loop for one generated Model; `nominal` is the controller's model;
+/// `vehicle_limits` the vehicle file's thruster limits (empty: ideal thrusters), see
+/// resolve_thruster_limits.
+///
+/// Per step k (t = k h): apply the scenario's failures due (ThrusterBank::set_failed, then
+/// SlidingModeController::set_failed_thrusters: reconfiguration, recorded in
+/// RunResult::failures); guidance; controller (tau commanded; its adaptation uses the anti-windup
+/// flag of step k - 1); ThrusterBank::update (dead zone, saturation, lag, failed at 0) gives tau
+/// applied, which the plant integrates; allocation error; the anti-windup flag for step k + 1
+/// (scenario thrusters.anti_windup). With ideal thrusters and no failure, tau applied is tau
+/// commanded bit for bit and the loop is the ideal one. The indicators are of tau commanded (the
+/// controller's signal; the applied thrust is in the CSV).
+template <class Model>
+RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nominal,
+                          const std::vector<std::string>& thruster_names,
+                          const RunOptions& options,
+                          const std::vector<ThrusterLimits>& vehicle_limits = {}) {
+  constexpr int kThrusters = Model::num_thrusters;
+  RunResult result;
+  result.scenario = s.name;
+  result.controller = to_string(s.controller);
+  result.vehicle = std::string(Model::name);
+  result.seed = s.seed;
+  result.thruster_names = thruster_names;
+
+  const auto perturbed = perturb_parameters(nominal, s.uncertainty);  // spec §6
+  result.draw = perturbed.draw;
+  PlantSettings settings;
+  settings.step = s.step;
+  settings.pitch_margin = s.pitch_margin;
+  settings.substeps = s.plant_substeps;
+  Plant<Model> plant(perturbed.params, settings, PlantState{s.q0, s.qdot0});
+  SlidingModeController<Model> controller(nominal, s.gains(), s.q0);
+  const auto limits = resolve_thruster_limits<kThrusters>(s, vehicle_limits, thruster_names);
+  ThrusterBank<kThrusters> thrusters(limits);
+  result.thruster_limits.assign(limits.begin(), limits.end());
+  result.anti_windup = s.thrusters.anti_windup;
+  const auto failure_steps =
+      resolve_thruster_failures(s, kThrusters, thruster_names, result.vehicle);
+  std::size_t next_failure = 0;
+  const typename Model::InputMatrix& B = controller.allocation();  // full, nominal
+  GaussMarkovCurrent current(s.current);
+  std::optional<LosGuidance> guidance;
+  if (s.route) guidance.emplace(s.route->los, s.route->waypoints);
+  Indicators indicators(Model::num_thrusters);
+
+  std::optional<TimeSeriesWriter> csv;
+  const std::string stem = options.out_dir.empty()
+                               ? std::string()
+                               : options.out_dir + "/" + s.name + "_" + result.controller;
+  if (!stem.empty()) csv.emplace(stem + ".csv", time_series_columns(thruster_names));
+
+  const double h = s.step;
+  const long steps = static_cast<long>(std::llround(s.duration / h));
+  const long sample_every = std::max(1L, static_cast<long>(std::llround(s.sample_period / h)));
+  const long progress_every = std::max(1L, steps / 100);
+  const double settle_threshold = 10.0 * s.gains().mu;
+  TimeSeriesSample<typename Model::ThrustVector> sample;
+  std::vector<double> row(time_series_columns(thruster_names).size());  // allocated once
+  long k = 0;
+  try {
+    for (; k < steps; ++k) {
+      const double t = static_cast<double>(k) * h;
+      if (next_failure < failure_steps.size() && failure_steps[next_failure].first <= k) {
+        const std::size_t first = next_failure;  // all failures due at this step, at once
+        for (; next_failure < failure_steps.size() && failure_steps[next_failure].first <= k;
+             ++next_failure)
+          thrusters.set_failed(failure_steps[next_failure].second);
+        const AllocationStatus& status =
+            controller.set_failed_thrusters(thrusters.failed(), thruster_names);
+        for (std::size_t f = first; f < next_failure; ++f) {
+          const int i = failure_steps[f].second;
+          result.failures.push_back(ThrusterFailureEvent{
+              t, i, thruster_names.at(static_cast<std::size_t>(i)), status.rank, status.lost,
+              status.message});
+        }
+      }
+      const PlantState& x = plant.state();
+      const Eigen::Matrix3d A = rotation_world_to_body(x.q(3), x.q(4), x.q(5));
+      Vector6 V_d = s.command_b.value_or(Vector6::Zero());
+      int waypoint = -1;
+      double cross_track = 0.0;
+      if (guidance) {
+        const LosCommand cmd = guidance->update(x.q.template head<3>(), A);
+        V_d = cmd.velocity_b;
+        waypoint = cmd.active_waypoint;
+        cross_track = guidance->cross_track_error(x.q.template head<3>());
+      }
+      const ControllerOutput<Model>& u = controller.update(x.q, x.qdot, V_d, h);
+      const typename Model::ThrustVector& tau_applied = thrusters.update(u.tau, h);
+      if (s.thrusters.anti_windup) controller.set_actuators_saturated(thrusters.saturated());
+      if (thrusters.saturated()) result.saturated_time += h;
+      // |S(q) (tau_applied - tau_cmd)|, S = J^T B: body wrench B dtau, to generalized forces.
+      const Vector6 wrench_error_b = B * (tau_applied - u.tau);
+      Vector6 allocation_error_q;
+      allocation_error_q.template head<3>() = A.transpose() * wrench_error_b.template head<3>();
+      allocation_error_q.template tail<3>() =
+          angular_rate_map(x.q(4), x.q(5)).transpose() * wrench_error_b.template tail<3>();
+      const double allocation_error = allocation_error_q.norm();
+      result.allocation_error_integral += h * allocation_error;
+      if (allocation_error > result.allocation_error_max) {
+        result.allocation_error_max = allocation_error;
+        result.allocation_error_max_time = t;
+      }
+      result.K_peak = result.K_peak.cwiseMax(u.K);
+      const Eigen::Vector3d v_c = current.update(t, h);
+      indicators.add(t, h, u.tau, u.sigma, cross_track);
+      if (u.K(0) > result.K11_peak) {
+        result.K11_peak = u.K(0);
+        result.K11_peak_time = t;
+      }
+      if (u.sigma.cwiseAbs().maxCoeff() > settle_threshold) result.sigma_settle_time = t + h;
+      if (csv && k % sample_every == 0) {
+        sample.t = t;
+        sample.q = x.q;
+        sample.qdot = x.qdot;
+        sample.nu.template head<3>() = A * x.qdot.template head<3>();
+        sample.nu.template tail<3>() =
+            angular_rate_map(x.q(4), x.q(5)) * x.qdot.template tail<3>();
+        sample.tau_commanded = u.tau;
+        sample.sigma = u.sigma;
+        sample.K = u.K;
+        sample.v_c = v_c;
+        sample.V_d = V_d;
+        sample.waypoint = waypoint;
+        sample.tau_applied = tau_applied;
+        sample.allocation_rank = controller.allocation_status().rank;
+        sample.allocation_error = allocation_error;
+        csv->row(row.data(), time_series_row(sample, row.data()));
+      }
+      result.final_error = u.e;
+      result.final_sigma = u.sigma;
+      result.final_K = u.K;
+      static_cast<void>(plant.step(tau_applied, v_c));
+      if (options.progress && k % progress_every == 0)
+        options.progress(static_cast<double>(k) / static_cast<double>(steps));
+    }
+  } catch (const PlantDiverged& e) {
+    result.completed = false;
+    result.failure = e.what();
+  }
+  result.end_time = static_cast<double>(k) * h;
+  result.final_allocation = controller.allocation_status();
+  result.final_q = plant.state().q;
+  result.final_qdot = plant.state().qdot;
+  result.final_position_error = result.final_error.template head<3>().norm();
+  result.indicators = indicators.summary();
+  if (guidance) {
+    result.route_finished = guidance->finished();
+    result.distance_to_last_waypoint =
+        (plant.state().q.template head<3>() - s.route->waypoints.back().position_w).norm();
+  }
+  if (options.progress) options.progress(1.0);
+  if (csv) {
+    csv->finish();
+    result.csv_path = csv->path();
+    result.json_path = stem + ".json";
+    write_file_atomically(result.json_path, summary_json(result, s));
+  }
+  return result;
+}
+
+/// run_closed_loop on Model with the scenario's `vehicle_file` values (vehicle_params.h) when it
+/// names one, else the generated defaults; the vehicle file's thruster limits apply.
+template <class Model>
+RunResult run_vehicle(const Scenario& s, const RunOptions& options) {
+  typename Model::Params nominal;
+  std::vector<ThrusterLimits> limits;  // none: ideal thrusters
+  if (!s.vehicle_file.empty()) {
+    const VehicleDescription vehicle = read_vehicle_file(s.vehicle_file);
+    nominal = params_from_vehicle<Model>(vehicle);
+    limits = thruster_limits_from_vehicle(vehicle);
+  }
+  return run_closed_loop<Model>(s, nominal, thruster_names_of<Model>(), options, limits);
+}
+
+}  // namespace remora

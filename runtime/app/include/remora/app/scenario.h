@@ -1,0 +1,123 @@
+// Scenarios as data (spec §6): a YAML file (schema "remora-scenario/1") names the vehicle, the
+// duration and step, the controller and its gains, the current, the parametric uncertainty, the
+// seed, and either a constant body-velocity command or a LOS route. A user copies one of
+// runtime/app/scenarios/*.yaml and changes it without recompiling.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "remora/control/controller.h"
+#include "remora/control/current.h"
+#include "remora/control/guidance.h"
+#include "remora/control/thrusters.h"
+#include "remora/control/uncertainty.h"
+#include "remora/vehicle_file/yaml_reader.h"
+
+namespace remora {
+
+/// A bad scenario file: "FILE:LINE: field 'a.b': what is wrong".
+class ScenarioFileError : public InputFileError {
+ public:
+  using InputFileError::InputFileError;
+};
+
+enum class ControllerKind { asmc, smc, pd };
+
+/// The three controllers of the paper, in its order (Table 3).
+inline constexpr std::array<ControllerKind, 3> kControllerKinds = {
+    ControllerKind::asmc, ControllerKind::smc, ControllerKind::pd};
+
+/// "asmc", "smc", "pd": the scenario files' and the command line's names.
+const char* to_string(ControllerKind kind);
+/// "ASMC", "SMC", "CTC-PD": the paper's names, for tables and figures.
+const char* display_name(ControllerKind kind);
+/// Throws std::invalid_argument for anything but "asmc", "smc", "pd".
+ControllerKind controller_kind_from_string(const std::string& name);
+
+struct Route {
+  LosGuidanceParams los;
+  std::vector<Waypoint> waypoints;  // at least 2
+};
+
+/// `thrusters.limits` (issue 5): values for EVERY thruster of the vehicle; each given field
+/// replaces that field of the vehicle file's limits (absent fields keep them; ideal by default).
+struct ThrusterLimitsOverride {
+  std::optional<double> max_forward;    // [N] > 0
+  std::optional<double> max_reverse;    // [N] > 0
+  std::optional<double> dead_zone;      // [N] >= 0
+  std::optional<double> time_constant;  // [s] >= 0
+  bool any() const { return max_forward || max_reverse || dead_zone || time_constant; }
+  /// `base` with the given fields replaced.
+  ThrusterLimits applied_to(ThrusterLimits base) const {
+    if (max_forward) base.max_forward = *max_forward;
+    if (max_reverse) base.max_reverse = *max_reverse;
+    if (dead_zone) base.dead_zone = *dead_zone;
+    if (time_constant) base.time_constant = *time_constant;
+    return base;
+  }
+};
+
+/// One entry of `thrusters.failures`: from `time` on, the thruster gives no thrust and the
+/// controller reallocates without it. The thruster is named or indexed (0-based, tau order);
+/// it is resolved against the vehicle when the run starts (an unknown one is a
+/// ScenarioFileError at `line`).
+struct ThrusterFailure {
+  std::string thruster;      // the name as written; empty when given by index
+  int index = -1;            // >= 0 when given by index
+  double time = 0.0;         // [s] >= 0
+  int line = 0;              // of the entry in the scenario file, for messages
+  std::string field;         // e.g. "thrusters.failures[0].thruster"
+};
+
+struct ScenarioThrusters {
+  ThrusterLimitsOverride limits;
+  std::vector<ThrusterFailure> failures;
+  /// The ASMC anti-windup of controller.h (K stops growing while a thruster is clipped); on by
+  /// default, `anti_windup: false` to see what it prevents.
+  bool anti_windup = true;
+};
+
+struct Scenario {
+  std::string file;  // where it was read from (empty when built in code)
+  std::string name;
+  std::string description;
+  std::string vehicle = "micro_auv";  // a vehicle built into remora
+  std::string vehicle_file;           // optional: that vehicle's values from another file
+  double duration = 10.0;             // [s] > 0
+  double step = 1e-3;                 // [s] > 0, plant and controller (spec §6: 1 kHz)
+  double pitch_margin = 0.05;         // [rad], see PlantSettings
+  int plant_substeps = 1;             // minimum RK4 substeps per step, see PlantSettings
+  double sample_period = 0.01;        // [s] CSV rows; indicators use every step
+  ControllerKind controller = ControllerKind::asmc;
+  SlidingModeGains gains_asmc = SlidingModeGains::asmc();
+  SlidingModeGains gains_smc = SlidingModeGains::smc();
+  SlidingModeGains gains_pd = SlidingModeGains::pd();
+  CurrentParams current;
+  UncertaintyParams uncertainty;
+  std::uint64_t seed = 1;  // current and uncertainty streams are derived from it
+  std::optional<Vector6> command_b;  // constant V_d = [u v w p q r] (S1, S2)
+  std::optional<Route> route;        // LOS path following (S3)
+  Vector6 q0 = Vector6::Zero();
+  Vector6 qdot0 = Vector6::Zero();
+  ScenarioThrusters thrusters;  // issue 5: limits, failures, anti-windup (all optional)
+
+  const SlidingModeGains& gains() const;
+  /// Sets the seed and the current's and the uncertainty draw's streams derived from it.
+  void set_seed(std::uint64_t new_seed);
+};
+
+/// Reads and validates a scenario file; throws ScenarioFileError.
+Scenario read_scenario_file(const std::string& path);
+Scenario parse_scenario(const std::string& yaml_text, const std::string& file);
+
+/// Independent seeds for the current and the uncertainty draw, derived from the scenario seed
+/// (splitmix64), so that the same seed gives the same current for every controller.
+std::uint64_t derived_seed(std::uint64_t seed, std::uint64_t stream);
+
+}  // namespace remora

@@ -1,0 +1,504 @@
+#include "remora/app/report.h"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "remora/app/time_series.h"
+
+#ifndef REMORA_VERSION
+#define REMORA_VERSION "unknown"
+#endif
+
+namespace remora {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const std::array<ControllerKind, 3>& kControllers = kControllerKinds;
+
+// What the paper says about its figures (section 5.2), to read beside ours.
+const std::map<std::string, std::string> kPaperSays = {
+    {"Figure 5",
+     "§5.2.1, Figure 5 (no disturbance): K_11 rises from K_min to 4.7 during t ∈ [0, 0.6] s "
+     "until σ reaches the threshold μ = 0.01, then decreases back to K_min; u is held at 1 m/s "
+     "while the other linear and angular velocities stay zero."},
+    {"Figure 6",
+     "§5.2.1, Figure 6 (±15 % parameters and current): the final velocities are almost those of "
+     "S1a; K_11 and K_22 rise until σ converges to the sliding mode and settle at values that "
+     "cancel the current, with a new equilibrium of thrusts."},
+    {"Figure 7",
+     "§5.2.1, Figure 7: the trajectories with and without disturbance deviate by about 0.2 m in "
+     "the xy plane (the control tracks a velocity, not a position)."},
+    {"Figure 8",
+     "§5.2.2, Figure 8: a transient at t = 1 s in every panel, linear velocities disturbed for "
+     "t ∈ [1, 5] s, steady state by t = 5 s; thrusts settle much as in Figure 6c–d."},
+    {"Figure 9",
+     "§5.2.2, Figure 9: the xy displacement during the manoeuvre; final position error about "
+     "1e-2 m in each direction."},
+    {"Figure 10",
+     "§5.2.3, Figure 10: the norm of the velocity stays 0.5 m/s for the whole route; the "
+     "angular velocity has a transient at each heading change, at each waypoint."},
+    {"Figure 11",
+     "§5.2.3, Figure 11: the gains adapt all along, especially K_11 and K_22 at the heading "
+     "changes; K_33 adapts in the three phases where the dive velocity changes."},
+    {"Figure 12", "§5.2.3, Figure 12: the corresponding |σ_i|."},
+    {"Figure 13",
+     "§5.2.3, Figure 13: ASMC keeps the AUV on the route at constant speed despite the current "
+     "of varying direction."},
+    {"Figure 14",
+     "§5.2.3, Figure 14: ‖τ‖ differs little between the three controllers."},
+    {"Figure 15",
+     "§5.2.3, Figure 15: ASMC reduces ‖σ‖ markedly, and its adaptation chatters less than SMC."},
+};
+
+/// "Figure 10" from "Figure 10a".
+std::string figure_number(const std::string& paper) {
+  std::string n = paper;
+  if (n.size() > 1 && std::isalpha(static_cast<unsigned char>(n.back())) &&
+      std::isdigit(static_cast<unsigned char>(n[n.size() - 2])))
+    n.pop_back();
+  return n;
+}
+
+std::string file_name(const std::string& path) { return fs::path(path).filename().string(); }
+
+/// A file name as a relative URL: anything but [A-Za-z0-9._-] percent-encoded.
+std::string url(const std::string& name) {
+  std::string out;
+  for (unsigned char c : name) {
+    if (std::isalnum(c) || c == '.' || c == '_' || c == '-')
+      out += static_cast<char>(c);
+    else
+      out += fmt::format("%{:02X}", c);
+  }
+  return out;
+}
+
+std::string inline_html(const std::string& text) {
+  std::string s = html_escape(text);
+  static const std::regex code("`([^`]+)`"), bold("\\*\\*([^*]+)\\*\\*");
+  s = std::regex_replace(s, code, "<code>$1</code>");
+  s = std::regex_replace(s, bold, "<strong>$1</strong>");
+  return s;
+}
+
+/// The cells of a Markdown table row; `\|` is a literal bar.
+std::vector<std::string> table_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::string body = line;
+  while (!body.empty() && (body.back() == ' ' || body.back() == '\r')) body.pop_back();
+  std::size_t i = body.empty() || body[0] != '|' ? 0 : 1;
+  const std::size_t end = !body.empty() && body.back() == '|' ? body.size() - 1 : body.size();
+  for (; i < end; ++i) {
+    if (body[i] == '\\' && i + 1 < end && body[i + 1] == '|') {
+      cell += '|';
+      ++i;
+    } else if (body[i] == '|') {
+      cells.push_back(cell);
+      cell.clear();
+    } else {
+      cell += body[i];
+    }
+  }
+  cells.push_back(cell);
+  return cells;  // untrimmed: a bar inside a cell is rejoined with its spaces (close_table)
+}
+
+std::string trimmed(const std::string& c) {
+  const auto a = c.find_first_not_of(' ');
+  const auto b = c.find_last_not_of(' ');
+  return a == std::string::npos ? std::string() : c.substr(a, b - a + 1);
+}
+
+bool separator_row(const std::vector<std::string>& cells) {
+  static const std::regex dashes(":?-+:?");
+  for (const std::string& c : cells)
+    if (!std::regex_match(trimmed(c), dashes)) return false;
+  return !cells.empty();
+}
+
+std::string format_value(double v) {
+  return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("–");
+}
+
+/// Table 3 at the scenario files' seed, built from the results: our three values, then the
+/// paper's. A run that diverged has no value (its indicators cover only part of the route).
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+Table table3(const PaperResults& results) {
+  Table t;
+  t.header = {"indicator (S3)"};
+  for (ControllerKind k : kControllers) t.header.push_back(display_name(k));
+  for (ControllerKind k : kControllers) t.header.push_back(std::string("paper ") + display_name(k));
+  std::array<const RunResult*, 3> s3{};
+  for (std::size_t i = 0; i < 3; ++i) s3[i] = &results.get("S3", kControllers[i]).result;
+  for (const Table3Indicator& ind : kPaperTable3) {
+    std::vector<std::string> row = {ind.label};
+    for (const RunResult* r : s3)
+      row.push_back(r->completed ? format_value(ind.ours(r->indicators)) : "– (diverged)");
+    for (double p : ind.paper) row.push_back(fmt::format("{:.3g}", p));
+    t.rows.push_back(std::move(row));
+  }
+  std::vector<std::string> outcome = {"outcome"};
+  for (const RunResult* r : s3)
+    outcome.push_back(r->completed
+                          ? (r->route_finished
+                                 ? std::string("completed, route finished")
+                                 : fmt::format("completed, {:.3g} m short of the last waypoint",
+                                               r->distance_to_last_waypoint))
+                          : fmt::format("diverged at t = {:.3g} s", r->end_time));
+  for (int i = 0; i < 3; ++i) outcome.push_back("completed");
+  t.rows.push_back(std::move(outcome));
+  return t;
+}
+
+/// The seeds of every scenario, and the parameter draws (one table per distinct draw).
+Table seeds_table(const PaperResults& results) {
+  Table t;
+  t.header = {"scenario", "seed", "current", "current seed", "parameters", "uncertainty seed"};
+  std::set<std::string> seen;
+  for (const PaperRun& r : results.runs) {
+    if (!seen.insert(r.scenario.name).second) continue;
+    const Scenario& s = r.scenario;
+    t.rows.push_back(
+        {s.name, std::to_string(s.seed),
+         s.current.enabled ? fmt::format("on from t = {:g} s", s.current.switch_on_time) : "off",
+         s.current.enabled ? std::to_string(s.current.seed) : "–",
+         s.uncertainty.enabled ? fmt::format("±{:g} %", 100 * s.uncertainty.relative) : "nominal",
+         s.uncertainty.enabled ? std::to_string(s.uncertainty.seed) : "–"});
+  }
+  return t;
+}
+
+struct Draw {
+  std::vector<std::string> scenarios;
+  const std::vector<ParameterDraw>* draw;
+};
+
+std::vector<Draw> distinct_draws(const PaperResults& results) {
+  std::vector<Draw> draws;
+  std::set<std::string> seen;
+  for (const PaperRun& r : results.runs) {
+    if (!r.scenario.uncertainty.enabled || !seen.insert(r.scenario.name).second) continue;
+    bool merged = false;
+    for (Draw& d : draws) {
+      bool same = d.draw->size() == r.result.draw.size();
+      for (std::size_t i = 0; same && i < r.result.draw.size(); ++i)
+        same = (*d.draw)[i].name == r.result.draw[i].name &&
+               (*d.draw)[i].factor == r.result.draw[i].factor;
+      if (same) {
+        d.scenarios.push_back(r.scenario.name);
+        merged = true;
+        break;
+      }
+    }
+    if (!merged) draws.push_back({{r.scenario.name}, &r.result.draw});
+  }
+  return draws;
+}
+
+Table draw_table(const Draw& d) {
+  Table t;
+  t.header = {"parameter", "nominal (controller)", "factor", "plant"};
+  for (const ParameterDraw& p : *d.draw)
+    if (p.factor != 1.0)
+      t.rows.push_back({p.name, fmt::format("{:.6g}", p.nominal), fmt::format("{:g}", p.factor),
+                        fmt::format("{:.6g}", p.perturbed)});
+  return t;
+}
+
+std::string join_names(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+  return s;
+}
+
+std::string markdown_table(const Table& t) {
+  auto row = [](const std::vector<std::string>& cells) {
+    std::string s;
+    for (const std::string& c : cells) {
+      std::string escaped;
+      for (char ch : c) escaped += ch == '|' ? std::string("\\|") : std::string(1, ch);
+      s += "| " + escaped + " ";
+    }
+    return s + "|\n";
+  };
+  std::string s = row(t.header);
+  for (std::size_t i = 0; i < t.header.size(); ++i) s += "|---";
+  s += "|\n";
+  for (const auto& r : t.rows) s += row(r);
+  return s;
+}
+
+std::string html_table(const Table& t) {
+  std::string s = "<table>\n<thead><tr>";
+  for (const std::string& h : t.header) s += "<th>" + html_escape(h) + "</th>";
+  s += "</tr></thead>\n<tbody>\n";
+  for (const auto& r : t.rows) {
+    s += "<tr>";
+    for (const std::string& c : r) s += "<td>" + html_escape(c) + "</td>";
+    s += "</tr>\n";
+  }
+  return s + "</tbody>\n</table>\n";
+}
+
+/// Figures grouped by section, in the order they were drawn.
+std::vector<std::pair<std::string, std::vector<const Figure*>>> sections(const FigureReport& f) {
+  std::vector<std::pair<std::string, std::vector<const Figure*>>> out;
+  for (const Figure& fig : f.figures) {
+    if (out.empty() || out.back().first != fig.section) out.push_back({fig.section, {}});
+    out.back().second.push_back(&fig);
+  }
+  return out;
+}
+
+/// What the paper says about the figures of one section (empty when it shows none of them).
+std::vector<std::string> paper_says(const std::vector<const Figure*>& figures) {
+  std::vector<std::string> said;
+  std::set<std::string> numbers;
+  for (const Figure* f : figures) {
+    if (f->paper.empty()) continue;
+    const std::string n = figure_number(f->paper);
+    if (!numbers.insert(n).second) continue;
+    if (const auto it = kPaperSays.find(n); it != kPaperSays.end()) said.push_back(it->second);
+  }
+  return said;
+}
+
+std::string figure_label(const Figure& f) {
+  return f.paper.empty() ? f.caption : "cf. paper " + f.paper + ": " + f.caption;
+}
+
+constexpr const char* kCss = R"(
+body { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; max-width: 1250px;
+       margin: 2em auto; padding: 0 1em; color: #222; line-height: 1.45; }
+h1 { border-bottom: 2px solid #1f5fbf; padding-bottom: .2em; }
+h2 { border-bottom: 1px solid #ccc; padding-bottom: .15em; margin-top: 2em; }
+table { border-collapse: collapse; margin: 1em 0; font-size: 0.92em; }
+th, td { border: 1px solid #bbb; padding: .3em .6em; text-align: left; vertical-align: top; }
+th { background: #eef2fa; }
+tr:nth-child(even) td { background: #fafafa; }
+pre { background: #f4f4f4; padding: .8em; overflow-x: auto; border: 1px solid #ddd; }
+code { background: #f4f4f4; padding: 0 .2em; }
+.notice { background: #fff4e0; border: 1px solid #e0a040; padding: .6em 1em; }
+.paper { color: #444; border-left: 4px solid #1f5fbf; padding-left: .8em; font-style: italic; }
+.figures { display: flex; flex-wrap: wrap; gap: 1em; }
+figure { margin: 0; flex: 1 1 560px; max-width: 100%; }
+figure img { width: 100%; height: auto; border: 1px solid #ddd; }
+figcaption { font-size: 0.9em; color: #333; }
+details { margin: 1em 0; }
+summary { cursor: pointer; font-weight: bold; }
+)";
+
+}  // namespace
+
+std::string html_escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string markdown_to_html(const std::string& markdown) {
+  std::string out, paragraph;
+  std::vector<std::vector<std::string>> table;
+  bool in_list = false;
+  auto close_paragraph = [&] {
+    if (!paragraph.empty()) out += "<p>" + inline_html(paragraph) + "</p>\n";
+    paragraph.clear();
+  };
+  auto close_list = [&] {
+    if (in_list) out += "</ul>\n";
+    in_list = false;
+  };
+  auto close_table = [&] {
+    if (table.empty()) return;
+    const std::size_t columns = table.front().size();
+    out += "<table>\n";
+    for (std::size_t r = 0; r < table.size(); ++r) {
+      std::vector<std::string> cells = table[r];
+      // More cells than the header: bars inside the last cell (e.g. "|σ_i|"); rejoin them.
+      if (cells.size() > columns && columns > 0) {
+        std::string last = cells[columns - 1];
+        for (std::size_t c = columns; c < cells.size(); ++c) last += "|" + cells[c];
+        cells.resize(columns);
+        cells.back() = last;
+      }
+      const char* tag = r == 0 ? "th" : "td";
+      out += r == 0 ? "<thead><tr>" : "<tr>";
+      for (const std::string& c : cells)
+        out += fmt::format("<{0}>{1}</{0}>", tag, inline_html(trimmed(c)));
+      out += r == 0 ? "</tr></thead>\n<tbody>\n" : "</tr>\n";
+    }
+    out += "</tbody>\n</table>\n";
+    table.clear();
+  };
+  std::istringstream in(markdown);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto first = line.find_first_not_of(' ');
+    if (first == std::string::npos) {
+      close_paragraph();
+      close_list();
+      close_table();
+      continue;
+    }
+    if (line[first] == '|') {
+      close_paragraph();
+      close_list();
+      std::vector<std::string> cells = table_cells(line.substr(first));
+      if (!(table.size() == 1 && separator_row(cells))) table.push_back(std::move(cells));
+      continue;
+    }
+    close_table();
+    if (line[first] == '#') {
+      close_paragraph();
+      close_list();
+      std::size_t level = 0;
+      while (first + level < line.size() && line[first + level] == '#') ++level;
+      const std::size_t h = std::min<std::size_t>(level, 6);
+      const auto text_start = line.find_first_not_of(' ', first + level);
+      const std::string text = text_start == std::string::npos ? "" : line.substr(text_start);
+      out += fmt::format("<h{0}>{1}</h{0}>\n", h, inline_html(text));
+      continue;
+    }
+    if (line.compare(first, 2, "- ") == 0 || line.compare(first, 2, "* ") == 0) {
+      close_paragraph();
+      if (!in_list) out += "<ul>\n";
+      in_list = true;
+      out += "<li>" + inline_html(line.substr(first + 2)) + "</li>\n";
+      continue;
+    }
+    close_list();
+    paragraph += (paragraph.empty() ? "" : " ") + line.substr(first);
+  }
+  close_paragraph();
+  close_list();
+  close_table();
+  return out;
+}
+
+void write_paper_report(const PaperResults& results, const FigureReport& figures,
+                        const std::string& out_dir, const std::string& command) {
+  const std::string paper_md = paper_report(results);
+  const Table t3 = table3(results);
+  const Table seeds = seeds_table(results);
+  const std::vector<Draw> draws = distinct_draws(results);
+  const auto groups = sections(figures);
+  const std::string title = "Remora: the paper's section 5 reproduced";
+  const std::string intro = fmt::format(
+      "remora {} · the adaptive sliding-mode controller (ASMC) of the seed paper against SMC "
+      "and CTC-PD on scenarios S1a, S1b, S2 and S3 (spec §6). Every file named here is in this "
+      "folder. Each figure is drawn from the run CSV files by gnuplot (scripts in "
+      "runtime/app/plots); a figure shows what the simulation did, including a run that diverged.",
+      REMORA_VERSION);
+  const std::string no_figures =
+      figures.skipped_reason.empty() ? std::string() : "Figures: " + figures.skipped_reason + ".";
+
+  // --- report.md ---
+  std::string md = "# " + title + "\n\n" + intro + "\n\n## Reproduce\n\n```\n" + command +
+                   "\n```\n\n";
+  if (!no_figures.empty()) md += "> **" + no_figures + "**\n\n";
+  md += "## Table 3 at the scenario files' seed\n\n" + markdown_table(t3) +
+        "\nA run that diverged has no indicator: it covers only the start of the route.\n\n";
+  md += paper_md + "\n";
+  md += "## Figures\n\n";
+  if (figures.figures.empty()) md += "No figures were drawn.\n\n";
+  for (const auto& [section, figs] : groups) {
+    md += "### " + section + "\n\n";
+    for (const std::string& said : paper_says(figs)) md += "> The paper, " + said + "\n\n";
+    for (const Figure* f : figs)
+      md += fmt::format("![{0}]({1}.png)\n\n*{0}* ([SVG]({1}.svg))\n\n", figure_label(*f),
+                        url(f->stem));
+  }
+  md += "## Seeds and the parameter draw\n\n" + markdown_table(seeds) + "\n";
+  for (const Draw& d : draws)
+    md += "Plant parameters of " + join_names(d.scenarios) +
+          " (the controller keeps the nominal values; the parameters not listed are unchanged):\n\n" +
+          markdown_table(draw_table(d)) + "\n";
+  md += "## Data\n\n";
+  for (const PaperRun& r : results.runs)
+    if (!r.result.csv_path.empty())
+      md += fmt::format("- {} with {}: [{}]({}), [{}]({})\n", r.scenario.name,
+                        display_name(r.scenario.controller), file_name(r.result.csv_path),
+                        url(file_name(r.result.csv_path)), file_name(r.result.json_path),
+                        url(file_name(r.result.json_path)));
+  for (const std::string& f : figures.data_files)
+    md += fmt::format("- figure data: [{}]({})\n", file_name(f), url(file_name(f)));
+  md += "- this report: report.md, report.html; `remora paper`'s own summary: [paper.md](paper.md)\n";
+
+  // --- report.html ---
+  std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+                     "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+                     "<title>" + html_escape(title) + "</title>\n<style>" + kCss +
+                     "</style>\n</head>\n<body>\n";
+  html += "<h1>" + html_escape(title) + "</h1>\n<p>" + html_escape(intro) + "</p>\n";
+  html += "<h2>Reproduce</h2>\n<pre>" + html_escape(command) + "</pre>\n";
+  if (!no_figures.empty()) html += "<p class=\"notice\">" + html_escape(no_figures) + "</p>\n";
+  html += "<h2>Table 3 at the scenario files' seed</h2>\n" + html_table(t3) +
+          "<p>A run that diverged has no indicator: it covers only the start of the route.</p>\n";
+  html += markdown_to_html(paper_md);
+  html += "<h2>Figures</h2>\n";
+  if (figures.figures.empty()) html += "<p>No figures were drawn.</p>\n";
+  for (const auto& [section, figs] : groups) {
+    const bool paper_section = !paper_says(figs).empty();
+    html += paper_section ? "<h3>" + html_escape(section) + "</h3>\n"
+                          : "<details>\n<summary>" + html_escape(section) + "</summary>\n";
+    for (const std::string& said : paper_says(figs))
+      html += "<p class=\"paper\">The paper, " + html_escape(said) + "</p>\n";
+    html += "<div class=\"figures\">\n";
+    for (const Figure* f : figs)
+      html += fmt::format(
+          "<figure><a href=\"{0}.svg\"><img src=\"{0}.png\" alt=\"{1}\" loading=\"lazy\"></a>"
+          "<figcaption>{1} (<a href=\"{0}.svg\">SVG</a>)</figcaption></figure>\n",
+          url(f->stem), html_escape(figure_label(*f)));
+    html += "</div>\n";
+    if (!paper_section) html += "</details>\n";
+  }
+  html += "<h2>Seeds and the parameter draw</h2>\n" + html_table(seeds);
+  for (const Draw& d : draws)
+    html += "<p>Plant parameters of " + html_escape(join_names(d.scenarios)) +
+            " (the controller keeps the nominal values; the parameters not listed are "
+            "unchanged):</p>\n" + html_table(draw_table(d));
+  html += "<h2>Data</h2>\n<ul>\n";
+  for (const PaperRun& r : results.runs)
+    if (!r.result.csv_path.empty())
+      html += fmt::format("<li>{} with {}: <a href=\"{}\">{}</a>, <a href=\"{}\">{}</a></li>\n",
+                          html_escape(r.scenario.name), display_name(r.scenario.controller),
+                          url(file_name(r.result.csv_path)), html_escape(file_name(r.result.csv_path)),
+                          url(file_name(r.result.json_path)),
+                          html_escape(file_name(r.result.json_path)));
+  for (const std::string& f : figures.data_files)
+    html += fmt::format("<li>figure data: <a href=\"{}\">{}</a></li>\n", url(file_name(f)),
+                        html_escape(file_name(f)));
+  html += "<li><code>remora paper</code>'s own summary: <a href=\"paper.md\">paper.md</a></li>\n"
+          "</ul>\n</body>\n</html>\n";
+
+  write_file_atomically(out_dir + "/report.md", md);
+  write_file_atomically(out_dir + "/report.html", html);
+}
+
+}  // namespace remora

@@ -1,0 +1,137 @@
+#include "remora/app/runner.h"
+
+#include <nlohmann/json.hpp>
+
+#include "remora/app/json.h"
+#include "remora/app/vehicle_registry.h"
+
+#ifndef REMORA_VERSION
+#define REMORA_VERSION "unknown"
+#endif
+
+namespace remora {
+
+std::vector<std::string> time_series_columns(const std::vector<std::string>& thruster_names) {
+  TimeSeriesSample<Eigen::VectorXd> shape;  // only the sizes matter here
+  shape.tau_commanded.resize(static_cast<Eigen::Index>(thruster_names.size()));
+  shape.tau_applied.resize(shape.tau_commanded.size());
+  std::vector<std::string> columns;
+  visit_time_series_columns(shape, [&](const ColumnNames& names, const auto& value) {
+    if (names.numbered) {
+      for (Eigen::Index i = 1; i <= column_count(value); ++i)
+        columns.push_back(names.numbered + std::to_string(i));
+    } else if (names.per_thruster) {
+      for (const std::string& t : thruster_names) columns.push_back(names.per_thruster + t);
+    } else {
+      columns.insert(columns.end(), names.listed.begin(), names.listed.end());
+    }
+  });
+  return columns;
+}
+
+namespace {
+
+// The actuators of a run: limits (null: unlimited), anti-windup, saturation, allocation error,
+// failures.
+nlohmann::json actuators_json(const RunResult& r) {
+  using nlohmann::json;
+  const auto lost = [](const std::vector<LostAxis>& axes) {
+    json a = json::array();
+    for (const LostAxis& x : axes) a.push_back({{"axis", x.name}, {"projection", x.projection}});
+    return a;
+  };
+  json limits = json::array();
+  bool ideal = true;
+  for (std::size_t i = 0; i < r.thruster_limits.size(); ++i) {
+    const ThrusterLimits& l = r.thruster_limits[i];
+    ideal = ideal && l.ideal();
+    limits.push_back({{"thruster", i < r.thruster_names.size() ? r.thruster_names[i] : ""},
+                      {"max_forward", json_number(l.max_forward)},
+                      {"max_reverse", json_number(l.max_reverse)},
+                      {"dead_zone", l.dead_zone},
+                      {"time_constant", l.time_constant}});
+  }
+  json failures = json::array();
+  for (const ThrusterFailureEvent& f : r.failures)
+    failures.push_back({{"thruster", f.name}, {"index", f.thruster}, {"time", f.time},
+                        {"allocation_rank", f.allocation_rank}, {"lost_dofs", lost(f.lost_dofs)},
+                        {"message", f.message}});
+  return {{"ideal", ideal},
+          {"limits", limits},
+          {"anti_windup", r.anti_windup},
+          {"saturated_time", r.saturated_time},
+          {"allocation_error", {{"max", json_number(r.allocation_error_max)},
+                                {"max_time", r.allocation_error_max_time},
+                                {"integral", json_number(r.allocation_error_integral)}}},
+          {"K_peak", json_list(r.K_peak)},
+          {"failures", failures},
+          {"final_allocation_rank", r.final_allocation.rank},
+          {"lost_dofs", lost(r.final_allocation.lost)}};
+}
+
+}  // namespace
+
+RunResult run_scenario(const Scenario& s, const RunOptions& options) {
+  return built_in_vehicle(s.vehicle).run(s, options);
+}
+
+std::string summary_json(const RunResult& r, const Scenario& s) {
+  using nlohmann::json;
+  const IndicatorSummary& i = r.indicators;
+  json j;
+  j["scenario"] = r.scenario;
+  j["scenario_file"] = s.file;
+  j["controller"] = r.controller;
+  j["vehicle"] = r.vehicle;
+  j["seed"] = r.seed;
+  j["completed"] = r.completed;
+  if (!r.completed) j["failure"] = r.failure;
+  j["duration"] = s.duration;
+  j["step"] = s.step;
+  j["end_time"] = r.end_time;
+  j["indicators"] = {
+      {"int_tau_norm_dt", json_number(i.tau_norm_integral)},
+      {"int_tau_norm_squared_dt", json_number(i.tau_norm_squared_integral)},
+      {"int_sigma_norm_dt", json_number(i.sigma_norm_integral)},
+      {"rms_sigma_norm", json_number(i.sigma_norm_rms)},
+      {"kurtosis_tau_norm_plain", json_number(i.tau_norm_kurtosis_pearson)},
+      {"kurtosis_tau_norm_excess", json_number(i.tau_norm_kurtosis_excess)},
+      {"tau_total_variation_per_second", json_number(i.tau_total_variation_rate)},
+      {"max_cross_track_error", json_number(i.max_cross_track_error)},
+  };
+  j["final"] = {{"q", json_list(r.final_q)},
+                {"qdot", json_list(r.final_qdot)},
+                {"error", json_list(r.final_error)},
+                {"position_error", r.final_position_error},
+                {"sigma", json_list(r.final_sigma)},
+                {"K", json_list(r.final_K)}};
+  j["K11_peak"] = {{"value", r.K11_peak}, {"time", r.K11_peak_time}};
+  j["sigma_settle_time"] = r.sigma_settle_time;
+  if (s.route) {
+    j["route"] = {{"finished", r.route_finished},
+                  {"distance_to_last_waypoint", r.distance_to_last_waypoint}};
+  }
+  json draw = json::array();
+  for (const ParameterDraw& d : r.draw)
+    draw.push_back({{"name", d.name}, {"nominal", d.nominal}, {"factor", d.factor},
+                    {"perturbed", d.perturbed}});
+  j["parameter_draw"] = {{"enabled", s.uncertainty.enabled},
+                         {"relative", s.uncertainty.relative},
+                         {"draw", s.uncertainty.draw == UncertaintyParams::Draw::sign ? "sign" : "uniform"},
+                         {"seed", s.uncertainty.seed},
+                         {"parameters", draw}};
+  j["current"] = {{"enabled", s.current.enabled}, {"seed", s.current.seed},
+                  {"mu_c", s.current.mu_c}, {"w_mean", s.current.w_mean},
+                  {"w_std", s.current.w_std}, {"switch_on_time", s.current.switch_on_time}};
+  j["thrusters"] = r.thruster_names;
+  j["actuators"] = actuators_json(r);
+  j["csv"] = r.csv_path;
+  j["versions"] = {{"remora", REMORA_VERSION},
+                   {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." +
+                                 std::to_string(EIGEN_MAJOR_VERSION) + "." +
+                                 std::to_string(EIGEN_MINOR_VERSION)},
+                   {"compiler", __VERSION__}};
+  return j.dump(2) + "\n";
+}
+
+}  // namespace remora

@@ -1,0 +1,310 @@
+#include "remora/app/scenario.h"
+
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+namespace remora {
+
+namespace {
+
+using yaml::Field;
+using Reader = yaml::YamlReader<ScenarioFileError>;
+
+constexpr const char* kSchema = "remora-scenario/1";
+
+double positive(const Reader& r, const Field& f) {
+  const double v = r.number(f);
+  if (!(v > 0)) r.fail(f, "must be > 0, got " + f.node.Scalar());
+  return v;
+}
+
+double non_negative(const Reader& r, const Field& f) {
+  const double v = r.number(f);
+  if (!(v >= 0)) r.fail(f, "must be >= 0, got " + f.node.Scalar());
+  return v;
+}
+
+bool boolean(const Reader& r, const Field& f) {
+  bool value = false;
+  if (!f.node.IsScalar() || !YAML::convert<bool>::decode(f.node, value))
+    r.fail(f, "expected true or false, got " + yaml::describe(f.node));
+  return value;
+}
+
+Vector6 vector6(const Reader& r, const Field& f) {
+  const auto a = r.numbers<6>(f);
+  Vector6 v;
+  for (int i = 0; i < 6; ++i) v(i) = a[static_cast<std::size_t>(i)];
+  return v;
+}
+
+// A gain given as one number for every axis or as 6 numbers.
+Vector6 per_axis(const Reader& r, const Field& f) {
+  if (f.node.IsScalar()) return Vector6::Constant(non_negative(r, f));
+  Vector6 v = vector6(r, f);
+  for (int i = 0; i < 6; ++i)
+    if (!(v(i) >= 0)) r.fail(f, "every entry must be >= 0");
+  return v;
+}
+
+void read_gains(const Reader& r, const Field& f, SlidingModeGains& g) {
+  r.expect_map(f, {"lambda", "K2", "K", "K_min", "k_alpha", "mu"});
+  if (auto x = r.optional_child(f, "lambda")) g.lambda = positive(r, *x);
+  if (auto x = r.optional_child(f, "K2")) g.K2 = per_axis(r, *x);
+  if (auto x = r.optional_child(f, "K")) {
+    if (g.adaptive) r.fail(*x, "a fixed K applies to smc and pd; asmc adapts K from K_min");
+    g.K_fixed = per_axis(r, *x);
+  }
+  if (auto x = r.optional_child(f, "K_min")) g.K_min = positive(r, *x);
+  if (auto x = r.optional_child(f, "k_alpha")) g.k_alpha = positive(r, *x);
+  if (auto x = r.optional_child(f, "mu")) g.mu = positive(r, *x);
+}
+
+void read_controller(const Reader& r, const Field& f, Scenario& s) {
+  r.expect_map(f, {"kind", "gains"});
+  const Field kind = r.child(f, "kind");
+  try {
+    s.controller = controller_kind_from_string(r.string(kind));
+  } catch (const std::invalid_argument& e) {
+    r.fail(kind, e.what());
+  }
+  if (auto gains = r.optional_child(f, "gains")) {
+    r.expect_map(*gains, {"asmc", "smc", "pd"});
+    if (auto x = r.optional_child(*gains, "asmc")) read_gains(r, *x, s.gains_asmc);
+    if (auto x = r.optional_child(*gains, "smc")) read_gains(r, *x, s.gains_smc);
+    if (auto x = r.optional_child(*gains, "pd")) read_gains(r, *x, s.gains_pd);
+  }
+}
+
+void read_current(const Reader& r, const Field& f, CurrentParams& c) {
+  r.expect_map(f, {"enabled", "mu_c", "w_mean", "w_std", "direction", "initial_speed",
+                   "switch_on_time", "noise"});
+  c.enabled = boolean(r, r.child(f, "enabled"));
+  if (auto x = r.optional_child(f, "mu_c")) c.mu_c = positive(r, *x);
+  if (auto x = r.optional_child(f, "w_mean")) c.w_mean = r.number(*x);
+  if (auto x = r.optional_child(f, "w_std")) c.w_std = non_negative(r, *x);
+  if (auto x = r.optional_child(f, "direction")) {
+    const auto d = r.numbers<3>(*x);
+    c.direction_w = Eigen::Vector3d(d[0], d[1], d[2]);
+    if (c.direction_w.norm() < 1e-12) r.fail(*x, "must not be the zero vector");
+  }
+  if (auto x = r.optional_child(f, "initial_speed")) c.initial_speed = r.number(*x);
+  if (auto x = r.optional_child(f, "switch_on_time")) c.switch_on_time = non_negative(r, *x);
+  if (auto x = r.optional_child(f, "noise")) {
+    const std::string n = r.string(*x);
+    if (n == "per_step_hold")
+      c.noise = CurrentParams::Noise::per_step_hold;
+    else if (n == "white_noise_consistent")
+      c.noise = CurrentParams::Noise::white_noise_consistent;
+    else
+      r.fail(*x, "must be per_step_hold or white_noise_consistent, got '" + n + "'");
+  }
+}
+
+void read_uncertainty(const Reader& r, const Field& f, UncertaintyParams& u) {
+  r.expect_map(f, {"enabled", "relative", "draw"});
+  u.enabled = boolean(r, r.child(f, "enabled"));
+  if (auto x = r.optional_child(f, "relative")) {
+    u.relative = non_negative(r, *x);
+    if (!(u.relative < 1)) r.fail(*x, "must be < 1 (a factor must stay positive)");
+  }
+  if (auto x = r.optional_child(f, "draw")) {
+    const std::string d = r.string(*x);
+    if (d == "sign")
+      u.draw = UncertaintyParams::Draw::sign;
+    else if (d == "uniform")
+      u.draw = UncertaintyParams::Draw::uniform;
+    else
+      r.fail(*x, "must be sign or uniform, got '" + d + "'");
+  }
+}
+
+Route read_route(const Reader& r, const Field& f) {
+  r.expect_map(f, {"radius", "yaw_gain", "waypoints"});
+  Route route;
+  if (auto x = r.optional_child(f, "radius")) route.los.radius = positive(r, *x);
+  if (auto x = r.optional_child(f, "yaw_gain")) route.los.yaw_gain = positive(r, *x);
+  const Field wps = r.child(f, "waypoints");
+  const auto items = r.sequence(wps);
+  if (items.size() < 2)
+    r.fail(wps, "a route needs at least 2 waypoints [x, y, z, speed], got " +
+                    std::to_string(items.size()));
+  for (const Field& item : items) {
+    const auto w = r.numbers<4>(item);
+    if (!(w[3] >= 0)) r.fail(item, "the speed (4th number) must be >= 0");
+    route.waypoints.push_back(Waypoint{Eigen::Vector3d(w[0], w[1], w[2]), w[3]});
+  }
+  return route;
+}
+
+// thrusters: {limits: {max_forward, max_reverse, dead_zone, time_constant},
+//             failures: [{thruster: <name or index>, time: <s>}], anti_windup: <bool>}
+void read_thrusters(const Reader& r, const Field& f, ScenarioThrusters& t) {
+  r.expect_map(f, {"limits", "failures", "anti_windup"});
+  if (auto limits = r.optional_child(f, "limits")) {
+    r.expect_map(*limits, {"max_forward", "max_reverse", "dead_zone", "time_constant"});
+    ThrusterLimitsOverride& l = t.limits;
+    if (auto x = r.optional_child(*limits, "max_forward")) l.max_forward = positive(r, *x);
+    if (auto x = r.optional_child(*limits, "max_reverse")) l.max_reverse = positive(r, *x);
+    if (auto x = r.optional_child(*limits, "dead_zone")) l.dead_zone = non_negative(r, *x);
+    if (auto x = r.optional_child(*limits, "time_constant")) l.time_constant = non_negative(r, *x);
+    // A dead zone as wide as the thrust range leaves a thruster that can never push that way.
+    const auto below = [&](const char* key, const std::optional<double>& max) {
+      if (!l.dead_zone || !max || *l.dead_zone < *max) return;
+      const Field dead_zone = r.child(*limits, "dead_zone");
+      r.fail(dead_zone, std::string("must be below ") + key + ", got " + dead_zone.node.Scalar());
+    };
+    below("max_forward", l.max_forward);
+    below("max_reverse", l.max_reverse);
+  }
+  if (auto failures = r.optional_child(f, "failures")) {
+    for (const Field& item : r.sequence(*failures)) {
+      r.expect_map(item, {"thruster", "time"});
+      ThrusterFailure failure;
+      const Field which = r.child(item, "thruster");
+      failure.line = which.line;
+      failure.field = which.path;
+      const std::string text = r.string(which);
+      double index = 0.0;
+      const bool numeric = YAML::convert<double>::decode(which.node, index);
+      if (numeric) {
+        if (!(index >= 0 && index <= 1e6 && index == static_cast<double>(static_cast<int>(index))))
+          r.fail(which, "a thruster index must be an integer >= 0, got " + text);
+        failure.index = static_cast<int>(index);
+      } else {
+        failure.thruster = r.identifier(which);
+      }
+      failure.time = non_negative(r, r.child(item, "time"));
+      t.failures.push_back(failure);
+    }
+  }
+  if (auto x = r.optional_child(f, "anti_windup")) t.anti_windup = boolean(r, *x);
+}
+
+Scenario read_document(const Reader& r, const Field& root) {
+  r.require_map(root);
+  const Field schema = r.child(root, "schema");
+  if (r.string(schema) != kSchema)
+    r.fail(schema, std::string("must be '") + kSchema + "', got " + yaml::describe(schema.node));
+  r.expect_map(root, {"schema", "name", "description", "vehicle", "vehicle_file", "duration",
+                      "step", "plant_substeps", "pitch_margin", "sample_period", "controller", "current",
+                      "uncertainty", "seed", "command", "route", "initial_state",
+                      "thrusters"});
+  Scenario s;
+  s.name = r.identifier(r.child(root, "name"));
+  s.description = r.optional_string(root, "description");
+  const Field vehicle = r.child(root, "vehicle");
+  s.vehicle = r.string(vehicle);
+  s.vehicle_file = r.optional_string(root, "vehicle_file");
+  s.duration = positive(r, r.child(root, "duration"));
+  s.step = positive(r, r.child(root, "step"));
+  if (s.step > s.duration) r.fail(r.child(root, "step"), "must not exceed the duration");
+  if (auto x = r.optional_child(root, "plant_substeps")) {
+    const double n = r.number(*x);
+    if (!(n >= 1 && n <= 1000 && n == static_cast<double>(static_cast<int>(n))))
+      r.fail(*x, "must be an integer in [1, 1000], got " + x->node.Scalar());
+    s.plant_substeps = static_cast<int>(n);
+  }
+  if (auto x = r.optional_child(root, "pitch_margin")) s.pitch_margin = positive(r, *x);
+  if (auto x = r.optional_child(root, "sample_period")) s.sample_period = positive(r, *x);
+  read_controller(r, r.child(root, "controller"), s);
+  read_current(r, r.child(root, "current"), s.current);
+  read_uncertainty(r, r.child(root, "uncertainty"), s.uncertainty);
+  const Field seed = r.child(root, "seed");
+  const double seed_value = r.number(seed);
+  if (!(seed_value >= 0) || seed_value != static_cast<double>(static_cast<std::uint64_t>(seed_value)))
+    r.fail(seed, "must be a non-negative integer, got " + seed.node.Scalar());
+  s.seed = static_cast<std::uint64_t>(seed_value);
+  const auto command = r.optional_child(root, "command");
+  const auto route = r.optional_child(root, "route");
+  if (command.has_value() == route.has_value())
+    r.fail(root.line, "command", "give exactly one of 'command' (a body velocity) and 'route'");
+  if (command) {
+    r.expect_map(*command, {"velocity"});
+    s.command_b = vector6(r, r.child(*command, "velocity"));
+  } else {
+    s.route = read_route(r, *route);
+  }
+  if (auto init = r.optional_child(root, "initial_state")) {
+    r.expect_map(*init, {"q", "qdot"});
+    if (auto x = r.optional_child(*init, "q")) s.q0 = vector6(r, *x);
+    if (auto x = r.optional_child(*init, "qdot")) s.qdot0 = vector6(r, *x);
+  }
+  if (auto t = r.optional_child(root, "thrusters")) read_thrusters(r, *t, s.thrusters);
+  s.set_seed(s.seed);
+  return s;
+}
+
+}  // namespace
+
+const char* to_string(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::asmc: return "asmc";
+    case ControllerKind::smc: return "smc";
+    case ControllerKind::pd: return "pd";
+  }
+  return "?";
+}
+
+const char* display_name(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::asmc: return "ASMC";
+    case ControllerKind::smc: return "SMC";
+    case ControllerKind::pd: return "CTC-PD";
+  }
+  return "?";
+}
+
+ControllerKind controller_kind_from_string(const std::string& name) {
+  if (name == "asmc") return ControllerKind::asmc;
+  if (name == "smc") return ControllerKind::smc;
+  if (name == "pd") return ControllerKind::pd;
+  throw std::invalid_argument("unknown controller '" + name + "': expected asmc, smc or pd");
+}
+
+const SlidingModeGains& Scenario::gains() const {
+  switch (controller) {
+    case ControllerKind::smc: return gains_smc;
+    case ControllerKind::pd: return gains_pd;
+    case ControllerKind::asmc: break;
+  }
+  return gains_asmc;
+}
+
+void Scenario::set_seed(std::uint64_t new_seed) {
+  seed = new_seed;
+  current.seed = derived_seed(seed, 1);
+  uncertainty.seed = derived_seed(seed, 2);
+}
+
+std::uint64_t derived_seed(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
+  const Reader r(file);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    r.fail(e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "YAML syntax error: " + e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull()) r.fail(1, "", "the file is empty");
+  Scenario s = read_document(r, Field{root, "", yaml::line_of(root, 1)});
+  s.file = file;
+  return s;
+}
+
+Scenario read_scenario_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioFileError(path, 0, "", "cannot open the file");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return parse_scenario(os.str(), path);
+}
+
+}  // namespace remora

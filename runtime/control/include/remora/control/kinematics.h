@@ -1,0 +1,124 @@
+// Numeric kinematics of the vehicle (spec §1, paper eqs. (2)–(7)): the world-to-body rotation A,
+// the Euler-rate map W, their inverses and the time derivatives the controller needs for
+// qddot_d (spec §4).
+//
+// q = [x y z phi theta psi]: NED position [m] and 1-2-3 (roll, pitch, yaw) Euler angles [rad].
+// Every function is inline, allocates nothing, and is undefined (divides by cos(theta)) at the
+// Euler singularity theta = ±pi/2 where stated; non-finite input gives non-finite output.
+//
+// Runtime code: links Eigen only.
+#pragma once
+
+#include <cmath>
+
+#include <Eigen/Core>
+
+namespace remora {
+
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+/// pi/2: |theta| must stay below it, where the Euler-angle rates are singular (spec §1).
+inline constexpr double kHalfPi = 1.57079632679489661923;
+
+/// A = R3(psi) R2(theta) R1(phi): world (NED) to body direction cosines, so v_b = A v_w
+/// (spec §1, paper eq. (2)). Angles [rad].
+[[nodiscard]] inline Eigen::Matrix3d rotation_world_to_body(double phi, double theta,
+                                                            double psi) noexcept {
+  const double cf = std::cos(phi), sf = std::sin(phi);
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const double cp = std::cos(psi), sp = std::sin(psi);
+  Eigen::Matrix3d A;
+  // R3(psi) * [R2(theta) R1(phi)], the bracket being
+  // [[ct, st sf, -st cf], [0, cf, sf], [st, -ct sf, ct cf]].
+  A << cp * ct, cp * st * sf + sp * cf, -cp * st * cf + sp * sf,  //
+      -sp * ct, -sp * st * sf + cp * cf, sp * st * cf + cp * sf,  //
+      st, -ct * sf, ct * cf;
+  return A;
+}
+
+/// W(theta, psi): Euler rates [phidot thetadot psidot] to body rates [p q r] (spec §1, paper
+/// eq. (4)): omega_b = W eta_dot. [rad] in; dimensionless out. det W = cos(theta).
+[[nodiscard]] inline Eigen::Matrix3d angular_rate_map(double theta, double psi) noexcept {
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const double cp = std::cos(psi), sp = std::sin(psi);
+  Eigen::Matrix3d W;
+  W << ct * cp, sp, 0.0,  //
+      -ct * sp, cp, 0.0,  //
+      st, 0.0, 1.0;
+  return W;
+}
+
+/// W^{-1}(theta, psi), analytic: body rates to Euler rates. Singular at theta = ±pi/2.
+[[nodiscard]] inline Eigen::Matrix3d angular_rate_map_inverse(double theta, double psi) noexcept {
+  const double ct = std::cos(theta), tt = std::tan(theta);
+  const double cp = std::cos(psi), sp = std::sin(psi);
+  Eigen::Matrix3d W_inv;
+  W_inv << cp / ct, -sp / ct, 0.0,  //
+      sp, cp, 0.0,                  //
+      -tt * cp, tt * sp, 1.0;
+  return W_inv;
+}
+
+/// J(q) = blockdiag(A, W): nu = J qdot, nu = [u v w p q r] the body velocity (spec §1).
+[[nodiscard]] inline Matrix6 jacobian(const Vector6& q) noexcept {
+  Matrix6 J = Matrix6::Zero();
+  J.topLeftCorner<3, 3>() = rotation_world_to_body(q(3), q(4), q(5));
+  J.bottomRightCorner<3, 3>() = angular_rate_map(q(4), q(5));
+  return J;
+}
+
+/// J(q)^{-T} = blockdiag(A^{-T}, W^{-T}) = blockdiag(A, W^{-T}) (A is orthogonal). Singular at
+/// theta = ±pi/2.
+[[nodiscard]] inline Matrix6 jacobian_inverse_transpose(const Vector6& q) noexcept {
+  Matrix6 J_inv_T = Matrix6::Zero();
+  J_inv_T.topLeftCorner<3, 3>() = rotation_world_to_body(q(3), q(4), q(5));
+  J_inv_T.bottomRightCorner<3, 3>() = angular_rate_map_inverse(q(4), q(5)).transpose();
+  return J_inv_T;
+}
+
+/// nu = J(q) qdot: body velocity [u v w p q r] [m/s, rad/s] from qdot [m/s, rad/s].
+[[nodiscard]] inline Vector6 body_velocity(const Vector6& q, const Vector6& qdot) noexcept {
+  Vector6 nu;
+  nu.head<3>() = rotation_world_to_body(q(3), q(4), q(5)) * qdot.head<3>();
+  nu.tail<3>() = angular_rate_map(q(4), q(5)) * qdot.tail<3>();
+  return nu;
+}
+
+/// [w]x, so that [w]x v = w × v.
+[[nodiscard]] inline Eigen::Matrix3d skew(const Eigen::Vector3d& w) noexcept {
+  Eigen::Matrix3d S;
+  S << 0.0, -w(2), w(1),  //
+      w(2), 0.0, -w(0),   //
+      -w(1), w(0), 0.0;
+  return S;
+}
+
+/// d/dt A^T along the Euler rates eta_dot = [phidot thetadot psidot] [rad/s], at angles
+/// (phi, theta, psi) [rad]: A^T is the body-to-world rotation, so d/dt A^T = A^T [omega_b]x with
+/// omega_b = W eta_dot (Poisson's equation). [1/s].
+[[nodiscard]] inline Eigen::Matrix3d rotation_body_to_world_derivative(
+    double phi, double theta, double psi, const Eigen::Vector3d& euler_rates) noexcept {
+  return rotation_world_to_body(phi, theta, psi).transpose() *
+         skew(angular_rate_map(theta, psi) * euler_rates);
+}
+
+/// d/dt W^{-1}(theta, psi) = dW^{-1}/dtheta thetadot + dW^{-1}/dpsi psidot, analytic
+/// (W^{-1} does not depend on phi). [rad] and [rad/s] in, [1/s] out. Singular at theta = ±pi/2.
+[[nodiscard]] inline Eigen::Matrix3d angular_rate_map_inverse_derivative(
+    double theta, double psi, double theta_dot, double psi_dot) noexcept {
+  const double ct = std::cos(theta), st = std::sin(theta), tt = std::tan(theta);
+  const double cp = std::cos(psi), sp = std::sin(psi);
+  const double sec2 = 1.0 / (ct * ct);  // d tan(theta) / d theta
+  const double st_sec2 = st * sec2;     // d sec(theta) / d theta = sin / cos^2
+  Eigen::Matrix3d D;
+  // Row by row: d/dtheta (...) thetadot + d/dpsi (...) psidot of
+  // [[cp/ct, -sp/ct, 0], [sp, cp, 0], [-tt cp, tt sp, 1]].
+  D << cp * st_sec2 * theta_dot - sp / ct * psi_dot, -sp * st_sec2 * theta_dot - cp / ct * psi_dot,
+      0.0,                                         //
+      cp * psi_dot, -sp * psi_dot, 0.0,            //
+      -cp * sec2 * theta_dot + tt * sp * psi_dot, sp * sec2 * theta_dot + tt * cp * psi_dot, 0.0;
+  return D;
+}
+
+}  // namespace remora

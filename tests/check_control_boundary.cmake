@@ -1,0 +1,50 @@
+# The control library's boundary (run by ctest as `cmake -P`): what a user links stays Eigen and
+# fmt only, knows no vehicle by name and includes nothing of the application.
+#   -DHEADERS_DIR=<folder of the headers to check, source tree or installed prefix>
+#   -DLINKS_FILE=<file with remora_control's link libraries, one generator-evaluated list>
+#   -DVEHICLES=<names of the generated vehicles in this build>
+cmake_minimum_required(VERSION 3.25)
+set(problems "")
+
+file(GLOB_RECURSE files "${HEADERS_DIR}/*.h" "${HEADERS_DIR}/*.cpp")
+if(NOT files)
+  message(FATAL_ERROR "no headers under ${HEADERS_DIR}")
+endif()
+foreach(f IN LISTS files)
+  file(STRINGS "${f}" includes REGEX "^[ \t]*#[ \t]*include")
+  foreach(line IN LISTS includes)
+    if(line MATCHES "#[ \t]*include[ \t]*\"([^\"]+)\"")
+      set(header "${CMAKE_MATCH_1}")
+      if(NOT header MATCHES "^remora/control/[a-z_]+\\.h$")
+        string(APPEND problems "  ${f}: includes \"${header}\" (only remora/control/)\n")
+      endif()
+    elseif(line MATCHES "#[ \t]*include[ \t]*<([^>]+)>")
+      set(header "${CMAKE_MATCH_1}")
+      # the C++ standard library, Eigen, fmt
+      if(NOT header MATCHES "^(Eigen/[A-Za-z]+|fmt/[a-z_]+\\.h|[a-z_]+)$")
+        string(APPEND problems "  ${f}: includes <${header}> (only std, Eigen, fmt)\n")
+      endif()
+    endif()
+  endforeach()
+  file(READ "${f}" text)
+  foreach(v IN LISTS VEHICLES)
+    string(FIND "${text}" "${v}" at)
+    if(at GREATER -1)
+      string(APPEND problems "  ${f}: names the vehicle '${v}'\n")
+    endif()
+  endforeach()
+endforeach()
+
+file(READ "${LINKS_FILE}" links)
+foreach(bad IN ITEMS yaml nlohmann remora_app remora_vehicle_file ginac GiNaC ${VEHICLES})
+  string(FIND "${links}" "${bad}" at)
+  if(at GREATER -1)
+    string(APPEND problems "  remora_control links '${bad}': ${links}\n")
+  endif()
+endforeach()
+
+if(problems)
+  message(FATAL_ERROR "the control library crosses its boundary:\n${problems}")
+endif()
+list(LENGTH files n)
+message(STATUS "control library boundary: ${n} files checked, links: ${links}")
