@@ -1,7 +1,9 @@
 # The symbolic derivation and code emission: the only code that links GiNaC.
 add_library(remora_symbolic STATIC
   symbols.cpp kinematics.cpp energies.cpp generalized_forces.cpp lagrange.cpp
-  forward_dynamics.cpp expression_graph.cpp factoring.cpp common_operands.cpp cse.cpp printer.cpp emit.cpp)
+  forward_dynamics.cpp derivation.cpp expression_graph.cpp factoring.cpp common_operands.cpp cse.cpp
+  printer.cpp line_breaking.cpp function_spec.cpp function_body.cpp render.cpp output_files.cpp
+  emit.cpp)
 target_include_directories(remora_symbolic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            PRIVATE ${MUSTACHE_INCLUDE_DIR})
 target_link_libraries(remora_symbolic PUBLIC remora_vehicle_file PkgConfig::GINAC fmt::fmt

@@ -12,12 +12,22 @@ bool is_hoisted_function(const Node& n) {
   return n.kind == NodeKind::function && (n.name == "sin" || n.name == "cos");
 }
 
+// How many times the printer writes the base of a power (printer.h): |n| times for x^n, and
+// (|n| - 1)/2 times plus once in std::sqrt for x^(n/2).
+long base_copies(const Node& n) {
+  const long k = n.exp_num < 0 ? -n.exp_num : n.exp_num;
+  return n.exp_den == 1 ? k : (k - 1) / 2 + 1;
+}
+
 }  // namespace
 
 CsePlan eliminate_common_subexpressions(const ExpressionGraph& graph,
                                         const std::vector<int>& outputs) {
-  // Pass 1: parent counts over the DAG (each distinct parent counts once per occurrence).
+  // Pass 1: parent counts over the DAG (each distinct parent counts once per occurrence), and the
+  // non-atomic bases that a power would print more than once, (a + b)*(a + b): those become
+  // temporaries too, so that the base is printed and computed once.
   std::unordered_map<int, int> uses;
+  std::unordered_set<int> repeated_bases;
   std::unordered_set<int> seen;
   std::vector<int> stack;
   for (int root : outputs) {
@@ -28,7 +38,10 @@ CsePlan eliminate_common_subexpressions(const ExpressionGraph& graph,
     const int id = stack.back();
     stack.pop_back();
     if (!seen.insert(id).second) continue;
-    for (int c : graph.node(id).children) {
+    const Node& n = graph.node(id);
+    if (n.kind == NodeKind::power && base_copies(n) >= 2 && !is_atomic(graph.node(n.children.at(0))))
+      repeated_bases.insert(n.children[0]);
+    for (int c : n.children) {
       ++uses[c];
       stack.push_back(c);
     }
@@ -57,7 +70,8 @@ CsePlan eliminate_common_subexpressions(const ExpressionGraph& graph,
         continue;
       }
       done.insert(f.id);
-      if (!is_atomic(n) && (uses[f.id] >= 2 || is_hoisted_function(n))) {
+      if (!is_atomic(n) &&
+          (uses[f.id] >= 2 || is_hoisted_function(n) || repeated_bases.count(f.id) != 0)) {
         plan.temporary_of.emplace(f.id, static_cast<int>(plan.temporaries.size()));
         plan.temporaries.push_back(f.id);
       }

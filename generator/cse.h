@@ -1,8 +1,9 @@
 // Common-subexpression elimination over a set of outputs (after sympy's tree_cse, STYLE.md):
 // pass 1 counts, over the whole DAG reachable from all outputs at once, how many parents use each
 // node; pass 2 walks the outputs in order, children in canonical-key order, and numbers every
-// non-atomic node used twice (and every sin/cos, so that each angle's sin and cos are hoisted)
-// as the next temporary when its subtree is complete, so temporaries come out in dependency order.
+// non-atomic node used twice (and every sin/cos, so that each angle's sin and cos are hoisted, and
+// every non-atomic base of a power that the printer would write more than once) as the next
+// temporary when its subtree is complete, so temporaries come out in dependency order.
 #pragma once
 
 #include <unordered_map>

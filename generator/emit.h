@@ -1,30 +1,15 @@
-// Code emission: CSE'd, printed function bodies rendered through the Mustache templates in
-// templates/, written atomically (temporary file, then rename) so that a failed run never leaves
-// a half-written or truncated output.
+// Code emission, the generator's stages after the derivation (derivation.h) put together: the
+// functions as data (function_spec.h), their bodies (function_body.h), the rendered files
+// (render.h), written atomically (output_files.h).
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "energies.h"
-#include "kinematics.h"
-#include "lagrange.h"
-#include "symbols.h"
+#include "derivation.h"
 #include "remora/vehicle_file/vehicle_file.h"
 
 namespace remora::gen {
-
-struct DerivedModel {
-  ModelSymbols symbols;
-  Kinematics kinematics;
-  Energies energies;
-  GeneralizedForces forces;
-  EquationsOfMotion eom;
-  GiNaC::matrix qddot;  // structured forward dynamics
-};
-
-/// The whole derivation of spec §2 for one vehicle.
-DerivedModel derive_model(const VehicleDescription& vehicle);
 
 struct EmitOptions {
   std::string out_dir;        // files go to out_dir/<vehicle name>/
@@ -47,10 +32,9 @@ struct EmitReport {
   std::vector<FunctionReport> functions;
 };
 
+/// Emits the model's files into options.out_dir/<vehicle name>/: all of them or, on failure,
+/// none (an earlier output stays as it was).
 EmitReport emit_model(const VehicleDescription& vehicle, const DerivedModel& model,
                       const EmitOptions& options);
-
-/// SHA-256 of a file's bytes, lower-case hex.
-std::string sha256_of_file(const std::string& path);
 
 }  // namespace remora::gen

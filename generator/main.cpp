@@ -8,8 +8,10 @@
 #include <iostream>
 #include <vector>
 
+#include "derivation.h"
 #include "emit.h"
 #include "expression_graph.h"
+#include "output_files.h"
 #include "remora/vehicle_file/vehicle_file.h"
 
 #ifndef REMORA_VERSION
@@ -21,8 +23,8 @@
 
 namespace {
 
-// The default --templates (issue 5): an installed remora-gen uses the templates installed beside
-// it, <exe_dir>/../share/remora/templates; one in the build tree, where there are none, uses the
+// The default --templates: an installed remora-gen uses the templates installed beside it,
+// <exe_dir>/../share/remora/templates; one in the build tree, where there are none, uses the
 // source tree's (compiled in).
 std::string default_templates_dir() {
   namespace fs = std::filesystem;

@@ -1,6 +1,6 @@
 // The symbols of a model: generalized coordinates q, generalized velocities qdot, thrusts tau and
-// the vehicle's named runtime parameters. Every physical value stays a symbol (issue: one
-// generated model serves a perturbed plant and a nominal controller); only structure is fixed.
+// the vehicle's named runtime parameters. Every physical value stays a symbol, so that one
+// generated model serves a perturbed plant and a nominal controller; only structure is fixed.
 #pragma once
 
 #include <ginac/ginac.h>

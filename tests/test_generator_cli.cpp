@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <random>
 #include <regex>
@@ -54,7 +55,13 @@ TEST(GeneratorCli, BannerNamesGeneratorTemplateAndVehicleButNoDate) {
   const std::string text = read_file(dir.path() / "micro_auv/model.hpp");
   EXPECT_NE(text.find("GENERATED FILE — do not edit by hand"), std::string::npos);
   EXPECT_NE(text.find("templates/model.hpp.mustache"), std::string::npos);
-  EXPECT_NE(text.find("generator/vehicles/micro_auv.yaml (sha256 "), std::string::npos);
+  EXPECT_NE(text.find("// Vehicle file: generator/vehicles/micro_auv.yaml\n"), std::string::npos);
+  std::smatch hash;
+  ASSERT_TRUE(std::regex_search(text, hash, std::regex("\n// Its sha256: +([0-9a-f]{64})\n")))
+      << "the banner must give the vehicle file's SHA-256 on its own line";
+  const auto sum = run_command("sha256sum '" + kSeedVehicle.string() + "'", dir.path());
+  ASSERT_EQ(sum.status, 0);
+  EXPECT_EQ(sum.out.substr(0, 64), hash[1].str());
   EXPECT_FALSE(std::regex_search(text, std::regex("20[0-9][0-9]-[01][0-9]-[0-3][0-9]")))
       << "the banner must carry no date";
 }
@@ -69,6 +76,208 @@ TEST(GeneratorCli, CommittedGeneratedFolderIsInSync) {
         << " differs from what remora-gen emits now; refresh it with "
            "`cmake --build build --target update_generated` and commit the result";
   }
+}
+
+// --- layout of the generated code, for every vehicle the build generates -------------------------
+
+constexpr std::size_t kMaxColumns = 100;  // the longest line the generated code may have
+
+// Columns of a UTF-8 line: its code points (the banner and comments hold "—" and "§").
+std::size_t columns(const std::string& line) {
+  std::size_t n = 0;
+  for (const char c : line)
+    if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) ++n;
+  return n;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    lines.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return lines;
+}
+
+struct VehicleCase {
+  std::string name;
+  fs::path file;
+};
+
+// The generated function definitions of model.hpp: each from the end of the previous one (so that
+// the comments above it belong to it) to its closing brace.
+struct FunctionText {
+  std::string name;
+  std::string head;  // the declaration, from "template <typename Scalar>" to the opening brace
+  std::string text;  // comments above, head and body
+};
+
+std::vector<FunctionText> functions_of(const std::string& model_hpp) {
+  std::vector<FunctionText> functions;
+  const std::string marker = "\ntemplate <typename Scalar>\n";
+  std::size_t previous_end = model_hpp.find("kFunctionCosts");
+  for (std::size_t pos = model_hpp.find(marker); pos != std::string::npos;
+       pos = model_hpp.find(marker, pos + 1)) {
+    const std::size_t line = pos + marker.size();
+    if (model_hpp.compare(line, 6, "using ") == 0 || model_hpp.compare(line, 7, "struct ") == 0)
+      continue;
+    const std::size_t brace = model_hpp.find(" {\n", line);
+    const std::size_t end = model_hpp.find("\n}\n", line);
+    if (brace == std::string::npos || end == std::string::npos) break;
+    FunctionText f;
+    const std::size_t paren = model_hpp.find('(', line);
+    const std::size_t space = model_hpp.rfind(' ', paren);
+    f.name = model_hpp.substr(space + 1, paren - space - 1);
+    f.head = model_hpp.substr(pos + 1, brace - pos);
+    f.text = model_hpp.substr(previous_end, end + 3 - previous_end);
+    functions.push_back(f);
+    previous_end = end + 3;
+  }
+  return functions;
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1))
+    ++n;
+  return n;
+}
+
+class GeneratedCode : public ::testing::TestWithParam<VehicleCase> {
+ protected:
+  static void SetUpTestSuite() { dir_ = new ScratchDir("layout"); }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  // The files remora-gen writes for the vehicle of the test, generated once per vehicle.
+  std::string file(const std::string& name) {
+    const fs::path folder = dir_->path() / GetParam().name;
+    if (!fs::exists(folder)) {
+      const auto r = run_command(generate(GetParam().file, dir_->path()), dir_->path());
+      EXPECT_EQ(r.status, 0) << r.err;
+    }
+    return read_file(folder / name);
+  }
+  static ScratchDir* dir_;
+};
+ScratchDir* GeneratedCode::dir_ = nullptr;
+
+TEST_P(GeneratedCode, EveryLineFitsInOneHundredColumns) {
+  for (const auto& f : kFiles) {
+    const std::string text = file(f);
+    ASSERT_FALSE(text.empty()) << f;
+    const std::vector<std::string> lines = lines_of(text);
+    for (std::size_t i = 0; i < lines.size(); ++i)
+      EXPECT_LE(columns(lines[i]), kMaxColumns)
+          << GetParam().name << "/" << f << ":" << i + 1 << ": " << lines[i];
+  }
+}
+
+TEST_P(GeneratedCode, EachFunctionCommentsItsCostsOnce) {
+  const std::string model = file("model.hpp");
+  const std::vector<FunctionText> functions = functions_of(model);
+  ASSERT_EQ(functions.size(), count_of(model, "    FunctionCost{\""))
+      << "one definition per kFunctionCosts entry";
+  ASSERT_EQ(functions.size(), 7u);
+  for (const FunctionText& f : functions) {
+    EXPECT_EQ(count_of(f.text, "// Intermediate terms ("), 1u) << f.name << ":\n" << f.text;
+    EXPECT_EQ(count_of(f.text, "// Total ops: "), 1u) << f.name;
+    EXPECT_TRUE(std::regex_search(f.text, std::regex("// Total ops: [0-9]+ \\(before CSE: [0-9]+\\)")))
+        << f.name;
+  }
+  EXPECT_EQ(count_of(model, "Intermediate terms"), functions.size())
+      << "no comment on intermediate terms outside the functions";
+}
+
+TEST_P(GeneratedCode, OutputPointersDefaultToNullptr) {
+  const std::string model = file("model.hpp");
+  const std::regex pointer("\\* const (\\w+)( = nullptr)?[,)]");
+  std::vector<std::string> heads;
+  for (const FunctionText& f : functions_of(model)) heads.push_back(f.head);
+  // Model's members, which forward to the templates.
+  for (std::size_t pos = model.find("\n  static "); pos != std::string::npos;
+       pos = model.find("\n  static ", pos + 1)) {
+    if (model.compare(pos + 10, 10, "constexpr ") == 0) continue;
+    heads.push_back(model.substr(pos + 1, model.find(" {\n", pos) - pos));
+  }
+  ASSERT_EQ(heads.size(), 14u);
+  std::size_t outputs = 0;
+  for (const std::string& head : heads)
+    for (auto m = std::sregex_iterator(head.begin(), head.end(), pointer);
+         m != std::sregex_iterator(); ++m) {
+      ++outputs;
+      EXPECT_TRUE((*m)[2].matched) << "output " << (*m)[1] << " has no default in:\n" << head;
+    }
+  // M, H, S, M H S, qddot: in the templates and in Model.
+  EXPECT_EQ(outputs, 2u * 7u);
+  // An explicit instantiation may not repeat a default argument.
+  EXPECT_EQ(count_of(file("model.cpp"), "nullptr"), 0u);
+}
+
+// The text of the parenthesised group opening at `open`, or empty when unbalanced.
+std::string group_at(const std::string& line, std::size_t open) {
+  int depth = 0;
+  for (std::size_t i = open; i < line.size(); ++i) {
+    if (line[i] == '(') ++depth;
+    if (line[i] == ')' && --depth == 0) return line.substr(open, i - open + 1);
+  }
+  return "";
+}
+
+TEST_P(GeneratedCode, NoCompoundBaseIsPrintedTwiceInAProduct) {
+  for (const auto& f : kFiles) {
+    const std::vector<std::string> lines = lines_of(file(f));
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const std::string& line = lines[i];
+      for (std::size_t open = line.find('('); open != std::string::npos;
+           open = line.find('(', open + 1)) {
+        const std::string group = group_at(line, open);
+        if (group.size() < 3 || group.find(' ') == std::string::npos) continue;  // not compound
+        EXPECT_NE(line.compare(open + group.size(), 3 + group.size(), " * " + group), 0)
+            << GetParam().name << "/" << f << ":" << i + 1 << " multiplies " << group
+            << " by itself: " << line;
+      }
+    }
+  }
+}
+
+TEST_P(GeneratedCode, CommentsCiteNoIssueNumbers) {
+  const std::regex issue("issue\\s*#?[0-9]", std::regex::icase);
+  for (const auto& f : kFiles)
+    EXPECT_FALSE(std::regex_search(file(f), issue)) << GetParam().name << "/" << f;
+}
+
+TEST_P(GeneratedCode, SameBytesWhateverTheSymbolSerials) {
+  ScratchDir dir("determinism-" + GetParam().name);
+  ASSERT_EQ(run_command(generate(GetParam().file, dir.path(), "--dummy-symbols 313"), dir.path())
+                .status,
+            0);
+  for (const auto& f : kFiles)
+    EXPECT_TRUE(read_file(dir.path() / GetParam().name / f) == file(f))
+        << GetParam().name << "/" << f << " differs between two runs";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Vehicles, GeneratedCode,
+    ::testing::Values(VehicleCase{"micro_auv", kSource / "generator/vehicles/micro_auv.yaml"},
+                      VehicleCase{"bluerov2_heavy", kSource / "generator/vehicles/bluerov2_heavy.yaml"},
+                      VehicleCase{"tilted_auv", kSource / "tests/vehicles/tilted_auv.yaml"}),
+    [](const ::testing::TestParamInfo<VehicleCase>& info) { return info.param.name; });
+
+TEST(GeneratorSources, CommentsCiteNoIssueNumbers) {
+  const std::regex issue("issue\\s*#?[0-9]", std::regex::icase);
+  for (const char* folder : {"generator", "templates", "generated"})
+    for (const auto& e : fs::recursive_directory_iterator(kSource / folder)) {
+      if (!e.is_regular_file()) continue;
+      const std::vector<std::string> lines = lines_of(read_file(e.path()));
+      for (std::size_t i = 0; i < lines.size(); ++i)
+        EXPECT_FALSE(std::regex_search(lines[i], issue))
+            << e.path().string() << ":" << i + 1 << ": " << lines[i]
+            << " (history belongs in git; cite the spec or paper equation instead)";
+    }
 }
 
 // --- bad input -------------------------------------------------------------------------------

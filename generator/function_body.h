@@ -1,0 +1,29 @@
+// The bodies of the emitted functions: every output expression of every function is lowered into
+// one expression graph (Horner-factored, factoring.h), common operand pairs are extracted over all
+// of them at once (common_operands.h) so that an output is the same expression wherever it is
+// emitted, and each function gets its own CSE pool of _tmpN temporaries (cse.h) printed as C++
+// (printer.h), statements broken to at most kMaxColumns (line_breaking.h).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "function_spec.h"
+#include "symbols.h"
+
+namespace remora::gen {
+
+struct FunctionBody {
+  std::string text;  // the statements between the braces, indented, without a final newline
+  long ops_before_cse = 0;
+  long ops_after_cse = 0;
+  std::size_t temporaries = 0;
+};
+
+/// The body of each function, in the order of `functions`.
+std::vector<FunctionBody> print_function_bodies(const ModelSymbols& symbols,
+                                                const std::vector<FunctionSpec>& functions,
+                                                bool factor_sums);
+
+}  // namespace remora::gen

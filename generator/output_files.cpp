@@ -1,0 +1,105 @@
+#include "output_files.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <fmt/format.h>
+#include <openssl/evp.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+namespace remora::gen {
+
+namespace fs = std::filesystem;
+
+std::string sha256_of_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::ostringstream os;
+  os << in.rdbuf();
+  const std::string bytes = os.str();
+  const std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(),
+                                                                    &EVP_MD_CTX_free);
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  if (!ctx || EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) != 1 ||
+      EVP_DigestUpdate(ctx.get(), bytes.data(), bytes.size()) != 1 ||
+      EVP_DigestFinal_ex(ctx.get(), digest, &length) != 1)
+    throw std::runtime_error("SHA-256 of " + path + " failed");
+  std::string hex;
+  for (unsigned int i = 0; i < length; ++i) hex += fmt::format("{:02x}", digest[i]);
+  return hex;
+}
+
+namespace {
+
+std::string system_error(const std::string& what, const fs::path& path) {
+  return fmt::format("cannot {} {}: {}", what, path.string(), std::strerror(errno));
+}
+
+// A new temporary file beside `destination` holding `text`, flushed to disk; its path.
+fs::path stage(const OutputFile& file) {
+  const fs::path folder = file.path.parent_path().empty() ? fs::path(".") : file.path.parent_path();
+  std::string name = (folder / ("." + file.path.filename().string() + ".XXXXXX")).string();
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) throw std::runtime_error(system_error("create a temporary file in", folder));
+  const fs::path tmp = name;
+  const char* data = file.text.data();
+  std::size_t left = file.text.size();
+  bool ok = true;
+  while (ok && left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    ok = n > 0;
+    if (ok) {
+      data += n;
+      left -= static_cast<std::size_t>(n);
+    }
+  }
+  // mkstemp creates the file 0600; give it the mode a plain create would (0666 less the umask).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ok = ok && ::fchmod(fd, 0666 & ~mask) == 0 && ::fsync(fd) == 0;
+  const std::string error = ok ? "" : system_error("write", tmp);
+  if (::close(fd) != 0 && ok) {
+    fs::remove(tmp);
+    throw std::runtime_error(system_error("write", tmp));
+  }
+  if (!ok) {
+    fs::remove(tmp);
+    throw std::runtime_error(error);
+  }
+  return tmp;
+}
+
+}  // namespace
+
+void write_files_atomically(const std::vector<OutputFile>& files) {
+  std::vector<fs::path> staged;
+  auto remove_staged = [&staged](std::size_t from) {
+    std::error_code ignored;
+    for (std::size_t i = from; i < staged.size(); ++i) fs::remove(staged[i], ignored);
+  };
+  try {
+    for (const OutputFile& f : files) staged.push_back(stage(f));
+  } catch (...) {
+    remove_staged(0);
+    throw;
+  }
+  for (std::size_t i = 0; i < staged.size(); ++i) {
+    std::error_code ec;
+    fs::rename(staged[i], files[i].path, ec);
+    if (ec) {
+      remove_staged(i);
+      throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", staged[i].string(),
+                                           files[i].path.string(), ec.message()));
+    }
+  }
+}
+
+}  // namespace remora::gen

@@ -1,0 +1,27 @@
+// What the generator reads and writes as files, apart from templates: the SHA-256 of the vehicle
+// file (the banner shows it, STYLE.md "Generated code") and the atomic write of the outputs.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace remora::gen {
+
+/// SHA-256 of a file's bytes (OpenSSL EVP), lower-case hex. Throws when the file is unreadable.
+std::string sha256_of_file(const std::string& path);
+
+/// A file to write: its destination and its full text.
+struct OutputFile {
+  std::filesystem::path path;
+  std::string text;
+};
+
+/// Writes every file or none: each text goes first to a fresh temporary file in its destination
+/// folder (flushed to disk), and only when all of them are complete are they renamed over their
+/// destinations. On any failure the temporary files are removed and an exception names the file;
+/// a destination is never left half-written or truncated. The folders must exist.
+void write_files_atomically(const std::vector<OutputFile>& files);
+
+}  // namespace remora::gen
