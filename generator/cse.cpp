@@ -39,7 +39,8 @@ CsePlan eliminate_common_subexpressions(const ExpressionGraph& graph,
     stack.pop_back();
     if (!seen.insert(id).second) continue;
     const Node& n = graph.node(id);
-    if (n.kind == NodeKind::power && base_copies(n) >= 2 && !is_atomic(graph.node(n.children.at(0))))
+    if (n.kind == NodeKind::power && base_copies(n) >= 2 &&
+        !is_atomic(graph.node(n.children.at(0))))
       repeated_bases.insert(n.children[0]);
     for (int c : n.children) {
       ++uses[c];

@@ -151,7 +151,8 @@ FunctionBody print_body(const ExpressionGraph& graph, const ModelSymbols& s,
       line(2, fmt::format("if ({} != nullptr) {{", o.name));
       line(4, fmt::format("{}<Scalar>& {}_ = *{};", type_name(o.type), o.name, o.name));
     }
-    for (; k < entries.size() && entries[k].output == n; ++k) statement(indent, block.assignments[k]);
+    for (; k < entries.size() && entries[k].output == n; ++k)
+      statement(indent, block.assignments[k]);
     if (o.symmetric) {
       line(indent, fmt::format("// Lower triangle: {} is symmetric.", o.name));
       for (unsigned i = 0; i < o.rows; ++i)

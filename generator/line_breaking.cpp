@@ -26,14 +26,15 @@ std::vector<BreakPoint> break_points(const std::string& s, std::size_t from) {
   std::vector<std::size_t> open;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const char c = s[i];
+    const bool binary = c == ' ' && i + 2 < s.size() && s[i + 2] == ' ';
     if (c == '(' || c == '[' || c == '{') open.push_back(i);
     if ((c == ')' || c == ']' || c == '}') && !open.empty()) open.pop_back();
     if (i < from) continue;
     const int depth = static_cast<int>(open.size());
     const std::size_t innermost = open.empty() ? std::string::npos : open.back();
-    if (c == ' ' && i + 2 < s.size() && s[i + 2] == ' ' && (s[i + 1] == '+' || s[i + 1] == '-'))
+    if (binary && (s[i + 1] == '+' || s[i + 1] == '-'))
       points.push_back({i, i + 1, 2 * depth, innermost});  // before a binary + or -
-    else if (c == ' ' && i + 2 < s.size() && s[i + 2] == ' ' && (s[i + 1] == '*' || s[i + 1] == '/'))
+    else if (binary && (s[i + 1] == '*' || s[i + 1] == '/'))
       points.push_back({i, i + 1, 2 * depth + 1, innermost});  // before a binary * or /
     else if (c == ',' && i + 1 < s.size() && s[i + 1] == ' ')
       points.push_back({i + 1, i + 2, 2 * depth, innermost});  // after a comma
@@ -54,8 +55,10 @@ std::string break_code_line(const std::string& text, const CodeLayout& layout) {
   const std::vector<BreakPoint> points = break_points(text, layout.breakable_from);
   // Aligned continuation lines must leave room for the longest piece between two break points.
   std::size_t longest = 0;
-  for (std::size_t i = 0; i + 1 < points.size(); ++i)
-    longest = std::max(longest, columns(text.substr(points[i].next, points[i + 1].end - points[i].next)));
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    const std::size_t from = points[i].next;
+    longest = std::max(longest, columns(text.substr(from, points[i + 1].end - from)));
+  }
   if (!points.empty()) longest = std::max(longest, columns(text.substr(points.back().next)));
   if (continuation + longest > kMaxColumns && continuation > layout.indent + 4)
     continuation = layout.indent + 4;
@@ -88,8 +91,10 @@ std::string break_code_line(const std::string& text, const CodeLayout& layout) {
     if (b.open != std::string::npos && b.open >= layout.breakable_from) {
       auto line = lines.begin();
       for (auto l = lines.begin(); l != lines.end() && l->first <= b.open; ++l) line = l;
-      const std::size_t aligned = line->second + columns(text.substr(line->first, b.open - line->first)) + 1;
-      const std::size_t piece_end = chosen + 1 < points.size() ? points[chosen + 1].end : text.size();
+      const std::size_t aligned =
+          line->second + columns(text.substr(line->first, b.open - line->first)) + 1;
+      const std::size_t piece_end =
+          chosen + 1 < points.size() ? points[chosen + 1].end : text.size();
       if (aligned + 30 <= kMaxColumns &&
           aligned + columns(text.substr(b.next, piece_end - b.next)) <= kMaxColumns)
         next_column = aligned;

@@ -185,8 +185,8 @@ TEST_P(GeneratedCode, EachFunctionCommentsItsCostsOnce) {
   for (const FunctionText& f : functions) {
     EXPECT_EQ(count_of(f.text, "// Intermediate terms ("), 1u) << f.name << ":\n" << f.text;
     EXPECT_EQ(count_of(f.text, "// Total ops: "), 1u) << f.name;
-    EXPECT_TRUE(std::regex_search(f.text, std::regex("// Total ops: [0-9]+ \\(before CSE: [0-9]+\\)")))
-        << f.name;
+    const std::regex total("// Total ops: [0-9]+ \\(before CSE: [0-9]+\\)");
+    EXPECT_TRUE(std::regex_search(f.text, total)) << f.name;
   }
   EXPECT_EQ(count_of(model, "Intermediate terms"), functions.size())
       << "no comment on intermediate terms outside the functions";
@@ -262,9 +262,10 @@ TEST_P(GeneratedCode, SameBytesWhateverTheSymbolSerials) {
 
 INSTANTIATE_TEST_SUITE_P(
     Vehicles, GeneratedCode,
-    ::testing::Values(VehicleCase{"micro_auv", kSource / "generator/vehicles/micro_auv.yaml"},
-                      VehicleCase{"bluerov2_heavy", kSource / "generator/vehicles/bluerov2_heavy.yaml"},
-                      VehicleCase{"tilted_auv", kSource / "tests/vehicles/tilted_auv.yaml"}),
+    ::testing::Values(
+        VehicleCase{"micro_auv", kSource / "generator/vehicles/micro_auv.yaml"},
+        VehicleCase{"bluerov2_heavy", kSource / "generator/vehicles/bluerov2_heavy.yaml"},
+        VehicleCase{"tilted_auv", kSource / "tests/vehicles/tilted_auv.yaml"}),
     [](const ::testing::TestParamInfo<VehicleCase>& info) { return info.param.name; });
 
 TEST(GeneratorSources, CommentsCiteNoIssueNumbers) {
