@@ -56,6 +56,16 @@ add_custom_target(update_generated
   COMMENT "Refreshing generated/ from generator/vehicles/micro_auv.yaml"
   VERBATIM)
 
+# Refresh docs/reproduction.md from a `remora paper` run (the test reproduction_is_up_to_date
+# checks it).
+add_custom_target(reproduction
+  COMMAND ${CMAKE_COMMAND} -DREMORA=$<TARGET_FILE:remora> -DWORK=${PROJECT_BINARY_DIR}/reproduction
+          -DOUTPUT=${PROJECT_SOURCE_DIR}/docs/reproduction.md
+          -P ${PROJECT_SOURCE_DIR}/cmake/WriteReproduction.cmake
+  DEPENDS remora
+  COMMENT "Refreshing docs/reproduction.md from remora paper"
+  VERBATIM)
+
 # --- Installation and the CMake package ---
 # `cmake --install BUILD --prefix PREFIX` puts in PREFIX:
 #   bin/                      remora-gen, remora (they find their data in share/remora/)

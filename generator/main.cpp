@@ -12,6 +12,7 @@
 #include "emit.h"
 #include "expression_graph.h"
 #include "output_files.h"
+#include "remora/vehicle_file/data_dir.h"
 #include "remora/vehicle_file/vehicle_file.h"
 
 #ifndef REMORA_VERSION
@@ -21,29 +22,12 @@
 #define REMORA_TEMPLATES_DIR "templates"
 #endif
 
-namespace {
-
-// The default --templates: an installed remora-gen uses the templates installed beside it,
-// <exe_dir>/../share/remora/templates; one in the build tree, where there are none, uses the
-// source tree's (compiled in).
-std::string default_templates_dir() {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share" / "remora" / "templates";
-    if (fs::is_directory(installed, ec)) return installed.lexically_normal().string();
-  }
-  return REMORA_TEMPLATES_DIR;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   CLI::App app{"remora-gen: derive a vehicle's equations of motion by Lagrange's equations and "
                "emit optimized C++ (Remora " REMORA_VERSION ")"};
-  std::string vehicle_path, out_dir, templates_dir = default_templates_dir(), source_root;
+  std::string vehicle_path, out_dir, source_root;
+  std::string templates_dir = remora::data_dir("templates", REMORA_TEMPLATES_DIR);
   bool quiet = false, no_factoring = false;
   int dummy_symbols = 0;
   app.add_option("vehicle", vehicle_path, "vehicle description file (YAML)")->required();

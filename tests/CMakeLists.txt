@@ -91,6 +91,13 @@ target_link_libraries(remora_bench_loop PRIVATE remora_app micro_auv remora_orac
 target_compile_definitions(remora_bench_loop PRIVATE REMORA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(remora_bench_loop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 
+# --- docs/reproduction.md is what remora paper computes now (refresh: --target reproduction) ---
+add_test(NAME reproduction_is_up_to_date
+         COMMAND ${CMAKE_COMMAND} -DREMORA=$<TARGET_FILE:remora>
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/reproduction_check
+                 -DCOMMITTED=${PROJECT_SOURCE_DIR}/docs/reproduction.md
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reproduction.cmake)
+
 # --- figures and report ---
 remora_add_test(test_figures SOURCES test_figures.cpp LIBS remora_app nlohmann_json::nlohmann_json)
 target_compile_definitions(test_figures PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")

@@ -1,4 +1,4 @@
-// The BlueROV2 Heavy (issue 5, generator/vehicles/bluerov2_heavy.yaml) in the controller and the
+// The BlueROV2 Heavy (generator/vehicles/bluerov2_heavy.yaml) in the controller and the
 // closed loop. (Its generated model goes through the oracle, identity and hand-case tests with the
 // other vehicles: test_generated_vs_newton_euler.cpp, test_lagrange_from_energies.cpp,
 // test_physics_identities.cpp, test_hand_cases.cpp, test_no_allocation.cpp.)

@@ -1,4 +1,4 @@
-// Figures and report of `remora paper` (issue 4): every figure file exists as a valid SVG and PNG
+// Figures and report of `remora paper`: every figure file exists as a valid SVG and PNG
 // of plausible size and names its scenario, controller and seed; the data drawn hold the series
 // they claim; report.html references only files in its folder and holds Table 3 for the three
 // controllers; without gnuplot on PATH the run still succeeds and says why figures are missing;

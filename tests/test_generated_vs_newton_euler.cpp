@@ -3,7 +3,7 @@
 //
 // For every generated vehicle (the seed micro_auv; tilted_auv: seven thrusters, non-zero r_B,
 // a thruster tilted out of the body planes; bluerov2_heavy: a real vehicle of 13.5 kg, eight
-// thrusters, issue 5), at kSamples seeded random states:
+// thrusters), at kSamples seeded random states:
 //   generated M, H, S (dynamics) and qddot (forward_dynamics) == oracle's, to kOracleTolerance
 //   relative to the matrix norm plus kAbsoluteFloor;
 // and the generated entry points agree with each other: mass_matrix / bias_vector / input_matrix

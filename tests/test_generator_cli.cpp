@@ -268,17 +268,21 @@ INSTANTIATE_TEST_SUITE_P(
         VehicleCase{"tilted_auv", kSource / "tests/vehicles/tilted_auv.yaml"}),
     [](const ::testing::TestParamInfo<VehicleCase>& info) { return info.param.name; });
 
-TEST(GeneratorSources, CommentsCiteNoIssueNumbers) {
+// Every source, script and document of the project (history belongs in git, not in the tree).
+TEST(ProjectSources, CommentsCiteNoIssueNumbers) {
   const std::regex issue("issue\\s*#?[0-9]", std::regex::icase);
-  for (const char* folder : {"generator", "templates", "generated"})
-    for (const auto& e : fs::recursive_directory_iterator(kSource / folder)) {
-      if (!e.is_regular_file()) continue;
-      const std::vector<std::string> lines = lines_of(read_file(e.path()));
-      for (std::size_t i = 0; i < lines.size(); ++i)
-        EXPECT_FALSE(std::regex_search(lines[i], issue))
-            << e.path().string() << ":" << i + 1 << ": " << lines[i]
-            << " (history belongs in git; cite the spec or paper equation instead)";
-    }
+  std::vector<fs::path> files = {kSource / "README.md", kSource / "CMakeLists.txt"};
+  for (const char* folder : {"generator", "templates", "generated", "runtime", "tests", "cmake",
+                             "examples", "docs", ".ci"})
+    for (const auto& e : fs::recursive_directory_iterator(kSource / folder))
+      if (e.is_regular_file()) files.push_back(e.path());
+  for (const fs::path& file : files) {
+    const std::vector<std::string> lines = lines_of(read_file(file));
+    for (std::size_t i = 0; i < lines.size(); ++i)
+      EXPECT_FALSE(std::regex_search(lines[i], issue))
+          << file.string() << ":" << i + 1 << ": " << lines[i]
+          << " (history belongs in git; cite the spec or paper equation instead)";
+  }
 }
 
 // --- bad input -------------------------------------------------------------------------------

@@ -5,7 +5,7 @@
 //   - a pure surge thrust (S^+ [F 0 0 0 0 0], and for the seed s1 = s2 with zero yaw moment)
 //     from rest at q = 0 gives surge only: F / (m + m_ax), no sway, heave, roll, pitch or yaw;
 //   - the allocation S(0) has rank 6 for every vehicle;
-//   - the BlueROV2 Heavy (issue 5): at rest it sinks by its net weight; its S(0) is 6x8 with
+//   - the BlueROV2 Heavy: at rest it sinks by its net weight; its S(0) is 6x8 with
 //     rank 6 (over-actuated, a two-dimensional null space, one direction of which is the
 //     vertical thrusters' "twist" +t5 -t6 -t7 +t8); the four horizontal thrusters pushing forward
 //     give surge and, being 8.5 cm below the CG, a pitch moment, and nothing else; the four

@@ -402,7 +402,7 @@ struct TiltedAuv {
   static oracle::Vehicle Oracle(const Params& p) { return ToOracleVehicle(p, kThrusterNames); }
 };
 
-/// The BlueROV2 Heavy of generator/vehicles/bluerov2_heavy.yaml (issue 5): a real vehicle, about
+/// The BlueROV2 Heavy of generator/vehicles/bluerov2_heavy.yaml: a real vehicle, about
 /// five times heavier than the seed, eight thrusters (S is 6x8, over-actuated).
 struct BlueRov2Heavy {
   using Model = remora::bluerov2_heavy::Model;
@@ -416,7 +416,7 @@ struct BlueRov2Heavy {
 };
 
 using BothVehicles = ::testing::Types<MicroAuv, TiltedAuv>;
-/// Every generated vehicle: the tests of the generated model run for each (issue 5: the
+/// Every generated vehicle: the tests of the generated model run for each (the
 /// BlueROV2 Heavy through the same oracle and identity tests as the seed and the test vehicle).
 using AllVehicles = ::testing::Types<MicroAuv, TiltedAuv, BlueRov2Heavy>;
 

@@ -1,4 +1,4 @@
-// Thrusters as they are, and thruster failure (issue 5, points 4–5):
+// Thrusters as they are, and thruster failure:
 // - the actuator model (runtime/thrusters.h): limits never exceeded, forward and reverse apart;
 //   the dead zone; the first-order lag against the exact exponential; failed at zero; no heap
 //   allocation in update();

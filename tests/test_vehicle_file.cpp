@@ -502,7 +502,7 @@ TEST(VehicleFileError, UnreadableFile) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Thruster limits (issue 5): optional per-thruster fields, not model parameters.
+// Thruster limits: optional per-thruster fields, not model parameters.
 
 // kMinimal with these lines added to thruster t2 (after its direction).
 std::string with_t2_limits(const std::string& lines) {

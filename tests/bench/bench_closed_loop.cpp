@@ -1,4 +1,4 @@
-// Benchmarks of the closed loop (issue 3, "Performance"): ns per closed-loop step (one RK4 plant
+// Benchmarks of the closed loop ("Performance"): ns per closed-loop step (one RK4 plant
 // step = 4 model evaluations, plus one controller update with the structured pseudo-inverse) and
 // the wall time of the whole 60 s S3, beside the same loop on the hand-written Newton–Euler
 // model of the tests; the ratios come from the medians of the same run.

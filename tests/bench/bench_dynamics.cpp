@@ -1,4 +1,4 @@
-// Benchmarks of the generated model (issue 2, "Performance"): ns per dynamics (M + H + S) and per
+// Benchmarks of the generated model ("Performance"): ns per dynamics (M + H + S) and per
 // forward_dynamics call for the seed vehicle, beside the same quantities from the hand-written
 // Newton–Euler model of the tests, and the generator's wall time. Ratios are computed from the
 // medians of the same run and printed at the end.

@@ -1,4 +1,4 @@
-# Test vehicle for the generator's generality (issue 2): the seed micro-AUV with a centre of
+# Test vehicle for the generator's generality: the seed micro-AUV with a centre of
 # buoyancy above the centre of mass (restoring moments in roll and pitch) and a fourth horizontal
 # thruster replaced by a tilted one, plus non-zero linear damping on every axis.
 # The values are made up for the tests; they are not a real vehicle.

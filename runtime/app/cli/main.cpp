@@ -106,7 +106,7 @@ int run_one(const std::string& file, const std::string& controller, long long se
 }
 
 int run_paper(const std::string& scenarios_dir, const std::string& out_dir, int seeds,
-              bool quiet, const std::string& command) {
+              bool quiet, bool figures_too, const std::string& command) {
   std::filesystem::create_directories(out_dir);
   remora::Progress progress(quiet);
   std::function<void(const std::string&, double)> show;
@@ -117,6 +117,7 @@ int run_paper(const std::string& scenarios_dir, const std::string& out_dir, int 
   const std::string report = remora::paper_report(results);
   remora::write_file_atomically(out_dir + "/paper.md", report);
   std::cout << report << "\nCSV, JSON and this report (paper.md) are in " << out_dir << "\n";
+  if (!figures_too) return 0;
   // The figures and report.html / report.md.
   const remora::FigureReport figures = remora::make_paper_figures(
       results, out_dir, plots_dir(), show);
@@ -174,6 +175,9 @@ int main(int argc, char** argv) {
   paper->add_option("--scenarios", scenarios_dir, "folder of S1a.yaml, S1b.yaml, S2.yaml, S3.yaml")
       ->capture_default_str();
   paper->add_flag("--quiet", quiet, "no progress display");
+  bool no_figures = false;
+  paper->add_flag("--no-figures", no_figures,
+                  "write the runs and paper.md only: no figures, no report.html / report.md");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -187,7 +191,8 @@ int main(int argc, char** argv) {
     }
     if (*run) return run_one(scenario_file, controller, seed, out_dir, plot, quiet);
     if (*paper)
-      return run_paper(scenarios_dir, paper_out, paper_seeds, quiet, reproduce_command(argc, argv));
+      return run_paper(scenarios_dir, paper_out, paper_seeds, quiet, !no_figures,
+                       reproduce_command(argc, argv));
   } catch (const std::exception& e) {
     std::cerr << "remora: error: " << e.what() << "\n";
     return 2;

@@ -1,4 +1,4 @@
-# Shared by every figure script in this folder (issue 4): how Remora draws its figures.
+# Shared by every figure script in this folder: how Remora draws its figures.
 # Every script is run as
 #   gnuplot -e "plots='<this folder>'; out='<stem>'; figtitle='...'; <its own variables>" <script>.gp
 # and writes <stem>.svg, then <stem>.png (see finish.gp). The data are the run CSV files of

@@ -1,4 +1,4 @@
-# Scenario S3 with thrusters as they are (issue 5): the paper's S3 (spec §6: LOS path following
+# Scenario S3 with thrusters as they are: the paper's S3 (spec §6: LOS path following
 # at 0.5 m/s for 60 s, ±15 % parameters, the ≈ 1 m/s Gauss–Markov current) on the seed vehicle,
 # whose thrusters are ideal in the paper and in its vehicle file, here limited to +5 N forward and
 # -4 N reverse with a 0.05 s first-order response. Seed 1: a draw the ideal S3 completes (the
@@ -35,7 +35,7 @@ route:
     - [8, 8, 1, 0.5]
     - [0, 8, 2, 0.5]
     - [0, 0, 2, 0.5]
-thrusters:         # issue 5: for every thruster (the vehicle file's own limits, if any, are replaced)
+thrusters:         # for every thruster (the vehicle file's own limits, if any, are replaced)
   limits:
     max_forward: 5       # N
     max_reverse: 4       # N (magnitude)

@@ -125,7 +125,7 @@ Vector3Quantity read_direction(const Reader& r, const Field& field) {
   return direction;
 }
 
-// The optional actuator fields of a thruster (issue 5); each {value, unit, source}.
+// The optional actuator fields of a thruster; each {value, unit, source}.
 std::optional<ThrusterLimitQuantities> read_thruster_limits(const Reader& r, const Field& field) {
   ThrusterLimitQuantities limits;
   bool any = false;

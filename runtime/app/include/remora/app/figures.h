@@ -1,4 +1,4 @@
-// The paper's figures (Figures 5–15, issue 4) drawn from the run CSV files by gnuplot, with the
+// The paper's figures (Figures 5–15) drawn from the run CSV files by gnuplot, with the
 // scripts kept in runtime/app/plots/. Each figure is one SVG and one PNG file in the output folder.
 // Without gnuplot on PATH nothing is drawn and the report says why; the data stay in place.
 #pragma once

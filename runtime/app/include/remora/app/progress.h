@@ -1,4 +1,4 @@
-// Progress on the terminal for work that takes more than a second (issue 4):
+// Progress on the terminal for work that takes more than a second:
 // "\r[S3 asmc] ########------------  42%" on standard error, redrawn at most every 100 ms,
 // and nothing at all when standard error is not a terminal or the user asked for quiet.
 #pragma once

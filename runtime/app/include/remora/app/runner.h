@@ -36,7 +36,7 @@ struct RunOptions {
   std::function<void(double)> progress;
 };
 
-/// A thruster failure that happened during a run (issue 5), with the allocation after it.
+/// A thruster failure that happened during a run, with the allocation after it.
 struct ThrusterFailureEvent {
   double time = 0.0;  // [s], the step it took effect on
   int thruster = -1;  // index in tau order
@@ -64,7 +64,7 @@ struct RunResult {
   std::vector<ParameterDraw> draw;
   std::vector<std::string> thruster_names;
   std::string csv_path, json_path;
-  // issue 5: thrusters as they are.
+  // thrusters as they are.
   std::vector<ThrusterLimits> thruster_limits;  // per thruster, as the run applied them
   bool anti_windup = true;
   Vector6 K_peak = Vector6::Zero();  // max over the run of each K_i (the gains used)

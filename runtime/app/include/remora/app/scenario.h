@@ -45,7 +45,7 @@ struct Route {
   std::vector<Waypoint> waypoints;  // at least 2
 };
 
-/// `thrusters.limits` (issue 5): values for EVERY thruster of the vehicle; each given field
+/// `thrusters.limits`: values for EVERY thruster of the vehicle; each given field
 /// replaces that field of the vehicle file's limits (absent fields keep them; ideal by default).
 struct ThrusterLimitsOverride {
   std::optional<double> max_forward;    // [N] > 0
@@ -105,7 +105,7 @@ struct Scenario {
   std::optional<Route> route;        // LOS path following (S3)
   Vector6 q0 = Vector6::Zero();
   Vector6 qdot0 = Vector6::Zero();
-  ScenarioThrusters thrusters;  // issue 5: limits, failures, anti-windup (all optional)
+  ScenarioThrusters thrusters;  // limits, failures, anti-windup (all optional)
 
   const SlidingModeGains& gains() const;
   /// Sets the seed and the current's and the uncertainty draw's streams derived from it.

@@ -102,7 +102,7 @@ inline void validate(const SlidingModeGains& gains) {
 /// branch Kdot = K_min would need seconds to undo. With the clamp K >= K_min always; at the floor
 /// the law itself then alternates K_min and K_min (1 + dt) while |sigma_i| < mu.
 ///
-/// Anti-windup (issue 5), `actuators_saturated` true: Kdot_i = min(Kdot_i, 0) for every i —
+/// Anti-windup, `actuators_saturated` true: Kdot_i = min(Kdot_i, 0) for every i —
 /// conditional integration. While the allocation is clipped (a thruster at max_forward or
 /// max_reverse), a larger K cannot produce more thrust in the clipped direction; it only winds
 /// up, and the wound-up gain then overshoots and chatters when the thrusters come off their
@@ -172,11 +172,11 @@ struct AllocationStatus {
 /// S^+ = B^+ J^{-T}, J^{-T} = blockdiag(A, W^{-T}). B^+ is computed once (complete orthogonal
 /// decomposition); each step applies the analytic J^{-T}.
 ///
-/// Anti-windup (issue 5): set_actuators_saturated(true), or update(..., saturated = true), makes
+/// Anti-windup: set_actuators_saturated(true), or update(..., saturated = true), makes
 /// the next adaptation step(s) use Kdot_i = min(Kdot_i, 0) (see adaptation_step: conditional
 /// integration — a growing K cannot produce more thrust once the allocation is clipped).
 ///
-/// Reconfiguration (issue 5): set_failed_thrusters(mask) zeroes the failed columns of B and
+/// Reconfiguration: set_failed_thrusters(mask) zeroes the failed columns of B and
 /// recomputes B^+ (complete orthogonal decomposition, same rank threshold). While the working
 /// thrusters span the six wrench axes (rank 6) B^+ is again the exact right inverse of minimum
 /// norm, and the failed thrusters get zero command. When they do not, the controller does not

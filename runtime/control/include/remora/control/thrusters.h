@@ -1,4 +1,4 @@
-// Thrusters as they are (issue 5): what a commanded thrust becomes before it reaches the plant.
+// Thrusters as they are: what a commanded thrust becomes before it reaches the plant.
 // Per thruster, in this order:
 //   1. dead zone:  |tau_cmd| < dead_zone            -> 0 (no thrust), else tau_cmd unchanged;
 //   2. saturation: clip to [-max_reverse, max_forward] (forward and reverse differ);

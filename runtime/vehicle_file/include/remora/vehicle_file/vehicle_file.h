@@ -36,7 +36,7 @@ struct Vector3Quantity {
   std::string source;
 };
 
-/// The optional actuator fields of a thruster (issue 5: thrusters as they are). They are NOT
+/// The optional actuator fields of a thruster (thrusters as they are). They are NOT
 /// parameters of the generated model — they do not enter M, H or S, and parameter_table() does
 /// not list them; the runtime's thruster model (runtime/thrusters.h) applies them to the
 /// commanded thrust. A field left out is ideal: no saturation that way, no dead zone, no lag.
