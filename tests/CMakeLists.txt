@@ -98,6 +98,15 @@ add_test(NAME reproduction_is_up_to_date
                  -DCOMMITTED=${PROJECT_SOURCE_DIR}/docs/reproduction.md
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reproduction.cmake)
 
+# --- campaigns ---
+remora_add_test(test_campaign SOURCES test_campaign.cpp
+                LIBS remora_control micro_auv nlohmann_json::nlohmann_json)
+target_compile_definitions(test_campaign PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")
+add_dependencies(test_campaign remora)
+# The summary statistics against an independent computation on runs.csv (Python's stdlib).
+add_test(NAME campaign_summary_matches_an_independent_computation
+         COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/campaign_check' && '$<TARGET_FILE:remora>' campaign '${PROJECT_SOURCE_DIR}/runtime/app/scenarios/S1b.yaml' --runs 24 --uncertainty uniform_range --quiet --out '${CMAKE_CURRENT_BINARY_DIR}/campaign_check' > /dev/null && python3 '${CMAKE_CURRENT_SOURCE_DIR}/campaign_check.py' '${CMAKE_CURRENT_BINARY_DIR}/campaign_check'")
+
 # --- figures and report ---
 remora_add_test(test_figures SOURCES test_figures.cpp LIBS remora_app nlohmann_json::nlohmann_json)
 target_compile_definitions(test_figures PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")

@@ -3,6 +3,9 @@
 #include "remora/control/uncertainty.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <set>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -38,9 +41,9 @@ std::string message_of(const UncertaintyParams& params) {
 }
 
 TEST(Uncertainty, SameSeedSameDrawDifferentSeedDifferent) {
-  for (const auto kind : {UncertaintyParams::Draw::sign, UncertaintyParams::Draw::uniform}) {
+  for (const auto kind : {UncertaintyParams::Mode::per_parameter, UncertaintyParams::Mode::uniform_range}) {
     UncertaintyParams u;
-    u.draw = kind;
+    u.mode = kind;
     u.seed = 2024;
     const auto a = perturb_parameters(MicroParams{}, u);
     const auto b = perturb_parameters(MicroParams{}, u);
@@ -61,7 +64,7 @@ TEST(Uncertainty, SameSeedSameDrawDifferentSeedDifferent) {
     EXPECT_EQ(perturbable, static_cast<std::size_t>(micro_auv::kNumParams - 18));
     // Sign draws match by chance with probability 1/2 each: 46 parameters, so at least 10
     // differ except with probability ~1e-6 (and the seeds are fixed, so this is deterministic).
-    if (kind == UncertaintyParams::Draw::sign) {
+    if (kind == UncertaintyParams::Mode::per_parameter) {
       EXPECT_GE(differing, 10u);
     } else {
       EXPECT_EQ(differing, perturbable);
@@ -106,7 +109,7 @@ TEST(Uncertainty, SignDrawGivesExactlyOneMinusOrPlusRelative) {
 
 TEST(Uncertainty, UniformDrawStaysWithinRelativeBand) {
   UncertaintyParams u;
-  u.draw = UncertaintyParams::Draw::uniform;
+  u.mode = UncertaintyParams::Mode::uniform_range;
   double lowest = 2.0, highest = 0.0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     u.seed = seed;
@@ -129,21 +132,44 @@ TEST(Uncertainty, UniformDrawStaysWithinRelativeBand) {
   }
 }
 
-TEST(Uncertainty, ThrusterDirectionsAreUntouched) {
+TEST(Uncertainty, ThrusterAnglesArePerturbedAsAnglesAndVerticalThrustersKeepTheirDirection) {
   UncertaintyParams u;
   u.seed = 5;
   const MicroParams nominal;
   const auto result = perturb_parameters(nominal, u);
-  int directions = 0;
-  for (const ParameterDraw& d : result.draw) {
-    if (!is_thruster_direction_component(d.name)) continue;
-    ++directions;
-    EXPECT_EQ(d.factor, 1.0) << d.name;
-    EXPECT_EQ(d.perturbed, d.nominal) << d.name;
+  // The horizontal thrusters s1, s2, s3 (Table 1's alpha_i): azimuth times its factor, |d| and
+  // d_z kept; the factor is the one drawn in the <thruster>_d_x slot.
+  ASSERT_EQ(result.angles.size(), 3u);
+  const std::array<std::array<double, 2>, 3> nominal_d = {
+      {{nominal.s1_d_x, nominal.s1_d_y}, {nominal.s2_d_x, nominal.s2_d_y},
+       {nominal.s3_d_x, nominal.s3_d_y}}};
+  const std::array<std::array<double, 3>, 3> perturbed_d = {
+      {{result.params.s1_d_x, result.params.s1_d_y, result.params.s1_d_z},
+       {result.params.s2_d_x, result.params.s2_d_y, result.params.s2_d_z},
+       {result.params.s3_d_x, result.params.s3_d_y, result.params.s3_d_z}}};
+  const std::vector<double> factors = draw_factors(u, result.draw.size());
+  for (std::size_t t = 0; t < 3; ++t) {
+    const AngleDraw& a = result.angles[t];
+    const std::array<const char*, 3> names = {"s1", "s2", "s3"};
+    EXPECT_EQ(a.thruster, names[t]);
+    EXPECT_NEAR(a.nominal, std::atan2(nominal_d[t][1], nominal_d[t][0]), 1e-15);
+    EXPECT_TRUE(a.factor == 0.85 || a.factor == 1.15) << a.factor;
+    EXPECT_DOUBLE_EQ(a.perturbed, a.nominal * a.factor);
+    EXPECT_NEAR(std::atan2(perturbed_d[t][1], perturbed_d[t][0]), a.perturbed, 1e-12);
+    EXPECT_NEAR(std::hypot(perturbed_d[t][0], perturbed_d[t][1]), 1.0, 1e-15) << "|d| kept";
+    EXPECT_EQ(perturbed_d[t][2], 0.0) << "d_z kept";
+    std::size_t slot = 0;
+    while (result.draw[slot].name != a.thruster + "_d_x") ++slot;
+    EXPECT_EQ(a.factor, factors[slot]) << "drawn in the _d_x slot";
+    EXPECT_EQ(result.draw[slot].how, Perturbation::azimuth);
   }
-  EXPECT_EQ(directions, 3 * micro_auv::kNumThrusters);
-  EXPECT_EQ(result.params.s1_d_x, nominal.s1_d_x);
-  EXPECT_EQ(result.params.s1_d_y, nominal.s1_d_y);
+  // The vertical thrusters have no azimuth: untouched.
+  for (const ParameterDraw& d : result.draw) {
+    if (!is_thruster_direction_component(d.name) || d.name[0] != 'd') continue;
+    EXPECT_EQ(d.how, Perturbation::fixed) << d.name;
+    EXPECT_EQ(d.perturbed, d.nominal) << d.name;
+    EXPECT_EQ(d.factor, 1.0) << d.name;
+  }
   EXPECT_EQ(result.params.d3_d_z, nominal.d3_d_z);
   // ... while the positions are perturbed.
   EXPECT_NE(result.params.s1_b_x, nominal.s1_b_x);
@@ -153,6 +179,31 @@ TEST(Uncertainty, ThrusterDirectionsAreUntouched) {
   EXPECT_FALSE(is_thruster_direction_component("vert_aft_b_z"));
   EXPECT_FALSE(is_thruster_direction_component("_d_x"));  // no thruster name
   EXPECT_FALSE(is_thruster_direction_component("Y_v"));
+}
+
+TEST(Uncertainty, UniformModeScalesEveryParameterAndAngleByOneSign) {
+  for (const int sign : {1, -1}) {
+    UncertaintyParams u;
+    u.mode = UncertaintyParams::Mode::uniform;
+    u.sign = sign;
+    u.seed = 7;
+    const auto result = perturb_parameters(MicroParams{}, u);
+    EXPECT_EQ(result.sign, sign);
+    for (const ParameterDraw& d : result.draw) {
+      if (d.how == Perturbation::fixed) continue;
+      EXPECT_DOUBLE_EQ(d.factor, 1.0 + 0.15 * sign) << d.name;
+    }
+    for (const AngleDraw& a : result.angles) EXPECT_DOUBLE_EQ(a.factor, 1.0 + 0.15 * sign);
+  }
+  // Without a given sign, the seed draws it, and both occur.
+  UncertaintyParams u;
+  u.mode = UncertaintyParams::Mode::uniform;
+  std::set<int> signs;
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    u.seed = seed;
+    signs.insert(perturb_parameters(MicroParams{}, u).sign);
+  }
+  EXPECT_EQ(signs, (std::set<int>{-1, 1}));
 }
 
 TEST(Uncertainty, ZeroParametersStayZeroAndParamsHoldTheDraw) {
@@ -167,7 +218,7 @@ TEST(Uncertainty, ZeroParametersStayZeroAndParamsHoldTheDraw) {
     const ParameterDraw& d = result.draw[i++];
     ASSERT_EQ(d.name, name);
     EXPECT_EQ(value, d.perturbed) << name;  // the Params hold what the draw reports
-    if (d.nominal == 0.0) {
+    if (d.nominal == 0.0 && d.how != Perturbation::azimuth) {  // an angle moves a 0 component
       ++zeros;
       EXPECT_EQ(value, 0.0) << name;
     }

@@ -3,11 +3,13 @@
 # built-in vehicles reach it through one registry (src/vehicle_registry.cpp).
 add_library(remora_app STATIC
   src/vehicle_registry.cpp src/scenario.cpp src/time_series.cpp src/runner.cpp src/paper.cpp
-  src/figures.cpp src/report.cpp src/progress.cpp src/dynamics_command.cpp)
+  src/figures.cpp src/report.cpp src/progress.cpp src/dynamics_command.cpp src/statistics.cpp
+  src/campaign.cpp)
 target_compile_definitions(remora_app PRIVATE REMORA_VERSION="${PROJECT_VERSION}")
 target_include_directories(remora_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+find_package(Threads REQUIRED)
 target_link_libraries(remora_app PUBLIC remora_control remora_vehicle_file
-                                        nlohmann_json::nlohmann_json
+                                        nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE ${REMORA_BUILT_IN_VEHICLES} remora_warnings)
 
 add_executable(remora cli/main.cpp)

@@ -11,12 +11,17 @@
 
 #include <unistd.h>
 
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <mutex>
+#include <sstream>
 #include <functional>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "remora/app/campaign.h"
 #include "remora/app/figures.h"
 #include "remora/app/paper.h"
 #include "remora/app/progress.h"
@@ -128,6 +133,31 @@ int run_paper(const std::string& scenarios_dir, const std::string& out_dir, int 
   return 0;  // divergences are results of the reproduction, reported above
 }
 
+int run_campaign_command(remora::CampaignOptions options, bool quiet) {
+  remora::Progress progress(quiet);
+  std::mutex mutex;
+  const auto start = std::chrono::steady_clock::now();
+  if (progress.enabled())
+    options.progress = [&](long done, long total) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double rate = seconds > 0 ? static_cast<double>(done) / seconds : 0.0;
+      const double left = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
+      progress.update(fmt::format("campaign {}/{} runs, {:.1f} runs/s, {:.0f} s left", done,
+                                  total, rate, left),
+                      static_cast<double>(done) / static_cast<double>(total));
+    };
+  const remora::CampaignReport r = remora::run_campaign(options);
+  progress.clear();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << r.table;
+  fmt::print("{} runs in this shard ({} run now, {} kept) in {:.1f} s: {}, {}\n", r.tasks, r.ran,
+             r.kept, seconds, r.runs_csv, r.summary_json);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -178,6 +208,41 @@ int main(int argc, char** argv) {
   bool no_figures = false;
   paper->add_flag("--no-figures", no_figures,
                   "write the runs and paper.md only: no figures, no report.html / report.md");
+  remora::CampaignOptions campaign_options;
+  std::string campaign_controllers = "asmc,smc,pd", campaign_mode, campaign_shard = "1/1";
+  std::uint64_t campaign_seed = 0;
+  CLI::App* campaign = app.add_subcommand(
+      "campaign", "a Monte-Carlo campaign: N parameter draws and currents for each controller, "
+                  "on all cores; runs.csv, summary.json");
+  campaign->add_option("scenario", campaign_options.scenario_file, "scenario file (YAML)")
+      ->required();
+  campaign->add_option("--runs", campaign_options.runs, "number of runs (draws)")
+      ->capture_default_str()
+      ->check(CLI::Range(1L, 100000000L));
+  campaign->add_option("--controllers", campaign_controllers, "comma-separated: asmc,smc,pd")
+      ->capture_default_str();
+  campaign->add_option("--uncertainty", campaign_mode,
+                       "per_parameter, uniform (each run with s = +1 and s = -1) or "
+                       "uniform_range (default: the scenario's)")
+      ->check(CLI::IsMember({"per_parameter", "uniform", "uniform_range"}));
+  CLI::Option* campaign_seed_option =
+      campaign->add_option("--seed", campaign_seed, "campaign seed (default: the scenario's)");
+  campaign->add_option("--jobs", campaign_options.jobs, "worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  campaign->add_option("--shard", campaign_shard,
+                       "run only the K-th of N deterministic slices of the runs, K/N")
+      ->capture_default_str();
+  campaign->add_flag("--resume", campaign_options.resume,
+                     "keep the whole rows of OUT/runs.csv and run only what is missing");
+  campaign->add_option("--out", campaign_options.out_dir, "output folder")->capture_default_str();
+  campaign->add_flag("--quiet", quiet, "no progress display");
+  std::vector<std::string> merge_dirs;
+  std::string merge_out = "out/campaign";
+  CLI::App* merge = app.add_subcommand(
+      "campaign-merge", "combine the shard folders of one campaign into one runs.csv and "
+                        "summary.json (the same as the unsharded campaign)");
+  merge->add_option("dirs", merge_dirs, "the shard folders")->required();
+  merge->add_option("--out", merge_out, "output folder")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -190,6 +255,33 @@ int main(int argc, char** argv) {
       return vehicle.evaluate_dynamics(vehicle_file, std::cin, std::cout, std::cerr) == 0 ? 0 : 1;
     }
     if (*run) return run_one(scenario_file, controller, seed, out_dir, plot, quiet);
+    if (*campaign) {
+      campaign_options.controllers.clear();
+      std::stringstream list(campaign_controllers);
+      for (std::string name; std::getline(list, name, ',');)
+        campaign_options.controllers.push_back(remora::controller_kind_from_string(name));
+      if (!campaign_mode.empty()) {
+        remora::UncertaintyParams::Mode mode = remora::UncertaintyParams::Mode::per_parameter;
+        if (campaign_mode == "uniform") mode = remora::UncertaintyParams::Mode::uniform;
+        if (campaign_mode == "uniform_range")
+          mode = remora::UncertaintyParams::Mode::uniform_range;
+        campaign_options.mode = mode;
+      }
+      if (*campaign_seed_option) campaign_options.seed = campaign_seed;
+      int k = 0, n = 0;
+      char rest = 0;
+      if (std::sscanf(campaign_shard.c_str(), "%d/%d%c", &k, &n, &rest) != 2)
+        throw std::invalid_argument("--shard must be K/N, e.g. 1/4, got '" + campaign_shard + "'");
+      campaign_options.shard = k;
+      campaign_options.shards = n;
+      return run_campaign_command(campaign_options, quiet);
+    }
+    if (*merge) {
+      const remora::CampaignReport r = remora::merge_campaigns(merge_dirs, merge_out);
+      std::cout << r.table << "merged " << merge_dirs.size() << " shards, " << r.tasks
+                << " rows: " << r.runs_csv << ", " << r.summary_json << "\n";
+      return 0;
+    }
     if (*paper)
       return run_paper(scenarios_dir, paper_out, paper_seeds, quiet, !no_figures,
                        reproduce_command(argc, argv));

@@ -71,6 +71,16 @@ nlohmann::json actuators_json(const RunResult& r) {
 
 }  // namespace
 
+const char* to_string(RunOutcome outcome) {
+  switch (outcome) {
+    case RunOutcome::completed: return "completed";
+    case RunOutcome::diverged: return "diverged";
+    case RunOutcome::singular: return "singular";
+    case RunOutcome::too_stiff: return "too_stiff";
+  }
+  return "?";
+}
+
 RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   return built_in_vehicle(s.vehicle).run(s, options);
 }
@@ -114,12 +124,33 @@ std::string summary_json(const RunResult& r, const Scenario& s) {
   json draw = json::array();
   for (const ParameterDraw& d : r.draw)
     draw.push_back({{"name", d.name}, {"nominal", d.nominal}, {"factor", d.factor},
-                    {"perturbed", d.perturbed}});
-  j["parameter_draw"] = {{"enabled", s.uncertainty.enabled},
-                         {"relative", s.uncertainty.relative},
-                         {"draw", s.uncertainty.draw == UncertaintyParams::Draw::sign ? "sign" : "uniform"},
-                         {"seed", s.uncertainty.seed},
-                         {"parameters", draw}};
+                    {"perturbed", d.perturbed}, {"how", to_string(d.how)}});
+  json angles = json::array();
+  for (const AngleDraw& a : r.angles)
+    angles.push_back({{"thruster", a.thruster}, {"nominal_rad", a.nominal},
+                      {"factor", a.factor}, {"perturbed_rad", a.perturbed}});
+  j["parameter_draw"] = {
+      {"enabled", s.uncertainty.enabled},
+      {"relative", s.uncertainty.relative},
+      {"mode", to_string(s.uncertainty.mode)},
+      {"draw", s.uncertainty.mode == UncertaintyParams::Mode::uniform_range ? "uniform" : "sign"},
+      {"sign", r.uniform_sign},
+      {"seed", s.uncertainty.seed},
+      {"parameters", draw},
+      {"angles", angles}};
+  j["outcome"] = to_string(r.outcome);
+  j["damping_feedforward"] = to_string(s.damping_feedforward);
+  json margin = json::array();
+  for (int a = 0; a < 6; ++a) margin.push_back(json_number(r.margin.margin(a)));
+  j["damping_margin"] = {
+      {"min", json_number(r.margin.min)},
+      {"worst_axis", r.margin.worst_axis >= 0
+                         ? kWrenchAxisNames[static_cast<std::size_t>(r.margin.worst_axis)]
+                         : ""},
+      {"per_axis", margin},
+      {"allocation_gain", json_list(r.margin.allocation_gain)},
+      {"predicts_divergence", r.margin.predicts_divergence()}};
+  j["perturbation_delta"] = {{"max", json_number(r.delta_max)}, {"time", r.delta_max_time}};
   j["current"] = {{"enabled", s.current.enabled}, {"seed", s.current.seed},
                   {"mu_c", s.current.mu_c}, {"w_mean", s.current.w_mean},
                   {"w_std", s.current.w_std}, {"switch_on_time", s.current.switch_on_time}};

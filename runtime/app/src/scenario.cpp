@@ -62,7 +62,16 @@ void read_gains(const Reader& r, const Field& f, SlidingModeGains& g) {
 }
 
 void read_controller(const Reader& r, const Field& f, Scenario& s) {
-  r.expect_map(f, {"kind", "gains"});
+  r.expect_map(f, {"kind", "gains", "damping_feedforward"});
+  if (auto x = r.optional_child(f, "damping_feedforward")) {
+    const std::string d = r.string(*x);
+    if (d == "nominal")
+      s.damping_feedforward = DampingFeedforward::nominal;
+    else if (d == "guaranteed")
+      s.damping_feedforward = DampingFeedforward::guaranteed;
+    else
+      r.fail(*x, "must be nominal or guaranteed, got '" + d + "'");
+  }
   const Field kind = r.child(f, "kind");
   try {
     s.controller = controller_kind_from_string(r.string(kind));
@@ -103,20 +112,40 @@ void read_current(const Reader& r, const Field& f, CurrentParams& c) {
 }
 
 void read_uncertainty(const Reader& r, const Field& f, UncertaintyParams& u) {
-  r.expect_map(f, {"enabled", "relative", "draw"});
+  r.expect_map(f, {"enabled", "relative", "mode", "sign", "draw"});
   u.enabled = boolean(r, r.child(f, "enabled"));
   if (auto x = r.optional_child(f, "relative")) {
     u.relative = non_negative(r, *x);
     if (!(u.relative < 1)) r.fail(*x, "must be < 1 (a factor must stay positive)");
   }
+  const auto mode = r.optional_child(f, "mode");
+  if (mode) {
+    const std::string m = r.string(*mode);
+    if (m == "per_parameter")
+      u.mode = UncertaintyParams::Mode::per_parameter;
+    else if (m == "uniform")
+      u.mode = UncertaintyParams::Mode::uniform;
+    else if (m == "uniform_range")
+      u.mode = UncertaintyParams::Mode::uniform_range;
+    else
+      r.fail(*mode, "must be per_parameter, uniform or uniform_range, got '" + m + "'");
+  }
+  // The former field: draw: sign (= mode: per_parameter) or uniform (= mode: uniform_range).
   if (auto x = r.optional_child(f, "draw")) {
+    if (mode) r.fail(*x, "give mode or draw, not both (draw is the former name)");
     const std::string d = r.string(*x);
     if (d == "sign")
-      u.draw = UncertaintyParams::Draw::sign;
+      u.mode = UncertaintyParams::Mode::per_parameter;
     else if (d == "uniform")
-      u.draw = UncertaintyParams::Draw::uniform;
+      u.mode = UncertaintyParams::Mode::uniform_range;
     else
       r.fail(*x, "must be sign or uniform, got '" + d + "'");
+  }
+  if (auto x = r.optional_child(f, "sign")) {
+    const double s = r.number(*x);
+    if (s != 1.0 && s != -1.0) r.fail(*x, "must be 1 or -1, got " + x->node.Scalar());
+    if (u.mode != UncertaintyParams::Mode::uniform) r.fail(*x, "applies only to mode: uniform");
+    u.sign = static_cast<int>(s);
   }
 }
 
@@ -245,6 +274,10 @@ const char* to_string(ControllerKind kind) {
     case ControllerKind::pd: return "pd";
   }
   return "?";
+}
+
+const char* to_string(DampingFeedforward d) {
+  return d == DampingFeedforward::guaranteed ? "guaranteed" : "nominal";
 }
 
 const char* display_name(ControllerKind kind) {

@@ -12,9 +12,17 @@ namespace remora {
 namespace {
 
 template <class Model>
+DrawPreview draw_of(const Scenario& s) {
+  const auto perturbed =
+      perturb_parameters(params_from_vehicle_file<Model>(s.vehicle_file), s.uncertainty);
+  return DrawPreview{perturbed.draw, perturbed.angles};
+}
+
+template <class Model>
 BuiltInVehicle entry() {
-  return BuiltInVehicle{Model::name, thruster_names_of<Model>(), &run_vehicle<Model>,
-                        &evaluate_dynamics_lines<Model>, &describe_model<Model>};
+  return BuiltInVehicle{Model::name,          thruster_names_of<Model>(),
+                        &run_vehicle<Model>,  &evaluate_dynamics_lines<Model>,
+                        &draw_of<Model>,      &describe_model<Model>};
 }
 
 }  // namespace

@@ -13,11 +13,42 @@ void validate(const UncertaintyParams& params) {
     throw std::invalid_argument(fmt::format(
         "uncertainty: relative must be finite and in [0, 1), got {}", params.relative));
   }
-  if (params.draw != UncertaintyParams::Draw::sign &&
-      params.draw != UncertaintyParams::Draw::uniform) {
-    throw std::invalid_argument(fmt::format("uncertainty: draw must be sign or uniform, got {}",
-                                            static_cast<int>(params.draw)));
+  using Mode = UncertaintyParams::Mode;
+  if (params.mode != Mode::per_parameter && params.mode != Mode::uniform &&
+      params.mode != Mode::uniform_range) {
+    throw std::invalid_argument(fmt::format(
+        "uncertainty: mode must be per_parameter, uniform or uniform_range, got {}",
+        static_cast<int>(params.mode)));
   }
+  if (params.sign != 0 && params.sign != 1 && params.sign != -1) {
+    throw std::invalid_argument(
+        fmt::format("uncertainty: sign must be +1, -1 or 0 (drawn), got {}", params.sign));
+  }
+}
+
+const char* to_string(UncertaintyParams::Mode mode) noexcept {
+  switch (mode) {
+    case UncertaintyParams::Mode::per_parameter: return "per_parameter";
+    case UncertaintyParams::Mode::uniform: return "uniform";
+    case UncertaintyParams::Mode::uniform_range: return "uniform_range";
+  }
+  return "?";
+}
+
+const char* to_string(Perturbation how) noexcept {
+  switch (how) {
+    case Perturbation::scaled: return "scaled";
+    case Perturbation::azimuth: return "azimuth";
+    case Perturbation::fixed: return "fixed";
+  }
+  return "?";
+}
+
+int uniform_sign(const UncertaintyParams& params) {
+  if (!params.enabled || params.mode != UncertaintyParams::Mode::uniform) return 0;
+  if (params.sign == 1 || params.sign == -1) return params.sign;
+  std::mt19937_64 rng(params.seed);
+  return (rng() >> 63) != 0 ? 1 : -1;
 }
 
 bool is_thruster_direction_component(std::string_view name) noexcept {
@@ -35,11 +66,14 @@ std::vector<double> draw_factors(const UncertaintyParams& params, std::size_t co
   validate(params);
   std::vector<double> factors(count, 1.0);
   if (!params.enabled) return factors;
+  const int run_sign = uniform_sign(params);
   std::mt19937_64 rng(params.seed);
   for (double& factor : factors) {
     const std::uint64_t bits = rng();
     double s = 0.0;
-    if (params.draw == UncertaintyParams::Draw::sign) {
+    if (params.mode == UncertaintyParams::Mode::uniform) {
+      s = run_sign;  // spec §6, the one-sign reading
+    } else if (params.mode == UncertaintyParams::Mode::per_parameter) {
       s = (bits >> 63) != 0 ? 1.0 : -1.0;  // spec §6: s = ±1, the top bit
     } else {
       // The top 53 bits as a double in [0, 1) (exact), mapped to [-1, 1).

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "remora/control/controller.h"
+#include "remora/control/damping_margin.h"
 #include "remora/control/current.h"
 #include "remora/control/guidance.h"
 #include "remora/control/kinematics.h"
@@ -46,10 +47,21 @@ struct ThrusterFailureEvent {
   std::string message;              // the controller's, when rank < 6
 };
 
+/// How a run ended.
+enum class RunOutcome {
+  completed,  // the whole duration
+  diverged,   // a non-finite state
+  singular,   // theta at the Euler singularity
+  too_stiff,  // the yaw (or roll, pitch) rate made the plant too stiff to integrate
+};
+/// "completed", "diverged", "singular", "too_stiff".
+const char* to_string(RunOutcome outcome);
+
 struct RunResult {
   std::string scenario, controller, vehicle;
   std::uint64_t seed = 0;
   bool completed = true;  // false: the plant diverged, see failure
+  RunOutcome outcome = RunOutcome::completed;
   std::string failure;
   double end_time = 0.0;  // [s]
   IndicatorSummary indicators;
@@ -57,11 +69,19 @@ struct RunResult {
   Vector6 final_error = Vector6::Zero();  // e = q - x_d at the end
   Vector6 final_sigma = Vector6::Zero(), final_K = Vector6::Zero();
   double final_position_error = 0.0;  // |e_xyz| [m]
+  double max_position_error = 0.0;    // max over the run of |e_xyz| [m]
   double K11_peak = 0.0, K11_peak_time = 0.0;
   double sigma_settle_time = 0.0;  // after it, max_i |sigma_i| stays below 10 mu [s]
   bool route_finished = false;
   double distance_to_last_waypoint = 0.0;  // [m], route scenarios
   std::vector<ParameterDraw> draw;
+  std::vector<AngleDraw> angles;  // the thruster azimuths the draw perturbed
+  int uniform_sign = 0;           // s of the uniform reading (0: another mode)
+  /// The damping margin of the draw under this controller (damping_margin.h), before the run.
+  DampingMargin margin;
+  /// The perturbation the sliding variable sees, Δ = σ̇ − u_a (eq. 45, σ̇ by a forward
+  /// difference over the step): max over the run of max_i |Δ_i| and when [m/s², rad/s²].
+  double delta_max = 0.0, delta_max_time = 0.0;
   std::vector<std::string> thruster_names;
   std::string csv_path, json_path;
   // thrusters as they are.
@@ -247,12 +267,20 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
 
   const auto perturbed = perturb_parameters(nominal, s.uncertainty);  // spec §6
   result.draw = perturbed.draw;
+  result.angles = perturbed.angles;
+  result.uniform_sign = perturbed.sign;
+  // What eq. (43) cancels: the nominal damping, or the part the plant is guaranteed to have.
+  const typename Model::Params controller_params =
+      s.damping_feedforward == DampingFeedforward::guaranteed
+          ? with_damping_scaled(nominal, guaranteed_damping_fraction(s.uncertainty.relative))
+          : nominal;
+  result.margin = damping_margin<Model>(controller_params, perturbed.params);
   PlantSettings settings;
   settings.step = s.step;
   settings.pitch_margin = s.pitch_margin;
   settings.substeps = s.plant_substeps;
   Plant<Model> plant(perturbed.params, settings, PlantState{s.q0, s.qdot0});
-  SlidingModeController<Model> controller(nominal, s.gains(), s.q0);
+  SlidingModeController<Model> controller(controller_params, s.gains(), s.q0);
   const auto limits = resolve_thruster_limits<kThrusters>(s, vehicle_limits, thruster_names);
   ThrusterBank<kThrusters> thrusters(limits);
   result.thruster_limits.assign(limits.begin(), limits.end());
@@ -279,7 +307,8 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   const double settle_threshold = 10.0 * s.gains().mu;
   TimeSeriesSample<typename Model::ThrustVector> sample;
   std::vector<double> row(time_series_columns(thruster_names).size());  // allocated once
-  long k = 0;
+  Vector6 previous_sigma = Vector6::Zero(), previous_u_a = Vector6::Zero();
+  long k = 0, last_sampled = -1;
   try {
     for (; k < steps; ++k) {
       const double t = static_cast<double>(k) * h;
@@ -309,6 +338,16 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
         cross_track = guidance->cross_track_error(x.q.template head<3>());
       }
       const ControllerOutput<Model>& u = controller.update(x.q, x.qdot, V_d, h);
+      if (k > 0) {  // eq. (45): Δ = σ̇ − u_a over the previous step
+        const double delta =
+            ((u.sigma - previous_sigma) / h - previous_u_a).cwiseAbs().maxCoeff();
+        if (!(delta <= result.delta_max)) {
+          result.delta_max = delta;
+          result.delta_max_time = t - h;
+        }
+      }
+      previous_sigma = u.sigma;
+      previous_u_a = u.u_a;
       const typename Model::ThrustVector& tau_applied = thrusters.update(u.tau, h);
       if (s.thrusters.anti_windup) controller.set_actuators_saturated(thrusters.saturated());
       if (thrusters.saturated()) result.saturated_time += h;
@@ -332,7 +371,7 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
         result.K11_peak_time = t;
       }
       if (u.sigma.cwiseAbs().maxCoeff() > settle_threshold) result.sigma_settle_time = t + h;
-      if (csv && k % sample_every == 0) {
+      if (csv) {  // every step's values, written every sample_every steps and at a stop
         sample.t = t;
         sample.q = x.q;
         sample.qdot = x.qdot;
@@ -348,9 +387,14 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
         sample.tau_applied = tau_applied;
         sample.allocation_rank = controller.allocation_status().rank;
         sample.allocation_error = allocation_error;
-        csv->row(row.data(), time_series_row(sample, row.data()));
+        if (k % sample_every == 0) {
+          csv->row(row.data(), time_series_row(sample, row.data()));
+          last_sampled = k;
+        }
       }
       result.final_error = u.e;
+      result.max_position_error =
+          std::max(result.max_position_error, u.e.template head<3>().norm());
       result.final_sigma = u.sigma;
       result.final_K = u.K;
       static_cast<void>(plant.step(tau_applied, v_c));
@@ -358,8 +402,15 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
         options.progress(static_cast<double>(k) / static_cast<double>(steps));
     }
   } catch (const PlantDiverged& e) {
+    // The CSV ends at the step the plant failed on (its state at the start of that step).
+    if (csv && last_sampled != k) csv->row(row.data(), time_series_row(sample, row.data()));
     result.completed = false;
     result.failure = e.what();
+    switch (e.kind()) {
+      case PlantDiverged::Kind::non_finite: result.outcome = RunOutcome::diverged; break;
+      case PlantDiverged::Kind::singular: result.outcome = RunOutcome::singular; break;
+      case PlantDiverged::Kind::too_stiff: result.outcome = RunOutcome::too_stiff; break;
+    }
   }
   result.end_time = static_cast<double>(k) * h;
   result.final_allocation = controller.allocation_status();

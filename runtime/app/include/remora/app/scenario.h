@@ -40,6 +40,13 @@ const char* display_name(ControllerKind kind);
 /// Throws std::invalid_argument for anything but "asmc", "smc", "pd".
 ControllerKind controller_kind_from_string(const std::string& name);
 
+/// What eq. (43) feeds forward of the damping: the nominal model's (the paper's law), or only
+/// the fraction the plant is guaranteed to dissipate under the scenario's declared uncertainty
+/// (damping_margin.h: guaranteed_damping_fraction), so that the mismatch always dissipates.
+enum class DampingFeedforward { nominal, guaranteed };
+/// "nominal", "guaranteed".
+const char* to_string(DampingFeedforward d);
+
 struct Route {
   LosGuidanceParams los;
   std::vector<Waypoint> waypoints;  // at least 2
@@ -98,6 +105,7 @@ struct Scenario {
   SlidingModeGains gains_asmc = SlidingModeGains::asmc();
   SlidingModeGains gains_smc = SlidingModeGains::smc();
   SlidingModeGains gains_pd = SlidingModeGains::pd();
+  DampingFeedforward damping_feedforward = DampingFeedforward::nominal;  // controller.*
   CurrentParams current;
   UncertaintyParams uncertainty;
   std::uint64_t seed = 1;  // current and uncertainty streams are derived from it

@@ -14,6 +14,12 @@
 
 namespace remora {
 
+/// A parameter draw, without the Params it perturbed.
+struct DrawPreview {
+  std::vector<ParameterDraw> parameters;
+  std::vector<AngleDraw> angles;
+};
+
 /// What the application can do with one built-in generated model, type-erased.
 struct BuiltInVehicle {
   std::string_view name;                    // the model's name (its vehicle file's `name:`)
@@ -24,6 +30,9 @@ struct BuiltInVehicle {
   /// `vehicle_file` (same structure) when it is not empty. Returns the number of bad lines.
   int (*evaluate_dynamics)(const std::string& vehicle_file, std::istream& in, std::ostream& out,
                            std::ostream& err);
+  /// The draw `scenario`'s uncertainty gives this vehicle's (scenario vehicle_file or built-in)
+  /// parameters, without a simulation.
+  DrawPreview (*draw)(const Scenario& scenario);
   /// `remora model`: op counts and one evaluation (dynamics_command.h).
   void (*describe)(const std::string& vehicle_file, std::ostream& out);
 };

@@ -78,15 +78,24 @@ inline std::string format_vector(const Vector6& v) {
 /// "plant diverged at t = 3.217 s: <cause>; q = [...], qdot = [...]".
 class PlantDiverged : public std::runtime_error {
  public:
-  PlantDiverged(double time, const PlantState& state, std::string cause)
+  /// What stopped the plant.
+  enum class Kind {
+    non_finite,  // the state or its derivative became NaN or infinite
+    singular,    // theta reached the Euler singularity (within pitch_margin of ±pi/2)
+    too_stiff,   // the damping rate needed more than max_substeps RK4 substeps
+  };
+  PlantDiverged(double time, const PlantState& state, std::string cause,
+                Kind kind = Kind::non_finite)
       : std::runtime_error(fmt::format("plant diverged at t = {:.6g} s: {}; q = {}, qdot = {}",
                                        time, cause, detail::format_vector(state.q),
                                        detail::format_vector(state.qdot))),
         time_(time),
         state_(state),
-        cause_(std::move(cause)) {}
+        cause_(std::move(cause)),
+        kind_(kind) {}
 
   double time() const noexcept { return time_; }
+  Kind kind() const noexcept { return kind_; }
   const PlantState& state() const noexcept { return state_; }
   const std::string& cause() const noexcept { return cause_; }
 
@@ -94,6 +103,7 @@ class PlantDiverged : public std::runtime_error {
   double time_;
   PlantState state_;
   std::string cause_;
+  Kind kind_;
 };
 
 /// A vehicle integrated with classical RK4 (spec §6) on (q, qdot), qddot from
@@ -155,7 +165,8 @@ class Plant {
                           fmt::format("the state is too stiff to integrate ({} = {:.4g} rad/s, "
                                       "damping rate {:.4g} 1/s would need more than {} RK4 "
                                       "substeps per step)",
-                                      kRate[axis], nu(3 + axis), lambda, settings_.max_substeps));
+                                      kRate[axis], nu(3 + axis), lambda, settings_.max_substeps),
+                          PlantDiverged::Kind::too_stiff);
     }
     substeps_ = std::max(settings_.substeps, static_cast<int>(wanted));
     const double h = settings_.step / substeps_;
@@ -173,7 +184,8 @@ class Plant {
       throw PlantDiverged(time(), state_,
                           fmt::format("theta = {:.6g} rad is within {:.6g} rad of the Euler "
                                       "singularity",
-                                      theta, settings_.pitch_margin));
+                                      theta, settings_.pitch_margin),
+                          PlantDiverged::Kind::singular);
     }
     return state_;
   }

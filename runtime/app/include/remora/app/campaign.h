@@ -1,0 +1,70 @@
+// `remora campaign`: a Monte-Carlo campaign over parameter draws and currents, on all cores,
+// resumable, in deterministic shards that `remora campaign-merge` combines.
+//
+// Run i (0-based) of a campaign of seed S has the run seed derived_seed(derived_seed(S, 3), i),
+// from which Scenario::set_seed derives its current's and its draw's seeds: it depends on S and
+// i only, and every controller meets the same draw and current (paired). In the `uniform` mode
+// each run is simulated with s = +1 and with s = -1. Shard K/N (1 <= K <= N) runs the indices i
+// with i mod N = K - 1.
+//
+// Files in the output folder DIR:
+//   campaign.json  what the campaign is (scenario and its SHA-256, seed, runs, mode,
+//                  controllers, version, shard): --resume and campaign-merge check it;
+//   runs.csv       one row per run x sign x controller (campaign_columns). Rows are appended as
+//                  runs finish, each with one write, so a killed campaign leaves whole rows; at
+//                  the end the file is rewritten sorted by (run, sign, controller), so the same
+//                  campaign gives the same bytes whatever --jobs;
+//   summary.json   per controller and mode: completion with its Wilson interval, the
+//                  distribution of each indicator over completed runs, paired differences with
+//                  bootstrap intervals, and how well the damping margin's sign predicts
+//                  divergence. It is computed from runs.csv alone.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "remora/app/scenario.h"
+
+namespace remora {
+
+struct CampaignOptions {
+  std::string scenario_file;
+  long runs = 100;
+  std::vector<ControllerKind> controllers{kControllerKinds.begin(), kControllerKinds.end()};
+  std::optional<UncertaintyParams::Mode> mode;  // default: the scenario's
+  std::optional<std::uint64_t> seed;            // default: the scenario's
+  int jobs = 0;                                 // worker threads; 0: every core
+  int shard = 1, shards = 1;                    // run only shard K of N
+  bool resume = false;  // keep the whole rows of DIR/runs.csv and run only what is missing
+  std::string out_dir = "out/campaign";
+  /// Called after each finished task with (done, total) from a worker thread; may be empty.
+  std::function<void(long, long)> progress;
+};
+
+struct CampaignReport {
+  std::string runs_csv, summary_json;  // paths
+  std::string table;                   // the printed summary
+  long tasks = 0, ran = 0, kept = 0;   // in this shard; run now; kept from a resumed file
+};
+
+/// The run seed of run i of a campaign of seed S (see the top of this file).
+std::uint64_t campaign_run_seed(std::uint64_t campaign_seed, long run);
+
+/// Runs (or resumes) a campaign. Throws ScenarioFileError / std::invalid_argument for bad input
+/// (with the file and the field); a run that diverges is a row, never an exception.
+CampaignReport run_campaign(const CampaignOptions& options);
+
+/// Combines the folders of the N shards of one campaign into `out_dir`: the same runs.csv,
+/// summary.json and campaign.json as the unsharded campaign. Throws std::invalid_argument
+/// naming the folder when they are of different campaigns, a shard is missing or repeated, or
+/// a row is missing or duplicated.
+CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::string& out_dir);
+
+/// The summary of a campaign's runs.csv text (what summary.json holds), and its printed table.
+std::string campaign_summary_json(const std::string& runs_csv_text, std::uint64_t seed);
+std::string campaign_summary_table(const std::string& summary_json);
+
+}  // namespace remora

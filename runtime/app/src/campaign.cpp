@@ -1,0 +1,618 @@
+#include "remora/app/campaign.h"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <tuple>
+
+#include "remora/app/json.h"
+#include "remora/app/runner.h"
+#include "remora/app/statistics.h"
+#include "remora/app/time_series.h"
+#include "remora/app/vehicle_registry.h"
+
+#ifndef REMORA_VERSION
+#define REMORA_VERSION "unknown"
+#endif
+
+namespace remora {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// The indicators of spec §7 as the run's JSON names them, then the errors and the perturbation.
+struct IndicatorColumn {
+  const char* name;
+  double (*get)(const RunResult&);
+};
+const std::array<IndicatorColumn, 14> kIndicatorColumns = {{
+    {"int_tau_norm_dt", [](const RunResult& r) { return r.indicators.tau_norm_integral; }},
+    {"int_tau_norm_squared_dt",
+     [](const RunResult& r) { return r.indicators.tau_norm_squared_integral; }},
+    {"int_sigma_norm_dt", [](const RunResult& r) { return r.indicators.sigma_norm_integral; }},
+    {"rms_sigma_norm", [](const RunResult& r) { return r.indicators.sigma_norm_rms; }},
+    {"kurtosis_tau_norm_plain",
+     [](const RunResult& r) { return r.indicators.tau_norm_kurtosis_pearson; }},
+    {"kurtosis_tau_norm_excess",
+     [](const RunResult& r) { return r.indicators.tau_norm_kurtosis_excess; }},
+    {"tau_total_variation_per_second",
+     [](const RunResult& r) { return r.indicators.tau_total_variation_rate; }},
+    {"max_cross_track_error",
+     [](const RunResult& r) { return r.indicators.max_cross_track_error; }},
+    {"final_position_error", [](const RunResult& r) { return r.final_position_error; }},
+    {"max_position_error", [](const RunResult& r) { return r.max_position_error; }},
+    {"delta_max", [](const RunResult& r) { return r.delta_max; }},
+    {"K11_peak", [](const RunResult& r) { return r.K11_peak; }},
+    {"K11_peak_time", [](const RunResult& r) { return r.K11_peak_time; }},
+    {"delta_max_time", [](const RunResult& r) { return r.delta_max_time; }},
+}};
+
+// The indicators summarised per controller and mode, and those compared pairwise.
+constexpr std::array<const char*, 11> kSummarised = {
+    "int_sigma_norm_dt",       "int_tau_norm_dt",        "kurtosis_tau_norm_plain",
+    "int_tau_norm_squared_dt", "rms_sigma_norm",         "tau_total_variation_per_second",
+    "max_cross_track_error",   "final_position_error",   "max_position_error",
+    "delta_max",               "K11_peak"};
+constexpr std::array<const char*, 3> kPaired = {"int_sigma_norm_dt", "int_tau_norm_dt",
+                                                "kurtosis_tau_norm_plain"};
+
+// One simulation of the campaign.
+struct Task {
+  long run = 0;
+  int sign = 0;  // uniform mode: +1 or -1; else 0
+  ControllerKind controller = ControllerKind::asmc;
+};
+
+// Sort key of a row: run, then s = +1 before -1, then the paper's controller order.
+std::tuple<long, int, int> key_of(const Task& t) {
+  return {t.run, -t.sign, static_cast<int>(t.controller)};
+}
+
+std::string format_number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return fmt::format("{}", v);  // shortest representation that reads back exactly
+}
+
+// RFC 4180: quote a field that holds a comma, a quote or a line break.
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += (c == '\n' || c == '\r') ? ' ' : c;
+  }
+  return out + "\"";
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        field += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.push_back(field);
+      field.clear();
+    } else {
+      field += c;
+    }
+  }
+  fields.push_back(field);
+  return fields;
+}
+
+double parse_number(const std::string& text) {
+  if (text == "nan") return std::nan("");
+  if (text == "inf") return HUGE_VAL;
+  if (text == "-inf") return -HUGE_VAL;
+  std::size_t used = 0;
+  const double v = std::stod(text, &used);
+  if (used != text.size()) throw std::invalid_argument("not a number: '" + text + "'");
+  return v;
+}
+
+std::uint64_t fnv1a(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ULL;
+  return h;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot be read");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+struct Campaign {
+  Scenario scenario;
+  std::uint64_t seed = 0;
+  UncertaintyParams::Mode mode = UncertaintyParams::Mode::per_parameter;
+  std::vector<ControllerKind> controllers;
+  std::vector<std::string> columns;
+  json identity;  // campaign.json without the shard
+};
+
+std::vector<std::string> campaign_columns(const DrawPreview& draw) {
+  std::vector<std::string> c = {"run",     "controller", "mode",     "sign",
+                                "run_seed", "current_seed", "draw_seed", "outcome",
+                                "end_time", "cause",      "margin_min", "margin_axis"};
+  for (const char* axis : kWrenchAxisNames) c.push_back(std::string("margin_") + axis);
+  c.push_back("predicted_divergence");
+  for (const IndicatorColumn& ind : kIndicatorColumns) c.emplace_back(ind.name);
+  for (int i = 1; i <= 6; ++i) c.push_back("K_peak_" + std::to_string(i));
+  for (const ParameterDraw& p : draw.parameters) c.push_back("factor_" + p.name);
+  for (const AngleDraw& a : draw.angles) c.push_back("angle_factor_" + a.thruster);
+  return c;
+}
+
+std::string header_line(const std::vector<std::string>& columns) {
+  std::string line;
+  for (std::size_t i = 0; i < columns.size(); ++i) line += (i ? "," : "") + columns[i];
+  return line + "\n";
+}
+
+std::string row_line(const Task& t, const Scenario& s, const RunResult& r) {
+  std::vector<std::string> f = {std::to_string(t.run),
+                                to_string(t.controller),
+                                to_string(s.uncertainty.mode),
+                                std::to_string(t.sign),
+                                std::to_string(s.seed),
+                                std::to_string(s.current.seed),
+                                std::to_string(s.uncertainty.seed),
+                                to_string(r.outcome),
+                                format_number(r.end_time),
+                                csv_field(r.failure),
+                                format_number(r.margin.min),
+                                r.margin.worst_axis >= 0
+                                    ? kWrenchAxisNames[static_cast<std::size_t>(
+                                          r.margin.worst_axis)]
+                                    : ""};
+  for (int a = 0; a < 6; ++a) f.push_back(format_number(r.margin.margin(a)));
+  f.push_back(r.margin.predicts_divergence() ? "1" : "0");
+  for (const IndicatorColumn& ind : kIndicatorColumns) f.push_back(format_number(ind.get(r)));
+  for (int i = 0; i < 6; ++i) f.push_back(format_number(r.K_peak(i)));
+  for (const ParameterDraw& p : r.draw) f.push_back(format_number(p.factor));
+  for (const AngleDraw& a : r.angles) f.push_back(format_number(a.factor));
+  std::string line;
+  for (std::size_t i = 0; i < f.size(); ++i) line += (i ? "," : "") + f[i];
+  return line + "\n";
+}
+
+Campaign prepare(const CampaignOptions& o) {
+  if (o.runs < 1 || o.runs > 100000000)
+    throw std::invalid_argument("campaign: --runs must be in [1, 1e8], got " +
+                                std::to_string(o.runs));
+  if (o.shards < 1 || o.shard < 1 || o.shard > o.shards)
+    throw std::invalid_argument(fmt::format("campaign: --shard K/N needs 1 <= K <= N, got {}/{}",
+                                            o.shard, o.shards));
+  if (o.controllers.empty()) throw std::invalid_argument("campaign: no controller");
+  Campaign c;
+  const std::string text = read_text(o.scenario_file);
+  c.scenario = read_scenario_file(o.scenario_file);
+  if (o.mode) c.scenario.uncertainty.mode = *o.mode;
+  c.mode = c.scenario.uncertainty.mode;
+  c.seed = o.seed.value_or(c.scenario.seed);
+  for (ControllerKind k : kControllerKinds)  // the paper's order, each once
+    if (std::find(o.controllers.begin(), o.controllers.end(), k) != o.controllers.end())
+      c.controllers.push_back(k);
+  const BuiltInVehicle& vehicle = built_in_vehicle(c.scenario.vehicle);
+  c.columns = campaign_columns(vehicle.draw(c.scenario));
+  json controllers = json::array();
+  for (ControllerKind k : c.controllers) controllers.push_back(to_string(k));
+  c.identity = {{"schema", "remora-campaign/1"},
+                {"scenario", c.scenario.name},
+                {"scenario_file", fs::path(o.scenario_file).filename().string()},
+                {"scenario_fnv1a64", fmt::format("{:016x}", fnv1a(text))},
+                {"seed", c.seed},
+                {"runs", o.runs},
+                {"mode", to_string(c.mode)},
+                {"controllers", controllers},
+                {"remora", REMORA_VERSION}};
+  return c;
+}
+
+std::vector<Task> tasks_of(const Campaign& c, long runs, int shard, int shards) {
+  std::vector<Task> tasks;
+  for (long i = shard - 1; i < runs; i += shards) {
+    const std::vector<int> signs =
+        c.mode == UncertaintyParams::Mode::uniform ? std::vector<int>{1, -1} : std::vector<int>{0};
+    for (int sign : signs)
+      for (ControllerKind k : c.controllers) tasks.push_back({i, sign, k});
+  }
+  return tasks;
+}
+
+Scenario scenario_of(const Campaign& c, const Task& t) {
+  Scenario s = c.scenario;
+  s.controller = t.controller;
+  s.set_seed(campaign_run_seed(c.seed, t.run));
+  s.uncertainty.mode = c.mode;
+  if (t.sign != 0) s.uncertainty.sign = t.sign;
+  return s;
+}
+
+// Parses a row's task key; throws std::invalid_argument when it is not a whole row.
+Task task_of_row(const std::vector<std::string>& fields, std::size_t columns) {
+  if (fields.size() != columns)
+    throw std::invalid_argument(fmt::format("{} fields, expected {}", fields.size(), columns));
+  Task t;
+  t.run = std::stol(fields[0]);
+  t.controller = controller_kind_from_string(fields[1]);
+  t.sign = std::stoi(fields[3]);
+  return t;
+}
+
+// The whole rows of a runs.csv text (header checked), by task key.
+std::map<std::tuple<long, int, int>, std::string> rows_of(const std::string& text,
+                                                          const std::vector<std::string>& columns,
+                                                          const std::string& where) {
+  std::map<std::tuple<long, int, int>, std::string> rows;
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line) || line + "\n" != header_line(columns))
+    throw std::invalid_argument(where + ": the header is not this campaign's");
+  while (std::getline(in, line)) {
+    if (in.eof() && text.back() != '\n') break;  // a row cut short by a kill: run it again
+    try {
+      const Task t = task_of_row(split_csv_line(line), columns.size());
+      if (!rows.emplace(key_of(t), line + "\n").second)
+        throw std::invalid_argument("duplicate row for run " + std::to_string(t.run));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(where + ": a bad row: " + e.what());
+    } catch (const std::out_of_range& e) {
+      throw std::invalid_argument(where + ": a bad row: " + e.what());
+    }
+  }
+  return rows;
+}
+
+std::string sorted_csv(const std::vector<std::string>& columns,
+                       const std::map<std::tuple<long, int, int>, std::string>& rows) {
+  std::string text = header_line(columns);
+  for (const auto& [key, line] : rows) text += line;
+  return text;
+}
+
+void write_outputs(const std::string& out_dir, const std::string& csv, const json& identity,
+                   std::uint64_t seed, CampaignReport& report) {
+  report.runs_csv = out_dir + "/runs.csv";
+  report.summary_json = out_dir + "/summary.json";
+  write_file_atomically(report.runs_csv, csv);
+  const std::string summary = campaign_summary_json(csv, seed);
+  write_file_atomically(report.summary_json, summary);
+  write_file_atomically(out_dir + "/campaign.json", identity.dump(2) + "\n");
+  report.table = campaign_summary_table(summary);
+}
+
+}  // namespace
+
+std::uint64_t campaign_run_seed(std::uint64_t campaign_seed, long run) {
+  return derived_seed(derived_seed(campaign_seed, 3), static_cast<std::uint64_t>(run));
+}
+
+CampaignReport run_campaign(const CampaignOptions& o) {
+  const Campaign c = prepare(o);
+  json identity = c.identity;
+  identity["shard"] = fmt::format("{}/{}", o.shard, o.shards);
+  fs::create_directories(o.out_dir);
+  const std::string csv_path = o.out_dir + "/runs.csv";
+  const std::string identity_path = o.out_dir + "/campaign.json";
+
+  std::map<std::tuple<long, int, int>, std::string> done;
+  if (o.resume && fs::exists(csv_path)) {
+    if (!fs::exists(identity_path))
+      throw std::invalid_argument(o.out_dir + ": has runs.csv but no campaign.json to resume");
+    const json previous = json::parse(read_text(identity_path));
+    if (previous != identity)
+      throw std::invalid_argument(identity_path + ": another campaign (" + previous.dump() +
+                                  "); resume needs the same scenario, seed, runs, mode, "
+                                  "controllers, version and shard");
+    done = rows_of(read_text(csv_path), c.columns, csv_path);
+  }
+  write_file_atomically(identity_path, identity.dump(2) + "\n");
+  // The journal: the kept rows, then every finished run appended with one write(2).
+  write_file_atomically(csv_path, sorted_csv(c.columns, done));
+  const int fd = ::open(csv_path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(csv_path + ": cannot be opened for appending");
+
+  std::vector<Task> todo;
+  const std::vector<Task> all = tasks_of(c, o.runs, o.shard, o.shards);
+  for (const Task& t : all)
+    if (!done.count(key_of(t))) todo.push_back(t);
+
+  CampaignReport report;
+  report.tasks = static_cast<long>(all.size());
+  report.kept = static_cast<long>(done.size());
+  std::mutex mutex;
+  std::atomic<std::size_t> next{0};
+  std::atomic<long> finished{0};
+  std::string error;
+  const auto worker = [&]() {
+    for (std::size_t i = next++; i < todo.size(); i = next++) {
+      const Task& t = todo[i];
+      const Scenario s = scenario_of(c, t);
+      std::string line;
+      try {
+        line = row_line(t, s, run_scenario(s, RunOptions{}));
+      } catch (const std::exception& e) {  // a failed run never stops the campaign
+        RunResult failed;
+        failed.completed = false;
+        failed.outcome = RunOutcome::diverged;
+        failed.failure = std::string("run failed: ") + e.what();
+        line = row_line(t, s, failed);
+      }
+      {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (::write(fd, line.data(), line.size()) != static_cast<ssize_t>(line.size()) &&
+            error.empty())
+          error = csv_path + ": a row could not be written";
+        done.emplace(key_of(t), line);
+      }
+      const long n = ++finished;
+      if (o.progress) o.progress(n + report.kept, report.tasks);
+    }
+  };
+  unsigned jobs = o.jobs > 0 ? static_cast<unsigned>(o.jobs) : std::thread::hardware_concurrency();
+  jobs = std::max(1u, std::min<unsigned>(jobs, static_cast<unsigned>(std::max<std::size_t>(1, todo.size()))));
+  std::vector<std::thread> threads;
+  for (unsigned j = 1; j < jobs; ++j) threads.emplace_back(worker);
+  worker();
+  for (std::thread& th : threads) th.join();
+  ::close(fd);
+  if (!error.empty()) throw std::runtime_error(error);
+  report.ran = finished;
+  write_outputs(o.out_dir, sorted_csv(c.columns, done), identity, c.seed, report);
+  return report;
+}
+
+CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  if (dirs.empty()) throw std::invalid_argument("campaign-merge: no folder given");
+  json identity;
+  int shards = 0;
+  std::set<int> seen;
+  std::string header;
+  std::vector<std::string> columns;
+  std::map<std::tuple<long, int, int>, std::string> rows;
+  for (const std::string& dir : dirs) {
+    const std::string id_path = dir + "/campaign.json";
+    if (!fs::exists(id_path))
+      throw std::invalid_argument(dir + ": no campaign.json (not a campaign folder)");
+    json id = json::parse(read_text(id_path));
+    const std::string shard_text = id.value("shard", "");
+    int k = 0, n = 0;
+    if (std::sscanf(shard_text.c_str(), "%d/%d", &k, &n) != 2 || k < 1 || k > n)
+      throw std::invalid_argument(id_path + ": field 'shard' is not K/N: '" + shard_text + "'");
+    id.erase("shard");
+    if (identity.is_null()) {
+      identity = id;
+      shards = n;
+    } else if (id != identity || n != shards) {
+      throw std::invalid_argument(
+          dir + ": another campaign than " + dirs.front() + " (campaign.json differs: " +
+          id.dump() + " against " + identity.dump() + " with " + std::to_string(shards) +
+          " shards); merge only the shards of one campaign");
+    }
+    if (!seen.insert(k).second)
+      throw std::invalid_argument(dir + ": shard " + shard_text + " is given twice");
+    const std::string text = read_text(dir + "/runs.csv");
+    const std::string first = text.substr(0, text.find('\n'));
+    if (header.empty()) {
+      header = first;
+      columns = split_csv_line(first);
+    }
+    for (auto& [key, line] : rows_of(text, columns, dir + "/runs.csv"))
+      if (!rows.emplace(key, line).second)
+        throw std::invalid_argument(dir + ": run " + std::to_string(std::get<0>(key)) +
+                                    " is also in another shard");
+  }
+  for (int k = 1; k <= shards; ++k)
+    if (!seen.count(k))
+      throw std::invalid_argument(fmt::format("campaign-merge: shard {}/{} is missing", k, shards));
+  // Every task of the campaign, once.
+  const long runs = identity.at("runs").get<long>();
+  const bool uniform = identity.at("mode").get<std::string>() == "uniform";
+  const std::size_t expected = static_cast<std::size_t>(runs) * (uniform ? 2 : 1) *
+                               identity.at("controllers").size();
+  if (rows.size() != expected)
+    throw std::invalid_argument(fmt::format(
+        "campaign-merge: {} rows, the campaign has {}: a shard is incomplete (resume it)",
+        rows.size(), expected));
+  fs::create_directories(out_dir);
+  identity["shard"] = "1/1";
+  CampaignReport report;
+  report.tasks = static_cast<long>(rows.size());
+  report.kept = report.tasks;
+  write_outputs(out_dir, sorted_csv(columns, rows), identity, identity.at("seed").get<std::uint64_t>(),
+                report);
+  return report;
+}
+
+std::string campaign_summary_json(const std::string& text, std::uint64_t seed) {
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> columns = split_csv_line(line);
+  std::map<std::string, std::size_t> at;
+  for (std::size_t i = 0; i < columns.size(); ++i) at[columns[i]] = i;
+  struct Row {
+    long run;
+    int sign;
+    std::string controller, mode;
+    bool completed;
+    bool predicted;
+    std::map<std::string, double> values;
+  };
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    const auto f = split_csv_line(line);
+    Row r;
+    r.run = std::stol(f[at.at("run")]);
+    r.sign = std::stoi(f[at.at("sign")]);
+    r.controller = f[at.at("controller")];
+    r.mode = f[at.at("mode")];
+    r.completed = f[at.at("outcome")] == "completed";
+    r.predicted = f[at.at("predicted_divergence")] == "1";
+    for (const char* name : kSummarised) r.values[name] = parse_number(f[at.at(name)]);
+    r.values["margin_min"] = parse_number(f[at.at("margin_min")]);
+    rows.push_back(std::move(r));
+  }
+  // Groups: controller x mode label (uniform splits by sign).
+  const auto label = [](const Row& r) {
+    return r.mode == "uniform" ? (r.sign > 0 ? std::string("uniform+") : std::string("uniform-"))
+                               : r.mode;
+  };
+  std::vector<std::string> labels, controllers;
+  for (const Row& r : rows) {
+    if (std::find(labels.begin(), labels.end(), label(r)) == labels.end())
+      labels.push_back(label(r));
+    if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end())
+      controllers.push_back(r.controller);
+  }
+  json groups = json::array();
+  for (const std::string& m : labels)
+    for (const std::string& ctl : controllers) {
+      long n = 0, completed = 0;
+      long table[2][2] = {{0, 0}, {0, 0}};  // [predicted][diverged]
+      std::map<std::string, std::vector<double>> values;
+      for (const Row& r : rows) {
+        if (label(r) != m || r.controller != ctl) continue;
+        ++n;
+        completed += r.completed;
+        ++table[r.predicted ? 1 : 0][r.completed ? 0 : 1];
+        if (!r.completed) continue;
+        for (const auto& [name, v] : r.values) values[name].push_back(v);
+      }
+      const auto [low, high] = wilson_interval(completed, n);
+      json indicators = json::object();
+      for (const char* name : kSummarised) {
+        const Distribution d = describe(values[name]);
+        indicators[name] = {{"n", d.n},
+                            {"mean", json_number(d.mean)},
+                            {"std", json_number(d.std)},
+                            {"median", json_number(d.median)},
+                            {"p5", json_number(d.p5)},
+                            {"p95", json_number(d.p95)},
+                            {"worst", json_number(d.worst)}};
+      }
+      groups.push_back(
+          {{"controller", ctl},
+           {"mode", m},
+           {"runs", n},
+           {"completed", completed},
+           {"completion_rate", n > 0 ? static_cast<double>(completed) / static_cast<double>(n) : 0.0},
+           {"completion_rate_wilson95", {low, high}},
+           {"margin_prediction",
+            {{"predicted_diverge_and_diverged", table[1][1]},
+             {"predicted_diverge_but_completed", table[1][0]},
+             {"predicted_stable_but_diverged", table[0][1]},
+             {"predicted_stable_and_completed", table[0][0]},
+             {"accuracy", n > 0 ? static_cast<double>(table[1][1] + table[0][0]) /
+                                      static_cast<double>(n)
+                                : 0.0}}},
+           {"indicators", indicators}});
+    }
+  // Paired differences ASMC - SMC and ASMC - PD on the runs every controller completed.
+  json paired = json::array();
+  for (const std::string& m : labels)
+    for (const char* other : {"smc", "pd"}) {
+      if (std::find(controllers.begin(), controllers.end(), "asmc") == controllers.end() ||
+          std::find(controllers.begin(), controllers.end(), other) == controllers.end())
+        continue;
+      std::map<std::pair<long, int>, std::map<std::string, const Row*>> by_run;
+      for (const Row& r : rows)
+        if (label(r) == m) by_run[{r.run, r.sign}][r.controller] = &r;
+      json differences = json::object();
+      long pairs = 0;
+      for (const char* name : kPaired) {
+        std::vector<double> d;
+        for (const auto& [run, by_controller] : by_run) {
+          bool all = by_controller.size() == controllers.size();
+          for (const auto& [ctl, r] : by_controller) all = all && r->completed;
+          if (!all) continue;
+          d.push_back(by_controller.at("asmc")->values.at(name) -
+                      by_controller.at(other)->values.at(name));
+        }
+        pairs = static_cast<long>(d.size());
+        const Distribution dist = describe(d);
+        const auto [lo, hi] = bootstrap_mean_interval(d, derived_seed(seed, 4));
+        differences[name] = {{"mean", json_number(dist.mean)},
+                             {"median", json_number(dist.median)},
+                             {"bootstrap95", {json_number(lo), json_number(hi)}}};
+      }
+      paired.push_back({{"mode", m},
+                        {"difference", std::string("asmc-") + other},
+                        {"pairs", pairs},
+                        {"indicators", differences}});
+    }
+  json summary = {{"rows", rows.size()},
+                  {"groups", groups},
+                  {"paired", paired},
+                  {"statistics",
+                   "completion: Wilson 95 % interval; quantiles: linear interpolation (NumPy's "
+                   "default); std: sample (n - 1); paired: ASMC minus the other on the runs all "
+                   "controllers completed, percentile bootstrap of the mean (2000 resamples)"}};
+  return summary.dump(2) + "\n";
+}
+
+std::string campaign_summary_table(const std::string& summary_text) {
+  const json s = json::parse(summary_text);
+  std::string out = fmt::format("{:<14} {:<6} {:>6} {:>20} {:>12} {:>12} {:>12} {:>10}\n", "mode",
+                                "ctrl", "runs", "completed [95% CI]", "med ∫|σ|dt",
+                                "med ∫|τ|dt", "med kurt", "margin ok");
+  for (const json& g : s.at("groups")) {
+    const auto& ci = g.at("completion_rate_wilson95");
+    const auto median = [&](const char* name) {
+      const json& v = g.at("indicators").at(name).at("median");
+      return v.is_null() ? std::string("–") : fmt::format("{:.4g}", v.get<double>());
+    };
+    out += fmt::format("{:<14} {:<6} {:>6} {:>6.1f}% [{:.1f}, {:.1f}] {:>12} {:>12} {:>12} {:>9.1f}%\n",
+                       g.at("mode").get<std::string>(), g.at("controller").get<std::string>(),
+                       g.at("runs").get<long>(), 100.0 * g.at("completion_rate").get<double>(),
+                       100.0 * ci[0].get<double>(), 100.0 * ci[1].get<double>(),
+                       median("int_sigma_norm_dt"), median("int_tau_norm_dt"),
+                       median("kurtosis_tau_norm_plain"),
+                       100.0 * g.at("margin_prediction").at("accuracy").get<double>());
+  }
+  for (const json& p : s.at("paired")) {
+    const json& d = p.at("indicators").at("int_sigma_norm_dt");
+    const auto num = [](const json& v) {
+      return v.is_null() ? std::string("–") : fmt::format("{:.4g}", v.get<double>());
+    };
+    out += fmt::format("{:<14} {} over {} paired runs: mean Δ∫|σ|dt {} [{}, {}]\n",
+                       p.at("mode").get<std::string>(), p.at("difference").get<std::string>(),
+                       p.at("pairs").get<long>(), num(d.at("mean")), num(d.at("bootstrap95")[0]),
+                       num(d.at("bootstrap95")[1]));
+  }
+  return out;
+}
+
+}  // namespace remora
