@@ -130,6 +130,12 @@ std::vector<RenderedFile> render_model(const RenderInput& in) {
     mu::data pd;
     pd.set("name", p.name);
     pd.set("literal", scalar_literal(p.value));
+    std::string unit;  // a C string literal's contents
+    for (char c : one_line(p.unit)) {
+      if (c == '"' || c == '\\') unit += '\\';
+      unit += c;
+    }
+    pd.set("unit", unit);
     pd.set("comment_lines", lines_data(break_comment("  /// ", comment, "  ///   ")));
     params.push_back(pd);
   }

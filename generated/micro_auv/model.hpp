@@ -823,6 +823,8 @@ struct Model {
   static constexpr int num_params = kNumParams;
   static constexpr const auto& thruster_names = kThrusterNames;  // in tau order
   static constexpr const auto& function_costs = kFunctionCosts;
+  static constexpr const auto& param_names = kParamNames;  // in declaration order
+  static constexpr const auto& param_units = kParamUnits;
   template <typename Scalar>
   using ParamsT = Params<Scalar>;
   using Params = remora::micro_auv::Params<double>;
