@@ -1,14 +1,18 @@
 # The application on top of the control library: scenario files, the closed-loop runner, the
 # paper's reproduction, figures (gnuplot), the report, and the `remora` command line. The
 # built-in vehicles reach it through one registry (src/vehicle_registry.cpp).
+# libmatio: `--mat`, MATLAB-readable results (src/mat_file.cpp).
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 add_library(remora_app STATIC
   src/vehicle_registry.cpp src/scenario.cpp src/time_series.cpp src/runner.cpp src/paper.cpp
-  src/figures.cpp src/report.cpp src/progress.cpp src/dynamics_command.cpp)
+  src/figures.cpp src/report.cpp src/progress.cpp src/dynamics_command.cpp src/mat_file.cpp)
+# The Python module (runtime/python) links it into a shared library.
+set_target_properties(remora_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(remora_app PRIVATE REMORA_VERSION="${PROJECT_VERSION}")
 target_include_directories(remora_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(remora_app PUBLIC remora_control remora_vehicle_file
                                         nlohmann_json::nlohmann_json
-                      PRIVATE ${REMORA_BUILT_IN_VEHICLES} remora_warnings)
+                      PRIVATE ${REMORA_BUILT_IN_VEHICLES} remora_warnings PkgConfig::MATIO)
 
 add_executable(remora cli/main.cpp)
 target_link_libraries(remora PRIVATE remora_app CLI11::CLI11 remora_warnings)

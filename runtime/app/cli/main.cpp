@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "remora/app/figures.h"
+#include "remora/app/mat_file.h"
 #include "remora/app/paper.h"
 #include "remora/app/progress.h"
 #include "remora/app/report.h"
@@ -61,7 +62,7 @@ void print_figures(const remora::FigureReport& f, const std::string& where) {
 }
 
 int run_one(const std::string& file, const std::string& controller, long long seed,
-            const std::string& out_dir, bool plot, bool quiet) {
+            const std::string& out_dir, bool plot, bool quiet, bool mat) {
   remora::Scenario s = remora::read_scenario_file(file);
   if (!controller.empty()) s.controller = remora::controller_kind_from_string(controller);
   if (seed >= 0) {
@@ -91,6 +92,7 @@ int run_one(const std::string& file, const std::string& controller, long long se
     fmt::print("  thruster {} failed at t = {:.3f} s: allocation rank {}{}\n", f.name, f.time,
                f.allocation_rank, f.message.empty() ? "" : "; " + f.message);
   fmt::print("  wrote {} and {}\n", r.csv_path, r.json_path);
+  if (mat) fmt::print("  wrote {}\n", remora::write_run_mat_file(r));
   if (plot) {
     const remora::FigureReport f = remora::make_run_figures(
         r, s, out_dir, plots_dir(),
@@ -106,7 +108,7 @@ int run_one(const std::string& file, const std::string& controller, long long se
 }
 
 int run_paper(const std::string& scenarios_dir, const std::string& out_dir, int seeds,
-              bool quiet, bool figures_too, const std::string& command) {
+              bool quiet, bool figures_too, bool mat, const std::string& command) {
   std::filesystem::create_directories(out_dir);
   remora::Progress progress(quiet);
   std::function<void(const std::string&, double)> show;
@@ -114,6 +116,8 @@ int run_paper(const std::string& scenarios_dir, const std::string& out_dir, int 
   const remora::PaperResults results =
       remora::run_paper(scenarios_dir, out_dir, show, seeds);
   progress.clear();
+  if (mat)
+    for (const remora::PaperRun& run : results.runs) remora::write_run_mat_file(run.result);
   const std::string report = remora::paper_report(results);
   remora::write_file_atomically(out_dir + "/paper.md", report);
   std::cout << report << "\nCSV, JSON and this report (paper.md) are in " << out_dir << "\n";
@@ -157,9 +161,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"asmc", "smc", "pd"}));
   run->add_option("--seed", seed, "override the scenario's seed")->check(CLI::NonNegativeNumber);
   run->add_option("--out", out_dir, "output folder")->capture_default_str();
-  bool plot = false, quiet = false;
+  bool plot = false, quiet = false, mat = false;
   run->add_flag("--plot", plot, "also draw the run's figures (SVG and PNG, with gnuplot)");
   run->add_flag("--quiet", quiet, "no progress display");
+  run->add_flag("--mat", mat, "also write a MATLAB .mat file beside the CSV");
 
   std::string scenarios_dir = remora::data_dir("scenarios", REMORA_SCENARIOS_DIR);
   std::string paper_out = "out/paper";
@@ -175,6 +180,7 @@ int main(int argc, char** argv) {
   paper->add_option("--scenarios", scenarios_dir, "folder of S1a.yaml, S1b.yaml, S2.yaml, S3.yaml")
       ->capture_default_str();
   paper->add_flag("--quiet", quiet, "no progress display");
+  paper->add_flag("--mat", mat, "also write a MATLAB .mat file beside each run's CSV");
   bool no_figures = false;
   paper->add_flag("--no-figures", no_figures,
                   "write the runs and paper.md only: no figures, no report.html / report.md");
@@ -189,9 +195,9 @@ int main(int argc, char** argv) {
       const auto& vehicle = remora::built_in_vehicle(model_name);
       return vehicle.evaluate_dynamics(vehicle_file, std::cin, std::cout, std::cerr) == 0 ? 0 : 1;
     }
-    if (*run) return run_one(scenario_file, controller, seed, out_dir, plot, quiet);
+    if (*run) return run_one(scenario_file, controller, seed, out_dir, plot, quiet, mat);
     if (*paper)
-      return run_paper(scenarios_dir, paper_out, paper_seeds, quiet, !no_figures,
+      return run_paper(scenarios_dir, paper_out, paper_seeds, quiet, !no_figures, mat,
                        reproduce_command(argc, argv));
   } catch (const std::exception& e) {
     std::cerr << "remora: error: " << e.what() << "\n";
