@@ -111,3 +111,15 @@ remora_add_test(test_bluerov2 SOURCES test_bluerov2.cpp LIBS remora_app bluerov2
 
 # --- thrusters: limits and failure ---
 remora_add_test(test_thrusters SOURCES test_thrusters.cpp LIBS remora_app micro_auv tilted_auv bluerov2_heavy)
+
+# --- the Python module, .mat files, the report in a browser (pytest, tests/python/) ---
+# pytest's exit status 5 (no test collected) fails the test like any other non-zero status.
+if(REMORA_BUILD_PYTHON)
+  foreach(t models run mat example report_in_browser)
+    add_test(NAME python_${t}
+             COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python
+                     PYTHONDONTWRITEBYTECODE=1 REMORA_EXE=$<TARGET_FILE:remora>
+                     ${REMORA_PYTHON} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${t}.py)
+  endforeach()
+endif()

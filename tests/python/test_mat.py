@@ -1,0 +1,34 @@
+# `remora run --mat`: the .mat file beside the CSV, read with scipy.io.loadmat, equals the CSV.
+import json
+
+import numpy as np
+import scipy.io
+
+from conftest import run_cli
+from test_run import read_csv
+
+
+def test_mat_file_equals_the_csv(tmp_path, remora_exe, scenarios_dir):
+    done = run_cli(remora_exe, "run", f"{scenarios_dir}/S1b.yaml", "--seed", "1", "--quiet",
+                   "--mat", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    csv = read_csv(tmp_path / "S1b_asmc.csv")
+    mat = scipy.io.loadmat(tmp_path / "S1b_asmc.mat", squeeze_me=True, struct_as_record=False)
+    run = mat["S1b_asmc"]  # one struct per run, named after it
+    for name, column in csv.items():
+        np.testing.assert_array_equal(getattr(run, name), column, err_msg=name)
+    units = run.units
+    assert units.t == "s" and units.x == "m" and units.psi == "rad" and units.u == "m/s"
+    assert units.r == "rad/s" and units.tau_s1 == "N" and units.sigma_4 == "rad/s"
+    assert set(units._fieldnames) == set(csv)
+    assert run.scenario == "S1b" and run.controller == "asmc" and run.vehicle == "micro_auv"
+    assert run.seed == 1 and run.completed == 1
+    with open(tmp_path / "S1b_asmc.json", encoding="utf-8") as f:
+        assert json.loads(run.summary_json) == json.load(f)
+
+
+def test_csv_stays_the_default(tmp_path, remora_exe, scenarios_dir):
+    done = run_cli(remora_exe, "run", f"{scenarios_dir}/S1a.yaml", "--quiet", "--out",
+                   str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["S1a_asmc.csv", "S1a_asmc.json"]

@@ -1,0 +1,89 @@
+# remora.run against `remora run` (the CLI's CSV and JSON) for the same scenario and seed, with
+# a file and with a dict; bad scenarios raise ValueError naming the field.
+import json
+import os
+
+import numpy as np
+import pytest
+
+import remora
+from conftest import run_cli
+
+
+def read_csv(path):
+    with open(path, encoding="utf-8") as f:
+        header = f.readline().strip().split(",")
+    values = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {name: values[:, i] for i, name in enumerate(header)}
+
+
+def comparable(summary):
+    # Where the files went differs; everything else is the run's.
+    return {k: v for k, v in summary.items() if k not in ("csv",)}
+
+
+def test_run_equals_the_cli(tmp_path, remora_exe, scenarios_dir):
+    scenario = os.path.join(scenarios_dir, "S2.yaml")
+    done = run_cli(remora_exe, "run", scenario, "--controller", "smc", "--seed", "5", "--quiet",
+                   "--out", str(tmp_path))
+    assert done.returncode in (0, 3), done.stderr
+    cli = read_csv(tmp_path / "S2_smc.csv")
+    with open(tmp_path / "S2_smc.json", encoding="utf-8") as f:
+        cli_summary = json.load(f)
+    series, summary = remora.run(scenario, controller="smc", seed=5)
+    assert list(series) == list(cli)
+    for name, column in cli.items():
+        assert series[name].dtype == np.float64
+        np.testing.assert_array_equal(series[name], column, err_msg=name)
+    assert comparable(summary) == comparable(cli_summary)
+    assert summary["seed"] == 5 and summary["controller"] == "smc"
+
+
+def test_run_a_dict_and_overrides(tmp_path, remora_exe, scenarios_dir):
+    # The same short scenario as a dict, and as a file on the CLI.
+    scenario = {
+        "schema": "remora-scenario/1", "name": "quick", "vehicle": "micro_auv",
+        "duration": 0.5, "step": 0.001, "sample_period": 0.01, "seed": 11,
+        "controller": {"kind": "asmc"}, "current": {"enabled": False},
+        "uncertainty": {"enabled": False}, "command": {"velocity": [0.5, 0, 0, 0, 0, 0]},
+    }
+    path = tmp_path / "quick.json"  # JSON is YAML
+    path.write_text(json.dumps(scenario))
+    done = run_cli(remora_exe, "run", str(path), "--quiet", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    cli = read_csv(tmp_path / "quick_asmc.csv")
+    series, summary = remora.run(scenario)
+    for name, column in cli.items():
+        np.testing.assert_array_equal(series[name], column, err_msg=name)
+    assert len(series["t"]) == 50 and summary["completed"] is True
+    # Overrides: top-level fields replaced, mappings merged; on a file and on a built-in name.
+    longer, s = remora.run(scenario, duration=1.0, command={"velocity": np.array([0.2, 0, 0, 0, 0, 0])})
+    assert len(longer["t"]) == 100 and s["duration"] == 1.0
+    s1a, s = remora.run("S1a", duration=0.2)
+    assert len(s1a["t"]) == 20 and s["scenario"] == "S1a"
+    _, s = remora.run(str(path), out_dir=tmp_path / "kept", mat=True)
+    assert (tmp_path / "kept" / "quick_asmc.csv").is_file()
+    assert (tmp_path / "kept" / "quick_asmc.mat").is_file()
+
+
+BAD = [
+    ("duration", lambda: remora.run("S1a", duration=-1)),
+    ("duration", lambda: remora.run("S1a", duration="long")),
+    ("controller", lambda: remora.run("S1a", controller="lqr")),
+    ("controller", lambda: remora.run("S1a", controller=3)),
+    ("seed", lambda: remora.run("S1a", seed=-2)),
+    ("seed", lambda: remora.run("S1a", seed=1.5)),
+    ("schema", lambda: remora.run({"name": "x"})),
+    ("nonsense", lambda: remora.run("S1a", nonsense=1)),
+    ("vehicle", lambda: remora.run("S1a", vehicle="submarine")),
+    ("scenario", lambda: remora.run("no_such_scenario")),
+    ("scenario", lambda: remora.run("/no/such/file.yaml")),
+    ("scenario", lambda: remora.run(42)),
+    ("scenario", lambda: remora.run({"name": float("nan")})),
+]
+
+
+@pytest.mark.parametrize("field,call", BAD, ids=[f"{i}-{f}" for i, (f, _) in enumerate(BAD)])
+def test_bad_scenarios_raise_value_error(field, call):
+    with pytest.raises(ValueError, match=field):
+        call()
