@@ -29,6 +29,10 @@ foreach(t test_generated_vs_newton_euler test_lagrange_from_energies test_physic
           test_hand_cases test_runtime_params test_no_allocation)
   remora_add_test(${t} SOURCES ${t}.cpp LIBS ${REMORA_MODEL_TEST_LIBS})
 endforeach()
+# The float instantiation (what examples/firmware runs) against double; .ci/firmware
+# cross-compiles it.
+remora_add_test(test_float_model SOURCES test_float_model.cpp LIBS micro_auv)
+
 # Eigen's runtime malloc guard, and the generated templates instantiated in the test's own
 # translation unit (under its throwing eigen_assert) instead of the libraries' copies.
 target_compile_definitions(test_no_allocation PRIVATE EIGEN_RUNTIME_NO_MALLOC
