@@ -123,7 +123,10 @@ if(REMORA_BUILD_PYTHON)
     add_test(NAME python_${t}
              COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python
                      PYTHONDONTWRITEBYTECODE=1 REMORA_EXE=$<TARGET_FILE:remora>
+                     REMORA_ARTIFACT_DIR=${PROJECT_BINARY_DIR}/test-artifacts
                      ${REMORA_PYTHON} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${t}.py)
   endforeach()
+  # The browser test saves build/test-artifacts/report.png.
+  set_tests_properties(python_report_in_browser PROPERTIES TIMEOUT 300)
 endif()
