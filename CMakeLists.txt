@@ -77,6 +77,7 @@ add_custom_target(reproduction
 #   share/remora/scenarios/   the paper's scenarios
 #   share/remora/plots/       the gnuplot scripts of `remora run --plot` and `remora paper`
 #   share/remora/vehicles/    the built-in vehicles' files
+#   lib/python3/dist-packages/remora/  the Python module (runtime/python; REMORA_INSTALL_PYTHONDIR)
 # A consumer writes find_package(Remora 0.1 REQUIRED), remora_add_vehicle(my_rov my_rov.yaml) and
 # links Remora::control and my_rov: see examples/consumer. Every installed path is relative to the
 # prefix (the package is relocatable).
