@@ -51,7 +51,8 @@ def test_batch_equals_a_loop(name):
         np.testing.assert_array_equal(M[k], Mk)
         np.testing.assert_array_equal(H[k], Hk)
         np.testing.assert_array_equal(S[k], Sk)
-        np.testing.assert_array_equal(qddot[k], model.forward_dynamics(q[k], qdot[k], vc[k], tau[k]))
+        np.testing.assert_array_equal(qddot[k],
+                                      model.forward_dynamics(q[k], qdot[k], vc[k], tau[k]))
     # M qddot + H = S tau, and a single current broadcast over the batch.
     for k in range(len(q)):
         np.testing.assert_allclose(M[k] @ qddot[k] + H[k], S[k] @ tau[k], atol=1e-9)

@@ -146,7 +146,7 @@ def test_report_figures_load_in_chromium(tmp_path, remora_exe):
             loaded = results["done"].wait(timeout=90)
         finally:
             log = browser.stop()
-        assert loaded, "the report did not finish loading within 90 s; Chromium's log:\n" + log[-3000:]
+        assert loaded, f"the report did not load within 90 s; Chromium's log:\n{log[-3000:]}"
 
         shot = os.path.join(artifacts, "report.png")
         if os.path.exists(shot):
@@ -164,7 +164,8 @@ def test_report_figures_load_in_chromium(tmp_path, remora_exe):
 
     page = results["page"]
     assert page["images"] >= 20, page  # the figures of S1a..S3 for three controllers
-    referenced = {line.split('"')[1] for line in (out / "report.html").read_text().split("<img ")[1:]}
+    html = (out / "report.html").read_text(encoding="utf-8")
+    referenced = {tag.split('"')[1] for tag in html.split("<img ")[1:]}
     assert set(page["sources"]) == referenced
     assert page["broken"] == [], f"broken images: {page['broken']}"
     assert page["errors"] == [], f"console errors: {page['errors']}"

@@ -57,7 +57,8 @@ def test_run_a_dict_and_overrides(tmp_path, remora_exe, scenarios_dir):
         np.testing.assert_array_equal(series[name], column, err_msg=name)
     assert len(series["t"]) == 50 and summary["completed"] is True
     # Overrides: top-level fields replaced, mappings merged; on a file and on a built-in name.
-    longer, s = remora.run(scenario, duration=1.0, command={"velocity": np.array([0.2, 0, 0, 0, 0, 0])})
+    longer, s = remora.run(scenario, duration=1.0,
+                           command={"velocity": np.array([0.2, 0, 0, 0, 0, 0])})
     assert len(longer["t"]) == 100 and s["duration"] == 1.0
     s1a, s = remora.run("S1a", duration=0.2)
     assert len(s1a["t"]) == 20 and s["scenario"] == "S1a"
