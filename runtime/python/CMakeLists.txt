@@ -37,11 +37,8 @@ target_link_libraries(remora_python PRIVATE remora_app ${REMORA_BUILT_IN_VEHICLE
 # Linked into a shared object: the static libraries must be position independent.
 set_target_properties(${REMORA_BUILT_IN_VEHICLES} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# The pure-Python part, copied beside the compiled one at build time.
-add_custom_command(TARGET remora_python POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different "${CMAKE_CURRENT_SOURCE_DIR}/remora/__init__.py"
-          "${_package_dir}/__init__.py"
-  VERBATIM)
+# The pure-Python part, beside the compiled one (copied again whenever it changes).
+configure_file(remora/__init__.py "${_package_dir}/__init__.py" COPYONLY)
 
 install(TARGETS remora_python LIBRARY DESTINATION "${REMORA_INSTALL_PYTHONDIR}/remora")
 install(FILES remora/__init__.py DESTINATION "${REMORA_INSTALL_PYTHONDIR}/remora")

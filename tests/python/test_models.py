@@ -76,6 +76,10 @@ def test_params_names_units_and_values():
     M_heavy = auv.dynamics(q, qdot, params=heavier)[0]
     np.testing.assert_allclose(M_heavy[0, 0] - M_default[0, 0], 0.5)
     np.testing.assert_array_equal(auv.dynamics(q, qdot, params={"m": 3.0})[0], M_heavy)
+    with pytest.raises(KeyError, match="micro_auv"):
+        remora.models["submarine"]
+    with pytest.raises(ValueError, match="params"):
+        p["m"] = float("inf")
 
 
 BAD = [

@@ -179,7 +179,12 @@ class Model:
                f"{', '.join(self.thruster_names)}>"
 
 
-models = {name: Model(core) for name, core in _remora.models.items()}
+class _Models(dict):
+    def __missing__(self, name):
+        raise KeyError(f"no built-in model {name!r} (built in: {', '.join(self)})")
+
+
+models = _Models((name, Model(core)) for name, core in _remora.models.items())
 
 
 def _scenarios_dir():
