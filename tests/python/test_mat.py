@@ -32,3 +32,18 @@ def test_csv_stays_the_default(tmp_path, remora_exe, scenarios_dir):
                    str(tmp_path))
     assert done.returncode == 0, done.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["S1a_asmc.csv", "S1a_asmc.json"]
+
+
+def test_paper_writes_a_mat_file_per_run(tmp_path, remora_exe):
+    done = run_cli(remora_exe, "paper", "--out", str(tmp_path), "--quiet", "--seeds", "0",
+                   "--no-figures", "--mat")
+    assert done.returncode == 0, done.stderr
+    csvs = sorted(p.stem for p in tmp_path.glob("*.csv"))
+    assert len(csvs) == 12  # S1a, S1b, S2, S3 x ASMC, SMC, CTC-PD
+    assert sorted(p.stem for p in tmp_path.glob("*.mat")) == csvs
+    for stem in csvs:
+        run = scipy.io.loadmat(tmp_path / f"{stem}.mat", squeeze_me=True,
+                               struct_as_record=False)[stem]
+        csv = read_csv(tmp_path / f"{stem}.csv")
+        np.testing.assert_array_equal(np.atleast_1d(run.t), csv["t"], err_msg=stem)
+        np.testing.assert_array_equal(np.atleast_1d(run.K_1), csv["K_1"], err_msg=stem)
