@@ -29,6 +29,10 @@ foreach(t test_generated_vs_newton_euler test_lagrange_from_energies test_physic
           test_hand_cases test_runtime_params test_no_allocation)
   remora_add_test(${t} SOURCES ${t}.cpp LIBS ${REMORA_MODEL_TEST_LIBS})
 endforeach()
+# The float instantiation (what examples/firmware runs) against double; .ci/firmware
+# cross-compiles it.
+remora_add_test(test_float_model SOURCES test_float_model.cpp LIBS micro_auv)
+
 # Eigen's runtime malloc guard, and the generated templates instantiated in the test's own
 # translation unit (under its throwing eigen_assert) instead of the libraries' copies.
 target_compile_definitions(test_no_allocation PRIVATE EIGEN_RUNTIME_NO_MALLOC
@@ -107,6 +111,12 @@ add_dependencies(test_campaign remora)
 add_test(NAME campaign_summary_matches_an_independent_computation
          COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/campaign_check' && '$<TARGET_FILE:remora>' campaign '${PROJECT_SOURCE_DIR}/runtime/app/scenarios/S1b.yaml' --runs 24 --uncertainty uniform_range --quiet --out '${CMAKE_CURRENT_BINARY_DIR}/campaign_check' > /dev/null && python3 '${CMAKE_CURRENT_SOURCE_DIR}/campaign_check.py' '${CMAKE_CURRENT_BINARY_DIR}/campaign_check'")
 
+# Shards on GNU parallel (Debian `parallel`), merged, equal the unsharded campaign.
+add_test(NAME campaign_shards_on_gnu_parallel
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_parallel.sh $<TARGET_FILE:remora>
+                 ${PROJECT_SOURCE_DIR}/runtime/app/scenarios/S1b.yaml
+                 ${CMAKE_CURRENT_BINARY_DIR}/campaign_parallel)
+
 # --- figures and report ---
 remora_add_test(test_figures SOURCES test_figures.cpp LIBS remora_app nlohmann_json::nlohmann_json)
 target_compile_definitions(test_figures PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")
@@ -120,3 +130,18 @@ remora_add_test(test_bluerov2 SOURCES test_bluerov2.cpp LIBS remora_app bluerov2
 
 # --- thrusters: limits and failure ---
 remora_add_test(test_thrusters SOURCES test_thrusters.cpp LIBS remora_app micro_auv tilted_auv bluerov2_heavy)
+
+# --- the Python module, .mat files, the report in a browser (pytest, tests/python/) ---
+# pytest's exit status 5 (no test collected) fails the test like any other non-zero status.
+if(REMORA_BUILD_PYTHON)
+  foreach(t models run mat example report_in_browser)
+    add_test(NAME python_${t}
+             COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python
+                     PYTHONDONTWRITEBYTECODE=1 REMORA_EXE=$<TARGET_FILE:remora>
+                     REMORA_ARTIFACT_DIR=${PROJECT_BINARY_DIR}/test-artifacts
+                     ${REMORA_PYTHON} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${t}.py)
+  endforeach()
+  # The browser test saves build/test-artifacts/report.png.
+  set_tests_properties(python_report_in_browser PROPERTIES TIMEOUT 300)
+endif()
