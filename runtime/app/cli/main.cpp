@@ -11,7 +11,11 @@
 
 #include <unistd.h>
 
+#include <charconv>
+#include <cstdint>
 #include <filesystem>
+#include <stdexcept>
+#include <system_error>
 #include <functional>
 #include <iostream>
 #include <string>
@@ -23,6 +27,7 @@
 #include "remora/app/report.h"
 #include "remora/app/runner.h"
 #include "remora/app/scenario.h"
+#include "remora/app/time_series.h"
 #include "remora/app/vehicle_registry.h"
 #include "remora/vehicle_file/data_dir.h"
 
@@ -60,16 +65,29 @@ void print_figures(const remora::FigureReport& f, const std::string& where) {
   if (!f.skipped_reason.empty()) std::cerr << "remora: " << f.skipped_reason << "\n";
 }
 
-int run_one(const std::string& file, const std::string& controller, long long seed,
+// --seed N: a non-negative integer that fits in 64 bits, or an error (never clamped).
+std::uint64_t parse_seed(const std::string& text) {
+  std::uint64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end)
+    throw std::invalid_argument("--seed: must be an integer in [0, 18446744073709551615], got '" +
+                                text + "'");
+  return value;
+}
+
+int run_one(const std::string& file, const std::string& controller, const std::string& seed,
             const std::string& out_dir, bool plot, bool quiet) {
   remora::Scenario s = remora::read_scenario_file(file);
   if (!controller.empty()) s.controller = remora::controller_kind_from_string(controller);
-  if (seed >= 0) {
-    s.set_seed(static_cast<std::uint64_t>(seed));
-  }
-  std::filesystem::create_directories(out_dir);
+  if (!seed.empty()) s.set_seed(parse_seed(seed));
+  // The folder is this process's until it exits; the run's files are one transaction: CSV,
+  // figures and waypoints first, the JSON summary last.
+  const remora::OutputFolderLock lock(out_dir);
+  remora::OutputTransaction output(out_dir);
   remora::RunOptions options;
   options.out_dir = out_dir;
+  options.output = &output;
   remora::Progress progress(quiet);
   const std::string label = s.name + " " + remora::to_string(s.controller);
   if (progress.enabled()) options.progress = [&](double f) { progress.update(label, f); };
@@ -90,14 +108,18 @@ int run_one(const std::string& file, const std::string& controller, long long se
   for (const auto& f : r.failures)
     fmt::print("  thruster {} failed at t = {:.3f} s: allocation rank {}{}\n", f.name, f.time,
                f.allocation_rank, f.message.empty() ? "" : "; " + f.message);
-  fmt::print("  wrote {} and {}\n", r.csv_path, r.json_path);
+  remora::FigureReport figures;
   if (plot) {
-    const remora::FigureReport f = remora::make_run_figures(
-        r, s, out_dir, plots_dir(),
-        [&](const std::string& what, double done) { progress.update(what, done); });
+    remora::RunResult staged = r;  // the figures read the CSV where it is until the commit
+    staged.csv_path = output.temporary(std::filesystem::path(r.csv_path).filename().string());
+    figures = remora::make_run_figures(
+        staged, s, out_dir, plots_dir(),
+        [&](const std::string& what, double done) { progress.update(what, done); }, &output);
     progress.clear();
-    print_figures(f, out_dir);
   }
+  output.commit();
+  fmt::print("  wrote {} and {}\n", r.csv_path, r.json_path);
+  if (plot) print_figures(figures, out_dir);
   if (!r.completed) {
     std::cerr << "remora run: " << r.failure << "\n";
     return 3;
@@ -107,7 +129,7 @@ int run_one(const std::string& file, const std::string& controller, long long se
 
 int run_paper(const std::string& scenarios_dir, const std::string& out_dir, int seeds,
               bool quiet, bool figures_too, const std::string& command) {
-  std::filesystem::create_directories(out_dir);
+  const remora::OutputFolderLock lock(out_dir);  // and the temporaries of a killed run go
   remora::Progress progress(quiet);
   std::function<void(const std::string&, double)> show;
   if (progress.enabled()) show = [&](const std::string& label, double f) { progress.update(label, f); };
@@ -150,12 +172,12 @@ int main(int argc, char** argv) {
                         "evaluate with this vehicle file's values (same structure as the model)");
   }
   std::string scenario_file, controller, out_dir = "out";
-  long long seed = -1;
+  std::string seed;
   CLI::App* run = app.add_subcommand("run", "run one scenario: CSV time series and JSON summary");
   run->add_option("scenario", scenario_file, "scenario file (YAML)")->required();
   run->add_option("--controller", controller, "override the scenario's controller")
       ->check(CLI::IsMember({"asmc", "smc", "pd"}));
-  run->add_option("--seed", seed, "override the scenario's seed")->check(CLI::NonNegativeNumber);
+  run->add_option("--seed", seed, "override the scenario's seed (an integer in [0, 2^64 - 1])");
   run->add_option("--out", out_dir, "output folder")->capture_default_str();
   bool plot = false, quiet = false;
   run->add_flag("--plot", plot, "also draw the run's figures (SVG and PNG, with gnuplot)");

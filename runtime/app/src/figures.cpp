@@ -3,8 +3,11 @@
 #include <fmt/format.h>
 #include <fcntl.h>
 #include <spawn.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <chrono>
 
 #include <algorithm>
 #include <array>
@@ -186,15 +189,22 @@ std::string route_note(const RunResult& r, const Scenario& s) {
                                         r.distance_to_last_waypoint);
 }
 
-/// The route's waypoints as CSV (x,y,z,V), next to the figures that draw them.
-std::string write_waypoints(const Scenario& s, const std::string& out_dir) {
+/// The route's waypoints as CSV (x,y,z,V), next to the figures that draw them; into `output`
+/// when given. Returns the path to read them from now (the temporary, with `output`).
+std::string write_waypoints(const Scenario& s, const std::string& out_dir,
+                            OutputTransaction* output = nullptr) {
   std::string text = fmt::format(
       "# {} route ({}): waypoint positions, NED world frame [m], and speeds [m/s]\nx,y,z,V\n",
       s.name, s.file.empty() ? std::string("built in") : fs::path(s.file).filename().string());
   for (const Waypoint& w : s.route->waypoints)
     text += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g}\n", w.position_w.x(), w.position_w.y(),
                         w.position_w.z(), w.speed);
-  const std::string path = out_dir + "/" + s.name + "_waypoints.dat";
+  const std::string name = s.name + "_waypoints.dat";
+  if (output) {
+    output->write(name, text);
+    return output->temporary(name);
+  }
+  const std::string path = out_dir + "/" + name;
   write_file_atomically(path, text);
   return path;
 }
@@ -236,7 +246,18 @@ std::string check_figure(const std::string& svg, const std::string& png) {
 struct Running {
   pid_t pid;
   std::size_t job;
+  std::chrono::steady_clock::time_point start;
 };
+
+/// How long one gnuplot may run before it is killed: REMORA_GNUPLOT_TIMEOUT seconds (a positive
+/// number), default kDefaultGnuplotTimeout.
+double gnuplot_timeout_seconds() {
+  const char* text = std::getenv("REMORA_GNUPLOT_TIMEOUT");
+  if (text == nullptr || *text == '\0') return kDefaultGnuplotTimeout;
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  return (end != text && *end == '\0' && v > 0 && std::isfinite(v)) ? v : kDefaultGnuplotTimeout;
+}
 
 /// Starts gnuplot for one job, its standard output and error into `log`.
 pid_t spawn_gnuplot(const std::string& gnuplot, const std::string& script,
@@ -250,8 +271,14 @@ pid_t spawn_gnuplot(const std::string& gnuplot, const std::string& script,
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // Its own process group, so that a hung one is killed with everything it started.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, gnuplot.c_str(), &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, gnuplot.c_str(), &actions, &attributes, argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   return rc == 0 ? pid : -1;
 }
@@ -260,14 +287,22 @@ pid_t spawn_gnuplot(const std::string& gnuplot, const std::string& script,
 /// checked (PNG signature, complete SVG) and renamed into place; a failed figure leaves no file.
 FigureReport run_jobs_with_gnuplot(const std::vector<Job>& jobs, const std::string& out_dir,
                                    const std::string& plots_dir, const FigureProgress& progress,
-                                   std::vector<std::string> data_files) {
+                                   std::vector<std::string> data_files,
+                                   OutputTransaction* output = nullptr) {
   FigureReport report;
   report.data_files = std::move(data_files);
+  // A figure file of this run's: into the transaction, or renamed into place now.
+  auto remove_figure = [&](const std::string& name) {
+    std::error_code ec;
+    if (output)
+      output->remove_at_commit(name);
+    else
+      fs::remove(out_dir + "/" + name, ec);
+  };
   // Figures left from an earlier run would show another run's data: none survive a skip.
   auto remove_stale = [&] {
-    std::error_code ec;
     for (const Job& job : jobs)
-      for (const char* ext : {".svg", ".png"}) fs::remove(out_dir + "/" + job.figure.stem + ext, ec);
+      for (const char* ext : {".svg", ".png"}) remove_figure(job.figure.stem + ext);
   };
   const std::string gnuplot = find_on_path("gnuplot");
   if (gnuplot.empty()) {
@@ -288,13 +323,23 @@ FigureReport run_jobs_with_gnuplot(const std::vector<Job>& jobs, const std::stri
     }
 
   std::vector<std::string> failures(jobs.size());
-  auto temporary = [&](std::size_t i) { return out_dir + "/." + jobs[i].figure.stem + ".tmp"; };
+  // Each job draws into <base>.svg and <base>.png, base a unique temporary of the folder.
+  std::vector<std::string> bases(jobs.size());
+  std::vector<bool> timed_out(jobs.size(), false);
+  const double timeout = gnuplot_timeout_seconds();
+  auto temporary = [&](std::size_t i) {
+    if (bases[i].empty()) bases[i] = make_temporary(out_dir);
+    return bases[i];
+  };
   auto finish = [&](std::size_t i, int status) {
     const std::string tmp = temporary(i), svg = tmp + ".svg", png = tmp + ".png", log = tmp + ".log";
     const std::string final_stem = out_dir + "/" + jobs[i].figure.stem;
     std::error_code ec;
     std::string problem;
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    if (timed_out[i]) {
+      problem = fmt::format("gnuplot did not finish within {:g} s and was killed "
+                            "(REMORA_GNUPLOT_TIMEOUT sets the limit)", timeout);
+    } else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
       std::string message = read_text(log);
       while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
       const auto last_line = message.rfind('\n');
@@ -306,16 +351,22 @@ FigureReport run_jobs_with_gnuplot(const std::vector<Job>& jobs, const std::stri
       problem = check_figure(svg, png);
     }
     if (problem.empty()) {
-      fs::rename(svg, final_stem + ".svg", ec);
-      if (!ec) fs::rename(png, final_stem + ".png", ec);
-      if (ec) problem = "cannot rename into place: " + ec.message();
+      if (output) {
+        output->adopt(svg, jobs[i].figure.stem + ".svg");
+        output->adopt(png, jobs[i].figure.stem + ".png");
+      } else {
+        fs::rename(svg, final_stem + ".svg", ec);
+        if (!ec) fs::rename(png, final_stem + ".png", ec);
+        if (ec) problem = "cannot rename into place: " + ec.message();
+      }
     }
     if (!problem.empty()) {
       failures[i] = jobs[i].figure.stem + ": " + problem;
-      for (const std::string& f : {svg, png, final_stem + ".svg", final_stem + ".png"})
-        fs::remove(f, ec);  // no half-written or stale figure
+      for (const std::string& f : {svg, png}) fs::remove(f, ec);  // no half-written figure
+      for (const char* ext : {".svg", ".png"}) remove_figure(jobs[i].figure.stem + ext);
     }
     fs::remove(log, ec);
+    fs::remove(tmp, ec);
   };
 
   const unsigned parallel =
@@ -333,18 +384,37 @@ FigureReport run_jobs_with_gnuplot(const std::vector<Job>& jobs, const std::stri
         failures[next] = jobs[next].figure.stem + ": cannot start " + gnuplot;
         ++finished;
       } else {
-        running.push_back({pid, next});
+        running.push_back({pid, next, std::chrono::steady_clock::now()});
       }
       ++next;
     }
     if (running.empty()) continue;
-    int status = 0;
-    const Running r = running.front();
-    running.erase(running.begin());
-    if (waitpid(r.pid, &status, 0) < 0) status = -1;
-    finish(r.job, status);
-    ++finished;
-    if (progress) progress("figures", static_cast<double>(finished) / static_cast<double>(jobs.size()));
+    // Wait for any of them, a bounded time: a hung gnuplot is killed (its process group).
+    bool any = false;
+    for (std::size_t k = 0; k < running.size();) {
+      const Running r = running[k];
+      int status = 0;
+      pid_t done = waitpid(r.pid, &status, WNOHANG);
+      if (done == 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - r.start)
+                               .count() > timeout) {
+        ::kill(-r.pid, SIGKILL);
+        ::kill(r.pid, SIGKILL);
+        done = waitpid(r.pid, &status, 0);
+        timed_out[r.job] = true;
+      }
+      if (done == 0) {
+        ++k;
+        continue;
+      }
+      if (done < 0) status = -1;
+      running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
+      finish(r.job, status);
+      ++finished;
+      any = true;
+      if (progress)
+        progress("figures", static_cast<double>(finished) / static_cast<double>(jobs.size()));
+    }
+    if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 
   std::vector<std::string> problems;
@@ -498,14 +568,14 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
 
 FigureReport make_run_figures(const RunResult& result, const Scenario& scenario,
                               const std::string& out_dir, const std::string& plots_dir,
-                              const FigureProgress& progress) {
+                              const FigureProgress& progress, OutputTransaction* output) {
   std::vector<Job> jobs = run_jobs(result, scenario, false);
   std::vector<std::string> data_files;
   if (!result.csv_path.empty()) {
     std::string waypoints;
     if (scenario.route) {
-      waypoints = write_waypoints(scenario, out_dir);
-      data_files.push_back(waypoints);
+      waypoints = write_waypoints(scenario, out_dir, output);
+      data_files.push_back(out_dir + "/" + scenario.name + "_waypoints.dat");
     }
     const std::string stem = scenario.name + "_" + result.controller + "_";
     const std::string section = section_of(scenario, result);
@@ -524,7 +594,7 @@ FigureReport make_run_figures(const RunResult& result, const Scenario& scenario,
       jobs.push_back(std::move(job));
     }
   }
-  return run_jobs_with_gnuplot(jobs, out_dir, plots_dir, progress, std::move(data_files));
+  return run_jobs_with_gnuplot(jobs, out_dir, plots_dir, progress, std::move(data_files), output);
 }
 
 }  // namespace remora

@@ -1,17 +1,29 @@
 #include "remora/app/scenario.h"
 
-#include <fstream>
-#include <sstream>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <utility>
+
+#include "remora/app/vehicle_registry.h"
+#include "remora/vehicle_file/vehicle_file.h"
 
 namespace remora {
 
 namespace {
 
+std::string fmt_steps(double n) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", n);
+  return text;
+}
+
 using yaml::Field;
 using Reader = yaml::YamlReader<ScenarioFileError>;
 
 constexpr const char* kSchema = "remora-scenario/1";
+constexpr double kHalfPi = 1.57079632679489661923;
 
 double positive(const Reader& r, const Field& f) {
   const double v = r.number(f);
@@ -86,8 +98,12 @@ void read_current(const Reader& r, const Field& f, CurrentParams& c) {
   if (auto x = r.optional_child(f, "w_std")) c.w_std = non_negative(r, *x);
   if (auto x = r.optional_child(f, "direction")) {
     const auto d = r.numbers<3>(*x);
-    c.direction_w = Eigen::Vector3d(d[0], d[1], d[2]);
-    if (c.direction_w.norm() < 1e-12) r.fail(*x, "must not be the zero vector");
+    // Scaled by its largest entry first: the norm of [1e200, 1e200, 0] must not overflow.
+    const Eigen::Vector3d v(d[0], d[1], d[2]);
+    const double largest = v.cwiseAbs().maxCoeff();
+    if (!(largest > 0) || (v / largest).norm() * largest < 1e-12)
+      r.fail(*x, "must not be the zero vector");
+    c.direction_w = (v / largest).normalized();
   }
   if (auto x = r.optional_child(f, "initial_speed")) c.initial_speed = r.number(*x);
   if (auto x = r.optional_child(f, "switch_on_time")) c.switch_on_time = non_negative(r, *x);
@@ -140,7 +156,7 @@ Route read_route(const Reader& r, const Field& f) {
 
 // thrusters: {limits: {max_forward, max_reverse, dead_zone, time_constant},
 //             failures: [{thruster: <name or index>, time: <s>}], anti_windup: <bool>}
-void read_thrusters(const Reader& r, const Field& f, ScenarioThrusters& t) {
+void read_thrusters(const Reader& r, const Field& f, ScenarioThrusters& t, double duration) {
   r.expect_map(f, {"limits", "failures", "anti_windup"});
   if (auto limits = r.optional_child(f, "limits")) {
     r.expect_map(*limits, {"max_forward", "max_reverse", "dead_zone", "time_constant"});
@@ -175,7 +191,11 @@ void read_thrusters(const Reader& r, const Field& f, ScenarioThrusters& t) {
       } else {
         failure.thruster = r.identifier(which);
       }
-      failure.time = non_negative(r, r.child(item, "time"));
+      const Field time = r.child(item, "time");
+      failure.time = non_negative(r, time);
+      if (failure.time > duration)
+        r.fail(time, "must not exceed the duration (" + fmt_steps(duration) + " s), got " +
+                         time.node.Scalar());
       t.failures.push_back(failure);
     }
   }
@@ -190,24 +210,66 @@ Scenario read_document(const Reader& r, const Field& root) {
   r.expect_map(root, {"schema", "name", "description", "vehicle", "vehicle_file", "duration",
                       "step", "plant_substeps", "pitch_margin", "sample_period", "controller", "current",
                       "uncertainty", "seed", "command", "route", "initial_state",
-                      "thrusters"});
+                      "thrusters", "max_steps"});
   Scenario s;
   s.name = r.identifier(r.child(root, "name"));
   s.description = r.optional_string(root, "description");
   const Field vehicle = r.child(root, "vehicle");
   s.vehicle = r.string(vehicle);
-  s.vehicle_file = r.optional_string(root, "vehicle_file");
-  s.duration = positive(r, r.child(root, "duration"));
-  s.step = positive(r, r.child(root, "step"));
-  if (s.step > s.duration) r.fail(r.child(root, "step"), "must not exceed the duration");
+  const BuiltInVehicle* model = nullptr;
+  try {
+    model = &built_in_vehicle(s.vehicle);
+  } catch (const std::invalid_argument& e) {
+    r.fail(vehicle, e.what());
+  }
+  if (auto x = r.optional_child(root, "vehicle_file"); x && !x->node.IsNull()) {
+    // Relative to the scenario file's folder, as a user reads it.
+    std::filesystem::path path = r.string(*x);
+    if (path.empty()) r.fail(*x, "must name a vehicle file");
+    if (path.is_relative()) path = std::filesystem::path(r.file()).parent_path() / path;
+    s.vehicle_file = path.string();
+    try {
+      model->check_vehicle_file(s.vehicle_file);
+    } catch (const InputFileError& e) {
+      if (e.line() > 0) throw;  // names the vehicle file and its line
+      r.fail(*x, e.what());     // it cannot be read: the scenario's line says which
+    }
+  }
+  if (auto x = r.optional_child(root, "max_steps")) {
+    s.max_steps = r.number(*x);
+    if (!(s.max_steps >= 1 && s.max_steps <= kLargestMaxSteps && s.max_steps == std::floor(s.max_steps)))
+      r.fail(*x, "must be an integer in [1, 1e15], got " + x->node.Scalar());
+  }
+  const Field duration = r.child(root, "duration"), step = r.child(root, "step");
+  s.duration = positive(r, duration);
+  s.step = positive(r, step);
+  if (s.step > s.duration) r.fail(step, "must not exceed the duration");
+  // The number of steps, as a double: 1e300 / 1e-300 is infinite, not an overflowed integer.
+  const double steps = s.duration / s.step;
+  if (!(steps <= s.max_steps)) {
+    // Blame the duration when it is too long even at the paper's 1 ms step, else the step.
+    const Field& culprit = s.duration > s.max_steps * 1e-3 ? duration : step;
+    r.fail(culprit, "duration / step = " + duration.node.Scalar() + " / " + step.node.Scalar() +
+                        " is " + fmt_steps(steps) + " steps, more than max_steps = " +
+                        fmt_steps(s.max_steps) + " (set max_steps to run longer)");
+  }
   if (auto x = r.optional_child(root, "plant_substeps")) {
     const double n = r.number(*x);
     if (!(n >= 1 && n <= 1000 && n == static_cast<double>(static_cast<int>(n))))
       r.fail(*x, "must be an integer in [1, 1000], got " + x->node.Scalar());
     s.plant_substeps = static_cast<int>(n);
   }
-  if (auto x = r.optional_child(root, "pitch_margin")) s.pitch_margin = positive(r, *x);
-  if (auto x = r.optional_child(root, "sample_period")) s.sample_period = positive(r, *x);
+  if (auto x = r.optional_child(root, "pitch_margin")) {
+    s.pitch_margin = positive(r, *x);
+    if (!(s.pitch_margin < kHalfPi))
+      r.fail(*x, "must be < pi/2 (the margin from the Euler singularity at theta = ±pi/2), got " +
+                     x->node.Scalar());
+  }
+  if (auto x = r.optional_child(root, "sample_period")) {
+    s.sample_period = positive(r, *x);
+    if (s.sample_period > s.duration)
+      r.fail(*x, "must not exceed the duration, got " + x->node.Scalar());
+  }
   read_controller(r, r.child(root, "controller"), s);
   read_current(r, r.child(root, "current"), s.current);
   read_uncertainty(r, r.child(root, "uncertainty"), s.uncertainty);
@@ -228,10 +290,20 @@ Scenario read_document(const Reader& r, const Field& root) {
   }
   if (auto init = r.optional_child(root, "initial_state")) {
     r.expect_map(*init, {"q", "qdot"});
-    if (auto x = r.optional_child(*init, "q")) s.q0 = vector6(r, *x);
+    if (auto x = r.optional_child(*init, "q")) {
+      s.q0 = vector6(r, *x);
+      // The plant's domain: W(theta) is singular at ±pi/2, and the plant stops within
+      // pitch_margin of it.
+      if (!(std::abs(s.q0(4)) < kHalfPi - s.pitch_margin))
+        r.fail(*x, "theta (the 5th entry) must be within (-pi/2 + pitch_margin, pi/2 - "
+                   "pitch_margin) = ±" + std::to_string(kHalfPi - s.pitch_margin) +
+                   " rad (the Euler-angle rates are singular at ±pi/2), got " +
+                   std::to_string(s.q0(4)));
+    }
     if (auto x = r.optional_child(*init, "qdot")) s.qdot0 = vector6(r, *x);
   }
-  if (auto t = r.optional_child(root, "thrusters")) read_thrusters(r, *t, s.thrusters);
+  if (auto t = r.optional_child(root, "thrusters"))
+    read_thrusters(r, *t, s.thrusters, s.duration);
   s.set_seed(s.seed);
   return s;
 }
@@ -287,24 +359,25 @@ std::uint64_t derived_seed(std::uint64_t seed, std::uint64_t stream) {
 
 Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
   const Reader r(file);
-  YAML::Node root;
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::Load(yaml_text);
+    documents = YAML::LoadAll(yaml_text);
   } catch (const YAML::Exception& e) {
-    r.fail(e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "YAML syntax error: " + e.msg);
+    r.fail(e.mark.line >= 0 ? e.mark.line + 1 : 1, "", "YAML syntax error: " + e.msg);
   }
-  if (!root.IsDefined() || root.IsNull()) r.fail(1, "", "the file is empty");
-  Scenario s = read_document(r, Field{root, "", yaml::line_of(root, 1)});
+  if (documents.size() > 1)
+    r.fail(yaml::line_of(documents[1], 1), "",
+           "expected one YAML document, got " + std::to_string(documents.size()) +
+               " (a second one starts here)");
+  if (documents.empty() || !documents[0].IsDefined() || documents[0].IsNull())
+    r.fail(1, "", "the file is empty");
+  Scenario s = read_document(r, Field{documents[0], "", yaml::line_of(documents[0], 1)});
   s.file = file;
   return s;
 }
 
 Scenario read_scenario_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioFileError(path, 0, "", "cannot open the file");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return parse_scenario(os.str(), path);
+  return parse_scenario(read_input_file<ScenarioFileError>(path), path);
 }
 
 }  // namespace remora

@@ -1,24 +1,213 @@
 #include "remora/app/time_series.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
 namespace remora {
 
+namespace fs = std::filesystem;
+
 namespace {
+
 [[noreturn]] void io_error(const std::string& what, const std::string& path) {
   throw std::runtime_error(what + " " + path + ": " + std::strerror(errno));
 }
+
+std::string folder_of(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
+  return parent.empty() ? std::string(".") : parent.string();
+}
+
+bool exists_no_follow(const std::string& path, bool* is_directory = nullptr) {
+  struct stat info {};
+  if (::lstat(path.c_str(), &info) != 0) return false;
+  if (is_directory) *is_directory = S_ISDIR(info.st_mode);
+  return true;
+}
+
 }  // namespace
 
-TimeSeriesWriter::TimeSeriesWriter(std::string path, const std::vector<std::string>& columns)
-    : path_(std::move(path)), temporary_(path_ + ".tmp"), columns_(columns.size()) {
+bool is_remora_temporary(const std::string& file_name) {
+  return file_name.rfind(kTemporaryPrefix, 0) == 0;
+}
+
+std::string make_temporary(const std::string& dir, const std::string& suffix) {
+  std::string name = (dir.empty() ? std::string(".") : dir) + "/" + kTemporaryPrefix + "XXXXXX" +
+                     suffix;
+  const int fd = ::mkstemps(name.data(), static_cast<int>(suffix.size()));
+  if (fd < 0) io_error("cannot create a temporary file in", dir.empty() ? "." : dir);
+  // mkstemp creates the file 0600; give it the mode a plain create would (0666 less the umask).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  static_cast<void>(::fchmod(fd, 0666 & ~mask));
+  ::close(fd);
+  return name;
+}
+
+// ---------------------------------------------------------------------------------------------
+// OutputFolderLock
+
+OutputFolderLock::OutputFolderLock(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create the output folder " + dir + ": " + ec.message());
+  const std::string lock = dir + "/" + kLockFileName;
+  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd_ < 0) io_error("cannot write to the output folder", dir);
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    char pid[32] = {0};
+    const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+    ::close(fd_);
+    fd_ = -1;
+    if (error == EWOULDBLOCK) {
+      const std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : "";
+      throw std::runtime_error(
+          "output folder " + dir + " is in use by another remora process" +
+          (holder.empty() ? std::string() : " (pid " + holder + ")") +
+          "; wait for it to finish or choose another output folder");
+    }
+    errno = error;
+    io_error("cannot lock", lock);
+  }
+  const std::string pid = std::to_string(::getpid());
+  if (::ftruncate(fd_, 0) == 0) static_cast<void>(::pwrite(fd_, pid.data(), pid.size(), 0));
+  // Temporaries of a killed run: nobody else can be writing here now.
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (is_remora_temporary(entry.path().filename().string()) && !entry.is_directory(ec))
+      fs::remove(entry.path(), ec);
+  }
+}
+
+OutputFolderLock::~OutputFolderLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the flock
+}
+
+// ---------------------------------------------------------------------------------------------
+// OutputTransaction
+
+OutputTransaction::OutputTransaction(std::string dir) : dir_(std::move(dir)) {}
+
+OutputTransaction::~OutputTransaction() {
+  if (committed_) return;
+  for (const Entry& e : entries_) ::unlink(e.temporary.c_str());
+}
+
+std::string OutputTransaction::add(const std::string& name, bool marker) {
+  const std::string tmp = make_temporary(dir_);
+  entries_.push_back({name, tmp, marker});
+  return tmp;
+}
+
+void OutputTransaction::adopt(const std::string& temporary, const std::string& name) {
+  entries_.push_back({name, temporary, false});
+}
+
+void OutputTransaction::remove_at_commit(const std::string& name) { removals_.push_back(name); }
+
+std::string OutputTransaction::temporary(const std::string& name) const {
+  for (const Entry& e : entries_)
+    if (e.name == name) return e.temporary;
+  return {};
+}
+
+void OutputTransaction::write(const std::string& name, const std::string& text, bool marker) {
+  const std::string tmp = add(name, marker);
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr) io_error("cannot write", tmp);
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !ok) io_error("cannot write", tmp);  // the destructor removes it
+}
+
+void OutputTransaction::commit() {
+  if (committed_) throw std::logic_error("output transaction committed twice");
+  // The data files first, the markers last.
+  std::vector<const Entry*> order;
+  for (const Entry& e : entries_)
+    if (!e.marker) order.push_back(&e);
+  for (const Entry& e : entries_)
+    if (e.marker) order.push_back(&e);
+  auto destination = [&](const std::string& name) { return dir_ + "/" + name; };
+  for (const Entry* e : order) {
+    bool is_directory = false;
+    if (exists_no_follow(destination(e->name), &is_directory) && is_directory)
+      throw std::runtime_error("cannot write " + destination(e->name) +
+                               ": a directory is in the way (nothing was written)");
+  }
+  // Move aside what is replaced or removed, the old markers first: from now on until the new
+  // markers are in place, no marker describes the folder.
+  std::vector<std::string> aside;  // destinations that exist, markers first
+  for (const Entry* e : order)
+    if (e->marker && exists_no_follow(destination(e->name))) aside.push_back(destination(e->name));
+  for (const Entry* e : order)
+    if (!e->marker && exists_no_follow(destination(e->name))) aside.push_back(destination(e->name));
+  for (const std::string& name : removals_) {
+    bool is_directory = false;
+    const std::string path = destination(name);
+    if (exists_no_follow(path, &is_directory) && !is_directory &&
+        std::find(aside.begin(), aside.end(), path) == aside.end())
+      aside.push_back(path);
+  }
+  std::vector<std::pair<std::string, std::string>> moved;  // (destination, backup)
+  std::vector<std::string> placed;
+  auto roll_back = [&](const std::string& message) {
+    const int error = errno;
+    for (auto p = placed.rbegin(); p != placed.rend(); ++p) ::unlink(p->c_str());
+    for (auto m = moved.rbegin(); m != moved.rend(); ++m)
+      static_cast<void>(::rename(m->second.c_str(), m->first.c_str()));
+    throw std::runtime_error(message + ": " + std::strerror(error) +
+                             " (the folder was left as it was)");
+  };
+  for (const std::string& path : aside) {
+    std::string backup;
+    try {
+      backup = make_temporary(dir_);
+    } catch (const std::exception& e) {
+      errno = EIO;
+      roll_back(e.what());
+    }
+    if (::rename(path.c_str(), backup.c_str()) != 0) {
+      const int error = errno;
+      ::unlink(backup.c_str());
+      errno = error;
+      roll_back("cannot move " + path + " aside");
+    }
+    moved.emplace_back(path, backup);
+  }
+  for (const Entry* e : order) {
+    if (::rename(e->temporary.c_str(), destination(e->name).c_str()) != 0)
+      roll_back("cannot rename " + e->temporary + " to " + destination(e->name));
+    placed.push_back(destination(e->name));
+  }
+  for (const auto& m : moved) ::unlink(m.second.c_str());
+  committed_ = true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// TimeSeriesWriter
+
+TimeSeriesWriter::TimeSeriesWriter(std::string path, const std::vector<std::string>& columns,
+                                   std::string temporary)
+    : path_(std::move(path)), temporary_(std::move(temporary)), columns_(columns.size()) {
+  own_temporary_ = temporary_.empty();
+  if (own_temporary_) temporary_ = make_temporary(folder_of(path_));
   file_ = std::fopen(temporary_.c_str(), "wb");
-  if (file_ == nullptr) io_error("cannot write", temporary_);
+  if (file_ == nullptr) {
+    const int error = errno;
+    if (own_temporary_) ::unlink(temporary_.c_str());
+    errno = error;
+    io_error("cannot write", temporary_);
+  }
   buffer_.reserve(1 << 20);
   for (std::size_t i = 0; i < columns.size(); ++i) {
     buffer_ += columns[i];
@@ -29,7 +218,7 @@ TimeSeriesWriter::TimeSeriesWriter(std::string path, const std::vector<std::stri
 TimeSeriesWriter::~TimeSeriesWriter() {
   if (file_ != nullptr) {
     std::fclose(file_);
-    std::remove(temporary_.c_str());
+    if (own_temporary_) std::remove(temporary_.c_str());
   }
 }
 
@@ -52,24 +241,44 @@ void TimeSeriesWriter::flush() {
 
 void TimeSeriesWriter::finish() {
   flush();
-  if (std::fclose(file_) != 0) {
-    file_ = nullptr;
-    io_error("cannot close", temporary_);
-  }
+  const bool closed = std::fclose(file_) == 0;
   file_ = nullptr;
-  std::filesystem::rename(temporary_, path_);
+  if (!closed) {
+    const int error = errno;
+    if (own_temporary_) std::remove(temporary_.c_str());
+    errno = error;
+    io_error("cannot write", temporary_);
+  }
+  if (own_temporary_ && ::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    const int error = errno;
+    std::remove(temporary_.c_str());
+    errno = error;
+    io_error("cannot rename " + temporary_ + " to", path_);
+  }
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
+  const std::string temporary = make_temporary(folder_of(path));
   std::FILE* f = std::fopen(temporary.c_str(), "wb");
-  if (f == nullptr) io_error("cannot write", temporary);
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) {
+  if (f == nullptr) {
+    const int error = errno;
     std::remove(temporary.c_str());
+    errno = error;
     io_error("cannot write", temporary);
   }
-  std::filesystem::rename(temporary, path);
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !ok) {
+    const int error = errno;
+    std::remove(temporary.c_str());
+    errno = error;
+    io_error("cannot write", path);
+  }
+  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    std::remove(temporary.c_str());
+    errno = error;
+    io_error("cannot rename " + temporary + " to", path);
+  }
 }
 
 }  // namespace remora

@@ -14,7 +14,8 @@ namespace {
 template <class Model>
 BuiltInVehicle entry() {
   return BuiltInVehicle{Model::name, thruster_names_of<Model>(), &run_vehicle<Model>,
-                        &evaluate_dynamics_lines<Model>, &describe_model<Model>};
+                        &evaluate_dynamics_lines<Model>, &describe_model<Model>,
+                        &check_vehicle_file_for<Model>};
 }
 
 }  // namespace

@@ -160,6 +160,7 @@ Thruster read_thruster(const Reader& r, const Field& field) {
   Thruster thruster;
   const Field name = r.child(field, "name");
   thruster.name = r.identifier(name);
+  thruster.line = name.line;
   // The parameter names append "_b_x" etc.; a trailing '_' would make a reserved "__".
   if (thruster.name.back() == '_') r.fail(name, "must not end with '_'");
   thruster.position = r.vector_quantity(r.child(field, "position"), "m");
@@ -240,7 +241,9 @@ VehicleDescription read_document(const Reader& r, const Field& root) {
   v.linear_damping = read_axes(r, r.child(damping, "linear"), "N s/m", "N m s");
   v.quadratic_damping = read_axes(r, r.child(damping, "quadratic"), "N s^2/m^2", "N m s^2");
 
-  v.thrusters = read_thrusters(r, r.child(root, "thrusters"));
+  const Field thrusters = r.child(root, "thrusters");
+  v.thrusters_line = thrusters.line;
+  v.thrusters = read_thrusters(r, thrusters);
   return v;
 }
 
@@ -268,18 +271,7 @@ VehicleDescription parse_vehicle(const std::string& yaml_text, const std::string
 }
 
 VehicleDescription read_vehicle_file(const std::string& path) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error))
-    throw VehicleFileError(path, 0, "", "cannot read the file: it is a directory");
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const std::string reason = errno != 0 ? std::string(": ") + std::strerror(errno) : "";
-    throw VehicleFileError(path, 0, "", "cannot open the file" + reason);
-  }
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw VehicleFileError(path, 0, "", "cannot read the file");
-  return parse_vehicle(text, path);
+  return parse_vehicle(read_input_file<VehicleFileError>(path), path);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -330,13 +322,15 @@ std::vector<Parameter> parameter_table(const VehicleDescription& vehicle) {
   // Every name must be usable as a struct member, once.
   std::set<std::string> names;
   for (std::size_t i = 0; i < table.size(); ++i) {
+    const std::size_t thruster = i < fixed_count ? 0 : (i - fixed_count) / 6;
     const std::string field =
-        i < fixed_count ? "" : "thrusters[" + std::to_string((i - fixed_count) / 6) + "].name";
+        i < fixed_count ? "" : "thrusters[" + std::to_string(thruster) + "].name";
+    const int line = i < fixed_count ? 1 : vehicle.thrusters[thruster].line;
     const std::string problem = identifier_problem(table[i].name);
     if (!problem.empty())
-      throw VehicleFileError(vehicle.file, 0, field, "parameter name " + problem);
+      throw VehicleFileError(vehicle.file, line, field, "parameter name " + problem);
     if (!names.insert(table[i].name).second)
-      throw VehicleFileError(vehicle.file, 0, field,
+      throw VehicleFileError(vehicle.file, line, field,
                              "duplicate parameter name '" + table[i].name + "'");
   }
   return table;

@@ -48,7 +48,13 @@ bool is_c_identifier(const std::string& word) {
 
 std::string identifier_problem(const std::string& word) {
   if (!is_c_identifier(word))
-    return "must be a C identifier ([A-Za-z_][A-Za-z0-9_]*), got '" + word + "'";
+    return "must be a C identifier ([A-Za-z_][A-Za-z0-9_]*), got '" +
+           (word.size() > 64 ? word.substr(0, 64) + "...' (" + std::to_string(word.size()) +
+                                   " characters)"
+                             : word + "'");
+  if (word.size() > kMaxIdentifierLength)
+    return "is " + std::to_string(word.size()) + " characters long; at most " +
+           std::to_string(kMaxIdentifierLength) + " are allowed";
   if (is_cpp_keyword(word)) return "'" + word + "' is a C++ keyword";
   if (word.find("__") != std::string::npos ||
       (word.size() > 1 && word[0] == '_' && word[1] >= 'A' && word[1] <= 'Z'))

@@ -17,6 +17,7 @@
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "remora/app/json.h"
 #include "remora/app/vehicle_params.h"
@@ -25,8 +26,10 @@
 namespace remora {
 
 /// Runs `evaluate` on each non-blank line of `in` parsed as JSON and writes its result as one
-/// line of `out`; a line that fails gets {"line":N,"error":"..."} on `out` and a message on `err`.
-/// Returns the number of lines that failed.
+/// line of `out`; a line that fails (bad JSON, even with invalid UTF-8; bad fields; a non-finite
+/// result) gets {"line":N,"error":"..."} on `out` and a message on `err`, and the next line is
+/// read. Returns the number of lines that failed. Throws std::runtime_error when `out` cannot be
+/// written (e.g. a full disk): the caller exits non-zero.
 int evaluate_json_lines(const std::function<nlohmann::json(const nlohmann::json&)>& evaluate,
                         std::istream& in, std::ostream& out, std::ostream& err);
 
@@ -75,6 +78,13 @@ nlohmann::json evaluate_dynamics(const typename Model::Params& p, const nlohmann
   typename Model::InputMatrix S;
   Model::dynamics(p, q, qdot, vc, &M, &H, &S);
   Model::forward_dynamics(p, q, qdot, vc, tau, &qddot);
+  // Finite inputs can still overflow (qdot = 1e200 squares to infinity): not an answer.
+  for (const auto& [what, finite] : {std::pair{"M", M.allFinite()}, std::pair{"H", H.allFinite()},
+                                     std::pair{"S", S.allFinite()},
+                                     std::pair{"qddot", qddot.allFinite()}})
+    if (!finite)
+      throw std::invalid_argument(std::string("the result ") + what +
+                                  " is not finite: the inputs are too large for the model");
   nlohmann::json out;
   out["q"] = json_list(q);
   out["qdot"] = json_list(qdot);

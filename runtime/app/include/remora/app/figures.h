@@ -10,6 +10,7 @@
 #include "remora/app/paper.h"
 #include "remora/app/runner.h"
 #include "remora/app/scenario.h"
+#include "remora/app/time_series.h"
 
 namespace remora {
 
@@ -45,9 +46,16 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
                                 const FigureProgress& progress = {});
 
 /// The figures of one run (`remora run --plot`): the six per-run figures, its 3-D trajectory
-/// (with the waypoints of a route) and its xy trajectory.
+/// (with the waypoints of a route) and its xy trajectory. With `output`, the figures (and the
+/// waypoints) are staged in it, to appear with the run's CSV and JSON at its commit; the
+/// result's csv_path must then be where the CSV can be read now (its temporary).
 FigureReport make_run_figures(const RunResult& result, const Scenario& scenario,
                               const std::string& out_dir, const std::string& plots_dir,
-                              const FigureProgress& progress = {});
+                              const FigureProgress& progress = {},
+                              OutputTransaction* output = nullptr);
+
+/// How long one gnuplot process may draw before it is killed and its figure reported missing
+/// [s]; the environment variable REMORA_GNUPLOT_TIMEOUT (seconds) replaces it.
+inline constexpr double kDefaultGnuplotTimeout = 60.0;
 
 }  // namespace remora

@@ -11,6 +11,8 @@
 #include <optional>
 #include <functional>
 #include <initializer_list>
+#include <limits>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -31,7 +33,11 @@
 namespace remora {
 
 struct RunOptions {
-  std::string out_dir;  // empty: write no files
+  /// Empty: write no files. Else DIR/<name>_<controller>.csv and .json, as one
+  /// OutputTransaction: into `output` when given (the caller adds files, e.g. figures, and
+  /// commits), else one of the run's own, committed when the run ends.
+  std::string out_dir;
+  OutputTransaction* output = nullptr;
   /// Called about every 1 % of the run with the fraction done (progress display); may be empty.
   std::function<void(double)> progress;
 };
@@ -211,8 +217,11 @@ inline std::vector<std::pair<long, int>> resolve_thruster_failures(
                               "thruster '" + thruster_names[static_cast<std::size_t>(index)] +
                                   "' is failed twice");
     seen[static_cast<std::size_t>(index)] = true;
-    // The first step k with k h >= time (a little slack for times on the grid).
-    const long k = std::max(0L, static_cast<long>(std::ceil(f.time / s.step - 1e-9)));
+    // The first step k with k h >= time (a little slack for times on the grid); a time beyond
+    // the run (read_scenario_file refuses it) never comes: no integer overflow to step 0.
+    const double at = std::ceil(f.time / s.step - 1e-9);
+    const long k = !(at < 4e18) ? std::numeric_limits<long>::max()
+                                : std::max(0L, static_cast<long>(at));
     steps.emplace_back(k, index);
   }
   std::stable_sort(steps.begin(), steps.end(),
@@ -267,14 +276,27 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   Indicators indicators(Model::num_thrusters);
 
   std::optional<TimeSeriesWriter> csv;
-  const std::string stem = options.out_dir.empty()
-                               ? std::string()
-                               : options.out_dir + "/" + s.name + "_" + result.controller;
-  if (!stem.empty()) csv.emplace(stem + ".csv", time_series_columns(thruster_names));
+  std::optional<OutputTransaction> own_output;
+  OutputTransaction* output = options.output;
+  if (!options.out_dir.empty() && output == nullptr) output = &own_output.emplace(options.out_dir);
+  const std::string base = s.name + "_" + result.controller;
+  const std::string stem = options.out_dir.empty() ? std::string() : options.out_dir + "/" + base;
+  if (!stem.empty())
+    csv.emplace(stem + ".csv", time_series_columns(thruster_names), output->add(base + ".csv"));
 
   const double h = s.step;
+  // read_scenario_file checks these ratios with the file's lines; a Scenario built in code is
+  // checked here, before any integer conversion can overflow.
+  if (!(std::isfinite(h) && h > 0 && s.duration / h <= std::min(s.max_steps, kLargestMaxSteps)))
+    throw std::invalid_argument("run: duration / step = " + std::to_string(s.duration / h) +
+                                " steps is not in [0, max_steps = " +
+                                std::to_string(s.max_steps) + "]");
   const long steps = static_cast<long>(std::llround(s.duration / h));
-  const long sample_every = std::max(1L, static_cast<long>(std::llround(s.sample_period / h)));
+  const double sample_ratio = std::min(s.sample_period / h, static_cast<double>(steps) + 1.0);
+  if (!(sample_ratio > 0))
+    throw std::invalid_argument("run: sample_period must be > 0, got " +
+                                std::to_string(s.sample_period));
+  const long sample_every = std::max(1L, static_cast<long>(std::llround(sample_ratio)));
   const long progress_every = std::max(1L, steps / 100);
   const double settle_threshold = 10.0 * s.gains().mu;
   TimeSeriesSample<typename Model::ThrustVector> sample;
@@ -377,7 +399,8 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
     csv->finish();
     result.csv_path = csv->path();
     result.json_path = stem + ".json";
-    write_file_atomically(result.json_path, summary_json(result, s));
+    output->write(base + ".json", summary_json(result, s), /*marker=*/true);
+    if (own_output) own_output->commit();
   }
   return result;
 }
@@ -391,6 +414,7 @@ RunResult run_vehicle(const Scenario& s, const RunOptions& options) {
   if (!s.vehicle_file.empty()) {
     const VehicleDescription vehicle = read_vehicle_file(s.vehicle_file);
     nominal = params_from_vehicle<Model>(vehicle);
+    check_thrusters_span_six_axes<Model>(vehicle, nominal);
     limits = thruster_limits_from_vehicle(vehicle);
   }
   return run_closed_loop<Model>(s, nominal, thruster_names_of<Model>(), options, limits);

@@ -83,6 +83,13 @@ struct ScenarioThrusters {
   bool anti_windup = true;
 };
 
+/// The largest number of control steps (duration / step) a scenario may ask for unless it sets
+/// `max_steps`: 10^9 (at the paper's 1 kHz, about 11.6 days of simulated time; at ~1 µs per step,
+/// tens of minutes of computing). A bound on every run's time and CSV size.
+inline constexpr double kDefaultMaxSteps = 1e9;
+/// The largest `max_steps` a scenario may set (exact in a double and in a 64-bit integer).
+inline constexpr double kLargestMaxSteps = 1e15;
+
 struct Scenario {
   std::string file;  // where it was read from (empty when built in code)
   std::string name;
@@ -93,7 +100,8 @@ struct Scenario {
   double step = 1e-3;                 // [s] > 0, plant and controller (spec §6: 1 kHz)
   double pitch_margin = 0.05;         // [rad], see PlantSettings
   int plant_substeps = 1;             // minimum RK4 substeps per step, see PlantSettings
-  double sample_period = 0.01;        // [s] CSV rows; indicators use every step
+  double sample_period = 0.01;        // [s] CSV rows; indicators use every step; <= duration
+  double max_steps = kDefaultMaxSteps;  // duration / step must not exceed it (integer)
   ControllerKind controller = ControllerKind::asmc;
   SlidingModeGains gains_asmc = SlidingModeGains::asmc();
   SlidingModeGains gains_smc = SlidingModeGains::smc();
@@ -112,8 +120,16 @@ struct Scenario {
   void set_seed(std::uint64_t new_seed);
 };
 
-/// Reads and validates a scenario file; throws ScenarioFileError.
+/// Reads and validates a scenario file; throws ScenarioFileError "FILE:LINE: field 'a.b': ...":
+/// besides each field's type and range, the ratios of the run (duration / step at most
+/// max_steps, sample_period and every failure time at most the duration), pitch_margin < pi/2,
+/// the initial pitch inside the plant's domain (|theta| < pi/2 - pitch_margin), a known vehicle,
+/// and a `vehicle_file` (resolved against the scenario file's folder when relative) that fits the
+/// vehicle and whose thrusters span the six wrench axes (errors in it name it and its line).
+/// The file must be a regular file of at most kMaxInputFileBytes with one YAML document.
 Scenario read_scenario_file(const std::string& path);
+/// Same, from YAML text; `file` names it in messages and is the folder `vehicle_file` is
+/// resolved against.
 Scenario parse_scenario(const std::string& yaml_text, const std::string& file);
 
 /// Independent seeds for the current and the uncertainty draw, derived from the scenario seed

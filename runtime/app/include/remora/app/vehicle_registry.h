@@ -26,6 +26,9 @@ struct BuiltInVehicle {
                            std::ostream& err);
   /// `remora model`: op counts and one evaluation (dynamics_command.h).
   void (*describe)(const std::string& vehicle_file, std::ostream& out);
+  /// Reads a vehicle file meant for this model and checks that it fits (same thrusters) and that
+  /// its thrusters span the six wrench axes; throws VehicleFileError (vehicle_params.h).
+  void (*check_vehicle_file)(const std::string& path);
 };
 
 /// Every built-in vehicle, the paper's micro-AUV first.

@@ -56,6 +56,7 @@ struct Thruster {
   /// Present when the file gives any of max_forward, max_reverse, dead_zone, time_constant;
   /// absent: an ideal thruster (the paper's, and the seed vehicle's).
   std::optional<ThrusterLimitQuantities> limits;
+  int line = 0;  // of its `name:` in the file, for messages (0: not read from a file)
 };
 
 /// Per-axis values in the order surge, sway, heave, roll, pitch, yaw.
@@ -77,6 +78,7 @@ struct VehicleDescription {
   AxisQuantities linear_damping;          // X_u .. N_r   [N s/m] x3, [N m s] x3
   AxisQuantities quadratic_damping;       // X_uu .. N_rr [N s^2/m^2] x3, [N m s^2] x3
   std::vector<Thruster> thrusters;        // tau is ordered as this list
+  int thrusters_line = 0;                 // of the `thrusters:` list, for messages
 };
 
 /// One named runtime parameter of the generated model, flattened from the description.

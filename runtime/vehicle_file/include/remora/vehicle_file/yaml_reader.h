@@ -3,9 +3,14 @@
 // file readers; yaml-cpp only.
 #pragma once
 
+#include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
 #include <array>
 #include <cmath>
 #include <initializer_list>
@@ -33,7 +38,48 @@ class InputFileError : public std::runtime_error {
 };
 
 /// Why `word` cannot name a C++ namespace or be part of a member name; empty when it can.
+/// Refused: not [A-Za-z_][A-Za-z0-9_]*, longer than kMaxIdentifierLength, a C++ keyword, reserved
+/// ('__' anywhere, '_' and a capital first).
 std::string identifier_problem(const std::string& word);
+
+/// The longest name (vehicle, thruster, scenario) an input file may give: names become file and
+/// folder names, and a file name has at most 255 bytes.
+inline constexpr std::size_t kMaxIdentifierLength = 128;
+
+/// The largest vehicle or scenario file Remora reads (1 MiB; the shipped ones are below 10 kB).
+inline constexpr std::uintmax_t kMaxInputFileBytes = 1u << 20;
+
+/// The text of the input file at `path`. Throws Error(path, 0, "", why) when it does not exist or
+/// cannot be opened, is a folder ("is a directory"), is not a regular file (a device such as
+/// /dev/zero, a pipe: never read), or is larger than kMaxInputFileBytes; nothing is read then.
+template <class Error>
+std::string read_input_file(const std::string& path) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0)
+    throw Error(path, 0, "", std::string("cannot open the file: ") + std::strerror(errno));
+  if (S_ISDIR(info.st_mode)) throw Error(path, 0, "", "cannot read the file: it is a directory");
+  if (!S_ISREG(info.st_mode))
+    throw Error(path, 0, "", "cannot read the file: it is not a regular file");
+  if (static_cast<std::uintmax_t>(info.st_size) > kMaxInputFileBytes)
+    throw Error(path, 0, "",
+                "cannot read the file: " + std::to_string(info.st_size) +
+                    " bytes, more than the limit of " + std::to_string(kMaxInputFileBytes));
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw Error(path, 0, "",
+                std::string("cannot open the file") +
+                    (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string()));
+  std::string text(static_cast<std::size_t>(kMaxInputFileBytes) + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw Error(path, 0, "", "cannot read the file");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxInputFileBytes)  // it grew while being read
+    throw Error(path, 0, "",
+                "cannot read the file: more than the limit of " +
+                    std::to_string(kMaxInputFileBytes) + " bytes");
+  return text;
+}
 
 namespace yaml {
 
@@ -115,11 +161,14 @@ class YamlReader {
     }
   }
 
-  // The value of `key` in a map already checked by expect_map, if present.
+  // The value of `key` in a map already checked by expect_map, if present. An empty value
+  // (`key:` and nothing) is reported at the key's line, not at the next token's.
   std::optional<Field> optional_child(const Field& map, const std::string& key) const {
     for (const auto& entry : map.node) {
       if (entry.first.Scalar() == key)
-        return Field{entry.second, join(map.path, key), line_of(entry.second, map.line)};
+        return Field{entry.second, join(map.path, key),
+                     entry.second.IsNull() ? line_of(entry.first, map.line)
+                                           : line_of(entry.second, map.line)};
     }
     return std::nullopt;
   }
