@@ -85,21 +85,62 @@ void write_files_atomically(const std::vector<OutputFile>& files) {
     std::error_code ignored;
     for (std::size_t i = from; i < staged.size(); ++i) fs::remove(staged[i], ignored);
   };
+  // A folder in the way of a destination would fail its rename after others succeeded.
+  for (const OutputFile& f : files) {
+    std::error_code ec;
+    if (fs::is_directory(fs::symlink_status(f.path, ec)))
+      throw std::runtime_error(
+          fmt::format("cannot write {}: a directory is in the way (nothing was written)",
+                      f.path.string()));
+  }
   try {
     for (const OutputFile& f : files) staged.push_back(stage(f));
   } catch (...) {
     remove_staged(0);
     throw;
   }
+  // Each replaced file is kept under a temporary name (a hard link) until every rename has
+  // succeeded: when one fails, the renamed ones are put back as they were, so a new params.hpp
+  // never sits beside an old model.cpp.
+  std::vector<std::pair<fs::path, fs::path>> kept;  // (destination, its old version)
+  auto drop_kept = [&kept] {
+    std::error_code ignored;
+    for (const auto& k : kept) fs::remove(k.second, ignored);
+  };
+  for (const OutputFile& f : files) {
+    std::error_code ec;
+    if (!fs::exists(fs::symlink_status(f.path, ec))) continue;
+    const fs::path folder = f.path.parent_path().empty() ? fs::path(".") : f.path.parent_path();
+    std::string name = (folder / ("." + f.path.filename().string() + ".old.XXXXXX")).string();
+    const int fd = ::mkstemp(name.data());
+    if (fd >= 0) ::close(fd);
+    if (fd < 0 || ::unlink(name.c_str()) != 0 || ::link(f.path.c_str(), name.c_str()) != 0) {
+      const std::string message = system_error("keep the old version of", f.path);
+      drop_kept();
+      remove_staged(0);
+      throw std::runtime_error(message);
+    }
+    kept.emplace_back(f.path, name);
+  }
   for (std::size_t i = 0; i < staged.size(); ++i) {
     std::error_code ec;
     fs::rename(staged[i], files[i].path, ec);
     if (ec) {
+      std::error_code ignored;
+      for (std::size_t j = 0; j < i; ++j) {  // undo the renames done
+        bool restored = false;
+        for (const auto& k : kept)
+          if (k.first == files[j].path) restored = (fs::rename(k.second, k.first, ignored), true);
+        if (!restored) fs::remove(files[j].path, ignored);
+      }
+      drop_kept();
       remove_staged(i);
-      throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", staged[i].string(),
-                                           files[i].path.string(), ec.message()));
+      throw std::runtime_error(fmt::format("cannot rename {} to {}: {} (no file was replaced)",
+                                           staged[i].string(), files[i].path.string(),
+                                           ec.message()));
     }
   }
+  drop_kept();
 }
 
 }  // namespace remora::gen

@@ -21,7 +21,10 @@ struct OutputFile {
 /// Writes every file or none: each text goes first to a fresh temporary file in its destination
 /// folder (flushed to disk), and only when all of them are complete are they renamed over their
 /// destinations. On any failure the temporary files are removed and an exception names the file;
-/// a destination is never left half-written or truncated. The folders must exist.
+/// a destination is never left half-written or truncated, and when a rename fails (a folder in
+/// the way is refused before any), the files already renamed are restored to their old versions
+/// (kept as hard links until all renames succeed): the set is all old or all new. The folders
+/// must exist.
 void write_files_atomically(const std::vector<OutputFile>& files);
 
 }  // namespace remora::gen

@@ -36,11 +36,33 @@ std::string render(const fs::path& template_path, const mu::data& data) {
   return out;
 }
 
-// One comment line: no line breaks may reach a // comment.
+// Text pasted into a // comment: no line break or other control character may reach it, and
+// no "??" (a trigraph before C++17: "??/" is a backslash). A backslash ending a comment line is
+// handled for the whole file by no_line_splices().
 std::string one_line(std::string s) {
   for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  for (std::size_t at = s.find("??"); at != std::string::npos; at = s.find("??", at + 2))
+    s.insert(at + 1, " ");
   return s;
+}
+
+// A // comment line ending in a backslash would continue onto the next line of code: such a
+// line gets a '.' after the backslash (text from the vehicle file, e.g. a source ending in '\').
+std::string no_line_splices(const std::string& text) {
+  std::string out;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    const auto first = line.find_first_not_of(' ');
+    if (first != std::string::npos && line.compare(first, 2, "//") == 0) {
+      const auto last = line.find_last_not_of(" \t");
+      if (last != std::string::npos && line[last] == '\\') line = line.substr(0, last + 1) + '.';
+    }
+    out += line;
+    out += '\n';
+  }
+  if (!text.empty() && text.back() != '\n' && !out.empty()) out.pop_back();
+  return out;
 }
 
 // A list of {"line": ...} for the templates.
@@ -144,7 +166,7 @@ std::vector<RenderedFile> render_model(const RenderInput& in) {
     mu::data b;
     b.set("version", in.version);
     b.set("template", template_name);
-    b.set("vehicle_file", in.vehicle_label);
+    b.set("vehicle_file", one_line(in.vehicle_label));
     b.set("vehicle_sha256", in.vehicle_sha256);
     std::string text = render(tdir / "banner.mustache", b);
     if (!text.empty() && text.back() == '\n') text.pop_back();
@@ -162,7 +184,7 @@ std::vector<RenderedFile> render_model(const RenderInput& in) {
     data.set("thrusters", thrusters);
     data.set("functions", functions);
     data.set("num_functions", std::to_string(specs.size()));
-    files.push_back({name, render(tdir / (name + ".mustache"), data)});
+    files.push_back({name, no_line_splices(render(tdir / (name + ".mustache"), data))});
   }
   return files;
 }

@@ -111,3 +111,9 @@ remora_add_test(test_bluerov2 SOURCES test_bluerov2.cpp LIBS remora_app bluerov2
 
 # --- thrusters: limits and failure ---
 remora_add_test(test_thrusters SOURCES test_thrusters.cpp LIBS remora_app micro_auv tilted_auv bluerov2_heavy)
+
+# --- bad input, hostile but fair (docs/bad-input.md): the remora and remora-gen command lines ---
+remora_add_test(test_bad_input SOURCES test_bad_input.cpp LIBS remora_app nlohmann_json::nlohmann_json)
+target_compile_definitions(test_bad_input PRIVATE REMORA_EXE="$<TARGET_FILE:remora>"
+                           REMORA_GEN="$<TARGET_FILE:remora-gen>")
+add_dependencies(test_bad_input remora remora-gen)

@@ -61,24 +61,35 @@ OutputFolderLock::OutputFolderLock(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create the output folder " + dir + ": " + ec.message());
-  const std::string lock = dir + "/" + kLockFileName;
-  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-  if (fd_ < 0) io_error("cannot write to the output folder", dir);
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int error = errno;
-    char pid[32] = {0};
-    const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+  path_ = dir + "/" + kLockFileName;
+  // The holder removes the lock file when it is done: a lock taken on a file that was removed
+  // meanwhile is no lock, so check that the path still names the locked file, else retry.
+  for (int attempt = 0;; ++attempt) {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd_ < 0) io_error("cannot write to the output folder", dir);
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int error = errno;
+      char pid[32] = {0};
+      const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+      ::close(fd_);
+      fd_ = -1;
+      if (error == EWOULDBLOCK) {
+        const std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : "";
+        throw std::runtime_error(
+            "output folder " + dir + " is in use by another remora process" +
+            (holder.empty() ? std::string() : " (pid " + holder + ")") +
+            "; wait for it to finish or choose another output folder");
+      }
+      errno = error;
+      io_error("cannot lock", path_);
+    }
+    struct stat opened {}, named {};
+    if (::fstat(fd_, &opened) == 0 && ::stat(path_.c_str(), &named) == 0 &&
+        opened.st_dev == named.st_dev && opened.st_ino == named.st_ino)
+      break;
     ::close(fd_);
     fd_ = -1;
-    if (error == EWOULDBLOCK) {
-      const std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : "";
-      throw std::runtime_error(
-          "output folder " + dir + " is in use by another remora process" +
-          (holder.empty() ? std::string() : " (pid " + holder + ")") +
-          "; wait for it to finish or choose another output folder");
-    }
-    errno = error;
-    io_error("cannot lock", lock);
+    if (attempt > 100) throw std::runtime_error("cannot lock " + path_ + ": it keeps changing");
   }
   const std::string pid = std::to_string(::getpid());
   if (::ftruncate(fd_, 0) == 0) static_cast<void>(::pwrite(fd_, pid.data(), pid.size(), 0));
@@ -90,7 +101,9 @@ OutputFolderLock::OutputFolderLock(const std::string& dir) {
 }
 
 OutputFolderLock::~OutputFolderLock() {
-  if (fd_ >= 0) ::close(fd_);  // releases the flock
+  if (fd_ < 0) return;
+  ::unlink(path_.c_str());  // while still holding the lock: see the constructor
+  ::close(fd_);             // releases the flock
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -78,6 +78,37 @@ class Reader : public yaml::YamlReader<VehicleFileError> {
   }
 };
 
+// Why a vehicle name would break the generated code, which opens `namespace remora::<name>` and
+// includes <array>, <cmath>, <string_view> and <Eigen/Core>; empty when it would not. Refused:
+// the namespaces the code names (std, Eigen, remora, and Eigen's internal, numext), the macros
+// of those headers and of the compiler in GNU mode, and the macro families reserved by C and
+// POSIX (E<digit or capital>..., FP_..., M_..., EIGEN_..., REMORA_...). See docs/model.md.
+std::string reserved_vehicle_name_problem(const std::string& name) {
+  static const std::set<std::string> reserved = {
+      // namespaces the generated code names
+      "std", "Eigen", "remora", "internal", "numext",
+      // macros of <cmath>, <cerrno>, <cassert>, <cstddef>, <cstdio>, <climits> and GNU mode
+      "NAN", "INFINITY", "HUGE_VAL", "HUGE_VALF", "HUGE_VALL", "MATH_ERRNO", "MATH_ERREXCEPT",
+      "math_errhandling", "errno", "assert", "NULL", "EOF", "BUFSIZ", "offsetof", "CHAR_BIT",
+      "INT_MAX", "INT_MIN", "LONG_MAX", "LONG_MIN", "UINT_MAX", "SIZE_MAX", "PTRDIFF_MAX",
+      "DBL_MAX", "DBL_MIN", "DBL_EPSILON", "FLT_MAX", "FLT_MIN", "FLT_EPSILON", "linux", "unix",
+      "i386", "i686", "x86_64", "amd64", "_GNU_SOURCE", "NDEBUG", "stdin", "stdout", "stderr",
+      "setjmp", "va_arg", "va_start", "va_end", "va_copy", "alloca", "bool", "true", "false"};
+  const auto starts = [&](const char* prefix) { return name.rfind(prefix, 0) == 0; };
+  const auto upper_or_digit = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); };
+  if (reserved.count(name) != 0)
+    return "'" + name + "' is a namespace or macro the generated code's headers use; choose "
+           "another vehicle name";
+  if ((name.size() > 1 && name[0] == 'E' && upper_or_digit(name[1])) || starts("FP_") ||
+      starts("M_") || starts("EIGEN_") || starts("REMORA_") || starts("SIG") || starts("PRI") ||
+      starts("SCN") || starts("INT") || starts("UINT") || starts("LC_"))
+    if (std::all_of(name.begin(), name.end(), [&](char c) { return upper_or_digit(c) || c == '_'; }) ||
+        starts("M_") || starts("EIGEN_") || starts("REMORA_") || starts("FP_"))
+      return "'" + name + "' is (or may be) a macro of the C, POSIX or Eigen headers the "
+             "generated code includes; choose another vehicle name";
+  return {};
+}
+
 // ---------------------------------------------------------------------------------------------
 // Sections
 
@@ -215,7 +246,10 @@ VehicleDescription read_document(const Reader& r, const Field& root) {
                       "hydrostatics", "damping", "thrusters"});
 
   VehicleDescription v;
-  v.name = r.identifier(r.child(root, "name"));
+  const Field name = r.child(root, "name");
+  v.name = r.identifier(name);
+  if (const std::string problem = reserved_vehicle_name_problem(v.name); !problem.empty())
+    r.fail(name, problem);
   v.description = r.optional_string(root, "description");
 
   const Field rigid_body = r.child(root, "rigid_body");
@@ -243,6 +277,8 @@ VehicleDescription read_document(const Reader& r, const Field& root) {
 
   const Field thrusters = r.child(root, "thrusters");
   v.thrusters_line = thrusters.line;
+  for (const auto& entry : root.node)  // the line of `thrusters:` itself, not of its first item
+    if (entry.first.Scalar() == "thrusters") v.thrusters_line = line_of(entry.first, thrusters.line);
   v.thrusters = read_thrusters(r, thrusters);
   return v;
 }

@@ -14,7 +14,8 @@ namespace remora {
 
 /// The prefix of every temporary file name Remora creates in an output folder.
 inline constexpr const char* kTemporaryPrefix = ".remora-tmp.";
-/// The lock file of an output folder (OutputFolderLock); it stays, empty but for a pid.
+/// The lock file of an output folder (OutputFolderLock): it holds the holder's pid and is removed
+/// when the holder is done (a killed holder leaves it; it locks nothing then).
 inline constexpr const char* kLockFileName = ".remora.lock";
 
 /// Whether a file name (no folder) is one of Remora's temporaries.
@@ -25,7 +26,8 @@ bool is_remora_temporary(const std::string& file_name);
 std::string make_temporary(const std::string& dir, const std::string& suffix = "");
 
 /// Exclusive use of an output folder by this process (flock on DIR/.remora.lock, released at
-/// destruction or when the process dies, even by kill -9). Creates the folder. A second writer is
+/// destruction, which removes the lock file, or when the process dies, even by kill -9).
+/// Creates the folder. A second writer is
 /// refused, not queued: the constructor throws std::runtime_error "output folder DIR is in use by
 /// another remora process (pid N)". Once the lock is held, the temporaries a killed run left in
 /// the folder (kTemporaryPrefix) are removed: no live process can own them.
@@ -38,6 +40,7 @@ class OutputFolderLock {
 
  private:
   int fd_ = -1;
+  std::string path_;
 };
 
 /// A set of files of one folder written as a unit. Each file is staged under a temporary name;
