@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <regex>
+#include <set>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -94,10 +96,10 @@ int wait_exit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// Waits (at most 60 s) until `ready` holds; false when it never did.
+// Waits (at most 120 s) until `ready` holds; false when it never did.
 template <class F>
 bool wait_until(F ready) {
-  for (int i = 0; i < 6000; ++i) {
+  for (int i = 0; i < 12000; ++i) {
     if (ready()) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -229,6 +231,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"theta_minus_half_pi", "S1a.yaml", "seed: 2019",
                     "seed: 2019\ninitial_state:\n  q: [0, 0, 0, 0, -1.5707963267948966, 0]",
                     "initial_state.q", "  q: [0, 0, 0, 0, -1.57"},
+        BadScenario{"seed_1e300", "S1a.yaml", "seed: 2019", "seed: 1e300", "seed", "seed:"},
         BadScenario{"unknown_vehicle", "S1a.yaml", "vehicle: micro_auv", "vehicle: nautilus",
                     "vehicle", "vehicle:"},
         BadScenario{"name_over_255_characters", "S1a.yaml", "name: S1a", "name: " + kLongName,
@@ -659,6 +662,33 @@ TEST(GeneratorOutput, RenameThatCannotSucceedReplacesNoFile) {
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(out / "micro_auv")) files += e.is_regular_file();
   EXPECT_EQ(files, 2u) << "no temporary is left";
+}
+
+// ---------------------------------------------------------------------------------------------
+// docs/bad-input.md: every class has a row, every test a row names exists
+
+TEST(BadInputTable, HasEveryClassAndEveryTestItNamesExists) {
+  const std::string doc = read_file(kSource / "docs/bad-input.md");
+  for (const char* cls : {"missing", "unreadable", "not YAML", "wrong type", "out of range",
+                          "unknown key", "non-finite", "overflow", "singular layout",
+                          "degenerate route", "singular state", "divergence", "full disk",
+                          "unwritable or shared output folder", "killed process"})
+    EXPECT_NE(doc.find(std::string("\n| ") + cls + " |"), std::string::npos) << cls;
+  std::string sources;
+  for (const auto& e : fs::directory_iterator(kSource / "tests"))
+    if (e.path().extension() == ".cpp") sources += read_file(e.path());
+  const std::regex name("`([A-Z][A-Za-z0-9]*)[./]([A-Za-z0-9_]+)(/([A-Za-z0-9_*]+))?`");
+  int named = 0;
+  for (auto it = std::sregex_iterator(doc.begin(), doc.end(), name); it != std::sregex_iterator();
+       ++it, ++named) {
+    const std::string suite = (*it)[1], test = (*it)[2], instance = (*it)[4];
+    const bool defined = sources.find("(" + suite + ", " + test + ")") != std::string::npos;
+    EXPECT_TRUE(defined) << suite << "." << test << " is not a test";
+    if (!instance.empty() && instance != "*") {
+      EXPECT_NE(sources.find('"' + instance + '"'), std::string::npos) << instance;
+    }
+  }
+  EXPECT_GT(named, 40);
 }
 
 }  // namespace

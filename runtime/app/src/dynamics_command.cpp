@@ -21,7 +21,8 @@ void check_written(std::ostream& out) {
   if (!out) {
     const int error = errno;
     throw std::runtime_error(std::string("cannot write the output") +
-                             (error != 0 ? std::string(": ") + std::strerror(error) : ""));
+                             (error != 0 ? std::string(": ") + std::strerror(error)
+                                         : std::string(" (a full disk or a closed pipe?)")));
   }
 }
 

@@ -275,7 +275,8 @@ Scenario read_document(const Reader& r, const Field& root) {
   read_uncertainty(r, r.child(root, "uncertainty"), s.uncertainty);
   const Field seed = r.child(root, "seed");
   const double seed_value = r.number(seed);
-  if (!(seed_value >= 0) || seed_value != static_cast<double>(static_cast<std::uint64_t>(seed_value)))
+  if (!(seed_value >= 0 && seed_value < 18446744073709551616.0) ||  // in range before the cast
+      seed_value != static_cast<double>(static_cast<std::uint64_t>(seed_value)))
     r.fail(seed, "must be a non-negative integer, got " + seed.node.Scalar());
   s.seed = static_cast<std::uint64_t>(seed_value);
   const auto command = r.optional_child(root, "command");
