@@ -145,3 +145,9 @@ if(REMORA_BUILD_PYTHON)
   # The browser test saves build/test-artifacts/report.png.
   set_tests_properties(python_report_in_browser PROPERTIES TIMEOUT 300)
 endif()
+
+# --- bad input, hostile but fair (docs/bad-input.md): the remora and remora-gen command lines ---
+remora_add_test(test_bad_input SOURCES test_bad_input.cpp LIBS remora_app nlohmann_json::nlohmann_json)
+target_compile_definitions(test_bad_input PRIVATE REMORA_EXE="$<TARGET_FILE:remora>"
+                           REMORA_GEN="$<TARGET_FILE:remora-gen>")
+add_dependencies(test_bad_input remora remora-gen)

@@ -22,7 +22,8 @@ template <class Model>
 BuiltInVehicle entry() {
   return BuiltInVehicle{Model::name,          thruster_names_of<Model>(),
                         &run_vehicle<Model>,  &evaluate_dynamics_lines<Model>,
-                        &draw_of<Model>,      &describe_model<Model>};
+                        &draw_of<Model>,      &describe_model<Model>,
+                        &check_vehicle_file_for<Model>};
 }
 
 }  // namespace

@@ -78,6 +78,37 @@ class Reader : public yaml::YamlReader<VehicleFileError> {
   }
 };
 
+// Why a vehicle name would break the generated code, which opens `namespace remora::<name>` and
+// includes <array>, <cmath>, <string_view> and <Eigen/Core>; empty when it would not. Refused:
+// the namespaces the code names (std, Eigen, remora, and Eigen's internal, numext), the macros
+// of those headers and of the compiler in GNU mode, and the macro families reserved by C and
+// POSIX (E<digit or capital>..., FP_..., M_..., EIGEN_..., REMORA_...). See docs/model.md.
+std::string reserved_vehicle_name_problem(const std::string& name) {
+  static const std::set<std::string> reserved = {
+      // namespaces the generated code names
+      "std", "Eigen", "remora", "internal", "numext",
+      // macros of <cmath>, <cerrno>, <cassert>, <cstddef>, <cstdio>, <climits> and GNU mode
+      "NAN", "INFINITY", "HUGE_VAL", "HUGE_VALF", "HUGE_VALL", "MATH_ERRNO", "MATH_ERREXCEPT",
+      "math_errhandling", "errno", "assert", "NULL", "EOF", "BUFSIZ", "offsetof", "CHAR_BIT",
+      "INT_MAX", "INT_MIN", "LONG_MAX", "LONG_MIN", "UINT_MAX", "SIZE_MAX", "PTRDIFF_MAX",
+      "DBL_MAX", "DBL_MIN", "DBL_EPSILON", "FLT_MAX", "FLT_MIN", "FLT_EPSILON", "linux", "unix",
+      "i386", "i686", "x86_64", "amd64", "_GNU_SOURCE", "NDEBUG", "stdin", "stdout", "stderr",
+      "setjmp", "va_arg", "va_start", "va_end", "va_copy", "alloca", "bool", "true", "false"};
+  const auto starts = [&](const char* prefix) { return name.rfind(prefix, 0) == 0; };
+  const auto upper_or_digit = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); };
+  if (reserved.count(name) != 0)
+    return "'" + name + "' is a namespace or macro the generated code's headers use; choose "
+           "another vehicle name";
+  if ((name.size() > 1 && name[0] == 'E' && upper_or_digit(name[1])) || starts("FP_") ||
+      starts("M_") || starts("EIGEN_") || starts("REMORA_") || starts("SIG") || starts("PRI") ||
+      starts("SCN") || starts("INT") || starts("UINT") || starts("LC_"))
+    if (std::all_of(name.begin(), name.end(), [&](char c) { return upper_or_digit(c) || c == '_'; }) ||
+        starts("M_") || starts("EIGEN_") || starts("REMORA_") || starts("FP_"))
+      return "'" + name + "' is (or may be) a macro of the C, POSIX or Eigen headers the "
+             "generated code includes; choose another vehicle name";
+  return {};
+}
+
 // ---------------------------------------------------------------------------------------------
 // Sections
 
@@ -160,6 +191,7 @@ Thruster read_thruster(const Reader& r, const Field& field) {
   Thruster thruster;
   const Field name = r.child(field, "name");
   thruster.name = r.identifier(name);
+  thruster.line = name.line;
   // The parameter names append "_b_x" etc.; a trailing '_' would make a reserved "__".
   if (thruster.name.back() == '_') r.fail(name, "must not end with '_'");
   thruster.position = r.vector_quantity(r.child(field, "position"), "m");
@@ -214,7 +246,10 @@ VehicleDescription read_document(const Reader& r, const Field& root) {
                       "hydrostatics", "damping", "thrusters"});
 
   VehicleDescription v;
-  v.name = r.identifier(r.child(root, "name"));
+  const Field name = r.child(root, "name");
+  v.name = r.identifier(name);
+  if (const std::string problem = reserved_vehicle_name_problem(v.name); !problem.empty())
+    r.fail(name, problem);
   v.description = r.optional_string(root, "description");
 
   const Field rigid_body = r.child(root, "rigid_body");
@@ -240,7 +275,11 @@ VehicleDescription read_document(const Reader& r, const Field& root) {
   v.linear_damping = read_axes(r, r.child(damping, "linear"), "N s/m", "N m s");
   v.quadratic_damping = read_axes(r, r.child(damping, "quadratic"), "N s^2/m^2", "N m s^2");
 
-  v.thrusters = read_thrusters(r, r.child(root, "thrusters"));
+  const Field thrusters = r.child(root, "thrusters");
+  v.thrusters_line = thrusters.line;
+  for (const auto& entry : root.node)  // the line of `thrusters:` itself, not of its first item
+    if (entry.first.Scalar() == "thrusters") v.thrusters_line = line_of(entry.first, thrusters.line);
+  v.thrusters = read_thrusters(r, thrusters);
   return v;
 }
 
@@ -268,18 +307,7 @@ VehicleDescription parse_vehicle(const std::string& yaml_text, const std::string
 }
 
 VehicleDescription read_vehicle_file(const std::string& path) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error))
-    throw VehicleFileError(path, 0, "", "cannot read the file: it is a directory");
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const std::string reason = errno != 0 ? std::string(": ") + std::strerror(errno) : "";
-    throw VehicleFileError(path, 0, "", "cannot open the file" + reason);
-  }
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw VehicleFileError(path, 0, "", "cannot read the file");
-  return parse_vehicle(text, path);
+  return parse_vehicle(read_input_file<VehicleFileError>(path), path);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -330,13 +358,15 @@ std::vector<Parameter> parameter_table(const VehicleDescription& vehicle) {
   // Every name must be usable as a struct member, once.
   std::set<std::string> names;
   for (std::size_t i = 0; i < table.size(); ++i) {
+    const std::size_t thruster = i < fixed_count ? 0 : (i - fixed_count) / 6;
     const std::string field =
-        i < fixed_count ? "" : "thrusters[" + std::to_string((i - fixed_count) / 6) + "].name";
+        i < fixed_count ? "" : "thrusters[" + std::to_string(thruster) + "].name";
+    const int line = i < fixed_count ? 1 : vehicle.thrusters[thruster].line;
     const std::string problem = identifier_problem(table[i].name);
     if (!problem.empty())
-      throw VehicleFileError(vehicle.file, 0, field, "parameter name " + problem);
+      throw VehicleFileError(vehicle.file, line, field, "parameter name " + problem);
     if (!names.insert(table[i].name).second)
-      throw VehicleFileError(vehicle.file, 0, field,
+      throw VehicleFileError(vehicle.file, line, field,
                              "duplicate parameter name '" + table[i].name + "'");
   }
   return table;
