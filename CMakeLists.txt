@@ -11,6 +11,26 @@ endif()
 
 option(REMORA_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(REMORA_BUILD_TESTS "Build the tests and benchmarks" ON)
+option(REMORA_BUILD_BENCHMARKS "Build the benchmarks (with the tests)" ON)
+set(REMORA_SANITIZE "" CACHE STRING
+    "Sanitizers for every Remora target, e.g. address,undefined (empty: none); docs/hardening.md")
+option(REMORA_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; docs/hardening.md)" OFF)
+
+# Sanitizers: every target of this project (the generator run at build time, the generated
+# models, the libraries, the application, the tests); imported libraries are not rebuilt.
+# Findings abort (no recovery), so any report fails the build step or the test that triggers it.
+if(REMORA_SANITIZE)
+  add_compile_options(-fsanitize=${REMORA_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${REMORA_SANITIZE})
+endif()
+if(REMORA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "REMORA_FUZZ=ON needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage instrumentation for libFuzzer everywhere; the fuzz targets link -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Warnings for every Remora target (not for imported ones).
 add_library(remora_warnings INTERFACE)
@@ -43,8 +63,13 @@ add_subdirectory(runtime)
 if(REMORA_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
-  find_package(benchmark REQUIRED)
+  if(REMORA_BUILD_BENCHMARKS)
+    find_package(benchmark REQUIRED)
+  endif()
   add_subdirectory(tests)
+endif()
+if(REMORA_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Refresh the committed copy of the seed vehicle's generated code in generated/.

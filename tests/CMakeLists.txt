@@ -79,6 +79,7 @@ remora_add_test(test_plant SOURCES test_plant.cpp LIBS remora_control micro_auv 
 remora_add_test(test_uncertainty SOURCES test_uncertainty.cpp LIBS remora_control micro_auv tilted_auv)
 
 # --- benchmarks (Google Benchmark; not a test: speed is measured, never asserted) ---
+if(REMORA_BUILD_BENCHMARKS)
 add_executable(remora_bench bench/bench_dynamics.cpp)
 target_link_libraries(remora_bench PRIVATE micro_auv remora_oracle benchmark::benchmark remora_warnings)
 target_compile_definitions(remora_bench PRIVATE REMORA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -90,6 +91,7 @@ add_executable(remora_bench_loop bench/bench_closed_loop.cpp)
 target_link_libraries(remora_bench_loop PRIVATE remora_app micro_auv remora_oracle benchmark::benchmark remora_warnings)
 target_compile_definitions(remora_bench_loop PRIVATE REMORA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(remora_bench_loop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
+endif()
 
 # --- docs/reproduction.md is what remora paper computes now (refresh: --target reproduction) ---
 add_test(NAME reproduction_is_up_to_date
@@ -111,3 +113,8 @@ remora_add_test(test_bluerov2 SOURCES test_bluerov2.cpp LIBS remora_app bluerov2
 
 # --- thrusters: limits and failure ---
 remora_add_test(test_thrusters SOURCES test_thrusters.cpp LIBS remora_app micro_auv tilted_auv bluerov2_heavy)
+
+# --- the fuzz targets' inputs: every seed of tests/fuzz/corpus/ and every input a fuzzer found
+# (tests/fuzz/regressions/), through the same functions as the libFuzzer targets ---
+remora_add_test(test_fuzz_inputs SOURCES fuzz/test_fuzz_inputs.cpp LIBS remora_app micro_auv)
+target_include_directories(test_fuzz_inputs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
