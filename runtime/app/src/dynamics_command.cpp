@@ -16,7 +16,10 @@ int evaluate_json_lines(const std::function<nlohmann::json(const nlohmann::json&
     } catch (const std::exception& e) {
       ++failures;
       err << "remora dynamics: line " << number << ": " << e.what() << "\n";
-      out << nlohmann::json{{"line", number}, {"error", e.what()}}.dump() << "\n";
+      // The message may quote the line's bytes, invalid UTF-8 included: replaced, not thrown.
+      out << nlohmann::json{{"line", number}, {"error", e.what()}}.dump(
+                 -1, ' ', false, nlohmann::json::error_handler_t::replace)
+          << "\n";
     }
   }
   out.flush();

@@ -1,0 +1,26 @@
+# Scenario S1b (spec §6, paper §5.2.1, Figures 6–7): S1a with ±15 % parametric uncertainty on the
+# plant and the Gauss–Markov current (eq. 30) along [1, 1, 0]/√2.
+schema: remora-scenario/1
+name: S1b
+description: surge 1 m/s with ±15 % parameters and the Gauss–Markov current
+vehicle: micro_auv
+duration: 10
+step: 0.001
+sample_period: 0.01
+seed: 2019
+controller:
+  kind: asmc
+current:
+  enabled: true
+  mu_c: 1         # Table 1
+  w_mean: 1       # Table 1
+  w_std: 0.5      # Table 1
+  direction: [1, 1, 0]   # normalised: |v_c| = V_c (spec §3)
+  noise: per_step_hold   # w drawn once per step and held (spec §3)
+  initial_speed: 0
+uncertainty:
+  enabled: true
+  relative: 0.15  # every Table 1 parameter times 1 ± 0.15 (spec §6)
+  draw: sign
+command:
+  velocity: [1, 0, 0, 0, 0, 0]

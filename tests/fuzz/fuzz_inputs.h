@@ -1,0 +1,76 @@
+// The three untrusted-input readers, each as one function of a byte string: the libFuzzer
+// targets (fuzz_*.cpp, built with REMORA_FUZZ=ON) call them, and so does test_fuzz_inputs (every
+// seed and every regression input, in the normal test suite, with any compiler).
+//
+// A documented rejection is a normal outcome: remora::InputFileError (VehicleFileError,
+// ScenarioFileError) from the file readers, an error line from the dynamics reader. Anything else
+// escaping — another exception type, a crash, a sanitizer report, a hang — is a finding.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "micro_auv/model.hpp"
+#include "remora/app/dynamics_command.h"
+#include "remora/app/scenario.h"
+#include "remora/vehicle_file/vehicle_file.h"
+
+namespace remora::fuzz {
+
+/// A vehicle file's text: parse_vehicle, then the parameter table and the built-in model's
+/// Params from it (what remora-gen and `--vehicle FILE` do with an accepted file).
+inline void vehicle_file(const std::string& text) {
+  try {
+    const VehicleDescription vehicle = parse_vehicle(text, "fuzz.yaml");
+    (void)parameter_table(vehicle);
+    (void)params_from_vehicle<micro_auv::Model>(vehicle);
+  } catch (const InputFileError&) {
+    // documented rejection (VehicleFileError)
+  }
+}
+
+/// A scenario file's text: parse_scenario (the vehicle, a vehicle_file and failures are resolved
+/// when a run starts, not here).
+inline void scenario_file(const std::string& text) {
+  try {
+    const Scenario scenario = parse_scenario(text, "fuzz.yaml");
+    (void)scenario.gains();
+  } catch (const InputFileError&) {
+    // documented rejection (ScenarioFileError)
+  }
+}
+
+/// `remora dynamics` on the built-in micro-AUV: every line gets exactly one reply, and every
+/// reply is one valid JSON object. evaluate_json_lines handles bad lines itself: it must not
+/// throw at all.
+inline void dynamics_lines(const std::string& text) {
+  const micro_auv::Model::Params params{};
+  std::istringstream in(text);
+  std::ostringstream out;
+  std::ostringstream err;
+  evaluate_json_lines(
+      [&](const nlohmann::json& line) { return evaluate_dynamics<micro_auv::Model>(params, line); },
+      in, out, err);
+  std::istringstream lines(text);
+  std::size_t expected = 0;
+  for (std::string line; std::getline(lines, line);)
+    if (line.find_first_not_of(" \t\r") != std::string::npos) ++expected;
+  std::istringstream replies(out.str());
+  std::size_t received = 0;
+  for (std::string reply; std::getline(replies, reply); ++received) {
+    const nlohmann::json parsed = nlohmann::json::parse(reply);  // throws if not JSON: a finding
+    if (!parsed.is_object()) throw std::logic_error("a dynamics reply is not a JSON object");
+  }
+  if (received != expected) throw std::logic_error("not one dynamics reply per input line");
+}
+
+inline std::string as_text(const std::uint8_t* data, std::size_t size) {
+  return {reinterpret_cast<const char*>(data), size};
+}
+
+}  // namespace remora::fuzz
