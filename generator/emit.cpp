@@ -30,6 +30,7 @@ EmitReport emit_model(const VehicleDescription& vehicle, const DerivedModel& mod
 
   const fs::path folder = fs::path(options.out_dir) / vehicle.name;
   std::vector<OutputFile> files;
+  files.reserve(rendered.size());
   for (const RenderedFile& r : rendered) files.push_back({folder / r.name, r.text});
   fs::create_directories(folder);
   write_files_atomically(files);

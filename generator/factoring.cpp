@@ -83,6 +83,7 @@ int horner(ExpressionGraph& g, std::vector<Monomial> terms) {
     }
   if (best_id < 0) {
     std::vector<int> nodes;
+    nodes.reserve(terms.size());
     for (const Monomial& t : terms) nodes.push_back(node_of(g, t));
     return g.sum(std::move(nodes));
   }

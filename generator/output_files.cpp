@@ -48,7 +48,7 @@ fs::path stage(const OutputFile& file) {
   std::string name = (folder / ("." + file.path.filename().string() + ".XXXXXX")).string();
   const int fd = ::mkstemp(name.data());
   if (fd < 0) throw std::runtime_error(system_error("create a temporary file in", folder));
-  const fs::path tmp = name;
+  fs::path tmp = name;
   const char* data = file.text.data();
   std::size_t left = file.text.size();
   bool ok = true;

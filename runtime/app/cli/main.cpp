@@ -130,7 +130,7 @@ int run_paper(const std::string& scenarios_dir, const std::string& out_dir, int 
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {  // the try: nothing escapes main, even from the set-up
   CLI::App app{"remora: model-based control of small underwater vehicles"};
   app.require_subcommand(1);
 
@@ -198,4 +198,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   return 0;
+} catch (const std::exception& e) {
+  std::cerr << "remora: error: " << e.what() << "\n";
+  return 2;
 }

@@ -25,7 +25,6 @@ VehicleFileError::VehicleFileError(const std::string& file, int line, const std:
 namespace {
 
 using yaml::Field;
-using yaml::join;
 using yaml::line_of;
 using yaml::describe;
 using yaml::trim;
@@ -40,7 +39,7 @@ class Reader : public yaml::YamlReader<VehicleFileError> {
 
   std::string unit(const Field& map, const std::string& expected) const {
     const Field field = child(map, "unit");
-    const std::string unit = trim(string(field));
+    std::string unit = trim(string(field));
     if (unit != expected) fail(field, "unit must be '" + expected + "', got '" + unit + "'");
     return unit;
   }

@@ -166,7 +166,7 @@ class YamlReader {
   }
 
   std::string identifier(const Field& field) const {
-    const std::string name = string(field);
+    std::string name = string(field);
     const std::string problem = identifier_problem(name);
     if (!problem.empty()) fail(field, problem);
     return name;
