@@ -71,7 +71,7 @@ std::string negated_text(const std::string& exact) {
 }
 }  // namespace
 
-int ExpressionGraph::product(double coefficient, std::string coefficient_exact,
+int ExpressionGraph::product(double coefficient, const std::string& coefficient_exact,
                              std::vector<int> factors) {
   if (factors.empty()) return number(coefficient, coefficient_exact);
   if (coefficient == 1.0 && factors.size() == 1) return factors[0];
