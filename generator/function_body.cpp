@@ -173,6 +173,7 @@ std::vector<FunctionBody> print_function_bodies(const ModelSymbols& symbols,
                                                 bool factor_sums) {
   Lowering lowering(factor_sums);
   std::vector<std::vector<Entry>> entries;
+  entries.reserve(functions.size());
   for (const FunctionSpec& f : functions) entries.push_back(lower(lowering, f));
 
   // Common operand pairs over every output of every function at once, so that an output (M in
