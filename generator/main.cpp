@@ -22,7 +22,7 @@
 #define REMORA_TEMPLATES_DIR "templates"
 #endif
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {  // the try: nothing escapes main, even from the set-up
   namespace fs = std::filesystem;
   CLI::App app{"remora-gen: derive a vehicle's equations of motion by Lagrange's equations and "
                "emit optimized C++ (Remora " REMORA_VERSION ")"};
@@ -98,4 +98,7 @@ int main(int argc, char** argv) {
     std::cerr << "remora-gen: error: " << e.what() << "\n";
     return 1;
   }
+} catch (const std::exception& e) {
+  std::cerr << "remora-gen: error: " << e.what() << "\n";
+  return 1;
 }
