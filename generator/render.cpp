@@ -51,7 +51,7 @@ mu::data lines_data(const std::vector<std::string>& lines) {
 }
 
 std::string type_text(ValueType type, SignatureForm form, const std::string& vehicle) {
-  const std::string scalar = form == SignatureForm::definition ? "Scalar" : "double";
+  std::string scalar = form == SignatureForm::definition ? "Scalar" : "double";
   if (type == ValueType::scalar) return scalar;
   const std::string qualifier =
       form == SignatureForm::model_member && is_vehicle_type(type) ? "remora::" + vehicle + "::"

@@ -194,7 +194,7 @@ std::string write_waypoints(const Scenario& s, const std::string& out_dir) {
   for (const Waypoint& w : s.route->waypoints)
     text += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g}\n", w.position_w.x(), w.position_w.y(),
                         w.position_w.z(), w.speed);
-  const std::string path = out_dir + "/" + s.name + "_waypoints.dat";
+  std::string path = out_dir + "/" + s.name + "_waypoints.dat";
   write_file_atomically(path, text);
   return path;
 }
@@ -248,6 +248,7 @@ pid_t spawn_gnuplot(const std::string& gnuplot, const std::string& script,
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   std::vector<std::string> args = {gnuplot, "-e", vars, script};
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = -1;
@@ -444,7 +445,7 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
     const std::string section = "S3 — path following, the three controllers";
     const std::uint64_t seed = runs.front().first->seed;
     std::string waypoints;
-    if (first->scenario.route) {
+    if (first != nullptr && first->scenario.route) {
       waypoints = write_waypoints(first->scenario, out_dir);
       data_files.push_back(waypoints);
     }
@@ -458,6 +459,7 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
                                                    "trajectory and waypoints", seed)},
                           {"waypoints", waypoints}};
     std::vector<std::pair<const RunResult*, std::string>> routed;
+    routed.reserve(runs.size());
     for (const auto& [r, name] : runs)
       routed.emplace_back(r, r->completed && !r->route_finished
                                  ? name + fmt::format(" (route not finished, {:.3g} m to go)",

@@ -142,7 +142,7 @@ struct Table {
 Table table3(const PaperResults& results) {
   Table t;
   t.header = {"indicator (S3)"};
-  for (ControllerKind k : kControllers) t.header.push_back(display_name(k));
+  for (ControllerKind k : kControllers) t.header.emplace_back(display_name(k));
   for (ControllerKind k : kControllers) t.header.push_back(std::string("paper ") + display_name(k));
   std::array<const RunResult*, 3> s3{};
   for (std::size_t i = 0; i < 3; ++i) s3[i] = &results.get("S3", kControllers[i]).result;
@@ -161,7 +161,7 @@ Table table3(const PaperResults& results) {
                                  : fmt::format("completed, {:.3g} m short of the last waypoint",
                                                r->distance_to_last_waypoint))
                           : fmt::format("diverged at t = {:.3g} s", r->end_time));
-  for (int i = 0; i < 3; ++i) outcome.push_back("completed");
+  for (int i = 0; i < 3; ++i) outcome.emplace_back("completed");
   t.rows.push_back(std::move(outcome));
   return t;
 }
