@@ -186,7 +186,7 @@ int run_campaign_command(remora::CampaignOptions options, bool quiet) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {  // the try: nothing escapes main, even from the set-up
   CLI::App app{"remora: model-based control of small underwater vehicles"};
   app.require_subcommand(1);
 
@@ -318,4 +318,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   return 0;
+} catch (const std::exception& e) {
+  std::cerr << "remora: error: " << e.what() << "\n";
+  return 2;
 }

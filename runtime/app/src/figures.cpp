@@ -269,6 +269,7 @@ pid_t spawn_gnuplot(const std::string& gnuplot, const std::string& script,
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   std::vector<std::string> args = {gnuplot, "-e", vars, script};
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   // Its own process group, so that a hung one is killed with everything it started.
@@ -514,7 +515,7 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
     const std::string section = "S3 — path following, the three controllers";
     const std::uint64_t seed = runs.front().first->seed;
     std::string waypoints;
-    if (first->scenario.route) {
+    if (first != nullptr && first->scenario.route) {
       waypoints = write_waypoints(first->scenario, out_dir);
       data_files.push_back(waypoints);
     }
@@ -528,6 +529,7 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
                                                    "trajectory and waypoints", seed)},
                           {"waypoints", waypoints}};
     std::vector<std::pair<const RunResult*, std::string>> routed;
+    routed.reserve(runs.size());
     for (const auto& [r, name] : runs)
       routed.emplace_back(r, r->completed && !r->route_finished
                                  ? name + fmt::format(" (route not finished, {:.3g} m to go)",
