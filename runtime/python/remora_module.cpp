@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "remora/app/campaign.h"
 #include "remora/app/mat_file.h"
 #include "remora/app/runner.h"
 #include "remora/app/scenario.h"
@@ -194,6 +195,41 @@ py::dict run(const std::string& source, bool is_file, const std::string& overrid
   return d;
 }
 
+// `remora campaign` (campaign.h): std::invalid_argument (bad input) reaches Python as ValueError.
+py::dict campaign(const std::string& scenario_file, long runs,
+                  const std::vector<std::string>& controllers, const std::string& mode,
+                  long long seed, int jobs, int shard, int shards, bool resume,
+                  const std::string& out_dir) {
+  remora::CampaignOptions o;
+  o.scenario_file = scenario_file;
+  o.runs = runs;
+  o.controllers.clear();
+  for (const std::string& c : controllers)
+    o.controllers.push_back(remora::controller_kind_from_string(c));
+  if (mode == "per_parameter") o.mode = remora::UncertaintyParams::Mode::per_parameter;
+  else if (mode == "uniform") o.mode = remora::UncertaintyParams::Mode::uniform;
+  else if (mode == "uniform_range") o.mode = remora::UncertaintyParams::Mode::uniform_range;
+  else if (!mode.empty())
+    throw std::invalid_argument("uncertainty: expected per_parameter, uniform or uniform_range, "
+                                "got '" + mode + "'");
+  if (seed >= 0) o.seed = static_cast<std::uint64_t>(seed);
+  o.jobs = jobs;
+  o.shard = shard;
+  o.shards = shards;
+  o.resume = resume;
+  o.out_dir = out_dir;
+  remora::CampaignReport r;
+  {
+    py::gil_scoped_release release;
+    r = remora::run_campaign(o);
+  }
+  py::dict d;
+  d["runs_csv"] = r.runs_csv;
+  d["summary_json"] = r.summary_json;
+  d["table"] = r.table;
+  return d;
+}
+
 py::tuple read_csv(const std::string& path) {
   remora::TimeSeriesTable t = remora::read_time_series_csv(path);
   const auto rows = static_cast<py::ssize_t>(t.rows());
@@ -224,6 +260,9 @@ PYBIND11_MODULE(_remora, m) {
   m.def("run", &run, py::arg("source"), py::arg("is_file"), py::arg("overrides_json"),
         py::arg("controller"), py::arg("seed"), py::arg("out_dir"), py::arg("mat"));
   m.def("read_csv", &read_csv, py::arg("path"));
+  m.def("campaign", &campaign, py::arg("scenario_file"), py::arg("runs"), py::arg("controllers"),
+        py::arg("mode"), py::arg("seed"), py::arg("jobs"), py::arg("shard"), py::arg("shards"),
+        py::arg("resume"), py::arg("out_dir"));
   m.def("column_unit", &remora::time_series_column_unit, py::arg("column"));
   m.def("built_in_vehicle_names", &remora::built_in_vehicle_names);
   m.attr("source_scenarios_dir") = REMORA_SOURCE_SCENARIOS_DIR;

@@ -88,3 +88,24 @@ BAD = [
 def test_bad_scenarios_raise_value_error(field, call):
     with pytest.raises(ValueError, match=field):
         call()
+
+
+def test_campaign_equals_the_cli(tmp_path, remora_exe, scenarios_dir):
+    scenario = os.path.join(scenarios_dir, "S1b.yaml")
+    done = run_cli(remora_exe, "campaign", scenario, "--runs", "4", "--controllers", "asmc,pd",
+                   "--seed", "9", "--quiet", "--out", str(tmp_path / "cli"))
+    assert done.returncode == 0, done.stderr
+    rows, summary = remora.campaign(scenario, runs=4, controllers="asmc,pd", seed=9,
+                                    out_dir=tmp_path / "py")
+    with open(tmp_path / "cli" / "runs.csv", encoding="utf-8") as a, \
+            open(tmp_path / "py" / "runs.csv", encoding="utf-8") as b:
+        assert a.read() == b.read()
+    with open(tmp_path / "cli" / "summary.json", encoding="utf-8") as f:
+        assert json.load(f) == summary
+    assert len(rows["run"]) == 8 and rows["run"].dtype == np.float64
+    assert set(rows["controller"]) == {"asmc", "pd"}
+    assert set(rows["outcome"]) <= {"completed", "diverged", "singular", "too_stiff"}
+    with pytest.raises(ValueError, match="runs"):
+        remora.campaign(scenario, runs=0)
+    with pytest.raises(ValueError, match="uncertainty"):
+        remora.campaign(scenario, runs=1, uncertainty="sometimes")

@@ -254,6 +254,55 @@ def run(scenario, *, out_dir=None, mat=False, **overrides):
     return series, summary
 
 
+def campaign(scenario, *, runs=100, controllers=("asmc", "smc", "pd"), uncertainty=None,
+             seed=None, jobs=0, shard=(1, 1), resume=False, out_dir=None):
+    """Runs `remora campaign` (docs/campaign.md) and returns (rows, summary).
+
+    scenario: a scenario file's path or a built-in scenario's name ("S1b"). rows: runs.csv as a
+    dict of column name -> 1-D array (float64 for numbers, str for run outcome, controller, mode,
+    cause and axis names); summary: summary.json as a dict. out_dir: keep the campaign's files
+    there (needed for resume); by default a temporary folder."""
+    if isinstance(scenario, os.PathLike):
+        scenario = os.fspath(scenario)
+    if not isinstance(scenario, str):
+        raise ValueError(f"scenario: expected a file path or a name, got {type(scenario).__name__}")
+    if not os.path.exists(scenario) and os.sep not in scenario \
+            and not scenario.endswith((".yaml", ".yml")):
+        scenario = scenario_path(scenario)
+    elif not os.path.isfile(scenario):
+        raise ValueError(f"scenario: no such file {scenario!r}")
+    for name, value in (("runs", runs), ("jobs", jobs)):
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) \
+                or value < (1 if name == "runs" else 0):
+            raise ValueError(f"{name}: expected an integer >= {1 if name == 'runs' else 0}, "
+                             f"got {value!r}")
+    if seed is not None and (isinstance(seed, (bool, np.bool_))
+                             or not isinstance(seed, (int, np.integer)) or seed < 0):
+        raise ValueError(f"seed: expected an integer >= 0, got {seed!r}")
+    if isinstance(controllers, str):
+        controllers = controllers.split(",")
+    if len(shard) != 2:
+        raise ValueError(f"shard: expected (K, N), got {shard!r}")
+    import csv
+    with tempfile.TemporaryDirectory(prefix="remora-campaign-") as tmp:
+        where = tmp if out_dir is None else os.fspath(out_dir)
+        files = _remora.campaign(scenario, int(runs), list(controllers), uncertainty or "",
+                                 -1 if seed is None else int(seed), int(jobs), int(shard[0]),
+                                 int(shard[1]), bool(resume), where)
+        with open(files["runs_csv"], newline="", encoding="utf-8") as f:
+            table = list(csv.reader(f))
+        with open(files["summary_json"], encoding="utf-8") as f:
+            summary = json.load(f)
+    header, body = table[0], table[1:]
+    text = {"controller", "mode", "outcome", "cause", "margin_axis"}
+    rows = {}
+    for i, name in enumerate(header):
+        column = [r[i] for r in body]
+        rows[name] = np.array(column, dtype=str) if name in text \
+            else np.array([float(v) for v in column], dtype=np.float64)
+    return rows, summary
+
+
 def _plain(value):
     if isinstance(value, (np.ndarray, np.generic)):
         return value.tolist()
