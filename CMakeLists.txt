@@ -9,6 +9,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+include(GNUInstallDirs)  # install folders, before any subdirectory uses them
+
 option(REMORA_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(REMORA_BUILD_TESTS "Build the tests and benchmarks" ON)
 option(REMORA_BUILD_BENCHMARKS "Build the benchmarks (with the tests)" ON)
@@ -106,7 +108,6 @@ add_custom_target(reproduction
 # A consumer writes find_package(Remora 0.1 REQUIRED), remora_add_vehicle(my_rov my_rov.yaml) and
 # links Remora::control and my_rov: see examples/consumer. Every installed path is relative to the
 # prefix (the package is relocatable).
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(REMORA_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/remora")
 set(REMORA_INSTALL_TEMPLATESDIR "${REMORA_INSTALL_DATADIR}/templates")

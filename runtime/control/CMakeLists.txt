@@ -5,7 +5,7 @@ add_library(remora_control STATIC src/current.cpp src/guidance.cpp src/metrics.c
                                   src/uncertainty.cpp)
 target_include_directories(remora_control PUBLIC
                            $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+                           $<INSTALL_INTERFACE:include>)
 target_link_libraries(remora_control PUBLIC Eigen3::Eigen fmt::fmt
                       PRIVATE $<BUILD_INTERFACE:remora_warnings>)
 target_compile_features(remora_control PUBLIC cxx_std_17)
