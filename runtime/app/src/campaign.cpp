@@ -144,14 +144,6 @@ std::uint64_t fnv1a(const std::string& text) {
   return h;
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot be read");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
 struct Campaign {
   Scenario scenario;
   std::uint64_t seed = 0;
@@ -216,8 +208,8 @@ Campaign prepare(const CampaignOptions& o) {
                                             o.shard, o.shards));
   if (o.controllers.empty()) throw std::invalid_argument("campaign: no controller");
   Campaign c;
-  const std::string text = read_text(o.scenario_file);
-  c.scenario = read_scenario_file(o.scenario_file);
+  c.scenario = read_scenario_file(o.scenario_file);  // bad input: FILE:LINE errors
+  const std::string text = read_text_file(o.scenario_file);
   if (o.mode) c.scenario.uncertainty.mode = *o.mode;
   c.mode = c.scenario.uncertainty.mode;
   c.seed = o.seed.value_or(c.scenario.seed);
@@ -242,9 +234,9 @@ Campaign prepare(const CampaignOptions& o) {
 
 std::vector<Task> tasks_of(const Campaign& c, long runs, int shard, int shards) {
   std::vector<Task> tasks;
+  const std::vector<int> signs =
+      c.mode == UncertaintyParams::Mode::uniform ? std::vector<int>{1, -1} : std::vector<int>{0};
   for (long i = shard - 1; i < runs; i += shards) {
-    const std::vector<int> signs =
-        c.mode == UncertaintyParams::Mode::uniform ? std::vector<int>{1, -1} : std::vector<int>{0};
     for (int sign : signs)
       for (ControllerKind k : c.controllers) tasks.push_back({i, sign, k});
   }
@@ -331,12 +323,12 @@ CampaignReport run_campaign(const CampaignOptions& o) {
   if (o.resume && fs::exists(csv_path)) {
     if (!fs::exists(identity_path))
       throw std::invalid_argument(o.out_dir + ": has runs.csv but no campaign.json to resume");
-    const json previous = json::parse(read_text(identity_path));
+    const json previous = json::parse(read_text_file(identity_path));
     if (previous != identity)
       throw std::invalid_argument(identity_path + ": another campaign (" + previous.dump() +
                                   "); resume needs the same scenario, seed, runs, mode, "
                                   "controllers, version and shard");
-    done = rows_of(read_text(csv_path), c.columns, csv_path);
+    done = rows_of(read_text_file(csv_path), c.columns, csv_path);
   }
   write_file_atomically(identity_path, identity.dump(2) + "\n");
   // The journal: the kept rows, then every finished run appended with one write(2).
@@ -406,7 +398,7 @@ CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::
     const std::string id_path = dir + "/campaign.json";
     if (!fs::exists(id_path))
       throw std::invalid_argument(dir + ": no campaign.json (not a campaign folder)");
-    json id = json::parse(read_text(id_path));
+    json id = json::parse(read_text_file(id_path));
     const std::string shard_text = id.value("shard", "");
     int k = 0, n = 0;
     if (std::sscanf(shard_text.c_str(), "%d/%d", &k, &n) != 2 || k < 1 || k > n)
@@ -423,7 +415,7 @@ CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::
     }
     if (!seen.insert(k).second)
       throw std::invalid_argument(dir + ": shard " + shard_text + " is given twice");
-    const std::string text = read_text(dir + "/runs.csv");
+    const std::string text = read_text_file(dir + "/runs.csv");
     const std::string first = text.substr(0, text.find('\n'));
     if (header.empty()) {
       header = first;

@@ -72,14 +72,6 @@ void set_field(matvar_t* s, const std::string& field, Var value, const std::stri
   value.release();
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 }  // namespace
 
 TimeSeriesTable read_time_series_csv(const std::string& path) {
@@ -136,7 +128,7 @@ std::string time_series_column_unit(const std::string& c) {
 void write_mat_file(const std::string& mat_path, const std::string& csv_path,
                     const std::string& json_path, const std::string& struct_name) {
   const TimeSeriesTable table = read_time_series_csv(csv_path);
-  const std::string summary = json_path.empty() ? std::string("{}") : read_text(json_path);
+  const std::string summary = json_path.empty() ? std::string("{}") : read_text_file(json_path);
   const nlohmann::json j = nlohmann::json::parse(summary, nullptr, false);
 
   std::vector<std::string> fields = table.columns;

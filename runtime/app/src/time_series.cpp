@@ -11,6 +11,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace remora {
@@ -268,6 +270,14 @@ void TimeSeriesWriter::finish() {
     errno = error;
     io_error("cannot rename " + temporary_ + " to", path_);
   }
+}
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {

@@ -309,8 +309,11 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   if (!options.out_dir.empty() && output == nullptr) output = &own_output.emplace(options.out_dir);
   const std::string base = s.name + "_" + result.controller;
   const std::string stem = options.out_dir.empty() ? std::string() : options.out_dir + "/" + base;
-  if (!stem.empty())
-    csv.emplace(stem + ".csv", time_series_columns(thruster_names), output->add(base + ".csv"));
+  // The CSV's columns, and a row buffer of their width, only when a time series is written.
+  const std::vector<std::string> columns =
+      stem.empty() ? std::vector<std::string>() : time_series_columns(thruster_names);
+  if (!stem.empty()) csv.emplace(stem + ".csv", columns, output->add(base + ".csv"));
+  std::vector<double> row(columns.size());  // allocated once
 
   const double h = s.step;
   // read_scenario_file checks these ratios with the file's lines; a Scenario built in code is
@@ -328,7 +331,6 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   const long progress_every = std::max(1L, steps / 100);
   const double settle_threshold = 10.0 * s.gains().mu;
   TimeSeriesSample<typename Model::ThrustVector> sample;
-  std::vector<double> row(time_series_columns(thruster_names).size());  // allocated once
   Vector6 previous_sigma = Vector6::Zero(), previous_u_a = Vector6::Zero();
   long k = 0, last_sampled = -1;
   try {

@@ -113,4 +113,7 @@ class TimeSeriesWriter {
 /// on any failure. Throws std::runtime_error naming the path.
 void write_file_atomically(const std::string& path, const std::string& text);
 
+/// The bytes of the file at PATH. Throws std::runtime_error "PATH: cannot be read".
+std::string read_text_file(const std::string& path);
+
 }  // namespace remora
