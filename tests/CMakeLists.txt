@@ -95,6 +95,12 @@ add_executable(remora_bench_loop bench/bench_closed_loop.cpp)
 target_link_libraries(remora_bench_loop PRIVATE remora_app micro_auv remora_oracle benchmark::benchmark remora_warnings)
 target_compile_definitions(remora_bench_loop PRIVATE REMORA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(remora_bench_loop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
+
+add_executable(remora_bench_campaign bench/bench_campaign.cpp)
+target_link_libraries(remora_bench_campaign PRIVATE remora_app benchmark::benchmark remora_warnings)
+target_include_directories(remora_bench_campaign PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(remora_bench_campaign PRIVATE REMORA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(remora_bench_campaign PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 endif()
 
 # --- docs/reproduction.md is what remora paper computes now (refresh: --target reproduction) ---
@@ -118,6 +124,14 @@ add_test(NAME campaign_shards_on_gnu_parallel
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_parallel.sh $<TARGET_FILE:remora>
                  ${PROJECT_SOURCE_DIR}/runtime/app/scenarios/S1b.yaml
                  ${CMAKE_CURRENT_BINARY_DIR}/campaign_parallel)
+
+# Shards as a Slurm job array with a dependent merge job (examples/slurm), on a single-node Slurm
+# the script starts on localhost and stops; skipped (77) only when Slurm or MUNGE is not installed.
+add_test(NAME slurm_campaign
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_campaign.sh $<TARGET_FILE:remora>
+                 ${PROJECT_SOURCE_DIR}/runtime/app/scenarios/S1b.yaml ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_campaign PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                     RESOURCE_LOCK slurm_campaign)
 
 # --- figures and report ---
 remora_add_test(test_figures SOURCES test_figures.cpp LIBS remora_app nlohmann_json::nlohmann_json)
