@@ -1,11 +1,12 @@
-// Benchmark of a campaign's throughput ("Performance"): the same fixed S3 campaign (48 draws ×
-// ASMC, SMC, CTC-PD = 144 runs, per_parameter, the scenario's campaign seed 2019) run in-process
-// through run_campaign, into a temporary folder, on 1 and on 2 worker threads. A run is one row
-// of runs.csv (one draw × one controller). `runs_per_s` is runs per second of wall time;
+// Benchmark of a campaign's throughput ("Performance"): shard 1/20 of the 1000-draw S3 campaign
+// (the draws i = 0, 20, …, 980 of per_parameter, campaign seed 2019 = the scenario's, × ASMC, SMC,
+// CTC-PD = 150 runs: a systematic sample of the campaign the target is about), run in-process
+// through run_campaign into a temporary folder, on 1 and on 2 worker threads. A run is one row of
+// runs.csv (one draw × one controller). `runs_per_s` is runs per second of wall time;
 // `runs_per_cpu_s` runs per second of the process's CPU time (all threads: what one core gives
-// when the machine is shared); `completed` the share of runs that completed (the others stop at
-// their divergence, so they are shorter). The 2-thread / 1-thread scaling is the ratio of the
-// wall-time medians printed after the table.
+// when the machine is shared); `completed` the share of runs that completed (the others stop
+// where they fail). The 2-thread / 1-thread scaling is the ratio of the wall-time medians
+// printed after the table.
 //
 //   ./build/tests/bench/remora_bench_campaign --benchmark_repetitions=5
 //       --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
@@ -25,7 +26,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr long kDraws = 48;
+constexpr long kDraws = 1000;  // the campaign
+constexpr int kShards = 20;     // of which shard 1 is run
 
 double process_cpu_seconds() {
   timespec t{};
@@ -53,6 +55,8 @@ void s3_campaign(benchmark::State& st, int jobs) {
   remora::CampaignOptions o;
   o.scenario_file = std::string(REMORA_SOURCE_DIR) + "/runtime/app/scenarios/S3.yaml";
   o.runs = kDraws;
+  o.shard = 1;
+  o.shards = kShards;
   o.mode = remora::UncertaintyParams::Mode::per_parameter;
   o.jobs = jobs;
   o.out_dir = out.string();
