@@ -44,9 +44,10 @@ cleanup() {
   local rc=$?
   set +e
   if [ "$rc" -ne 0 ]; then show_logs >&2; fi
-  if [ -n "$array_id$merge_id" ] && [ ${#pids[@]} -ge 2 ]; then
-    scancel $array_id $merge_id >/dev/null 2>&1  # word-split on purpose: none, one or two ids
-  fi
+  local jobs=()
+  [ -n "$array_id" ] && jobs+=("$array_id")
+  [ -n "$merge_id" ] && jobs+=("$merge_id")
+  if [ ${#jobs[@]} -gt 0 ] && [ ${#pids[@]} -ge 2 ]; then scancel "${jobs[@]}" >/dev/null 2>&1; fi
   # Stop the daemons in reverse start order: SIGTERM, then SIGKILL after 10 s.
   local i pid
   for ((i = ${#pids[@]} - 1; i >= 0; --i)); do
@@ -149,7 +150,7 @@ wait_for 30 "the node idle" node_idle
 log "Slurm up: slurmctld on port $ctld_port, slurmd on $slurmd_port ($node)"
 
 # The array of 2 shards and the merge, as docs/campaign.md submits them.
-args=(--runs 6 --controllers asmc,smc --seed 3)
+args=(--runs 6 --controllers "asmc,smc" --seed 3)
 ids="$(cd "$tmp" && REMORA="$remora" "$source_dir/examples/slurm/submit.sh" 2 "$scenario" "$tmp/out" "${args[@]}")"
 read -r array_id merge_id <<<"$ids"
 log "submitted array job $array_id and merge job $merge_id"

@@ -20,9 +20,9 @@ if [ -z "${SLURM_ARRAY_TASK_ID:-}" ]; then
   echo "campaign.sbatch: not a task of a job array (submit it with sbatch --array=1-N)" >&2
   exit 2
 fi
-if [ "${SLURM_ARRAY_TASK_MIN}" != 1 ] || [ "${SLURM_ARRAY_TASK_MAX}" != "${SLURM_ARRAY_TASK_COUNT}" ]; then
-  echo "campaign.sbatch: the array must be 1-N, got ${SLURM_ARRAY_TASK_MIN}-${SLURM_ARRAY_TASK_MAX}" \
-       "with ${SLURM_ARRAY_TASK_COUNT} tasks" >&2
+min="${SLURM_ARRAY_TASK_MIN:-}" max="${SLURM_ARRAY_TASK_MAX:-}" count="${SLURM_ARRAY_TASK_COUNT:-}"
+if [ "$min" != 1 ] || [ "$max" != "$count" ]; then
+  echo "campaign.sbatch: the array must be 1-N, got $min-$max with $count tasks" >&2
   exit 2
 fi
 scenario="$1" out="$2"
