@@ -6,7 +6,7 @@
 // `runs_per_cpu_s` runs per second of the process's CPU time (all threads: what one core gives
 // when the machine is shared); `completed` the share of runs that completed (the others stop
 // where they fail). The 2-thread / 1-thread scaling is the ratio of the wall-time medians
-// printed after the table.
+// printed after the table. `s3_campaign_summary` times what runs on one thread after the runs.
 //
 //   ./build/tests/bench/remora_bench_campaign --benchmark_repetitions=5
 //       --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
@@ -17,6 +17,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "bench/ratio_reporter.h"
@@ -82,6 +83,27 @@ void s3_campaign(benchmark::State& st, int jobs) {
   st.counters["completed"] = completed;
 }
 
+// The part of a campaign that runs on one thread after the runs: summary.json (statistics and
+// bootstrap intervals) and its table, from the shard's runs.csv. It bounds the scaling.
+void s3_campaign_summary(benchmark::State& st) {
+  const fs::path out = fs::temp_directory_path() /
+                       ("remora_bench_campaign_" + std::to_string(::getpid()) + "_summary");
+  remora::CampaignOptions o;
+  o.scenario_file = std::string(REMORA_SOURCE_DIR) + "/runtime/app/scenarios/S3.yaml";
+  o.runs = kDraws;
+  o.shard = 1;
+  o.shards = kShards;
+  o.out_dir = out.string();
+  const remora::CampaignReport r = remora::run_campaign(o);
+  std::ifstream in(r.runs_csv);
+  const std::string csv((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  fs::remove_all(out);
+  for (auto _ : st) {
+    const std::string summary = remora::campaign_summary_json(csv, 2019);
+    benchmark::DoNotOptimize(remora::campaign_summary_table(summary).data());
+  }
+}
+
 void s3_campaign_1_thread(benchmark::State& st) { s3_campaign(st, 1); }
 void s3_campaign_2_threads(benchmark::State& st) { s3_campaign(st, 2); }
 
@@ -90,6 +112,7 @@ BENCHMARK(s3_campaign_1_thread)
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->Iterations(1);
 BENCHMARK(s3_campaign_2_threads)
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->Iterations(1);
+BENCHMARK(s3_campaign_summary)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
