@@ -123,6 +123,11 @@ add_test(NAME campaign_shards_on_gnu_parallel
 remora_add_test(test_figures SOURCES test_figures.cpp LIBS remora_app nlohmann_json::nlohmann_json)
 target_compile_definitions(test_figures PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")
 add_dependencies(test_figures remora)
+# The campaign figures: valid files, and the data drawn against runs.csv.
+remora_add_test(test_campaign_figures SOURCES test_campaign_figures.cpp
+                LIBS remora_app nlohmann_json::nlohmann_json)
+target_compile_definitions(test_campaign_figures PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")
+add_dependencies(test_campaign_figures remora)
 
 # --- BlueROV2 Heavy ---
 # The second real vehicle (generator/vehicles/bluerov2_heavy.yaml, built at the top level with the

@@ -5,6 +5,8 @@
 //                                                    standard input
 //   remora run SCENARIO.yaml     one scenario: CSV time series and JSON summary
 //   remora paper                 the paper's scenarios for the three controllers, Table 3
+//   remora campaign SCENARIO.yaml  a Monte-Carlo campaign; campaign-merge combines its shards;
+//                                  campaign-figures DIR draws a campaign folder's figures
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -26,6 +28,7 @@
 #include <vector>
 
 #include "remora/app/campaign.h"
+#include "remora/app/campaign_figures.h"
 #include "remora/app/figures.h"
 #include "remora/app/mat_file.h"
 #include "remora/app/paper.h"
@@ -159,7 +162,17 @@ int run_paper(const std::string& scenarios_dir, const std::string& out_dir, int 
   return 0;  // divergences are results of the reproduction, reported above
 }
 
-int run_campaign_command(remora::CampaignOptions options, bool quiet) {
+// The figures of a campaign folder (campaign_figures.h); false when some are missing.
+bool draw_campaign_figures(const std::string& dir, bool quiet) {
+  remora::Progress progress(quiet);
+  const remora::FigureReport figures = remora::make_campaign_figures(
+      dir, plots_dir(), [&](const std::string& what, double done) { progress.update(what, done); });
+  progress.clear();
+  print_figures(figures, dir);
+  return figures.made;
+}
+
+int run_campaign_command(remora::CampaignOptions options, bool quiet, bool plot) {
   remora::Progress progress(quiet);
   std::mutex mutex;
   const auto start = std::chrono::steady_clock::now();
@@ -181,6 +194,7 @@ int run_campaign_command(remora::CampaignOptions options, bool quiet) {
   std::cout << r.table;
   fmt::print("{} runs in this shard ({} run now, {} kept) in {:.1f} s: {}, {}\n", r.tasks, r.ran,
              r.kept, seconds, r.runs_csv, r.summary_json);
+  if (plot) draw_campaign_figures(options.out_dir, quiet);
   return 0;
 }
 
@@ -264,6 +278,9 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
                      "keep the whole rows of OUT/runs.csv and run only what is missing");
   campaign->add_option("--out", campaign_options.out_dir, "output folder")->capture_default_str();
   campaign->add_flag("--quiet", quiet, "no progress display");
+  bool campaign_plot = false;
+  campaign->add_flag("--plot", campaign_plot,
+                     "also draw the campaign's figures into OUT (SVG and PNG, with gnuplot)");
   std::vector<std::string> merge_dirs;
   std::string merge_out = "out/campaign";
   CLI::App* merge = app.add_subcommand(
@@ -271,6 +288,15 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
                         "summary.json (the same as the unsharded campaign)");
   merge->add_option("dirs", merge_dirs, "the shard folders")->required();
   merge->add_option("--out", merge_out, "output folder")->capture_default_str();
+  merge->add_flag("--plot", campaign_plot,
+                  "also draw the campaign's figures into OUT (SVG and PNG, with gnuplot)");
+  merge->add_flag("--quiet", quiet, "no progress display");
+  std::string figures_dir;
+  CLI::App* campaign_figures = app.add_subcommand(
+      "campaign-figures", "draw (again) the figures of a campaign folder from its runs.csv and "
+                          "summary.json");
+  campaign_figures->add_option("dir", figures_dir, "the campaign folder")->required();
+  campaign_figures->add_flag("--quiet", quiet, "no progress display");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -302,14 +328,16 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
         throw std::invalid_argument("--shard must be K/N, e.g. 1/4, got '" + campaign_shard + "'");
       campaign_options.shard = k;
       campaign_options.shards = n;
-      return run_campaign_command(campaign_options, quiet);
+      return run_campaign_command(campaign_options, quiet, campaign_plot);
     }
     if (*merge) {
       const remora::CampaignReport r = remora::merge_campaigns(merge_dirs, merge_out);
       std::cout << r.table << "merged " << merge_dirs.size() << " shards, " << r.tasks
                 << " rows: " << r.runs_csv << ", " << r.summary_json << "\n";
+      if (campaign_plot) draw_campaign_figures(merge_out, quiet);
       return 0;
     }
+    if (*campaign_figures) return draw_campaign_figures(figures_dir, quiet) ? 0 : 1;
     if (*paper)
       return run_paper(scenarios_dir, paper_out, paper_seeds, quiet, !no_figures, mat,
                        reproduce_command(argc, argv));

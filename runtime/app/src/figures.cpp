@@ -53,13 +53,7 @@ std::string gnuplot_string(const std::string& s) {
   return out + "'";
 }
 
-/// One gnuplot run: a script of runtime/app/plots with its variables.
-struct Job {
-  Figure figure;
-  std::string script;  // file name in plots_dir
-  std::vector<std::pair<std::string, std::string>> strings;
-  std::vector<std::pair<std::string, double>> numbers;
-};
+using Job = GnuplotFigure;
 
 std::string assignments(const Job& job, const std::string& plots_dir, const std::string& out) {
   std::string s = "plots=" + gnuplot_string(plots_dir) + "; out=" + gnuplot_string(out);
@@ -450,6 +444,13 @@ std::string find_on_path(const std::string& program) {
       return fs::absolute(candidate, ec).string();
   }
   return {};
+}
+
+FigureReport draw_with_gnuplot(const std::vector<GnuplotFigure>& figures,
+                               const std::string& out_dir, const std::string& plots_dir,
+                               const FigureProgress& progress,
+                               std::vector<std::string> data_files) {
+  return run_jobs_with_gnuplot(figures, out_dir, plots_dir, progress, std::move(data_files));
 }
 
 FigureReport make_paper_figures(const PaperResults& results, const std::string& out_dir,

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "remora/app/paper.h"
@@ -32,6 +33,24 @@ struct FigureReport {
 
 /// Called as figures are drawn: label ("figures") and the fraction done in [0, 1].
 using FigureProgress = std::function<void(const std::string&, double)>;
+
+/// One gnuplot drawing: a script of runtime/app/plots run with its variables (gnuplot strings
+/// and numbers, assigned with -e before the script), drawing `figure.stem`.svg and .png.
+struct GnuplotFigure {
+  Figure figure;
+  std::string script;  // file name in plots_dir
+  std::vector<std::pair<std::string, std::string>> strings;
+  std::vector<std::pair<std::string, double>> numbers;
+};
+
+/// Draws the figures with gnuplot, a few processes at a time, each killed after the timeout
+/// (REMORA_GNUPLOT_TIMEOUT). Each figure is drawn under a temporary name, checked (PNG
+/// signature, complete SVG) and renamed into place; a failed figure leaves no file, and without
+/// gnuplot on PATH none is drawn and the report says why. `data_files` are listed in the report.
+FigureReport draw_with_gnuplot(const std::vector<GnuplotFigure>& figures,
+                               const std::string& out_dir, const std::string& plots_dir,
+                               const FigureProgress& progress = {},
+                               std::vector<std::string> data_files = {});
 
 /// The absolute path of `program` found on the PATH environment variable, or "" when none.
 std::string find_on_path(const std::string& program);

@@ -1,0 +1,62 @@
+// The figures of a campaign folder (`remora campaign --plot`, `remora campaign-figures DIR`),
+// drawn from its runs.csv and summary.json by gnuplot with the scripts of runtime/app/plots:
+//   campaign_completion             completion rate per controller and mode, with the 95 %
+//                                   Wilson interval of summary.json as error bars;
+//   campaign_box_<indicator>        box plots over the completed runs per controller and mode
+//                                   of int_sigma_norm_dt, int_tau_norm_dt and
+//                                   kurtosis_tau_norm_plain: box from the first to the third
+//                                   quartile, a line at the median, whiskers at p5 and p95
+//                                   (type-7 quantiles, as summary.json), min and max as points;
+//   campaign_margin_<controller>    each run's outcome (marker and colour) against its damping
+//                                   margin margin_min (the smallest over the compensated axes,
+//                                   whose sign is predicted_divergence), y the time it ended.
+// Each figure is an SVG and a PNG; beside each goes `<stem>.dat`, the numbers it draws (CSV).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "remora/app/figures.h"
+
+namespace remora {
+
+/// The indicators drawn as box plots (runs.csv column names).
+inline constexpr std::array<const char*, 3> kCampaignBoxIndicators = {
+    "int_sigma_norm_dt", "int_tau_norm_dt", "kurtosis_tau_norm_plain"};
+
+/// What the figures need of one row of runs.csv.
+struct CampaignRow {
+  int line = 0;  // in runs.csv (1: the header)
+  long run = 0;
+  int sign = 0;
+  std::string controller, mode, outcome;
+  double end_time = 0.0, margin_min = 0.0, margin_yaw = 0.0;
+  bool predicted_divergence = false;
+  std::array<double, kCampaignBoxIndicators.size()> indicators{};
+  /// The group's mode as summary.json names it: `uniform+` / `uniform-` by sign, else the mode.
+  std::string mode_label() const;
+};
+
+/// The rows of a runs.csv file. Throws std::invalid_argument "PATH:LINE: what is wrong" (a
+/// missing file or column, a row with another number of fields, a field that is not what its
+/// column holds).
+std::vector<CampaignRow> read_campaign_rows(const std::string& runs_csv_path);
+
+/// The figures of a campaign folder, planned: the data files (name in the folder, CSV text) and
+/// the gnuplot drawings that read them from the folder. Reads DIR/runs.csv, DIR/summary.json
+/// (whose groups must count the same runs as runs.csv) and, for the titles, DIR/campaign.json
+/// when present. Throws std::invalid_argument naming the file (and line or field).
+struct CampaignFigurePlan {
+  std::vector<std::pair<std::string, std::string>> data;  // (file name, text)
+  std::vector<GnuplotFigure> figures;
+};
+CampaignFigurePlan plan_campaign_figures(const std::string& campaign_dir);
+
+/// Writes the data files of the plan (each atomically) and draws its figures into the folder
+/// with gnuplot (draw_with_gnuplot). Bad input throws as plan_campaign_figures, before anything
+/// is written.
+FigureReport make_campaign_figures(const std::string& campaign_dir, const std::string& plots_dir,
+                                   const FigureProgress& progress = {});
+
+}  // namespace remora
