@@ -243,6 +243,16 @@ TEST_F(CampaignFigures, BoxDataAreTheType7QuantilesOfTheCompletedRuns) {
     }
   }
   EXPECT_GT(boxes, 0) << "no controller completed a run: nothing was compared";
+  // The y axis holds every box and whisker (only a min or max far out is written at the edge).
+  for (const auto& f : remora::plan_campaign_figures(dir_.string()).figures) {
+    if (f.script != "campaign_box.gp") continue;
+    std::map<std::string, double> n(f.numbers.begin(), f.numbers.end());
+    for (const auto& box : read_table(dir_ / (f.figure.stem + ".dat"))) {
+      if (box.at("n") == "0") continue;
+      EXPECT_LT(n.at("ylo"), num(box.at("p5"))) << f.figure.stem;
+      EXPECT_GT(n.at("yhi"), num(box.at("p95"))) << f.figure.stem;
+    }
+  }
 }
 
 TEST_F(CampaignFigures, MarginDataAreEachRunsMarginAndOutcome) {

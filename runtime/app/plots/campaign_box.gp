@@ -4,7 +4,8 @@
 # Variables: plots, out, figtitle, datafile (CSV: x,kind,controller,mode,n,min,p5,q1,median,q3,
 #            p95,max), ticks (the x tics: "label" x, ...), kinds (the controllers present, as
 #            1 ASMC, 2 SMC, 3 CTC-PD), names, xmax, ticklines (lines of a tick label),
-#            ylabeltext, empty (1: no completed run).
+#            ylabeltext, empty (1: no completed run), ylo, yhi (the y range), edgelabels (the
+#            gnuplot commands that write a min or max beyond it at the edge).
 load plots.'/common.gp'
 set xrange [0.3 : xmax + 0.7]
 set ylabel ylabeltext
@@ -13,9 +14,10 @@ set grid noxtics ytics
 set bmargin ticklines + 2
 set boxwidth 0.5 absolute
 set style fill solid 0.3 border -1
-set offsets 0, 0, graph 0.05, graph 0.05
+set yrange [ylo : yhi]
+inside(v) = v >= ylo && v <= yhi ? v : NaN
+eval edgelabels
 if (empty) {
-  set yrange [0 : 1]
   set label 1 "no completed run" at graph 0.5, 0.5 center
   plot 2 notitle
 } else {
@@ -24,7 +26,8 @@ if (empty) {
          with candlesticks whiskerbars 0.5 lt (k + 0) lw 1.5 title word(names, k + 0), \
        datafile using "x":"median":"median":"median":"median" \
          with candlesticks lc rgb "#111111" lw 2.5 title "median", \
-       datafile using "x":"min" with points lc rgb "#444444" pt 1 ps 1.3 title "min and max", \
-       datafile using "x":"max" with points lc rgb "#444444" pt 1 ps 1.3 notitle
+       datafile using "x":(inside(column("min"))) with points lc rgb "#444444" pt 1 ps 1.3 \
+         title "min and max", \
+       datafile using "x":(inside(column("max"))) with points lc rgb "#444444" pt 1 ps 1.3 notitle
 }
 load plots.'/finish.gp'

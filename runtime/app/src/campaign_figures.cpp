@@ -314,6 +314,9 @@ CampaignFigurePlan plan_campaign_figures(const std::string& dir) {
                     kCampaignBoxIndicators[i]));
     text += "x,kind,controller,mode,n,min,p5,q1,median,q3,p95,max\n";
     bool any = false;
+    // The y range: the whiskers, and the extremes up to 60 % of the whiskers' span beyond them;
+    // an extreme further out is written at the edge (a few runs far out would flatten the boxes).
+    double whisker_lo = HUGE_VAL, whisker_hi = -HUGE_VAL, lo = HUGE_VAL, hi = -HUGE_VAL;
     for (const Group& g : groups) {
       std::vector<double> v;
       for (const CampaignRow* r : g.rows)
@@ -323,9 +326,43 @@ CampaignFigurePlan plan_campaign_figures(const std::string& dir) {
       const double nan = std::numeric_limits<double>::quiet_NaN();
       auto q = [&](double p) { return v.empty() ? nan : quantile_of_sorted(v, p); };
       any = any || !v.empty();
+      if (!v.empty()) {
+        whisker_lo = std::min(whisker_lo, q(0.05));
+        whisker_hi = std::max(whisker_hi, q(0.95));
+        lo = std::min(lo, v.front());
+        hi = std::max(hi, v.back());
+      }
       text += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", g.x, g.kind, g.controller,
                           g.label, v.size(), number(q(0.0)), number(q(0.05)), number(q(0.25)),
                           number(q(0.5)), number(q(0.75)), number(q(0.95)), number(q(1.0)));
+    }
+    std::string edge_labels;  // gnuplot commands: the extremes beyond the y range, at its edge
+    if (any) {
+      const double span =
+          std::max(whisker_hi - whisker_lo, 1e-3 * std::max(std::abs(lo), std::abs(hi)) + 1e-12);
+      lo = std::max(lo, whisker_lo - 0.6 * span);
+      hi = std::min(hi, whisker_hi + 0.6 * span);
+      const double pad = 0.08 * std::max(hi - lo, span);
+      lo -= pad;
+      hi += pad;
+      int label = 10;
+      for (const Group& g : groups) {
+        double min = HUGE_VAL, max = -HUGE_VAL;
+        for (const CampaignRow* r : g.rows)
+          if (r->outcome == "completed" && std::isfinite(r->indicators[i])) {
+            min = std::min(min, r->indicators[i]);
+            max = std::max(max, r->indicators[i]);
+          }
+        if (max > hi)
+          edge_labels += fmt::format("set label {} \"↑ max {:.4g}\" at {}, {} center; ", ++label,
+                                     max, g.x, hi - 0.04 * (hi - lo));
+        if (min < lo)
+          edge_labels += fmt::format("set label {} \"↓ min {:.4g}\" at {}, {} center; ", ++label,
+                                     min, g.x, lo + 0.04 * (hi - lo));
+      }
+    } else {
+      lo = 0.0;
+      hi = 1.0;
     }
     const std::string stem = stem_of(kCampaignBoxIndicators[i]);
     plan.data.emplace_back(stem + ".dat", text);
@@ -333,7 +370,8 @@ CampaignFigurePlan plan_campaign_figures(const std::string& dir) {
     f.figure = {stem, section(),
                 fmt::format("{} over the completed runs per controller{}: box from the first to "
                             "the third quartile, line at the median, whiskers at p5 and p95, "
-                            "points at the smallest and largest value.",
+                            "points at the smallest and largest value (written at the edge when "
+                            "beyond the axis).",
                             kBoxWhat[i], several_modes ? " and mode" : ""),
                 ""};
     f.script = "campaign_box.gp";
@@ -348,8 +386,13 @@ CampaignFigurePlan plan_campaign_figures(const std::string& dir) {
         {"ticks", ticks([&](const Group& g) { return fmt::format("n = {}", completed[g.x]); })},
         {"kinds", kind_list},
         {"names", names},
-        {"ylabeltext", kBoxLabels[i]}};
-    f.numbers = {{"xmax", x_max}, {"ticklines", tick_lines(true)}, {"empty", any ? 0.0 : 1.0}};
+        {"ylabeltext", kBoxLabels[i]},
+        {"edgelabels", edge_labels}};
+    f.numbers = {{"xmax", x_max},
+                 {"ticklines", tick_lines(true)},
+                 {"empty", any ? 0.0 : 1.0},
+                 {"ylo", lo},
+                 {"yhi", hi}};
     plan.figures.push_back(std::move(f));
   }
 

@@ -6,7 +6,8 @@
 //                                   of int_sigma_norm_dt, int_tau_norm_dt and
 //                                   kurtosis_tau_norm_plain: box from the first to the third
 //                                   quartile, a line at the median, whiskers at p5 and p95
-//                                   (type-7 quantiles, as summary.json), min and max as points;
+//                                   (type-7 quantiles, as summary.json), min and max as points
+//                                   (written at the edge when far beyond the whiskers);
 //   campaign_margin_<controller>    each run's outcome (marker and colour) against its damping
 //                                   margin margin_min (the smallest over the compensated axes,
 //                                   whose sign is predicted_divergence), y the time it ended.
