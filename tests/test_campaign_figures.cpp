@@ -32,8 +32,8 @@ namespace {
 const std::string kScenarios = std::string(REMORA_SOURCE_DIR) + "/runtime/app/scenarios/";
 const std::vector<std::string> kIndicators = {"int_sigma_norm_dt", "int_tau_norm_dt",
                                               "kurtosis_tau_norm_plain"};
-constexpr std::uintmax_t kMinPngBytes = 5 * 1024;
-constexpr std::uintmax_t kMinSvgBytes = 2 * 1024;
+constexpr std::uintmax_t kMinPngBytes = std::uintmax_t{5} * 1024;
+constexpr std::uintmax_t kMinSvgBytes = std::uintmax_t{2} * 1024;
 
 std::string remora_cmd(const std::string& args) {
   return std::string("'") + REMORA_EXE + "' " + args;
