@@ -220,10 +220,16 @@ CampaignFigurePlan plan_campaign_figures(const std::string& dir) {
   const bool several_modes = labels.size() > 1;
 
   // Titles: the scenario, the number of runs and the seed, from campaign.json when present.
-  std::string campaign = identity.value("scenario", std::string("campaign"));
-  if (identity.contains("runs") && identity.contains("seed") && identity.contains("mode"))
-    campaign += fmt::format(" · {} runs · {} · seed {}", identity["runs"].dump(),
-                            identity["mode"].get<std::string>(), identity["seed"].dump());
+  std::string campaign = "campaign";
+  try {
+    campaign = identity.value("scenario", campaign);
+    if (identity.contains("runs") && identity.contains("seed") && identity.contains("mode"))
+      campaign += fmt::format(" · {} runs · {} · seed {}", identity["runs"].dump(),
+                              identity["mode"].get<std::string>(), identity["seed"].dump());
+  } catch (const json::exception& e) {
+    fail(identity_path, std::string("fields 'scenario' and 'mode' must be strings (") + e.what() +
+                            ")");
+  }
   std::string kind_list, names;
   for (ControllerKind k : kControllerKinds)
     names += (names.empty() ? "" : " ") + std::string(display_name(k));
