@@ -39,6 +39,19 @@ target_compile_definitions(test_no_allocation PRIVATE EIGEN_RUNTIME_NO_MALLOC
                            REMORA_MICRO_AUV_NO_EXTERN_TEMPLATES REMORA_TILTED_AUV_NO_EXTERN_TEMPLATES
                            REMORA_BLUEROV2_HEAVY_NO_EXTERN_TEMPLATES)
 
+# --- the SymPy-derived C of the seed vehicle (tests/bench/sympy_model.py writes it; a fixture,
+# not generated at build time): compiled as C with the same optimisation flags as the generated
+# model (CMAKE_C_FLAGS_<CONFIG> = CMAKE_CXX_FLAGS_<CONFIG>), an independent check of remora-gen
+# and the benchmarks' comparison ---
+enable_language(C)
+add_library(micro_auv_sympy STATIC bench/sympy/micro_auv_sympy.c)
+set_target_properties(micro_auv_sympy PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                      C_EXTENSIONS OFF)
+target_include_directories(micro_auv_sympy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench/sympy)
+target_link_libraries(micro_auv_sympy PRIVATE remora_warnings)
+remora_add_test(test_sympy_reference SOURCES test_sympy_reference.cpp
+                LIBS ${REMORA_MODEL_TEST_LIBS} micro_auv_sympy)
+
 # --- generator command line: determinism, sync of generated/, bad input ---
 remora_add_test(test_generator_cli SOURCES test_generator_cli.cpp)
 target_compile_definitions(test_generator_cli PRIVATE REMORA_GEN="$<TARGET_FILE:remora-gen>")
@@ -90,6 +103,13 @@ target_compile_definitions(remora_bench PRIVATE REMORA_SOURCE_DIR="${PROJECT_SOU
                            REMORA_GEN="$<TARGET_FILE:remora-gen>")
 add_dependencies(remora_bench remora-gen)
 set_target_properties(remora_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
+
+# The generated model beside the SymPy C of the same model (docs/performance.md).
+add_executable(remora_bench_sympy bench/bench_sympy.cpp)
+target_link_libraries(remora_bench_sympy PRIVATE micro_auv micro_auv_sympy benchmark::benchmark
+                      remora_warnings)
+target_include_directories(remora_bench_sympy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(remora_bench_sympy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 
 add_executable(remora_bench_loop bench/bench_closed_loop.cpp)
 target_link_libraries(remora_bench_loop PRIVATE remora_app micro_auv remora_oracle benchmark::benchmark remora_warnings)
