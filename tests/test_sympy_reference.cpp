@@ -31,8 +31,10 @@ constexpr int kSamples = 1000;
 sr::Params RandomParams(RandomStateGenerator* rng, bool any_direction) {
   sr::Params p;
   p.for_each([&](std::string_view, double& v) { v *= rng->Uniform(0.5, 1.5); });
-  for (std::string_view name : {"r_B_x", "r_B_y", "r_B_z"}) SetParam(&p, name, rng->Uniform(-0.02, 0.02));
-  for (std::string_view name : {"Y_v", "K_p", "M_q", "N_r"}) SetParam(&p, name, rng->Uniform(0.0, 0.2));
+  for (std::string_view name : {"r_B_x", "r_B_y", "r_B_z"})
+    SetParam(&p, name, rng->Uniform(-0.02, 0.02));
+  for (std::string_view name : {"Y_v", "K_p", "M_q", "N_r"})
+    SetParam(&p, name, rng->Uniform(0.0, 0.2));
   for (std::string_view t : remora::micro_auv::kThrusterNames) {
     const std::string name(t);
     SetParam(&p, name + "_b_z", rng->Uniform(-0.05, 0.05));

@@ -14,7 +14,9 @@ namespace remora::bench {
 
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
-  /// Pairs (fast, slow): prints "ratio slow / fast = x" after the run.
+  /// Pairs (fast, slow): prints "ratio slow / fast = x (CPU time: y)" after the run, x of the
+  /// real (wall) times, y of the CPU times: on a loaded machine the wall time includes the time
+  /// the thread waited for a core, the CPU time does not.
   explicit RatioReporter(std::vector<std::pair<std::string, std::string>> ratios)
       : ratios_(std::move(ratios)) {}
 
@@ -23,7 +25,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     for (const Run& r : runs) {
       const bool median = r.run_type == Run::RT_Aggregate && r.aggregate_name == "median";
       if (median || (r.run_type == Run::RT_Iteration && r.repetitions <= 1))
-        ns_[r.run_name.function_name] = r.GetAdjustedRealTime();
+        ns_[r.run_name.function_name] = {r.GetAdjustedRealTime(), r.GetAdjustedCPUTime()};
     }
   }
 
@@ -31,13 +33,14 @@ class RatioReporter : public benchmark::ConsoleReporter {
     std::printf("\n");
     for (const auto& [fast, slow] : ratios_)
       if (ns_.count(fast) && ns_.count(slow))
-        std::printf("ratio %s / %s = %.2f\n", slow.c_str(), fast.c_str(),
-                    ns_.at(slow) / ns_.at(fast));
+        std::printf("ratio %s / %s = %.2f (CPU time: %.2f)\n", slow.c_str(), fast.c_str(),
+                    ns_.at(slow).first / ns_.at(fast).first,
+                    ns_.at(slow).second / ns_.at(fast).second);
   }
 
  private:
   std::vector<std::pair<std::string, std::string>> ratios_;
-  std::map<std::string, double> ns_;
+  std::map<std::string, std::pair<double, double>> ns_;  // real, CPU
 };
 
 /// Runs the registered benchmarks with a RatioReporter.

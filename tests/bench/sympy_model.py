@@ -2,8 +2,8 @@
 """The micro-AUV's M(q), H(q, qdot_r) and S(q) derived by SymPy and printed as C: a benchmark
 fixture and an independent cross-check of remora-gen, not part of the build.
 
-    /usr/bin/python3 tests/bench/sympy_model.py            # rewrites tests/bench/sympy/micro_auv_sympy.{c,h}
-    /usr/bin/python3 tests/bench/sympy_model.py --check    # exit 1 if the committed files differ
+    /usr/bin/python3 tests/bench/sympy_model.py          # writes tests/bench/sympy/*.{c,h}
+    /usr/bin/python3 tests/bench/sympy_model.py --check  # exit 1 if the committed files differ
 
 Needs Debian's python3-sympy and python3-yaml. The derivation shares no code with remora-gen:
 the kinematics are sympy.physics.mechanics' (a body-fixed 1-2-3 rotation of the body frame B
@@ -209,7 +209,8 @@ def render(vehicle_rel, sha, thrusters):
               f"// Its sha256: {sha}\n"
               "// Regenerate: /usr/bin/python3 tests/bench/sympy_model.py (docs/performance.md)\n"
               "// The micro-AUV's M(q), H(q, qdot_r), S(q) derived by SymPy's LagrangesMethod, a\n"
-              "// benchmark fixture and a cross-check of remora-gen (tests/test_sympy_reference.cpp).\n")
+              "// benchmark fixture and a cross-check of remora-gen\n"
+              "// (tests/test_sympy_reference.cpp).\n")
     variants = [("angles", "angles", None), ("hoisted", "vectors", None),
                 ("basic", "vectors", "basic")]
     derived = {}

@@ -3,7 +3,8 @@
 // Its sha256: 46485fd158b44944e248e897a20c9021130237dce181323cab74154177d00fc4
 // Regenerate: /usr/bin/python3 tests/bench/sympy_model.py (docs/performance.md)
 // The micro-AUV's M(q), H(q, qdot_r), S(q) derived by SymPy's LagrangesMethod, a
-// benchmark fixture and a cross-check of remora-gen (tests/test_sympy_reference.cpp).
+// benchmark fixture and a cross-check of remora-gen
+// (tests/test_sympy_reference.cpp).
 #include "micro_auv_sympy.h"
 
 #include <math.h>

@@ -3,7 +3,8 @@
 // Its sha256: 46485fd158b44944e248e897a20c9021130237dce181323cab74154177d00fc4
 // Regenerate: /usr/bin/python3 tests/bench/sympy_model.py (docs/performance.md)
 // The micro-AUV's M(q), H(q, qdot_r), S(q) derived by SymPy's LagrangesMethod, a
-// benchmark fixture and a cross-check of remora-gen (tests/test_sympy_reference.cpp).
+// benchmark fixture and a cross-check of remora-gen
+// (tests/test_sympy_reference.cpp).
 // micro_auv_sympy_dynamics_angles: 115 temporaries, 684 operations (sympy.count_ops)
 // micro_auv_sympy_dynamics_hoisted: 108 temporaries, 833 operations (sympy.count_ops)
 // micro_auv_sympy_dynamics_basic: 94 temporaries, 684 operations (sympy.count_ops)
