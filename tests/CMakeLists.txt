@@ -40,13 +40,11 @@ target_compile_definitions(test_no_allocation PRIVATE EIGEN_RUNTIME_NO_MALLOC
                            REMORA_BLUEROV2_HEAVY_NO_EXTERN_TEMPLATES)
 
 # --- the SymPy-derived C of the seed vehicle (tests/bench/sympy_model.py writes it; a fixture,
-# not generated at build time): compiled as C with the same optimisation flags as the generated
-# model (CMAKE_C_FLAGS_<CONFIG> = CMAKE_CXX_FLAGS_<CONFIG>), an independent check of remora-gen
-# and the benchmarks' comparison ---
-enable_language(C)
+# not generated at build time): an independent check of remora-gen and the benchmarks'
+# comparison. It is valid C and C++, and is compiled by the C++ compiler, so that it gets the
+# generated model's compiler and flags (build type, sanitizers) exactly ---
 add_library(micro_auv_sympy STATIC bench/sympy/micro_auv_sympy.c)
-set_target_properties(micro_auv_sympy PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
-                      C_EXTENSIONS OFF)
+set_source_files_properties(bench/sympy/micro_auv_sympy.c PROPERTIES LANGUAGE CXX)
 target_include_directories(micro_auv_sympy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench/sympy)
 target_link_libraries(micro_auv_sympy PRIVATE remora_warnings)
 remora_add_test(test_sympy_reference SOURCES test_sympy_reference.cpp

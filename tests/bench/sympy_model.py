@@ -34,7 +34,8 @@ Three variants of the same derivation, each a C function with its own parameter 
 
 Every parameter struct's fields have Remora's Params names (`<thruster>_alpha` for the angle of
 `angles`), and the header lists them with their offsets, so that a caller fills a struct by name.
-Outputs: M (6x6) and S (6 x thrusters) row-major, H (6).
+Outputs: M (6x6) and S (6 x thrusters) row-major, H (6). The C is also valid C++: the build
+compiles it with the C++ compiler and the generated model's flags (tests/CMakeLists.txt).
 """
 import argparse
 import hashlib
@@ -248,7 +249,9 @@ def render(vehicle_rel, sha, thrusters):
               f"struct {BASENAME}_field {{\n  const char* name;\n  size_t offset;\n}};\n\n"
               + "\n".join(structs) + "\n" + "\n".join(protos) +
               "\n#ifdef __cplusplus\n}\n#endif\n\n#endif\n")
-    source = (banner + f'#include "{BASENAME}.h"\n\n#include <math.h>\n\n' + "\n".join(tables)
+    source = (banner + f'#include "{BASENAME}.h"\n\n'
+              "#ifdef __cplusplus\n#include <cmath>\n#else\n#include <math.h>\n#endif\n\n"
+              + "\n".join(tables)
               + "\n" + "\n".join(funcs))
     return header, source
 

@@ -7,7 +7,11 @@
 // (tests/test_sympy_reference.cpp).
 #include "micro_auv_sympy.h"
 
+#ifdef __cplusplus
+#include <cmath>
+#else
 #include <math.h>
+#endif
 
 const struct micro_auv_sympy_field micro_auv_sympy_params_angles_fields[MICRO_AUV_SYMPY_NUM_PARAMS_ANGLES] = {
   {"m", offsetof(struct micro_auv_sympy_params_angles, m)},
