@@ -437,7 +437,7 @@ TEST(OutputFolder, KilledPaperLeavesTemporariesThatTheNextRunRemoves) {
   for (const char* name : {"S1b.yaml", "S2.yaml", "S3.yaml"})
     fs::copy_file(kScenarios / name, scenarios / name);
   fs::copy_file(long_scenario(dir.path()), scenarios / "S1a.yaml");  // S1a runs 1000 s
-  const pid_t paper = spawn({REMORA_EXE, "paper", "--quiet", "--seeds", "2", "--no-figures",
+  const pid_t paper = spawn({REMORA_EXE, "paper", "--quiet", "--draws", "2", "--no-figures",
                              "--scenarios", scenarios.string(), "--out", out.string()},
                             dir.path() / "paper.out", dir.path() / "paper.err");
   ASSERT_GT(paper, 0);

@@ -3,8 +3,11 @@
 // is measured (the README reports both).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "remora/app/paper.h"
 #include "remora/app/runner.h"
@@ -101,24 +104,29 @@ TEST(ClosedLoop, S3ConvergesInTheStepSize) {
               kLoopEffort);
 }
 
-// Table 3 on a seed study (paired seeds, all three controllers completing S3).
-class Table3 : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    results_ = new remora::PaperResults(remora::run_paper(kScenarios, "", {}, 8));
-  }
-  static void TearDownTestSuite() { delete results_; }
-  static remora::PaperResults* results_;
+// One perturbed scenario with each controller for seeds 1..8 (another current and another
+// ±15 % draw each), the scenario files' per_parameter reading.
+struct SeedRun {
+  remora::ControllerKind controller;
+  std::uint64_t seed;
+  remora::RunResult result;
 };
-remora::PaperResults* Table3::results_ = nullptr;
+std::vector<SeedRun> seed_runs(const std::string& name) {
+  std::vector<SeedRun> runs;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed)
+    for (remora::ControllerKind kind : remora::kControllerKinds)
+      runs.push_back({kind, seed, remora::run_scenario(scenario(name, seed, kind), {})});
+  return runs;
+}
 
-TEST_F(Table3, AsmcHasTheSmallestSigmaIntegralOnEveryPairedSeed) {
+TEST(Table3, AsmcHasTheSmallestSigmaIntegralOnEveryPairedSeed) {
+  const std::vector<SeedRun> runs = seed_runs("S3");
   int paired = 0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     std::array<const remora::IndicatorSummary*, 3> ind{};
     int completed = 0;
-    for (const auto& r : results_->sweep)
-      if (r.scenario == "S3" && r.seed == seed && r.result.completed) {
+    for (const auto& r : runs)
+      if (r.seed == seed && r.result.completed) {
         ind[static_cast<std::size_t>(r.controller)] = &r.result.indicators;
         ++completed;
       }
@@ -130,12 +138,50 @@ TEST_F(Table3, AsmcHasTheSmallestSigmaIntegralOnEveryPairedSeed) {
   EXPECT_GE(paired, 3) << "too few seeds where every controller completes S3";
 }
 
-TEST_F(Table3, EveryDivergenceOfS1bComesWithALoweredYawDamping) {
-  for (const auto& r : results_->sweep)
-    if (r.scenario == "S1b") {
-      EXPECT_EQ(r.result.completed, r.N_rr_factor > 1.0)
-          << remora::to_string(r.controller) << " seed " << r.seed << ": " << r.result.failure;
+TEST(Table3, EveryDivergenceOfS1bComesWithALoweredYawDamping) {
+  for (const auto& r : seed_runs("S1b"))
+    EXPECT_EQ(r.result.completed, factor_of(r.result, "N_rr") > 1.0)
+        << remora::to_string(r.controller) << " seed " << r.seed << ": " << r.result.failure;
+}
+
+// `remora paper` runs each perturbed scenario at the files' seed in the per_parameter reading
+// and in the uniform one with s = +1 and s = -1: one sign for every parameter, another plant,
+// other numbers.
+TEST(Table3, UniformReadingRunsBothSignsBesideThePerParameterOne) {
+  const remora::PaperResults results = remora::run_paper(kScenarios, "", {}, 0);
+  EXPECT_TRUE(results.campaigns.empty()) << "draws 0: no campaign";
+  EXPECT_EQ(results.uniform_runs.size(), 3u * 2u * 3u) << "S1b, S2, S3 x s = +1, -1 x 3";
+  for (const char* name : {"S1b", "S2", "S3"})
+    for (remora::ControllerKind kind : remora::kControllerKinds) {
+      const remora::RunResult& own = results.get(name, kind).result;
+      int low = 0, high = 0;
+      for (const auto& d : own.draw) {
+        low += d.factor == 0.85;
+        high += d.factor == 1.15;
+      }
+      EXPECT_GT(low, 0) << name << ": per_parameter draws both signs";
+      EXPECT_GT(high, 0) << name;
+      std::array<double, 2> sigma{};
+      for (int i = 0; i < 2; ++i) {
+        const remora::Reading reading = remora::kPaperReadings[static_cast<std::size_t>(i + 1)];
+        const remora::PaperRun& run = results.get(name, kind, reading);
+        EXPECT_EQ(run.scenario.uncertainty.mode, remora::UncertaintyParams::Mode::uniform);
+        EXPECT_EQ(run.result.uniform_sign, reading.sign) << name;
+        const double expected = reading.sign > 0 ? 1.15 : 0.85;
+        for (const auto& d : run.result.draw)
+          if (d.factor != 1.0) {
+            EXPECT_EQ(d.factor, expected) << name << " " << d.name;
+          }
+        ASSERT_TRUE(run.result.completed) << name << " " << run.result.failure;
+        sigma[static_cast<std::size_t>(i)] = run.result.indicators.sigma_norm_integral;
+        EXPECT_NE(sigma[static_cast<std::size_t>(i)], own.indicators.sigma_norm_integral) << name;
+      }
+      EXPECT_NE(sigma[0], sigma[1]) << name << ": s = +1 and s = -1 are other plants";
     }
+  // S1a has no draw: its one run stands for every reading.
+  EXPECT_EQ(&results.get("S1a", remora::ControllerKind::asmc, remora::kPaperReadings[1]),
+            &results.get("S1a", remora::ControllerKind::asmc));
+  EXPECT_THROW(remora::run_paper(kScenarios, "", {}, -1), std::invalid_argument);
 }
 
 }  // namespace

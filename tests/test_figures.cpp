@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
@@ -47,6 +48,8 @@ constexpr std::uintmax_t kMinPngBytes = 5 * 1024;
 constexpr std::uintmax_t kMinSvgBytes = 2 * 1024;
 // Position values in the CSV are written with 9 significant digits.
 constexpr double kCsvTolerance = 1e-6;
+// The campaign draws of the shared `remora paper` run.
+constexpr int kDraws = 4;
 
 std::string controller_title(const std::string& c) {
   return c == "asmc" ? "ASMC" : c == "smc" ? "SMC" : "CTC-PD";
@@ -108,7 +111,8 @@ std::string inputs_key(bool have_gnuplot) {
   return key;
 }
 
-/// `remora paper --seeds 0` once for this test program. ctest runs each test in a process of its
+/// `remora paper --draws 4` once for this test program (4 campaign draws per scenario and
+/// reading: small, so that the suite stays fast, also under the sanitizers). ctest runs each test in a process of its
 /// own, so the processes share one output folder in the build tree, made under a file lock by
 /// the first and reused while nothing it depends on has changed (inputs_key).
 class PaperFigures : public ::testing::Test {
@@ -125,8 +129,8 @@ class PaperFigures : public ::testing::Test {
     if (!fs::exists(stamp) || read_file(stamp) != key) {
       fs::remove_all(out_);
       fs::create_directories(log_dir);
-      const auto r = run_command(std::string("'") + REMORA_EXE + "' paper --seeds 0 --out '" +
-                                     out_.string() + "'",
+      const auto r = run_command(std::string("'") + REMORA_EXE + "' paper --draws " +
+                                     std::to_string(kDraws) + " --out '" + out_.string() + "'",
                                  log_dir);
       remora::test::write_file(log_dir / "status", std::to_string(r.status));
       if (r.status == 0) remora::test::write_file(stamp, key);
@@ -278,13 +282,210 @@ TEST_F(PaperFigures, ReportHoldsTable3ForTheThreeControllersAndTheCommand) {
     EXPECT_NE(header.find(c), std::string::npos) << c;
   for (const char* paper : {"5.67e+08", "4.83e+06", "10.9"})
     EXPECT_NE(html.find(paper), std::string::npos) << "the paper's value " << paper;
-  EXPECT_NE(html.find("paper --seeds 0 --out"), std::string::npos) << "the command";
+  EXPECT_NE(html.find("paper --draws 4 --out"), std::string::npos) << "the command";
   EXPECT_NE(html.find("Seeds and the parameter draw"), std::string::npos);
   EXPECT_NE(html.find("N_rr"), std::string::npos) << "the parameter draw";
   const std::string md = read_file(out_ / "report.md");
-  EXPECT_NE(md.find("| indicator (S3) | ASMC | SMC | CTC-PD | paper ASMC | paper SMC | paper CTC-PD |"),
+  EXPECT_NE(md.find("| indicator (S3) | reading | ASMC | SMC | CTC-PD | paper ASMC | paper SMC | "
+                    "paper CTC-PD |"),
             std::string::npos);
+  for (const char* reading : {"| per_parameter |", "| uniform, s = +1 |", "| uniform, s = −1 |"})
+    EXPECT_NE(md.find("| ∫‖σ‖ dt " + std::string(reading)), std::string::npos) << reading;
+  for (const char* folder : {"`campaign/S1b/per_parameter/`", "`campaign/S3/uniform/`"})
+    EXPECT_NE(md.find(folder), std::string::npos) << "the Data section names " << folder;
   EXPECT_NE(md.find("Section 5 observations"), std::string::npos) << "paper_report() inside";
+}
+
+/// The trimmed cells of a Markdown table row ("| a | b |"); `\|` is a bar inside a cell.
+std::vector<std::string> md_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    if (line[i] == '\\' && i + 1 < line.size() && line[i + 1] == '|') {
+      cell += '|';
+      ++i;
+    } else if (line[i] == '|') {
+      const auto a = cell.find_first_not_of(' '), b = cell.find_last_not_of(' ');
+      cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+      cell.clear();
+    } else {
+      cell += line[i];
+    }
+  }
+  return cells;
+}
+
+/// The rows of `markdown` whose first cells are `first` (e.g. {"S3", "uniform, s = +1"}).
+std::vector<std::vector<std::string>> md_rows(const std::string& markdown,
+                                              const std::vector<std::string>& first) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(markdown);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] != '|') continue;
+    const std::vector<std::string> cells = md_cells(line);
+    if (cells.size() >= first.size() && std::equal(first.begin(), first.end(), cells.begin()))
+      rows.push_back(cells);
+  }
+  return rows;
+}
+
+std::string g4(double v) {  // printf's %.4g, independently of the program's fmt
+  char text[64];
+  std::snprintf(text, sizeof text, "%.4g", v);
+  return text;
+}
+
+// Table 3 at the files' seed under per_parameter and under uniform with s = +1 and s = -1,
+// each with the paper's values beside it; the uniform readings are other plants, other numbers.
+TEST_F(PaperFigures, Table3ShowsTheUniformReadingBesideThePerParameterOne) {
+  const std::string md = read_file(out_ / "paper.md");
+  ASSERT_NE(md.find("| indicator | reading | ASMC | SMC | CTC-PD | paper ASMC | paper SMC | "
+                    "paper CTC-PD |"),
+            std::string::npos);
+  std::map<std::string, std::vector<std::string>> sigma;
+  for (const char* reading : {"per_parameter", "uniform, s = +1", "uniform, s = −1"}) {
+    const auto rows = md_rows(md, {"∫‖σ‖ dt", reading});
+    ASSERT_EQ(rows.size(), 1u) << reading;
+    ASSERT_EQ(rows[0].size(), 8u) << reading;
+    EXPECT_EQ(rows[0][6], "4.83e+06") << "the paper's SMC value beside " << reading;
+    sigma[reading] = {rows[0].begin() + 2, rows[0].begin() + 5};
+    ASSERT_EQ(md_rows(md, {"outcome", reading}).size(), 1u) << reading;
+  }
+  EXPECT_NE(sigma["uniform, s = +1"], sigma["per_parameter"]);
+  EXPECT_NE(sigma["uniform, s = −1"], sigma["per_parameter"]);
+  EXPECT_NE(sigma["uniform, s = +1"], sigma["uniform, s = −1"]);
+  for (const auto& [reading, cells] : sigma) {
+    if (reading == "per_parameter") continue;
+    for (const std::string& c : cells) EXPECT_NO_THROW(std::stod(c)) << reading << ": " << c;
+  }
+  // The section-5 observations: one column per reading.
+  ASSERT_NE(md.find("| scenario | the paper | per_parameter | uniform, s = +1 | uniform, s = −1 |"),
+            std::string::npos);
+  for (const char* scenario : {"S1a", "S1b", "S2"}) {
+    const auto rows = md_rows(md, {scenario});
+    ASSERT_FALSE(rows.empty()) << scenario;
+    EXPECT_EQ(rows[0].size(), 5u) << scenario << ": a bar in a cell must be escaped";
+  }
+  for (const char* claims : {"- per_parameter: ", "- uniform, s = +1: ", "- uniform, s = −1: "})
+    EXPECT_NE(md.find(claims), std::string::npos) << claims;
+}
+
+const std::vector<std::string> kCampaignScenarios = {"S1b", "S2", "S3"};
+const std::vector<std::string> kCampaignModes = {"per_parameter", "uniform"};
+
+// --draws N: N draws per perturbed scenario and reading, each campaign in its own folder with
+// its rows, its identity and its summary, nothing else left there.
+TEST_F(PaperFigures, CampaignHonoursDrawsAndWritesEachFolderWhole) {
+  const std::string md = read_file(out_ / "paper.md");
+  EXPECT_NE(md.find("## Campaign: " + std::to_string(kDraws) + " draws per scenario and reading"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(out_ / "campaign" / "S1a")) << "S1a has nothing to draw";
+  for (const std::string& scenario : kCampaignScenarios)
+    for (const std::string& mode : kCampaignModes) {
+      const fs::path dir = out_ / "campaign" / scenario / mode;
+      std::set<std::string> files;
+      for (const auto& e : fs::directory_iterator(dir)) files.insert(e.path().filename().string());
+      EXPECT_EQ(files, (std::set<std::string>{"campaign.json", "runs.csv", "summary.json"})) << dir;
+      const auto id = nlohmann::json::parse(read_file(dir / "campaign.json"));
+      EXPECT_EQ(id.at("runs").get<long>(), kDraws) << dir;
+      EXPECT_EQ(id.at("mode").get<std::string>(), mode) << dir;
+      EXPECT_EQ(id.at("scenario").get<std::string>(), scenario) << dir;
+      const std::string csv = read_file(dir / "runs.csv");
+      const long rows = static_cast<long>(std::count(csv.begin(), csv.end(), '\n')) - 1;
+      EXPECT_EQ(rows, kDraws * 3 * (mode == "uniform" ? 2 : 1)) << dir << ": draws x signs x 3";
+      const auto summary = nlohmann::json::parse(read_file(dir / "summary.json"));
+      EXPECT_EQ(summary.at("rows").get<long>(), rows) << dir;
+    }
+}
+
+// Every number of the campaign tables is summary.json's, as the table formats it.
+TEST_F(PaperFigures, CampaignNumbersShownAreWhatSummaryJsonHolds) {
+  const std::string paper = read_file(out_ / "paper.md");
+  const auto section = paper.find("## Campaign");
+  ASSERT_NE(section, std::string::npos);
+  const std::string md = paper.substr(section);
+  const std::map<std::string, std::string> reading = {
+      {"per_parameter", "per_parameter"}, {"uniform+", "uniform, s = +1"},
+      {"uniform-", "uniform, s = −1"}};
+  int groups = 0, pairs = 0;
+  for (const std::string& scenario : kCampaignScenarios)
+    for (const std::string& mode : kCampaignModes) {
+      const auto summary = nlohmann::json::parse(
+          read_file(out_ / "campaign" / scenario / mode / "summary.json"));
+      for (const auto& g : summary.at("groups")) {
+        const std::string name = controller_title(g.at("controller").get<std::string>());
+        const auto rows = md_rows(md, {scenario, reading.at(g.at("mode")), name});
+        ASSERT_EQ(rows.size(), 1u) << scenario << " " << g.at("mode") << " " << name;
+        const auto& cells = rows[0];
+        ASSERT_EQ(cells.size(), 8u);
+        const auto& ci = g.at("completion_rate_wilson95");
+        char completed[128];
+        std::snprintf(completed, sizeof completed, "%ld/%ld = %.1f %% [%.1f, %.1f]",
+                      g.at("completed").get<long>(), g.at("runs").get<long>(),
+                      100 * g.at("completion_rate").get<double>(), 100 * ci[0].get<double>(),
+                      100 * ci[1].get<double>());
+        EXPECT_EQ(cells[3], completed);
+        EXPECT_EQ(g.at("runs").get<long>(), kDraws);
+        const char* names[] = {"int_sigma_norm_dt", "int_tau_norm_dt", "kurtosis_tau_norm_plain"};
+        for (std::size_t k = 0; k < 3; ++k) {
+          const auto& d = g.at("indicators").at(names[k]);
+          const std::string expected =
+              d.at("n").get<long>() == 0
+                  ? "–"
+                  : g4(d.at("median").get<double>()) + " [" + g4(d.at("p5").get<double>()) +
+                        ", " + g4(d.at("p95").get<double>()) + "]";
+          EXPECT_EQ(cells[4 + k], expected) << scenario << " " << name << " " << names[k];
+        }
+        ++groups;
+      }
+      for (const auto& p : summary.at("paired")) {
+        const std::string other =
+            controller_title(p.at("difference").get<std::string>().substr(5));
+        const auto rows = md_rows(md, {scenario, reading.at(p.at("mode")), "ASMC − " + other});
+        ASSERT_EQ(rows.size(), 1u) << scenario << " " << p.at("mode") << " " << other;
+        EXPECT_EQ(rows[0][3], std::to_string(p.at("pairs").get<long>()));
+        if (p.at("pairs").get<long>() == 0) continue;
+        const auto& d = p.at("indicators").at("int_sigma_norm_dt");
+        EXPECT_EQ(rows[0][4], g4(d.at("mean").get<double>()) + " [" +
+                                  g4(d.at("bootstrap95")[0].get<double>()) + ", " +
+                                  g4(d.at("bootstrap95")[1].get<double>()) + "]");
+        ++pairs;
+      }
+    }
+  EXPECT_EQ(groups, 3 * 3 * 3) << "(S1b, S2, S3) x (per_parameter, uniform+, uniform-) x 3";
+  EXPECT_GT(pairs, 0);
+}
+
+// The numbers are re-measurable: `remora campaign` with the same draws writes the same bytes.
+TEST_F(PaperFigures, CampaignFoldersAreWhatRemoraCampaignWrites) {
+  ScratchDir scratch("figures-campaign-same");
+  const fs::path dir = scratch.path() / "out";
+  const auto r = run_command(std::string("'") + REMORA_EXE + "' campaign '" +
+                                 (kScenarios / "S1b.yaml").string() + "' --runs " +
+                                 std::to_string(kDraws) +
+                                 " --uncertainty per_parameter --quiet --out '" + dir.string() +
+                                 "'",
+                             scratch.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"runs.csv", "summary.json", "campaign.json"})
+    EXPECT_EQ(read_file(dir / f), read_file(out_ / "campaign" / "S1b" / "per_parameter" / f)) << f;
+}
+
+// A bad --draws is refused before anything runs: exit 2, the flag and the value named, no
+// output folder.
+TEST(PaperDraws, BadValuesAreRefusedWithExitTwoAndNoOutput) {
+  ScratchDir scratch("figures-bad-draws");
+  for (const std::string bad : {"-1", "abc", "1.5", "4x", "", "100000001"}) {
+    const fs::path out = scratch.path() / "out";
+    const auto r = run_command(std::string("'") + REMORA_EXE + "' paper --quiet --draws '" + bad +
+                                   "' --out '" + out.string() + "'",
+                               scratch.path());
+    EXPECT_EQ(r.status, 2) << "'" << bad << "': " << r.err;
+    EXPECT_NE(r.err.find("--draws: must be an integer in [0, 100000000]"), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("got '" + bad + "'"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "'" << bad << "': nothing written";
+  }
 }
 
 TEST(PaperWithoutGnuplot, StillWritesTheDataAndSaysWhyFiguresAreMissing) {
@@ -293,7 +494,7 @@ TEST(PaperWithoutGnuplot, StillWritesTheDataAndSaysWhyFiguresAreMissing) {
   fs::create_directories(empty_bin);
   const fs::path out = scratch.path() / "out";
   const auto r = run_command("env PATH='" + empty_bin.string() + "' '" + REMORA_EXE +
-                                 "' paper --seeds 0 --out '" + out.string() + "'",
+                                 "' paper --draws 0 --out '" + out.string() + "'",
                              scratch.path());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("gnuplot not found on PATH: figures skipped; the CSV data is in"),
@@ -312,6 +513,11 @@ TEST(PaperWithoutGnuplot, StillWritesTheDataAndSaysWhyFiguresAreMissing) {
   EXPECT_NE(html.find("gnuplot not found on PATH"), std::string::npos);
   EXPECT_NE(html.find("<th>CTC-PD</th>"), std::string::npos);
   EXPECT_EQ(html.find("<img"), std::string::npos);
+  // --draws 0: no campaign, neither in the report nor on disk.
+  EXPECT_FALSE(fs::exists(out / "campaign"));
+  EXPECT_EQ(read_file(out / "paper.md").find("## Campaign"), std::string::npos);
+  EXPECT_NE(read_file(out / "paper.md").find("uniform, s = −1"), std::string::npos)
+      << "the uniform reading at the files' seed is shown without a campaign too";
 }
 
 TEST(RunPlot, DrawsTheEightFiguresOfOneRun) {

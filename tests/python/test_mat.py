@@ -35,7 +35,7 @@ def test_csv_stays_the_default(tmp_path, remora_exe, scenarios_dir):
 
 
 def test_paper_writes_a_mat_file_per_run(tmp_path, remora_exe):
-    done = run_cli(remora_exe, "paper", "--out", str(tmp_path), "--quiet", "--seeds", "0",
+    done = run_cli(remora_exe, "paper", "--out", str(tmp_path), "--quiet", "--draws", "0",
                    "--no-figures", "--mat")
     assert done.returncode == 0, done.stderr
     csvs = sorted(p.stem for p in tmp_path.glob("*.csv"))

@@ -4,7 +4,8 @@
 //   remora dynamics [--model NAME] [--vehicle FILE]  evaluate M, H, S, qddot on JSON lines from
 //                                                    standard input
 //   remora run SCENARIO.yaml     one scenario: CSV time series and JSON summary
-//   remora paper                 the paper's scenarios for the three controllers, Table 3
+//   remora paper                 the paper's scenarios for the three controllers, Table 3 under
+//                                both readings of the ±15 %, and a campaign summary
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -134,14 +135,27 @@ int run_one(const std::string& file, const std::string& controller, const std::s
   return 0;
 }
 
-int run_paper(const std::string& scenarios_dir, const std::string& out_dir, int seeds,
+// --draws N: an integer in [0, kMaxPaperDraws], or an error naming the flag.
+long parse_draws(const std::string& text) {
+  long value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end || value < 0 ||
+      value > remora::kMaxPaperDraws)
+    throw std::invalid_argument(fmt::format(
+        "--draws: must be an integer in [0, {}] (0: no campaign), got '{}'",
+        remora::kMaxPaperDraws, text));
+  return value;
+}
+
+int run_paper(const std::string& scenarios_dir, const std::string& out_dir, long draws,
               bool quiet, bool figures_too, bool mat, const std::string& command) {
   const remora::OutputFolderLock lock(out_dir);  // and the temporaries of a killed run go
   remora::Progress progress(quiet);
   std::function<void(const std::string&, double)> show;
   if (progress.enabled()) show = [&](const std::string& label, double f) { progress.update(label, f); };
   const remora::PaperResults results =
-      remora::run_paper(scenarios_dir, out_dir, show, seeds);
+      remora::run_paper(scenarios_dir, out_dir, show, draws);
   progress.clear();
   if (mat)
     for (const remora::PaperRun& run : results.runs) remora::write_run_mat_file(run.result);
@@ -224,11 +238,11 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
       "paper", "run S1a, S1b, S2, S3 for ASMC, SMC and CTC-PD; print Table 3 and the paper's "
                "observations beside ours");
   paper->add_option("--out", paper_out, "output folder")->capture_default_str();
-  int paper_seeds = 16;
-  paper->add_option("--seeds", paper_seeds,
-                    "also run the perturbed scenarios for seeds 1..N (0: only the files' seeds)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 1000));
+  std::string paper_draws = "256";
+  paper->add_option("--draws", paper_draws,
+                    "campaign draws per perturbed scenario and reading (per_parameter, uniform "
+                    "with s = +1 and -1); 0: no campaign")
+      ->capture_default_str();
   paper->add_option("--scenarios", scenarios_dir, "folder of S1a.yaml, S1b.yaml, S2.yaml, S3.yaml")
       ->capture_default_str();
   paper->add_flag("--quiet", quiet, "no progress display");
@@ -311,7 +325,7 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
       return 0;
     }
     if (*paper)
-      return run_paper(scenarios_dir, paper_out, paper_seeds, quiet, !no_figures, mat,
+      return run_paper(scenarios_dir, paper_out, parse_draws(paper_draws), quiet, !no_figures, mat,
                        reproduce_command(argc, argv));
   } catch (const std::exception& e) {
     std::cerr << "remora: error: " << e.what() << "\n";

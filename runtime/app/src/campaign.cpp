@@ -305,6 +305,47 @@ void write_outputs(const std::string& out_dir, const std::string& csv, const jso
   report.table = campaign_summary_table(summary);
 }
 
+// Runs `todo` on `jobs` worker threads (0: every core); `sink(task, row)` is called under a
+// lock as each run finishes, then `progress(kept + finished, total)`. Returns the runs done.
+long execute(const Campaign& c, const std::vector<Task>& todo, int jobs_option, long kept,
+             long total, const std::function<void(long, long)>& progress,
+             const std::function<void(const Task&, const std::string&)>& sink) {
+  std::mutex mutex;
+  std::atomic<std::size_t> next{0};
+  std::atomic<long> finished{0};
+  const auto worker = [&]() {
+    for (std::size_t i = next++; i < todo.size(); i = next++) {
+      const Task& t = todo[i];
+      const Scenario s = scenario_of(c, t);
+      std::string line;
+      try {
+        line = row_line(t, s, run_scenario(s, RunOptions{}));
+      } catch (const std::exception& e) {  // a failed run never stops the campaign
+        RunResult failed;
+        failed.completed = false;
+        failed.outcome = RunOutcome::diverged;
+        failed.failure = std::string("run failed: ") + e.what();
+        line = row_line(t, s, failed);
+      }
+      {
+        const std::lock_guard<std::mutex> lock(mutex);
+        sink(t, line);
+      }
+      const long n = ++finished;
+      if (progress) progress(n + kept, total);
+    }
+  };
+  unsigned jobs =
+      jobs_option > 0 ? static_cast<unsigned>(jobs_option) : std::thread::hardware_concurrency();
+  jobs = std::max(1u, std::min<unsigned>(
+                          jobs, static_cast<unsigned>(std::max<std::size_t>(1, todo.size()))));
+  std::vector<std::thread> threads;
+  for (unsigned j = 1; j < jobs; ++j) threads.emplace_back(worker);
+  worker();
+  for (std::thread& th : threads) th.join();
+  return finished;
+}
+
 }  // namespace
 
 std::uint64_t campaign_run_seed(std::uint64_t campaign_seed, long run) {
@@ -344,46 +385,38 @@ CampaignReport run_campaign(const CampaignOptions& o) {
   CampaignReport report;
   report.tasks = static_cast<long>(all.size());
   report.kept = static_cast<long>(done.size());
-  std::mutex mutex;
-  std::atomic<std::size_t> next{0};
-  std::atomic<long> finished{0};
   std::string error;
-  const auto worker = [&]() {
-    for (std::size_t i = next++; i < todo.size(); i = next++) {
-      const Task& t = todo[i];
-      const Scenario s = scenario_of(c, t);
-      std::string line;
-      try {
-        line = row_line(t, s, run_scenario(s, RunOptions{}));
-      } catch (const std::exception& e) {  // a failed run never stops the campaign
-        RunResult failed;
-        failed.completed = false;
-        failed.outcome = RunOutcome::diverged;
-        failed.failure = std::string("run failed: ") + e.what();
-        line = row_line(t, s, failed);
-      }
-      {
-        const std::lock_guard<std::mutex> lock(mutex);
-        if (::write(fd, line.data(), line.size()) != static_cast<ssize_t>(line.size()) &&
-            error.empty())
-          error = csv_path + ": a row could not be written";
-        done.emplace(key_of(t), line);
-      }
-      const long n = ++finished;
-      if (o.progress) o.progress(n + report.kept, report.tasks);
-    }
-  };
-  unsigned jobs = o.jobs > 0 ? static_cast<unsigned>(o.jobs) : std::thread::hardware_concurrency();
-  jobs = std::max(1u, std::min<unsigned>(jobs, static_cast<unsigned>(std::max<std::size_t>(1, todo.size()))));
-  std::vector<std::thread> threads;
-  for (unsigned j = 1; j < jobs; ++j) threads.emplace_back(worker);
-  worker();
-  for (std::thread& th : threads) th.join();
+  report.ran = execute(c, todo, o.jobs, report.kept, report.tasks, o.progress,
+                       [&](const Task& t, const std::string& line) {
+                         if (::write(fd, line.data(), line.size()) !=
+                                 static_cast<ssize_t>(line.size()) &&
+                             error.empty())
+                           error = csv_path + ": a row could not be written";
+                         done.emplace(key_of(t), line);
+                       });
   ::close(fd);
   if (!error.empty()) throw std::runtime_error(error);
-  report.ran = finished;
   write_outputs(o.out_dir, sorted_csv(c.columns, done), identity, c.seed, report);
   return report;
+}
+
+CampaignResult compute_campaign(const CampaignOptions& o) {
+  if (o.shard != 1 || o.shards != 1 || o.resume)
+    throw std::invalid_argument("compute_campaign: a whole campaign only (no shard, no resume)");
+  const Campaign c = prepare(o);
+  json identity = c.identity;
+  identity["shard"] = "1/1";
+  const std::vector<Task> all = tasks_of(c, o.runs, 1, 1);
+  std::map<std::tuple<long, int, int>, std::string> done;
+  execute(c, all, o.jobs, 0, static_cast<long>(all.size()), o.progress,
+          [&](const Task& t, const std::string& line) { done.emplace(key_of(t), line); });
+  CampaignResult result;
+  result.tasks = static_cast<long>(all.size());
+  result.runs_csv = sorted_csv(c.columns, done);
+  result.summary_json = campaign_summary_json(result.runs_csv, c.seed);
+  result.campaign_json = identity.dump(2) + "\n";
+  result.table = campaign_summary_table(result.summary_json);
+  return result;
 }
 
 CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::string& out_dir) {

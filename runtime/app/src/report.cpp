@@ -132,8 +132,8 @@ std::string format_value(double v) {
   return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("–");
 }
 
-/// Table 3 at the scenario files' seed, built from the results: our three values, then the
-/// paper's. A run that diverged has no value (its indicators cover only part of the route).
+/// Table 3 at the scenario files' seed under each reading of the ±15 % (per_parameter, uniform
+/// s = +1, s = -1), built from the results: our three values, then the paper's. A run that diverged has no value (its indicators cover only part of the route).
 struct Table {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
@@ -141,28 +141,33 @@ struct Table {
 
 Table table3(const PaperResults& results) {
   Table t;
-  t.header = {"indicator (S3)"};
+  t.header = {"indicator (S3)", "reading"};
   for (ControllerKind k : kControllers) t.header.emplace_back(display_name(k));
   for (ControllerKind k : kControllers) t.header.push_back(std::string("paper ") + display_name(k));
-  std::array<const RunResult*, 3> s3{};
-  for (std::size_t i = 0; i < 3; ++i) s3[i] = &results.get("S3", kControllers[i]).result;
-  for (const Table3Indicator& ind : kPaperTable3) {
-    std::vector<std::string> row = {ind.label};
-    for (const RunResult* r : s3)
-      row.push_back(r->completed ? format_value(ind.ours(r->indicators)) : "– (diverged)");
-    for (double p : ind.paper) row.push_back(fmt::format("{:.3g}", p));
-    t.rows.push_back(std::move(row));
+  for (const Table3Indicator& ind : kPaperTable3)
+    for (const Reading& reading : kPaperReadings) {
+      std::vector<std::string> row = {ind.label, reading_label(reading)};
+      for (ControllerKind k : kControllers) {
+        const RunResult& r = results.get("S3", k, reading).result;
+        row.push_back(r.completed ? format_value(ind.ours(r.indicators)) : "– (diverged)");
+      }
+      for (double p : ind.paper) row.push_back(fmt::format("{:.3g}", p));
+      t.rows.push_back(std::move(row));
+    }
+  for (const Reading& reading : kPaperReadings) {
+    std::vector<std::string> outcome = {"outcome", reading_label(reading)};
+    for (ControllerKind k : kControllers) {
+      const RunResult& r = results.get("S3", k, reading).result;
+      outcome.push_back(
+          r.completed ? (r.route_finished
+                             ? std::string("completed, route finished")
+                             : fmt::format("completed, {:.3g} m short of the last waypoint",
+                                           r.distance_to_last_waypoint))
+                      : fmt::format("diverged at t = {:.3g} s", r.end_time));
+    }
+    for (int i = 0; i < 3; ++i) outcome.emplace_back("completed");
+    t.rows.push_back(std::move(outcome));
   }
-  std::vector<std::string> outcome = {"outcome"};
-  for (const RunResult* r : s3)
-    outcome.push_back(r->completed
-                          ? (r->route_finished
-                                 ? std::string("completed, route finished")
-                                 : fmt::format("completed, {:.3g} m short of the last waypoint",
-                                               r->distance_to_last_waypoint))
-                          : fmt::format("diverged at t = {:.3g} s", r->end_time));
-  for (int i = 0; i < 3; ++i) outcome.emplace_back("completed");
-  t.rows.push_back(std::move(outcome));
   return t;
 }
 
@@ -422,7 +427,8 @@ void write_paper_report(const PaperResults& results, const FigureReport& figures
   std::string md = "# " + title + "\n\n" + intro + "\n\n## Reproduce\n\n```\n" + command +
                    "\n```\n\n";
   if (!no_figures.empty()) md += "> **" + no_figures + "**\n\n";
-  md += "## Table 3 at the scenario files' seed\n\n" + markdown_table(t3) +
+  md += "## Table 3 at the scenario files' seed, under both readings of the ±15 %\n\n" +
+        markdown_table(t3) +
         "\nA run that diverged has no indicator: it covers only the start of the route.\n\n";
   md += paper_md + "\n";
   md += "## Figures\n\n";
@@ -448,6 +454,11 @@ void write_paper_report(const PaperResults& results, const FigureReport& figures
                         url(file_name(r.result.json_path)));
   for (const std::string& f : figures.data_files)
     md += fmt::format("- figure data: [{}]({})\n", file_name(f), url(file_name(f)));
+  for (const PaperCampaign& c : results.campaigns)
+    if (!c.dir.empty())
+      md += fmt::format("- campaign of {}, {} reading: `campaign/{}/{}/` (runs.csv, summary.json, "
+                        "campaign.json)\n",
+                        c.scenario, to_string(c.mode), c.scenario, to_string(c.mode));
   md += "- this report: report.md, report.html; `remora paper`'s own summary: [paper.md](paper.md)\n";
 
   // --- report.html ---
@@ -458,7 +469,8 @@ void write_paper_report(const PaperResults& results, const FigureReport& figures
   html += "<h1>" + html_escape(title) + "</h1>\n<p>" + html_escape(intro) + "</p>\n";
   html += "<h2>Reproduce</h2>\n<pre>" + html_escape(command) + "</pre>\n";
   if (!no_figures.empty()) html += "<p class=\"notice\">" + html_escape(no_figures) + "</p>\n";
-  html += "<h2>Table 3 at the scenario files' seed</h2>\n" + html_table(t3) +
+  html += "<h2>Table 3 at the scenario files' seed, under both readings of the ±15 %</h2>\n" +
+          html_table(t3) +
           "<p>A run that diverged has no indicator: it covers only the start of the route.</p>\n";
   html += markdown_to_html(paper_md);
   html += "<h2>Figures</h2>\n";
@@ -494,6 +506,11 @@ void write_paper_report(const PaperResults& results, const FigureReport& figures
   for (const std::string& f : figures.data_files)
     html += fmt::format("<li>figure data: <a href=\"{}\">{}</a></li>\n", url(file_name(f)),
                         html_escape(file_name(f)));
+  for (const PaperCampaign& c : results.campaigns)
+    if (!c.dir.empty())
+      html += fmt::format("<li>campaign of {0}, {1} reading: <code>campaign/{0}/{1}/</code> "
+                          "(runs.csv, summary.json, campaign.json)</li>\n",
+                          html_escape(c.scenario), to_string(c.mode));
   html += "<li><code>remora paper</code>'s own summary: <a href=\"paper.md\">paper.md</a></li>\n"
           "</ul>\n</body>\n</html>\n";
 

@@ -57,6 +57,16 @@ std::uint64_t campaign_run_seed(std::uint64_t campaign_seed, long run);
 /// (with the file and the field); a run that diverges is a row, never an exception.
 CampaignReport run_campaign(const CampaignOptions& options);
 
+/// A whole campaign computed in memory: the bytes run_campaign writes for the same options as
+/// runs.csv, summary.json and campaign.json (shard 1/1), and the printed table. Writes no file;
+/// the caller stores them (`remora paper` does, as one output transaction). Throws as
+/// run_campaign, and std::invalid_argument for a shard or --resume.
+struct CampaignResult {
+  std::string runs_csv, summary_json, campaign_json, table;
+  long tasks = 0;  // rows
+};
+CampaignResult compute_campaign(const CampaignOptions& options);
+
 /// Combines the folders of the N shards of one campaign into `out_dir`: the same runs.csv,
 /// summary.json and campaign.json as the unsharded campaign. Throws std::invalid_argument
 /// naming the folder when they are of different campaigns, a shard is missing or repeated, or

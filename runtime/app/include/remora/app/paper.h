@@ -1,12 +1,16 @@
 // `remora paper`: the paper's four scenarios for the three controllers, Table 3 ours beside the
-// paper's, and the section-5 observations beside what we measure (spec §6–7).
+// paper's, and the section-5 observations beside what we measure (spec §6–7), under both readings
+// of the ±15 % (each parameter its own sign, one sign for all); and a campaign summary over many
+// draws per scenario and reading (campaign.h).
 #pragma once
 
-#include <map>
+#include <array>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "remora/app/campaign.h"
 #include "remora/app/runner.h"
 
 namespace remora {
@@ -16,31 +20,62 @@ struct PaperRun {
   RunResult result;
 };
 
-/// One run of the seed study: the same scenario with another seed (another current and another
-/// ±15 % draw), no files written.
-struct SeedRun {
-  std::string scenario;
-  ControllerKind controller;
-  std::uint64_t seed;
-  RunResult result;
-  double N_rr_factor;  // the draw of the yaw quadratic damping (the cause of most divergences)
+/// One reading of the paper's "increased or decreased arbitrarily by 15 %" (scenario.h,
+/// `uncertainty.mode`): the scenario files' own, `per_parameter` (sign = 0), or `uniform` with
+/// one sign s = +1 or s = -1 for every parameter.
+struct Reading {
+  UncertaintyParams::Mode mode = UncertaintyParams::Mode::per_parameter;
+  int sign = 0;
+};
+/// per_parameter, uniform s = +1, uniform s = -1: the readings `remora paper` shows side by side.
+inline constexpr std::array<Reading, 3> kPaperReadings = {
+    {{UncertaintyParams::Mode::per_parameter, 0},
+     {UncertaintyParams::Mode::uniform, 1},
+     {UncertaintyParams::Mode::uniform, -1}}};
+/// "per_parameter", "uniform, s = +1", "uniform, s = −1".
+std::string reading_label(const Reading& reading);
+
+/// One campaign of `remora paper` (campaign.h): a scenario file's draws under one reading
+/// (per_parameter; uniform runs each draw with s = +1 and s = -1), at the file's seed.
+struct PaperCampaign {
+  std::string scenario;  // "S1b", ...
+  std::string file;      // the scenario file's name, "S1b.yaml"
+  UncertaintyParams::Mode mode = UncertaintyParams::Mode::per_parameter;
+  std::string dir;       // where runs.csv, summary.json and campaign.json are ("": not written)
+  CampaignResult result;
 };
 
 struct PaperResults {
-  std::vector<PaperRun> runs;  // S1a, S1b, S2, S3 x asmc, smc, pd, at the files' seeds
-  std::vector<SeedRun> sweep;  // S1b, S2, S3 x asmc, smc, pd x seeds 1..N
-  int seeds = 0;
-  const PaperRun& get(const std::string& scenario, ControllerKind controller) const;
+  /// S1a, S1b, S2, S3 x asmc, smc, pd at the files' seeds and in the files' reading
+  /// (per_parameter); their CSV and JSON are written.
+  std::vector<PaperRun> runs;
+  /// The scenarios with a parameter draw (S1b, S2, S3) x s = +1, -1 x asmc, smc, pd, at the
+  /// files' seeds in the uniform reading; no files.
+  std::vector<PaperRun> uniform_runs;
+  /// S1b, S2, S3 x per_parameter, uniform, when draws > 0.
+  std::vector<PaperCampaign> campaigns;
+  long draws = 0;
+  /// The run at the files' seed under `reading` (S1a, which has no draw: its only run).
+  const PaperRun& get(const std::string& scenario, ControllerKind controller,
+                      const Reading& reading = {}) const;
 };
 
+/// `remora paper --draws`: the largest number of draws per scenario and reading.
+inline constexpr long kMaxPaperDraws = 100000000;
+
 /// Runs every scenario file `<dir>/{S1a,S1b,S2,S3}.yaml` with each controller, writing CSV and
-/// JSON into out_dir (when not empty); then, when seeds > 0, the perturbed scenarios again for
-/// seeds 1..seeds. `progress(label, fraction)` is called as runs advance.
+/// JSON into out_dir (when not empty); the perturbed ones again in the uniform reading with
+/// s = +1 and s = -1 (no files); then, when draws > 0, a campaign of `draws` runs per perturbed
+/// scenario and reading (per_parameter, uniform), on every core, whose runs.csv, summary.json
+/// and campaign.json go to out_dir/campaign/<scenario>/<mode>/ (when out_dir is not empty) as
+/// one output transaction per folder. `progress(label, fraction)` is called as runs advance
+/// (from one thread at a time).
 PaperResults run_paper(const std::string& scenarios_dir, const std::string& out_dir,
                        const std::function<void(const std::string&, double)>& progress = {},
-                       int seeds = 0);
+                       long draws = 0);
 
-/// The report: Table 3 and the observations, as plain text (Markdown tables).
+/// The report: Table 3 and the observations under each reading, every run, and the campaign
+/// summary, as plain text (Markdown tables).
 std::string paper_report(const PaperResults& results);
 
 /// One indicator of the paper's Table 3 (S3; units unstated, spec §7): how Remora computes it
@@ -61,6 +96,7 @@ struct Table3Claims {
   double effort_spread;  // (max - min) / min of int |tau| dt over the three controllers
 };
 Table3Claims check_table3(const std::array<const IndicatorSummary*, 3>& asmc_smc_pd);
-Table3Claims check_table3(const PaperResults& results);
+/// On the S3 runs of `reading` at the files' seed.
+Table3Claims check_table3(const PaperResults& results, const Reading& reading = {});
 
 }  // namespace remora

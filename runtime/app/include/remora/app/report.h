@@ -1,7 +1,8 @@
 // The report of `remora paper`: DIR/report.html, self-contained (inline CSS, figures
 // referenced by file name in DIR), and DIR/report.md with the same content — the figures, Table 3
-// ours beside the paper's, the section-5 observations beside what we measured, the seeds and the
-// parameter draw, and the command that reproduces it all.
+// ours (under both readings of the ±15 %) beside the paper's, the section-5 observations beside
+// what we measured, the campaign summary and its files, the seeds and the parameter draw, and the
+// command that reproduces it all.
 #pragma once
 
 #include <string>
