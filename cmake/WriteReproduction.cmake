@@ -10,23 +10,29 @@ foreach(var REMORA WORK OUTPUT)
   endif()
 endforeach()
 file(REMOVE_RECURSE "${WORK}")
-execute_process(COMMAND "${REMORA}" paper --out "${WORK}" --quiet --no-figures
+# The campaign part uses 16 draws per scenario and reading (remora paper's default is 256), so
+# that the test stays fast; the page says so.
+set(draws 16)
+execute_process(COMMAND "${REMORA}" paper --out "${WORK}" --quiet --no-figures --draws ${draws}
                 RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE errors)
 if(NOT status EQUAL 0 OR NOT EXISTS "${WORK}/paper.md")
   message(FATAL_ERROR "remora paper failed (${status}):\n${errors}")
 endif()
 file(READ "${WORK}/paper.md" results)
-set(banner [=[
-<!-- GENERATED FILE: do not edit by hand. Written by `remora paper` through
+string(CONFIGURE [=[
+<!-- GENERATED FILE: do not edit by hand. Written by `remora paper --draws @draws@` through
      `cmake --build build --target reproduction` (cmake/WriteReproduction.cmake); the test
      reproduction_is_up_to_date fails when it differs from a new run. -->
 # Reproduction of the paper: what `remora paper` measures
 
-Every number below was computed by `./build/runtime/remora paper` on the built-in micro-AUV
-(runtime/app/scenarios/S1a, S1b, S2, S3 at the files' seed, then the seed study). Run it again to
-see the same tables, with the figures and `report.html`; the interpretation is in
-[closed-loop.md](closed-loop.md).
+Every number below was computed by `./build/runtime/remora paper --draws @draws@` on the built-in
+micro-AUV (runtime/app/scenarios/S1a, S1b, S2, S3 at the files' seed under both readings of the
+±15 %, then a campaign of @draws@ draws per perturbed scenario and reading). This page uses
+@draws@ draws so that the test that checks it stays fast; `remora paper` runs 256 by default
+(`--draws N`), with narrower intervals. Run it again to see the same tables, with the figures,
+`report.html` and the campaign files in `campaign/`; the interpretation is in
+[closed-loop.md](closed-loop.md) and [campaign.md](campaign.md).
 
-]=])
+]=] banner @ONLY)
 file(WRITE "${OUTPUT}.tmp" "${banner}${results}")
 file(RENAME "${OUTPUT}.tmp" "${OUTPUT}")
