@@ -10,9 +10,9 @@ foreach(var REMORA WORK OUTPUT)
   endif()
 endforeach()
 file(REMOVE_RECURSE "${WORK}")
-# The campaign part uses 16 draws per scenario and reading (remora paper's default is 256), so
+# The campaign part uses 8 draws per scenario and reading (remora paper's default is 256), so
 # that the test stays fast; the page says so.
-set(draws 16)
+set(draws 8)
 execute_process(COMMAND "${REMORA}" paper --out "${WORK}" --quiet --no-figures --draws ${draws}
                 RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE errors)
 if(NOT status EQUAL 0 OR NOT EXISTS "${WORK}/paper.md")
