@@ -54,6 +54,7 @@ target_compile_definitions(test_scenario_file PRIVATE REMORA_EXE="$<TARGET_FILE:
 add_dependencies(test_scenario_file remora)
 
 remora_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS remora_app)
+remora_add_test(test_time_series SOURCES test_time_series.cpp LIBS remora_app)
 
 # --- boundaries: GiNaC stays in the generator ---
 add_test(NAME boundary_runtime_does_not_link_ginac
@@ -158,3 +159,11 @@ add_dependencies(test_bad_input remora remora-gen)
 # (tests/fuzz/regressions/), through the same functions as the libFuzzer targets ---
 remora_add_test(test_fuzz_inputs SOURCES fuzz/test_fuzz_inputs.cpp LIBS remora_app micro_auv)
 target_include_directories(test_fuzz_inputs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+
+# --- the plant's substep rule against RK4 at 1/64 of the step (docs/closed-loop.md); the full
+# table: ./build/tests/substep_accuracy ---
+add_executable(substep_accuracy accuracy/substep_accuracy.cpp)
+target_link_libraries(substep_accuracy PRIVATE remora_app remora_warnings)
+target_compile_definitions(substep_accuracy PRIVATE REMORA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME substep_rule_is_no_less_accurate COMMAND substep_accuracy --quick)
+set_tests_properties(substep_rule_is_no_less_accurate PROPERTIES LABELS accuracy)

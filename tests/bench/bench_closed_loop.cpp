@@ -6,6 +6,9 @@
 //   ./build/tests/bench/remora_bench_loop --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <string>
 
 #include "remora/control/controller.h"
@@ -74,31 +77,45 @@ void closed_loop_step(benchmark::State& st) {
 void generated_closed_loop_step(benchmark::State& st) { closed_loop_step<Generated>(st); }
 void newton_euler_closed_loop_step(benchmark::State& st) { closed_loop_step<NewtonEuler>(st); }
 
+// S3 through the runner: without a time series (RunOptions{}, what `remora campaign` runs), or
+// with the CSV and the JSON written to a temporary folder (what `remora run` writes).
 template <class Model>
-void s3_wall_time(benchmark::State& st) {
+void s3_wall_time(benchmark::State& st, bool with_csv = false) {
   remora::Scenario s = remora::read_scenario_file(std::string(REMORA_SOURCE_DIR) +
                                                   "/runtime/app/scenarios/S3.yaml");
   s.set_seed(1);  // a draw that completes S3 (README)
   const typename Model::Params nominal;
+  remora::RunOptions options;
+  if (with_csv) {
+    options.out_dir = (std::filesystem::temp_directory_path() /
+                       ("remora_bench_s3_" + std::to_string(::getpid())))
+                          .string();
+    std::filesystem::create_directories(options.out_dir);
+  }
   for (auto _ : st) {
-    const auto r = remora::run_closed_loop<Model>(s, nominal, {"s1", "s2", "s3", "d1", "d2", "d3"}, {});
+    const auto r = remora::run_closed_loop<Model>(s, nominal, {"s1", "s2", "s3", "d1", "d2", "d3"},
+                                                  options);
     if (!r.completed) st.SkipWithError("S3 did not complete");
     benchmark::DoNotOptimize(r.final_q.data());
+    st.counters["forward_dynamics_calls"] = static_cast<double>(4 * r.rk4_substeps);
   }
+  if (with_csv) std::filesystem::remove_all(options.out_dir);
 }
 
 void generated_s3_60s(benchmark::State& st) { s3_wall_time<Generated>(st); }
+void generated_s3_60s_csv(benchmark::State& st) { s3_wall_time<Generated>(st, true); }
 void newton_euler_s3_60s(benchmark::State& st) { s3_wall_time<NewtonEuler>(st); }
 
 BENCHMARK(generated_closed_loop_step);
 BENCHMARK(newton_euler_closed_loop_step);
 BENCHMARK(generated_s3_60s)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(generated_s3_60s_csv)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(newton_euler_s3_60s)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  remora::bench::run_with_ratios(&argc, argv, {{"generated_closed_loop_step", "newton_euler_closed_loop_step"}, {"generated_s3_60s", "newton_euler_s3_60s"}});
+  remora::bench::run_with_ratios(&argc, argv, {{"generated_closed_loop_step", "newton_euler_closed_loop_step"}, {"generated_s3_60s", "newton_euler_s3_60s"}, {"generated_s3_60s", "generated_s3_60s_csv"}});
   benchmark::Shutdown();
   return 0;
 }

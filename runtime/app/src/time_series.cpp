@@ -1,6 +1,7 @@
 #include "remora/app/time_series.h"
 
 #include <fcntl.h>
+#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <sys/file.h>
 #include <sys/stat.h>
@@ -224,6 +225,7 @@ TimeSeriesWriter::TimeSeriesWriter(std::string path, const std::vector<std::stri
     io_error("cannot write", temporary_);
   }
   buffer_.reserve(1 << 20);
+  formatted_.resize(256);
   for (std::size_t i = 0; i < columns.size(); ++i) {
     buffer_ += columns[i];
     buffer_ += i + 1 < columns.size() ? ',' : '\n';
@@ -241,10 +243,29 @@ void TimeSeriesWriter::row(const double* values, std::size_t count) {
   if (count != columns_)
     throw std::logic_error(fmt::format("time series {}: row of {} values for {} columns", path_,
                                        count, columns_));
+  // The shortest decimal that reads back as the same double (fmt's "{}", Dragonbox): every
+  // value round-trips exactly through strtod. At most 24 characters ("-2.2250738585072014e-308"),
+  // so the row is written in place with room for 24 characters and a separator per value.
+  constexpr std::size_t kWidest = 24;
+  if (count == 0) return;  // no columns: no rows (as the header is empty)
+  const std::size_t start = buffer_.size();
+  buffer_.resize(start + count * (kWidest + 1));
+  char* p = &buffer_[start];
   for (std::size_t i = 0; i < count; ++i) {
-    fmt::format_to(std::back_inserter(buffer_), "{:.9g}", values[i]);
-    buffer_ += i + 1 < count ? ',' : '\n';
+    std::uint64_t bits;
+    std::memcpy(&bits, &values[i], sizeof bits);
+    FormattedValue& f = formatted_[(bits * 0x9E3779B97F4A7C15ull) >> 56];  // 256 entries
+    if (f.bits != bits) {
+      f.bits = bits;
+      f.size = static_cast<unsigned char>(fmt::format_to(f.text, FMT_COMPILE("{}"), values[i]) -
+                                          f.text);
+    }
+    std::memcpy(p, f.text, kWidest);  // a fixed size: copied inline
+    p += f.size;
+    *p++ = ',';
   }
+  p[-1] = '\n';
+  buffer_.resize(static_cast<std::size_t>(p - buffer_.data()));
   if (buffer_.size() > (1u << 20) - 4096) flush();
 }
 

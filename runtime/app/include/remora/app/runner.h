@@ -41,6 +41,10 @@ struct RunOptions {
   OutputTransaction* output = nullptr;
   /// Called about every 1 % of the run with the fraction done (progress display); may be empty.
   std::function<void(double)> progress;
+  /// Tools only (the substep accuracy check): changes the plant's settings the scenario gives,
+  /// and sees the plant's state after every step (time [s], state). Both may be empty.
+  std::function<void(PlantSettings&)> adjust_plant;
+  std::function<void(double, const PlantState&)> observe_plant;
 };
 
 /// A thruster failure that happened during a run, with the allocation after it.
@@ -70,6 +74,7 @@ struct RunResult {
   RunOutcome outcome = RunOutcome::completed;
   std::string failure;
   double end_time = 0.0;  // [s]
+  std::int64_t rk4_substeps = 0;  // of the plant over the run (4 forward_dynamics calls each)
   IndicatorSummary indicators;
   Vector6 final_q = Vector6::Zero(), final_qdot = Vector6::Zero();
   Vector6 final_error = Vector6::Zero();  // e = q - x_d at the end
@@ -288,6 +293,7 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   settings.step = s.step;
   settings.pitch_margin = s.pitch_margin;
   settings.substeps = s.plant_substeps;
+  if (options.adjust_plant) options.adjust_plant(settings);
   Plant<Model> plant(perturbed.params, settings, PlantState{s.q0, s.qdot0});
   SlidingModeController<Model> controller(controller_params, s.gains(), s.q0);
   const auto limits = resolve_thruster_limits<kThrusters>(s, vehicle_limits, thruster_names);
@@ -333,6 +339,16 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   TimeSeriesSample<typename Model::ThrustVector> sample;
   Vector6 previous_sigma = Vector6::Zero(), previous_u_a = Vector6::Zero();
   long k = 0, last_sampled = -1;
+  // A CSV row of `sample`; its body velocity is computed here, from its q and qdot, only for the
+  // rows written.
+  const auto write_sample = [&] {
+    sample.nu.template head<3>() =
+        rotation_world_to_body(sample.q(3), sample.q(4), sample.q(5)) *
+        sample.qdot.template head<3>();
+    sample.nu.template tail<3>() =
+        angular_rate_map(sample.q(4), sample.q(5)) * sample.qdot.template tail<3>();
+    csv->row(row.data(), time_series_row(sample, row.data()));
+  };
   try {
     for (; k < steps; ++k) {
       const double t = static_cast<double>(k) * h;
@@ -399,9 +415,6 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
         sample.t = t;
         sample.q = x.q;
         sample.qdot = x.qdot;
-        sample.nu.template head<3>() = A * x.qdot.template head<3>();
-        sample.nu.template tail<3>() =
-            angular_rate_map(x.q(4), x.q(5)) * x.qdot.template tail<3>();
         sample.tau_commanded = u.tau;
         sample.sigma = u.sigma;
         sample.K = u.K;
@@ -412,7 +425,7 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
         sample.allocation_rank = controller.allocation_status().rank;
         sample.allocation_error = allocation_error;
         if (k % sample_every == 0) {
-          csv->row(row.data(), time_series_row(sample, row.data()));
+          write_sample();
           last_sampled = k;
         }
       }
@@ -422,12 +435,13 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
       result.final_sigma = u.sigma;
       result.final_K = u.K;
       static_cast<void>(plant.step(tau_applied, v_c));
+      if (options.observe_plant) options.observe_plant(plant.time(), plant.state());
       if (options.progress && k % progress_every == 0)
         options.progress(static_cast<double>(k) / static_cast<double>(steps));
     }
   } catch (const PlantDiverged& e) {
     // The CSV ends at the step the plant failed on (its state at the start of that step).
-    if (csv && last_sampled != k) csv->row(row.data(), time_series_row(sample, row.data()));
+    if (csv && last_sampled != k) write_sample();
     result.completed = false;
     result.failure = e.what();
     switch (e.kind()) {
@@ -437,6 +451,7 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
     }
   }
   result.end_time = static_cast<double>(k) * h;
+  result.rk4_substeps = plant.substep_count();
   result.final_allocation = controller.allocation_status();
   result.final_q = plant.state().q;
   result.final_qdot = plant.state().qdot;

@@ -6,6 +6,7 @@
 // and removes the temporaries a killed run left.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -107,6 +108,14 @@ class TimeSeriesWriter {
   std::size_t columns_;
   std::FILE* file_ = nullptr;
   std::string buffer_;
+  // The text of recently formatted values, by their bits (direct-mapped): a value seen again
+  // (a constant column, tau applied equal to tau commanded) is copied, not formatted again.
+  struct FormattedValue {
+    std::uint64_t bits = 0;  // every entry is valid: it starts as +0.0, written "0"
+    unsigned char size = 1;
+    char text[27] = {'0'};
+  };
+  std::vector<FormattedValue> formatted_;
 };
 
 /// Writes `text` to a new temporary beside PATH and renames it to PATH; the temporary is removed

@@ -50,9 +50,9 @@ inline void validate(const PlantSettings& settings) {
     throw std::invalid_argument(
         fmt::format("plant: settings.substeps must be >= 1, got {}", settings.substeps));
   }
-  if (!(settings.stiffness_bound > 0.0 && settings.stiffness_bound <= 2.5)) {
+  if (!(settings.stiffness_bound > 0.0 && settings.stiffness_bound <= 2.78)) {
     throw std::invalid_argument(fmt::format(
-        "plant: settings.stiffness_bound must be in (0, 2.5], got {}", settings.stiffness_bound));
+        "plant: settings.stiffness_bound must be in (0, 2.78], got {}", settings.stiffness_bound));
   }
   if (settings.max_substeps < settings.substeps) {
     throw std::invalid_argument(fmt::format(
@@ -142,6 +142,7 @@ class Plant {
     }
     state_ = state;
     step_count_ = 0;
+    substep_count_ = 0;
   }
 
   /// Advances one step h with thrust tau [N] (Model::num_thrusters, kThrusterNames order) and
@@ -172,6 +173,7 @@ class Plant {
     const double h = settings_.step / substeps_;
     for (int i = 0; i < substeps_; ++i) rk4(tau, v_c_w, h);
     ++step_count_;
+    substep_count_ += substeps_;
 
     if (!(state_.q.allFinite() && state_.qdot.allFinite())) {
       std::string cause = "the state is not finite";
@@ -196,6 +198,8 @@ class Plant {
   std::int64_t step_count() const noexcept { return step_count_; }
   /// RK4 substeps the last step used.
   int last_substeps() const noexcept { return substeps_; }
+  /// RK4 substeps since reset() (4 Model::forward_dynamics calls each).
+  std::int64_t substep_count() const noexcept { return substep_count_; }
 
   /// The largest per-axis damping rate [1/s] at the current state: for each body axis,
   /// d(drag)/d(nu_r) over the body inertia of that axis (Fossen's diagonal damping, M_b diagonal
@@ -241,6 +245,7 @@ class Plant {
   PlantSettings settings_;
   PlantState state_;
   std::int64_t step_count_ = 0;
+  std::int64_t substep_count_ = 0;
   int substeps_ = 1;
 };
 

@@ -1,0 +1,82 @@
+// The CSV time series' number format (docs/performance.md, "Output"): every finite double
+// written by TimeSeriesWriter reads back through strtod as the same double, bit for bit.
+#include "remora/app/time_series.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+std::uint64_t bits_of(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+TEST(TimeSeriesWriter, EveryFiniteValueReadsBackBitForBit) {
+  constexpr std::size_t kColumns = 7;
+  const std::vector<std::string> columns = {"a", "b", "c", "d", "e", "f", "g"};
+  std::vector<double> values = {0.0, -0.0, 1.0, -1.0, 0.1, 1.0 / 3.0, 0.001, 6.0, 1e-5, 123456789.0,
+                                std::numeric_limits<double>::max(),
+                                std::numeric_limits<double>::lowest(),
+                                std::numeric_limits<double>::min(),
+                                std::numeric_limits<double>::denorm_min(),
+                                std::numeric_limits<double>::epsilon(), 2.2176868690778795,
+                                2.217686869077879};
+  std::mt19937_64 random(20191015);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  while (values.size() < 70000) {
+    double x;  // random bit patterns: every exponent
+    const std::uint64_t b = random();
+    std::memcpy(&x, &b, sizeof x);
+    if (std::isfinite(x)) values.push_back(x);
+    values.push_back(unit(random));  // values of the kind a run writes
+    values.push_back(values[values.size() / 2]);  // repeated values (the writer caches texts)
+  }
+  while (values.size() % kColumns) values.push_back(0.5);
+
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("remora_test_time_series_" + std::to_string(random()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "values.csv").string();
+  {
+    remora::TimeSeriesWriter writer(path, columns);
+    for (std::size_t r = 0; r < values.size(); r += kColumns) writer.row(&values[r], kColumns);
+    writer.finish();
+  }
+  std::istringstream text(remora::read_text_file(path));
+  std::string line;
+  ASSERT_TRUE(std::getline(text, line));
+  EXPECT_EQ(line, "a,b,c,d,e,f,g");
+  std::size_t i = 0, mismatches = 0;
+  while (std::getline(text, line)) {
+    const char* p = line.c_str();
+    for (std::size_t c = 0; c < kColumns; ++c) {
+      char* end = nullptr;
+      const double x = std::strtod(p, &end);
+      ASSERT_NE(end, p) << "row " << i / kColumns << ": " << line;
+      ASSERT_EQ(*end, c + 1 < kColumns ? ',' : '\0') << line;
+      ASSERT_LT(i, values.size());
+      if (bits_of(x) != bits_of(values[i])) ++mismatches;
+      EXPECT_EQ(bits_of(x), bits_of(values[i])) << "value " << i << " read back from '"
+                                               << std::string(p, static_cast<std::size_t>(end - p)) << "'";
+      if (mismatches > 10) FAIL() << "more mismatches";
+      ++i;
+      p = end + 1;
+    }
+  }
+  EXPECT_EQ(i, values.size());
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
