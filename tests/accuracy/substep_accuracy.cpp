@@ -7,7 +7,7 @@
 // The trajectory error of a rule is the max over the run of |p - p_ref| (position, m) and of
 // max_i |angle_i - angle_i,ref| (attitude, rad), over the steps all three runs reached; a draw
 // that diverges is compared up to its divergence (until the reference's angular rate first
-// exceeds 1 rad/s). Prints a Markdown table; exits 1 when the new
+// exceeds 1 rad/s, in a run the reference does not complete). Prints a Markdown table; exits 1 when the new
 // rule's error exceeds the old rule's on any row, or when the reference, old and new runs do not
 // end the same way (divergence detection must not move).
 //
@@ -38,7 +38,7 @@ Trajectory run(const remora::Scenario& s, int min_substeps, double bound) {
   options.adjust_plant = [&](remora::PlantSettings& p) {
     p.substeps = std::max(p.substeps, min_substeps);
     if (bound > 0) p.stiffness_bound = bound;
-    p.max_substeps = std::max(p.max_substeps, 64 * 1000);  // the reference's own headroom
+    if (min_substeps > 1) p.max_substeps = std::max(p.max_substeps, min_substeps * 1000);
   };
   options.observe_plant = [&](double, const remora::PlantState& x) {
     out.q.push_back(x.q);
@@ -106,11 +106,11 @@ int main(int argc, char** argv) {
     const Trajectory ref = run(s, 64, 1.0);
     const Trajectory old_rule = run(s, 1, 1.0);
     const Trajectory new_rule = run(s, 1, new_bound);
-    // Up to the divergence: the steps every run reached, and only before the reference's
-    // angular rate first exceeds 1 rad/s (the finite-time runaway of a lowered yaw damping,
+    // Up to the divergence: the steps every run reached, and, when the reference diverges, only
+    // before its angular rate first exceeds 1 rad/s (the finite-time runaway of a lowered yaw damping,
     // where a shift of the blow-up time alone makes any error large).
     std::size_t steps = std::min({ref.q.size(), old_rule.q.size(), new_rule.q.size()});
-    for (std::size_t k = 0; k < steps; ++k)
+    for (std::size_t k = 0; k < steps && !ref.result.completed; ++k)
       if (ref.rate[k] > 1.0) {
         steps = k;
         break;

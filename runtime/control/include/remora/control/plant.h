@@ -29,7 +29,7 @@ struct PlantSettings {
   // uses n = max(substeps, ceil(h lambda_max / stiffness_bound)) substeps, lambda_max the
   // largest per-axis damping rate (2 X_uu |u_r| + X_u) / (m + m_ax), ... at the step's start.
   int substeps = 1;
-  double stiffness_bound = 1.0;  // |lambda h_sub| kept below this (0 < bound <= 2.5)
+  double stiffness_bound = 1.0;  // |lambda h_sub| kept below this (0 < bound <= 2.78)
   int max_substeps = 1000;       // beyond it the run stops (PlantDiverged): too stiff
 };
 
