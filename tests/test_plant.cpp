@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
@@ -218,6 +219,23 @@ TEST(Plant, StiffYawGetsSubstepsFromTheDampingRate) {
   }
 }
 
+// substep_count() is the sum of every step's substeps (the runner reports 4 forward_dynamics
+// calls per substep); reset() clears it.
+TEST(Plant, SubstepCountSumsTheStepsSubsteps) {
+  PlantState spin;
+  spin.qdot(5) = 0.9;  // stiff yaw: 9 substeps at first, fewer as it decays
+  MicroPlant plant(micro_auv::Model::Params{}, PlantSettings{}, spin);
+  std::int64_t sum = 0;
+  for (int k = 0; k < 50; ++k) {
+    (void)plant.step(Thrust::Zero(), Eigen::Vector3d::Zero());
+    sum += plant.last_substeps();
+  }
+  EXPECT_EQ(plant.substep_count(), sum);
+  EXPECT_GT(sum, 50);
+  plant.reset(spin);
+  EXPECT_EQ(plant.substep_count(), 0);
+}
+
 std::string settings_message(const PlantSettings& settings) {
   try {
     MicroPlant plant(micro_auv::Model::Params{}, settings);
@@ -248,6 +266,17 @@ TEST(Plant, InvalidSettingsThrowNamingTheField) {
     EXPECT_NE(settings_message(s).find("settings.substeps must be >= 1"), std::string::npos)
         << substeps;
   }
+  // The stiffness bound: up to just inside RK4's real-axis stability limit, 2.785.
+  for (const double bound : {0.0, -1.0, 2.79, nan}) {
+    s = PlantSettings{};
+    s.stiffness_bound = bound;
+    EXPECT_NE(settings_message(s).find("settings.stiffness_bound must be in (0, 2.78]"),
+              std::string::npos)
+        << bound;
+  }
+  s = PlantSettings{};
+  s.stiffness_bound = 2.78;
+  EXPECT_EQ(settings_message(s), "<no exception>");
   for (const double margin : {0.0, -0.1, kHalfPi, 2.0, nan}) {
     s = PlantSettings{};
     s.pitch_margin = margin;
