@@ -2,6 +2,7 @@
 add_library(remora_symbolic STATIC
   symbols.cpp kinematics.cpp energies.cpp generalized_forces.cpp lagrange.cpp
   forward_dynamics.cpp derivation.cpp expression_graph.cpp factoring.cpp common_operands.cpp cse.cpp
+  parameter_hoisting.cpp
   printer.cpp line_breaking.cpp function_spec.cpp function_body.cpp render.cpp output_files.cpp
   emit.cpp)
 target_include_directories(remora_symbolic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}

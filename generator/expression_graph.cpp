@@ -63,6 +63,13 @@ int ExpressionGraph::number(double value, const std::string& exact) {
   return intern(std::move(n));
 }
 
+int ExpressionGraph::symbol(const std::string& name) {
+  Node n;
+  n.kind = NodeKind::symbol;
+  n.name = name;
+  return intern(std::move(n));
+}
+
 namespace {
 // The exact text of -x for a GiNaC-printed rational x.
 std::string negated_text(const std::string& exact) {

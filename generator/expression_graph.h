@@ -46,6 +46,7 @@ class ExpressionGraph {
 
   // Node builders for rewriting passes (factoring); children are given as node ids.
   int number(double value, const std::string& exact);
+  int symbol(const std::string& name);
   int product(double coefficient, const std::string& coefficient_exact, std::vector<int> factors);
   int sum(std::vector<int> terms);
   int power(int base, long exponent);

@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 
 #include <stdexcept>
+#include <unordered_set>
 
 #include "common_operands.h"
 #include "cse.h"
 #include "expression_graph.h"
 #include "factoring.h"
 #include "line_breaking.h"
+#include "parameter_hoisting.h"
 #include "printer.h"
 
 namespace remora::gen {
@@ -60,6 +62,10 @@ SymbolText symbol_text_of(const ModelSymbols& s, const FunctionSpec& f) {
   const Argument* p = f.argument(ArgumentRole::parameters);
   const Argument* tau = f.argument(ArgumentRole::thrusts);
   return [&s, p, tau, name = f.name](const std::string& symbol) -> std::string {
+    if (DerivedValues::is_derived(symbol)) {
+      if (p == nullptr) throw std::logic_error(name + " reads derived values but takes none");
+      return "d." + DerivedValues::field(DerivedValues::index_of(symbol));
+    }
     const SymbolInfo& info = s.info().at(symbol);
     switch (info.role) {
       case SymbolRole::coordinate: return symbol;
@@ -69,7 +75,7 @@ SymbolText symbol_text_of(const ModelSymbols& s, const FunctionSpec& f) {
         return fmt::format("{}({})", tau->name, info.index);
       case SymbolRole::parameter:
         if (p == nullptr) throw std::logic_error(name + " reads parameters but takes none");
-        return p->name + "." + symbol.substr(2);
+        return "p." + symbol.substr(2);
     }
     return symbol;
   };
@@ -124,8 +130,21 @@ FunctionBody print_body(const ExpressionGraph& graph, const ModelSymbols& s,
   }
   for (const auto& t : s.tau)
     if (block.used_symbols.count(t.get_name()) != 0) uses_tau = true;
-  for (const auto& name : block.used_symbols)
-    if (s.info().at(name).role == SymbolRole::parameter) uses_p = true;
+  bool uses_raw = false, uses_derived = false;
+  for (const auto& name : block.used_symbols) {
+    if (DerivedValues::is_derived(name))
+      uses_derived = true;
+    else if (s.info().at(name).role == SymbolRole::parameter)
+      uses_raw = true;
+  }
+  uses_p = uses_raw || uses_derived;
+  const Argument* prepared = f.argument(ArgumentRole::parameters);
+  if (uses_raw)
+    inputs.insert(inputs.begin(),
+                  fmt::format("const Params<Scalar>& p = {}.params();", prepared->name));
+  if (uses_derived)
+    inputs.insert(inputs.begin() + (uses_raw ? 1 : 0),
+                  fmt::format("const DerivedParams<Scalar>& d = {}.derived();", prepared->name));
 
   for (const Argument& a : f.arguments) {
     bool used = true;
@@ -168,13 +187,60 @@ FunctionBody print_body(const ExpressionGraph& graph, const ModelSymbols& s,
 
 }  // namespace
 
-std::vector<FunctionBody> print_function_bodies(const ModelSymbols& symbols,
-                                                const std::vector<FunctionSpec>& functions,
-                                                bool factor_sums) {
+namespace {
+
+// The body of prepare(p): every derived value from the parameters, with its own CSE pool; and
+// each derived value's expression in full, for its doc comment.
+void print_prepare(const ExpressionGraph& graph, const DerivedValues& derived, ModelBodies* out) {
+  const SymbolText params_text = [](const std::string& symbol) { return "p." + symbol.substr(2); };
+  std::vector<Assignment> assignments;
+  std::vector<int> roots;
+  for (std::size_t k = 0; k < derived.nodes.size(); ++k) {
+    assignments.push_back({"d." + DerivedValues::field(k), derived.nodes[k], derived.nodes[k]});
+    roots.push_back(derived.nodes[k]);
+  }
+  const CsePlan plan = eliminate_common_subexpressions(graph, roots);
+  const PrintedBlock block = print_block(graph, plan, assignments, params_text);
+  const PrintedBlock full = print_block(graph, CsePlan{}, assignments, params_text);
+
+  std::string text;
+  if (block.used_symbols.empty()) text += "  static_cast<void>(p);\n";
+  text += "  DerivedParams<Scalar> d;\n";
+  text += fmt::format("  // Intermediate terms ({})\n", block.temporaries.size());
+  for (const auto& t : block.temporaries) text += break_statement(2, t) + "\n";
+  for (const auto& a : block.assignments) text += break_statement(2, a) + "\n";
+  text += "  return d;";
+  out->prepare = FunctionBody{text, block.ops_before_cse, block.ops_after_cse,
+                              block.temporaries.size()};
+  for (const std::string& a : full.assignments) {
+    // "d.cN = expression;" -> "expression"
+    const std::size_t eq = a.find(" = ");
+    out->derived_expressions.push_back(a.substr(eq + 3, a.size() - eq - 4));
+  }
+}
+
+}  // namespace
+
+ModelBodies print_function_bodies(const ModelSymbols& symbols,
+                                  const std::vector<FunctionSpec>& functions, bool factor_sums) {
   Lowering lowering(factor_sums);
   std::vector<std::vector<Entry>> entries;
   entries.reserve(functions.size());
   for (const FunctionSpec& f : functions) entries.push_back(lower(lowering, f));
+
+  // What the parameters alone decide is computed once, by prepare (parameter_hoisting.h).
+  std::unordered_set<std::string> parameter_names;
+  for (const auto& p : symbols.params) parameter_names.insert(p.get_name());
+  DerivedValues derived;
+  {
+    std::vector<int> roots;
+    for (const auto& list : entries)
+      for (const Entry& e : list) roots.push_back(e.assignment.node);
+    roots = hoist_parameters(lowering.graph, std::move(roots), parameter_names, &derived);
+    std::size_t k = 0;
+    for (auto& list : entries)
+      for (Entry& e : list) e.assignment.node = roots[k++];
+  }
 
   // Common operand pairs over every output of every function at once, so that an output (M in
   // mass_matrix and in dynamics, say) is the same expression wherever it is emitted.
@@ -186,9 +252,10 @@ std::vector<FunctionBody> print_function_bodies(const ModelSymbols& symbols,
   for (auto& list : entries)
     for (Entry& e : list) e.assignment.node = roots[k++];
 
-  std::vector<FunctionBody> bodies;
+  ModelBodies bodies;
   for (std::size_t i = 0; i < functions.size(); ++i)
-    bodies.push_back(print_body(lowering.graph, symbols, functions[i], entries[i]));
+    bodies.functions.push_back(print_body(lowering.graph, symbols, functions[i], entries[i]));
+  print_prepare(lowering.graph, derived, &bodies);
   return bodies;
 }
 

@@ -1,7 +1,8 @@
 // The bodies of the emitted functions: every output expression of every function is lowered into
-// one expression graph (Horner-factored, factoring.h), common operand pairs are extracted over all
-// of them at once (common_operands.h) so that an output is the same expression wherever it is
-// emitted, and each function gets its own CSE pool of _tmpN temporaries (cse.h) printed as C++
+// one expression graph (Horner-factored, factoring.h), what the parameters alone decide is hoisted
+// into prepare (parameter_hoisting.h), common operand pairs are extracted over all of them at
+// once (common_operands.h) so that an output is the same expression wherever it is emitted, and
+// each function gets its own CSE pool of _tmpN temporaries (cse.h) printed as C++
 // (printer.h), statements broken to at most kMaxColumns (line_breaking.h).
 #pragma once
 
@@ -21,9 +22,14 @@ struct FunctionBody {
   std::size_t temporaries = 0;
 };
 
-/// The body of each function, in the order of `functions`.
-std::vector<FunctionBody> print_function_bodies(const ModelSymbols& symbols,
-                                                const std::vector<FunctionSpec>& functions,
-                                                bool factor_sums);
+struct ModelBodies {
+  std::vector<FunctionBody> functions;  // in the order of the FunctionSpecs
+  FunctionBody prepare;                 // prepare(p): the derived values (parameter_hoisting.h)
+  std::vector<std::string> derived_expressions;  // C++ text of c0, c1, ... in terms of p
+};
+
+/// The body of each function, every parameter-only subexpression hoisted into prepare.
+ModelBodies print_function_bodies(const ModelSymbols& symbols,
+                                  const std::vector<FunctionSpec>& functions, bool factor_sums);
 
 }  // namespace remora::gen

@@ -7,7 +7,7 @@ namespace remora::gen {
 std::string type_name(ValueType type) {
   switch (type) {
     case ValueType::scalar: return "Scalar";
-    case ValueType::params: return "Params";
+    case ValueType::params: return "PreparedParams";
     case ValueType::vector3: return "Vector3";
     case ValueType::vector6: return "Vector6";
     case ValueType::matrix6: return "Matrix6";
@@ -36,7 +36,7 @@ const Argument* FunctionSpec::argument(ArgumentRole role) const {
 
 namespace {
 
-const Argument kParams{ValueType::params, "p", ArgumentRole::parameters};
+const Argument kParams{ValueType::params, "prepared", ArgumentRole::parameters};
 const Argument kQ{ValueType::vector6, "q", ArgumentRole::coordinates};
 const Argument kQdot{ValueType::vector6, "qdot", ArgumentRole::velocities};
 const Argument kCurrent{ValueType::vector3, "v_c_w", ArgumentRole::current};

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "line_breaking.h"
+#include "parameter_hoisting.h"
 #include "printer.h"
 
 namespace remora::gen {
@@ -112,7 +113,7 @@ std::vector<RenderedFile> render_model(const RenderInput& in) {
   const VehicleDescription& vehicle = *in.vehicle;
   const ModelSymbols& s = *in.symbols;
   const std::vector<FunctionSpec>& specs = *in.functions;
-  const std::vector<FunctionBody>& bodies = *in.bodies;
+  const std::vector<FunctionBody>& bodies = in.bodies->functions;
   if (bodies.size() != specs.size()) throw std::logic_error("one body per function expected");
 
   mu::data functions{mu::data::type::list};
@@ -161,6 +162,14 @@ std::vector<RenderedFile> render_model(const RenderInput& in) {
     pd.set("comment_lines", lines_data(break_comment("  /// ", comment, "  ///   ")));
     params.push_back(pd);
   }
+  mu::data derived{mu::data::type::list};
+  for (std::size_t k = 0; k < in.bodies->derived_expressions.size(); ++k) {
+    mu::data dd;
+    dd.set("field", DerivedValues::field(k));
+    dd.set("comment_lines",
+           lines_data(break_comment("  /// ", in.bodies->derived_expressions[k], "  ///   ")));
+    derived.push_back(dd);
+  }
   mu::data thrusters{mu::data::type::list};
   for (const auto& t : vehicle.thrusters) thrusters.push_back(mu::data("name", t.name));
 
@@ -189,6 +198,13 @@ std::vector<RenderedFile> render_model(const RenderInput& in) {
     data.set("params", params);
     data.set("thrusters", thrusters);
     data.set("functions", functions);
+    data.set("derived", derived);
+    data.set("num_derived", std::to_string(in.bodies->derived_expressions.size()));
+    data.set("prepare_body", in.bodies->prepare.text);
+    data.set("prepare_ops", std::to_string(in.bodies->prepare.ops_after_cse));
+    data.set("prepare_ops_before", std::to_string(in.bodies->prepare.ops_before_cse));
+    data.set("prepare_temporaries", std::to_string(in.bodies->prepare.temporaries));
+    data.set("num_costs", std::to_string(specs.size() + 1));
     data.set("num_functions", std::to_string(specs.size()));
     files.push_back({name, no_line_splices(render(tdir / (name + ".mustache"), data))});
   }

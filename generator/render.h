@@ -29,7 +29,7 @@ struct RenderInput {
   const VehicleDescription* vehicle = nullptr;
   const ModelSymbols* symbols = nullptr;
   const std::vector<FunctionSpec>* functions = nullptr;
-  const std::vector<FunctionBody>* bodies = nullptr;  // one per function
+  const ModelBodies* bodies = nullptr;  // one per function, and prepare
   std::string templates_dir;   // holds *.mustache
   std::string vehicle_label;   // the vehicle file's path as the banner shows it
   std::string vehicle_sha256;

@@ -34,8 +34,8 @@ double relative_error(const A& single, const B& reference) {
 constexpr double kTolerance = 2e-5;
 
 TEST(FloatModel, MatchesDoubleToTheStatedTolerance) {
-  const auv::Params<double> pd;
-  const auv::Params<float> pf;
+  const auv::PreparedParams<double> pd;
+  const auv::PreparedParams<float> pf;
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   double worst_M = 0, worst_H = 0, worst_S = 0, worst_qddot = 0;

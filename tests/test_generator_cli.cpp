@@ -121,7 +121,8 @@ std::vector<FunctionText> functions_of(const std::string& model_hpp) {
   for (std::size_t pos = model_hpp.find(marker); pos != std::string::npos;
        pos = model_hpp.find(marker, pos + 1)) {
     const std::size_t line = pos + marker.size();
-    if (model_hpp.compare(line, 6, "using ") == 0 || model_hpp.compare(line, 7, "struct ") == 0)
+    if (model_hpp.compare(line, 6, "using ") == 0 || model_hpp.compare(line, 7, "struct ") == 0 ||
+        model_hpp.compare(line, 6, "class ") == 0)
       continue;
     const std::size_t brace = model_hpp.find(" {\n", line);
     const std::size_t end = model_hpp.find("\n}\n", line);
@@ -181,7 +182,7 @@ TEST_P(GeneratedCode, EachFunctionCommentsItsCostsOnce) {
   const std::vector<FunctionText> functions = functions_of(model);
   ASSERT_EQ(functions.size(), count_of(model, "    FunctionCost{\""))
       << "one definition per kFunctionCosts entry";
-  ASSERT_EQ(functions.size(), 7u);
+  ASSERT_EQ(functions.size(), 8u);  // prepare and the seven model functions
   for (const FunctionText& f : functions) {
     EXPECT_EQ(count_of(f.text, "// Intermediate terms ("), 1u) << f.name << ":\n" << f.text;
     EXPECT_EQ(count_of(f.text, "// Total ops: "), 1u) << f.name;
@@ -203,7 +204,7 @@ TEST_P(GeneratedCode, OutputPointersDefaultToNullptr) {
     if (model.compare(pos + 10, 10, "constexpr ") == 0) continue;
     heads.push_back(model.substr(pos + 1, model.find(" {\n", pos) - pos));
   }
-  ASSERT_EQ(heads.size(), 14u);
+  ASSERT_EQ(heads.size(), 15u);  // prepare and seven templates, seven Model members
   std::size_t outputs = 0;
   for (const std::string& head : heads)
     for (auto m = std::sregex_iterator(head.begin(), head.end(), pointer);

@@ -98,9 +98,9 @@ TEST(NoAllocation, NamespaceFunctionsDoNotAllocate) {
   const auto a = rng.State<micro_auv::kNumThrusters>();
   const auto b = rng.State<tilted_auv::kNumThrusters>();
   const auto c = rng.State<bluerov2_heavy::kNumThrusters>();
-  const micro_auv::Params<double> pa{};
-  const tilted_auv::Params<double> pb{};
-  const bluerov2_heavy::Params<double> pc{};
+  const micro_auv::PreparedParams<double> pa{};
+  const tilted_auv::PreparedParams<double> pb{};
+  const bluerov2_heavy::PreparedParams<double> pc{};
   Matrix6 M;
   Vector6 H, qddot;
   micro_auv::InputMatrix<double> Sa;

@@ -19,7 +19,9 @@ volatile unsigned g_evaluations;
 
 namespace {
 
-const auv::Params<float> kParams{};  // the vehicle file's values, in flash
+// The vehicle file's values and what derives from them, prepared once by the static constructors
+// (startup.cpp runs them).
+const auv::PreparedParams<float> kParams{};
 
 // Not inlined, so that arm-none-eabi-nm reports each one's code size.
 [[gnu::noinline]] void evaluate_forward_dynamics(const auv::Vector6<float>& q,

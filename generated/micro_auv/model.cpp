@@ -13,25 +13,27 @@
 
 namespace remora::micro_auv {
 
-template void mass_matrix<double>(const Params<double>& p, const Vector6<double>& q,
+template DerivedParams<double> prepare<double>(const Params<double>& p) noexcept;
+template void mass_matrix<double>(const PreparedParams<double>& prepared, const Vector6<double>& q,
                                   Matrix6<double>* const M) noexcept;
-template void bias_vector<double>(const Params<double>& p, const Vector6<double>& q,
+template void bias_vector<double>(const PreparedParams<double>& prepared, const Vector6<double>& q,
                                   const Vector6<double>& qdot, const Vector3<double>& v_c_w,
                                   Vector6<double>* const H) noexcept;
-template void input_matrix<double>(const Params<double>& p, const Vector6<double>& q,
+template void input_matrix<double>(const PreparedParams<double>& prepared, const Vector6<double>& q,
                                    InputMatrix<double>* const S) noexcept;
-template void dynamics<double>(const Params<double>& p, const Vector6<double>& q,
+template void dynamics<double>(const PreparedParams<double>& prepared, const Vector6<double>& q,
                                const Vector6<double>& qdot, const Vector3<double>& v_c_w,
                                Matrix6<double>* const M, Vector6<double>* const H,
                                InputMatrix<double>* const S) noexcept;
-template void forward_dynamics<double>(const Params<double>& p, const Vector6<double>& q,
-                                       const Vector6<double>& qdot, const Vector3<double>& v_c_w,
+template void forward_dynamics<double>(const PreparedParams<double>& prepared,
+                                       const Vector6<double>& q, const Vector6<double>& qdot,
+                                       const Vector3<double>& v_c_w,
                                        const ThrustVector<double>& tau,
                                        Vector6<double>* const qddot) noexcept;
-template double kinetic_energy<double>(const Params<double>& p, const Vector6<double>& q,
-                                       const Vector6<double>& qdot,
+template double kinetic_energy<double>(const PreparedParams<double>& prepared,
+                                       const Vector6<double>& q, const Vector6<double>& qdot,
                                        const Vector3<double>& v_c_w) noexcept;
-template double potential_energy<double>(const Params<double>& p,
+template double potential_energy<double>(const PreparedParams<double>& prepared,
                                          const Vector6<double>& q) noexcept;
 
 }  // namespace remora::micro_auv

@@ -12,8 +12,10 @@
 //   M(q) qddot + H(q, qdot_r) = S(q) tau,   qdot_r = qdot - [v_c_w; 0 0 0]   (spec §3, eq. 29)
 // q = [x y z phi theta psi] (NED position [m], 1-2-3 Euler angles [rad]), qdot [m/s, rad/s],
 // v_c_w the world-frame water current [m/s], tau the thrusts [N] in kThrusterNames order.
-// Every function is templated on Scalar, allocates nothing, and writes through output pointers
-// that may be null and default to nullptr (the caller skips or omits what it does not need).
+// Every function is templated on Scalar, allocates nothing, reads the parameters through a
+// PreparedParams (Params with what derives from them alone, computed once), and writes through
+// output pointers that may be null and default to nullptr (the caller skips or omits what it does
+// not need).
 #pragma once
 
 #include <Eigen/Core>
@@ -41,25 +43,183 @@ struct FunctionCost {
   int ops_before_cse;  // operations of the derived expressions as trees
   int temporaries;
 };
-inline constexpr std::array<FunctionCost, 7> kFunctionCosts = {
-    FunctionCost{"mass_matrix", 94, 276, 23},
-    FunctionCost{"bias_vector", 335, 3131, 59},
-    FunctionCost{"input_matrix", 272, 729, 22},
-    FunctionCost{"dynamics", 641, 4136, 75},
-    FunctionCost{"forward_dynamics", 735, 32424, 79},
-    FunctionCost{"kinetic_energy", 82, 124, 16},
-    FunctionCost{"potential_energy", 28, 40, 6},
+inline constexpr std::array<FunctionCost, 8> kFunctionCosts = {
+    FunctionCost{"prepare", 76, 122, 7},
+    FunctionCost{"mass_matrix", 88, 276, 20},
+    FunctionCost{"bias_vector", 320, 3131, 51},
+    FunctionCost{"input_matrix", 254, 729, 22},
+    FunctionCost{"dynamics", 609, 4136, 67},
+    FunctionCost{"forward_dynamics", 696, 32424, 68},
+    FunctionCost{"kinetic_energy", 70, 124, 16},
+    FunctionCost{"potential_energy", 26, 40, 6},
+};
+
+/// What the parameters alone decide (37 values): every subexpression of the functions
+/// below that reads parameters only, computed once per parameter set by prepare(p).
+template <typename Scalar>
+struct DerivedParams {
+  /// p.J_zz + p.J_zz_a
+  Scalar c0{};
+  /// -p.J_yy - p.J_yy_a
+  Scalar c1{};
+  /// -p.J_xx - p.J_xx_a
+  Scalar c2{};
+  /// -p.J_yy - p.J_yy_a - (-p.J_xx - p.J_xx_a)
+  Scalar c3{};
+  /// p.m_ay - p.m_ax
+  Scalar c4{};
+  /// p.m_ax - p.m_ay
+  Scalar c5{};
+  /// (p.rho * p.volume - p.m) * p.g
+  Scalar c6{};
+  /// p.g * p.rho * p.volume
+  Scalar c7{};
+  /// -(p.J_zz + p.J_zz_a)
+  Scalar c8{};
+  /// -p.J_xx - p.J_xx_a - (-p.J_yy - p.J_yy_a)
+  Scalar c9{};
+  /// p.s1_b_x * p.s1_d_y - p.s1_b_y * p.s1_d_x
+  Scalar c10{};
+  /// p.s2_b_x * p.s2_d_y - p.s2_b_y * p.s2_d_x
+  Scalar c11{};
+  /// p.s3_b_x * p.s3_d_y - p.s3_b_y * p.s3_d_x
+  Scalar c12{};
+  /// p.d1_b_x * p.d1_d_y - p.d1_b_y * p.d1_d_x
+  Scalar c13{};
+  /// p.d2_b_x * p.d2_d_y - p.d2_b_y * p.d2_d_x
+  Scalar c14{};
+  /// p.d3_b_x * p.d3_d_y - p.d3_b_y * p.d3_d_x
+  Scalar c15{};
+  /// (p.m - p.rho * p.volume) * p.g
+  Scalar c16{};
+  /// Scalar(1) / ((-p.m - p.m_ay))
+  Scalar c17{};
+  /// Scalar(1) / ((-p.m - p.m_ax))
+  Scalar c18{};
+  /// Scalar(1) / ((p.m + p.m_az))
+  Scalar c19{};
+  /// Scalar(1) / ((-p.J_yy - p.J_yy_a))
+  Scalar c20{};
+  /// p.d2_b_y * p.d2_d_x - p.d2_b_x * p.d2_d_y
+  Scalar c21{};
+  /// p.s1_b_y * p.s1_d_x - p.s1_b_x * p.s1_d_y
+  Scalar c22{};
+  /// p.s3_b_y * p.s3_d_x - p.s3_b_x * p.s3_d_y
+  Scalar c23{};
+  /// p.d1_b_y * p.d1_d_x - p.d1_b_x * p.d1_d_y
+  Scalar c24{};
+  /// p.s2_b_y * p.s2_d_x - p.s2_b_x * p.s2_d_y
+  Scalar c25{};
+  /// -p.g * p.rho * p.volume
+  Scalar c26{};
+  /// Scalar(1) / ((-p.J_xx - p.J_xx_a))
+  Scalar c27{};
+  /// Scalar(1) / ((p.J_zz + p.J_zz_a))
+  Scalar c28{};
+  /// Scalar(0.5) * p.m_ax
+  Scalar c29{};
+  /// -Scalar(0.5) * (-p.J_yy - p.J_yy_a)
+  Scalar c30{};
+  /// Scalar(0.5) * p.m
+  Scalar c31{};
+  /// -Scalar(0.5) * (-p.J_xx - p.J_xx_a)
+  Scalar c32{};
+  /// Scalar(0.5) * (p.J_zz + p.J_zz_a)
+  Scalar c33{};
+  /// Scalar(0.5) * p.m_ay
+  Scalar c34{};
+  /// Scalar(0.5) * p.m_az
+  Scalar c35{};
+  /// -p.rho * p.volume
+  Scalar c36{};
+};
+
+/// The derived values of a parameter set.
+// Total ops: 76 (before CSE: 122)
+template <typename Scalar>
+DerivedParams<Scalar> prepare(const Params<Scalar>& p) noexcept {
+  DerivedParams<Scalar> d;
+  // Intermediate terms (7)
+  const Scalar _tmp0 = p.J_zz + p.J_zz_a;
+  const Scalar _tmp1 = -p.J_yy - p.J_yy_a;
+  const Scalar _tmp2 = -p.J_xx - p.J_xx_a;
+  const Scalar _tmp3 = -p.m_ax;
+  const Scalar _tmp4 = -p.m_ay;
+  const Scalar _tmp5 = -p.m;
+  const Scalar _tmp6 = -p.rho * p.volume;
+  d.c0 = _tmp0;
+  d.c1 = _tmp1;
+  d.c2 = _tmp2;
+  d.c3 = _tmp1 - _tmp2;
+  d.c4 = _tmp3 + p.m_ay;
+  d.c5 = _tmp4 + p.m_ax;
+  d.c6 = (_tmp5 + p.rho * p.volume) * p.g;
+  d.c7 = p.g * p.rho * p.volume;
+  d.c8 = -_tmp0;
+  d.c9 = _tmp2 - _tmp1;
+  d.c10 = p.s1_b_x * p.s1_d_y - p.s1_b_y * p.s1_d_x;
+  d.c11 = p.s2_b_x * p.s2_d_y - p.s2_b_y * p.s2_d_x;
+  d.c12 = p.s3_b_x * p.s3_d_y - p.s3_b_y * p.s3_d_x;
+  d.c13 = p.d1_b_x * p.d1_d_y - p.d1_b_y * p.d1_d_x;
+  d.c14 = p.d2_b_x * p.d2_d_y - p.d2_b_y * p.d2_d_x;
+  d.c15 = p.d3_b_x * p.d3_d_y - p.d3_b_y * p.d3_d_x;
+  d.c16 = (_tmp6 + p.m) * p.g;
+  d.c17 = Scalar(1) / ((_tmp4 + _tmp5));
+  d.c18 = Scalar(1) / ((_tmp3 + _tmp5));
+  d.c19 = Scalar(1) / ((p.m + p.m_az));
+  d.c20 = Scalar(1) / _tmp1;
+  d.c21 = p.d2_b_y * p.d2_d_x - p.d2_b_x * p.d2_d_y;
+  d.c22 = p.s1_b_y * p.s1_d_x - p.s1_b_x * p.s1_d_y;
+  d.c23 = p.s3_b_y * p.s3_d_x - p.s3_b_x * p.s3_d_y;
+  d.c24 = p.d1_b_y * p.d1_d_x - p.d1_b_x * p.d1_d_y;
+  d.c25 = p.s2_b_y * p.s2_d_x - p.s2_b_x * p.s2_d_y;
+  d.c26 = -p.g * p.rho * p.volume;
+  d.c27 = Scalar(1) / _tmp2;
+  d.c28 = Scalar(1) / _tmp0;
+  d.c29 = Scalar(0.5) * p.m_ax;
+  d.c30 = -Scalar(0.5) * _tmp1;
+  d.c31 = Scalar(0.5) * p.m;
+  d.c32 = -Scalar(0.5) * _tmp2;
+  d.c33 = Scalar(0.5) * _tmp0;
+  d.c34 = Scalar(0.5) * p.m_ay;
+  d.c35 = Scalar(0.5) * p.m_az;
+  d.c36 = _tmp6;
+  return d;
+}
+
+/// The parameters every function below reads: a Params and its DerivedParams, which only
+/// set() (or construction) changes, so the two never disagree. Converts implicitly from a Params
+/// (computing prepare each time): hold one where the model is evaluated repeatedly.
+template <typename Scalar>
+class PreparedParams {
+ public:
+  PreparedParams() noexcept : PreparedParams(Params<Scalar>{}) {}
+  PreparedParams(const Params<Scalar>& p) noexcept  // NOLINT(google-explicit-constructor)
+      : params_(p), derived_(prepare(p)) {}
+  /// Replaces the parameters and recomputes what derives from them.
+  void set(const Params<Scalar>& p) noexcept {
+    params_ = p;
+    derived_ = prepare(p);
+  }
+  const Params<Scalar>& params() const noexcept { return params_; }
+  const DerivedParams<Scalar>& derived() const noexcept { return derived_; }
+
+ private:
+  Params<Scalar> params_;
+  DerivedParams<Scalar> derived_;
 };
 
 /// M(q) = d2T/dqdot2 [kg, kg m, kg m^2] (spec §2; full, not diagonal — erratum).
-// Total ops: 94 (before CSE: 276)
+// Total ops: 88 (before CSE: 276)
 template <typename Scalar>
-void mass_matrix(const Params<Scalar>& p, const Vector6<Scalar>& q,
+void mass_matrix(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
                  Matrix6<Scalar>* const M = nullptr) noexcept {
+  const Params<Scalar>& p = prepared.params();
+  const DerivedParams<Scalar>& d = prepared.derived();
   const Scalar phi = q(3);
   const Scalar theta = q(4);
   const Scalar psi = q(5);
-  // Intermediate terms (23)
+  // Intermediate terms (20)
   const Scalar _tmp0 = std::sin(theta);
   const Scalar _tmp1 = _tmp0 * _tmp0;
   const Scalar _tmp2 = std::cos(psi);
@@ -80,9 +240,6 @@ void mass_matrix(const Params<Scalar>& p, const Vector6<Scalar>& q,
   const Scalar _tmp17 = _tmp2 * _tmp8 + _tmp9 * _tmp10;
   const Scalar _tmp18 = _tmp4 * _tmp8 - _tmp10 * _tmp14;
   const Scalar _tmp19 = _tmp7 * p.m_az;
-  const Scalar _tmp20 = p.J_zz + p.J_zz_a;
-  const Scalar _tmp21 = -p.J_yy - p.J_yy_a;
-  const Scalar _tmp22 = -p.J_xx - p.J_xx_a;
   if (M != nullptr) {
     Matrix6<Scalar>& M_ = *M;
     M_(0, 0) = (_tmp3 * p.m_ax + _tmp5 * p.m_ay) * _tmp7 + _tmp1 * p.m_az + p.m;
@@ -100,12 +257,12 @@ void mass_matrix(const Params<Scalar>& p, const Vector6<Scalar>& q,
     M_(2, 3) = Scalar(0);
     M_(2, 4) = Scalar(0);
     M_(2, 5) = Scalar(0);
-    M_(3, 3) = (-_tmp3 * _tmp22 - _tmp5 * _tmp21) * _tmp7 + _tmp1 * _tmp20;
-    M_(3, 4) = (_tmp21 - _tmp22) * _tmp2 * _tmp4 * _tmp6;
-    M_(3, 5) = _tmp0 * _tmp20;
-    M_(4, 4) = -_tmp3 * _tmp21 - _tmp5 * _tmp22;
+    M_(3, 3) = (-_tmp3 * d.c2 - _tmp5 * d.c1) * _tmp7 + _tmp1 * d.c0;
+    M_(3, 4) = _tmp2 * d.c3 * _tmp4 * _tmp6;
+    M_(3, 5) = _tmp0 * d.c0;
+    M_(4, 4) = -_tmp3 * d.c1 - _tmp5 * d.c2;
     M_(4, 5) = Scalar(0);
-    M_(5, 5) = _tmp20;
+    M_(5, 5) = d.c0;
     // Lower triangle: M is symmetric.
     M_(1, 0) = M_(0, 1);
     M_(2, 0) = M_(0, 2);
@@ -127,10 +284,13 @@ void mass_matrix(const Params<Scalar>& p, const Vector6<Scalar>& q,
 
 /// H(q, qdot_r): Coriolis/centripetal, damping at relative velocity, gravity and buoyancy [N, N m]
 /// (spec §2–3).
-// Total ops: 335 (before CSE: 3131)
+// Total ops: 320 (before CSE: 3131)
 template <typename Scalar>
-void bias_vector(const Params<Scalar>& p, const Vector6<Scalar>& q, const Vector6<Scalar>& qdot,
-                 const Vector3<Scalar>& v_c_w, Vector6<Scalar>* const H = nullptr) noexcept {
+void bias_vector(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
+                 const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
+                 Vector6<Scalar>* const H = nullptr) noexcept {
+  const Params<Scalar>& p = prepared.params();
+  const DerivedParams<Scalar>& d = prepared.derived();
   const Scalar phi = q(3);
   const Scalar theta = q(4);
   const Scalar psi = q(5);
@@ -140,7 +300,7 @@ void bias_vector(const Params<Scalar>& p, const Vector6<Scalar>& q, const Vector
   const Scalar phi_dot_r = qdot(3);
   const Scalar theta_dot_r = qdot(4);
   const Scalar psi_dot_r = qdot(5);
-  // Intermediate terms (59)
+  // Intermediate terms (51)
   const Scalar _tmp0 = std::cos(theta);
   const Scalar _tmp1 = std::cos(psi);
   const Scalar _tmp2 = _tmp1 * p.m_ax;
@@ -167,79 +327,72 @@ void bias_vector(const Params<Scalar>& p, const Vector6<Scalar>& q, const Vector
   const Scalar _tmp23 = _tmp5 * _tmp11 - _tmp4 * _tmp21;
   const Scalar _tmp24 = _tmp20 * x_dot_r + _tmp22 * y_dot_r + _tmp23 * z_dot_r;
   const Scalar _tmp25 = _tmp2 * _tmp24 - _tmp13 * _tmp19 - _tmp14 * p.m_az;
-  const Scalar _tmp26 = p.m_ay - p.m_ax;
-  const Scalar _tmp27 = _tmp24 * _tmp26;
-  const Scalar _tmp28 = _tmp17 * y_dot_r - _tmp16 * z_dot_r;
-  const Scalar _tmp29 = _tmp22 * z_dot_r - _tmp23 * y_dot_r;
-  const Scalar _tmp30 = _tmp3 * p.m_az;
-  const Scalar _tmp31 = (_tmp4 * y_dot_r + _tmp5 * z_dot_r) * _tmp0;
-  const Scalar _tmp32 = (-p.X_u - p.X_uu * std::abs(_tmp24)) * _tmp24;
-  const Scalar _tmp33 = (p.Y_v + p.Y_vv * std::abs(_tmp19)) * _tmp19;
-  const Scalar _tmp34 = (p.Z_w + p.Z_ww * std::abs(_tmp9)) * _tmp9;
-  const Scalar _tmp35 = _tmp19 * _tmp26;
-  const Scalar _tmp36 = _tmp12 * p.m_ay;
-  const Scalar _tmp37 = _tmp0 * p.m_az;
-  const Scalar _tmp38 = _tmp0 * _tmp5;
-  const Scalar _tmp39 = p.rho * p.volume;
-  const Scalar _tmp40 = _tmp24 * p.m_ax;
-  const Scalar _tmp41 = _tmp18 * phi_dot_r - _tmp1 * theta_dot_r;
-  const Scalar _tmp42 = (-p.M_q - p.M_qq * std::abs(_tmp41)) * _tmp41;
-  const Scalar _tmp43 = _tmp11 * theta_dot_r + _tmp20 * phi_dot_r;
-  const Scalar _tmp44 = (p.K_p + p.K_pp * std::abs(_tmp43)) * _tmp43;
-  const Scalar _tmp45 = _tmp3 * phi_dot_r + psi_dot_r;
-  const Scalar _tmp46 = (p.N_r + p.N_rr * std::abs(_tmp45)) * _tmp45;
-  const Scalar _tmp47 = _tmp39 * p.g;
-  const Scalar _tmp48 = -p.J_xx - p.J_xx_a;
-  const Scalar _tmp49 = -p.J_yy - p.J_yy_a;
-  const Scalar _tmp50 = _tmp48 - _tmp49;
-  const Scalar _tmp51 = _tmp43 * _tmp50;
-  const Scalar _tmp52 = -_tmp1 * _tmp43 * _tmp48;
-  const Scalar _tmp53 = _tmp0 * phi_dot_r;
-  const Scalar _tmp54 = p.J_zz + p.J_zz_a;
-  const Scalar _tmp55 = _tmp11 * _tmp41;
-  const Scalar _tmp56 = -_tmp49 * _tmp55;
-  const Scalar _tmp57 = -_tmp0 * _tmp45 * _tmp54;
-  const Scalar _tmp58 = _tmp49 - _tmp48;
+  const Scalar _tmp26 = _tmp24 * d.c4;
+  const Scalar _tmp27 = _tmp17 * y_dot_r - _tmp16 * z_dot_r;
+  const Scalar _tmp28 = _tmp22 * z_dot_r - _tmp23 * y_dot_r;
+  const Scalar _tmp29 = _tmp3 * p.m_az;
+  const Scalar _tmp30 = (_tmp4 * y_dot_r + _tmp5 * z_dot_r) * _tmp0;
+  const Scalar _tmp31 = (-p.X_u - p.X_uu * std::abs(_tmp24)) * _tmp24;
+  const Scalar _tmp32 = (p.Y_v + p.Y_vv * std::abs(_tmp19)) * _tmp19;
+  const Scalar _tmp33 = (p.Z_w + p.Z_ww * std::abs(_tmp9)) * _tmp9;
+  const Scalar _tmp34 = _tmp12 * p.m_ay;
+  const Scalar _tmp35 = _tmp0 * p.m_az;
+  const Scalar _tmp36 = _tmp0 * _tmp5;
+  const Scalar _tmp37 = _tmp19 * d.c4;
+  const Scalar _tmp38 = _tmp24 * p.m_ax;
+  const Scalar _tmp39 = _tmp18 * phi_dot_r - _tmp1 * theta_dot_r;
+  const Scalar _tmp40 = _tmp11 * theta_dot_r + _tmp20 * phi_dot_r;
+  const Scalar _tmp41 = (-p.M_q - p.M_qq * std::abs(_tmp39)) * _tmp39;
+  const Scalar _tmp42 = (p.K_p + p.K_pp * std::abs(_tmp40)) * _tmp40;
+  const Scalar _tmp43 = _tmp3 * phi_dot_r + psi_dot_r;
+  const Scalar _tmp44 = (p.N_r + p.N_rr * std::abs(_tmp43)) * _tmp43;
+  const Scalar _tmp45 = -_tmp0 * _tmp43 * d.c0;
+  const Scalar _tmp46 = _tmp11 * _tmp39;
+  const Scalar _tmp47 = -_tmp46 * d.c1;
+  const Scalar _tmp48 = _tmp0 * phi_dot_r;
+  const Scalar _tmp49 = _tmp1 * _tmp40;
+  const Scalar _tmp50 = -_tmp49 * d.c2;
   if (H != nullptr) {
     Vector6<Scalar>& H_ = *H;
-    H_(0) = ((_tmp2 * _tmp29 + _tmp13 * _tmp28) * _tmp0 - _tmp30 * _tmp31) * phi_dot_r
-            + ((p.m_ax - p.m_ay) * _tmp1 * _tmp19 + _tmp11 * _tmp27) * _tmp0 * psi_dot_r
-            + (-_tmp1 * _tmp32 - _tmp11 * _tmp33) * _tmp0 + _tmp3 * _tmp34
+    H_(0) = ((_tmp2 * _tmp28 + _tmp13 * _tmp27) * _tmp0 - _tmp29 * _tmp30) * phi_dot_r
+            + (-_tmp1 * _tmp31 - _tmp11 * _tmp32) * _tmp0
+            + (_tmp1 * _tmp19 * d.c5 + _tmp11 * _tmp26) * _tmp0 * psi_dot_r + _tmp3 * _tmp33
             - ((-_tmp2 * _tmp8 - _tmp10 - _tmp12 * _tmp13) * _tmp0 + _tmp3 * _tmp25) * theta_dot_r;
-    H_(1) = -(((_tmp13 * _tmp19 + _tmp14 * p.m_az - _tmp2 * _tmp24) * _tmp0 - _tmp9 * _tmp30)
-              * _tmp5 + _tmp16 * _tmp36 - _tmp8 * _tmp22 * p.m_ax) * theta_dot_r
-            - (_tmp16 * _tmp27 + _tmp22 * _tmp35) * psi_dot_r
-            + -((_tmp4 * _tmp9 - _tmp5 * _tmp31) * _tmp37
-                + (_tmp16 * _tmp28 + _tmp17 * _tmp19) * p.m_ay
-                + (_tmp23 * _tmp24 - _tmp22 * _tmp29) * p.m_ax) * phi_dot_r - _tmp22 * _tmp32
-            + _tmp16 * _tmp33 - _tmp34 * _tmp38;
-    H_(2) = ((-_tmp4 * _tmp31 - _tmp5 * _tmp9) * _tmp37
-             + (_tmp16 * _tmp19 - _tmp17 * _tmp28) * p.m_ay
-             + (_tmp22 * _tmp24 + _tmp23 * _tmp29) * p.m_ax) * phi_dot_r + (_tmp39 - p.m) * p.g
-            + _tmp0 * _tmp4 * _tmp34 + _tmp17 * _tmp33
-            - ((_tmp0 * _tmp25 + _tmp9 * _tmp30) * _tmp4 + _tmp17 * _tmp36
-               - _tmp8 * _tmp23 * p.m_ax) * theta_dot_r
-            - (_tmp17 * _tmp27 + _tmp23 * _tmp35) * psi_dot_r - _tmp23 * _tmp32;
-    H_(3) = (_tmp1 * _tmp41 * _tmp50 + _tmp11 * _tmp51) * _tmp0 * psi_dot_r
-            + (_tmp1 * _tmp44 - _tmp11 * _tmp42) * _tmp0
-            + (_tmp16 * p.r_B_y + _tmp22 * p.r_B_x - _tmp38 * p.r_B_z) * _tmp47 + _tmp3 * _tmp46
-            + _tmp10 * _tmp31 + _tmp19 * p.m_ay * _tmp28
-            - (((-_tmp1 * _tmp1 * _tmp48 - _tmp11 * _tmp11 * _tmp49 - _tmp54) * _tmp53 + _tmp52
-                + _tmp56) * _tmp3 + _tmp57) * theta_dot_r - _tmp29 * _tmp40;
-    H_(4) = ((_tmp11 * p.r_B_y - _tmp1 * p.r_B_x) * _tmp0 - _tmp3 * p.r_B_z) * _tmp4 * _tmp47
-            + _tmp1 * _tmp42 + _tmp11 * _tmp44 - _tmp1 * _tmp58 * _tmp15 * phi_dot_r * theta_dot_r
-            - (_tmp1 * _tmp51 + _tmp55 * _tmp58) * psi_dot_r - _tmp10 * _tmp14
-            + ((_tmp52 + _tmp56) * _tmp3 + _tmp57) * phi_dot_r + _tmp19 * _tmp36 - _tmp8 * _tmp40;
-    H_(5) = (_tmp17 * p.r_B_x - _tmp23 * p.r_B_y) * _tmp47 + _tmp53 * _tmp54 * theta_dot_r + _tmp46
-            + _tmp19 * _tmp27 + _tmp41 * _tmp43 * _tmp58;
+    H_(1) = -((_tmp4 * _tmp9 - _tmp5 * _tmp30) * _tmp35
+              + (_tmp16 * _tmp27 + _tmp17 * _tmp19) * p.m_ay
+              + (_tmp23 * _tmp24 - _tmp22 * _tmp28) * p.m_ax) * phi_dot_r - _tmp22 * _tmp31
+            + _tmp16 * _tmp32 - (((_tmp13 * _tmp19 + _tmp14 * p.m_az - _tmp2 * _tmp24) * _tmp0
+                                  - _tmp9 * _tmp29) * _tmp5 + _tmp16 * _tmp34
+                                 - _tmp8 * _tmp22 * p.m_ax) * theta_dot_r - _tmp33 * _tmp36
+            - (_tmp16 * _tmp26 + _tmp22 * _tmp37) * psi_dot_r;
+    H_(2) = ((-_tmp4 * _tmp30 - _tmp5 * _tmp9) * _tmp35
+             + (_tmp16 * _tmp19 - _tmp17 * _tmp27) * p.m_ay
+             + (_tmp22 * _tmp24 + _tmp23 * _tmp28) * p.m_ax) * phi_dot_r + _tmp0 * _tmp4 * _tmp33
+            + _tmp17 * _tmp32 + d.c6 - ((_tmp0 * _tmp25 + _tmp9 * _tmp29) * _tmp4 + _tmp17 * _tmp34
+                                        - _tmp8 * _tmp23 * p.m_ax) * theta_dot_r
+            - (_tmp17 * _tmp26 + _tmp23 * _tmp37) * psi_dot_r - _tmp23 * _tmp31;
+    H_(3) = (_tmp1 * _tmp39 * d.c9 + _tmp11 * _tmp40 * d.c9) * _tmp0 * psi_dot_r
+            + (_tmp1 * _tmp42 - _tmp11 * _tmp41) * _tmp0
+            + (_tmp16 * p.r_B_y + _tmp22 * p.r_B_x - _tmp36 * p.r_B_z) * d.c7 + _tmp3 * _tmp44
+            + _tmp10 * _tmp30 + _tmp19 * p.m_ay * _tmp27
+            - (((d.c8 - _tmp1 * _tmp1 * d.c2 - _tmp11 * _tmp11 * d.c1) * _tmp48 + _tmp47 + _tmp50)
+               * _tmp3 + _tmp45) * theta_dot_r - _tmp28 * _tmp38;
+    H_(4) = ((_tmp11 * p.r_B_y - _tmp1 * p.r_B_x) * _tmp0 - _tmp3 * p.r_B_z) * _tmp4 * d.c7
+            + ((_tmp47 + _tmp50) * _tmp3 + _tmp45) * phi_dot_r + _tmp1 * _tmp41 + _tmp11 * _tmp42
+            - (_tmp46 * d.c3 + _tmp49 * d.c9) * psi_dot_r + _tmp19 * _tmp34 - _tmp10 * _tmp14
+            - _tmp1 * d.c3 * _tmp15 * phi_dot_r * theta_dot_r - _tmp8 * _tmp38;
+    H_(5) = (_tmp17 * p.r_B_x - _tmp23 * p.r_B_y) * d.c7 + _tmp19 * _tmp26 + _tmp44
+            + _tmp48 * d.c0 * theta_dot_r + _tmp39 * _tmp40 * d.c3;
   }
 }
 
 /// S(q) = J(q)^T B: generalized force per newton of thrust (spec §2).
-// Total ops: 272 (before CSE: 729)
+// Total ops: 254 (before CSE: 729)
 template <typename Scalar>
-void input_matrix(const Params<Scalar>& p, const Vector6<Scalar>& q,
+void input_matrix(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
                   InputMatrix<Scalar>* const S = nullptr) noexcept {
+  const Params<Scalar>& p = prepared.params();
+  const DerivedParams<Scalar>& d = prepared.derived();
   const Scalar phi = q(3);
   const Scalar theta = q(4);
   const Scalar psi = q(5);
@@ -310,21 +463,24 @@ void input_matrix(const Params<Scalar>& p, const Vector6<Scalar>& q,
     S_(4, 3) = _tmp7 * p.d1_b_z - (_tmp3 * p.d1_b_x - _tmp2 * p.d1_b_y) * p.d1_d_z;
     S_(4, 4) = _tmp8 * p.d2_b_z - (_tmp3 * p.d2_b_x - _tmp2 * p.d2_b_y) * p.d2_d_z;
     S_(4, 5) = (_tmp2 * p.d3_b_y - _tmp3 * p.d3_b_x) * p.d3_d_z + _tmp9 * p.d3_b_z;
-    S_(5, 0) = p.s1_b_x * p.s1_d_y - p.s1_b_y * p.s1_d_x;
-    S_(5, 1) = p.s2_b_x * p.s2_d_y - p.s2_b_y * p.s2_d_x;
-    S_(5, 2) = p.s3_b_x * p.s3_d_y - p.s3_b_y * p.s3_d_x;
-    S_(5, 3) = p.d1_b_x * p.d1_d_y - p.d1_b_y * p.d1_d_x;
-    S_(5, 4) = p.d2_b_x * p.d2_d_y - p.d2_b_y * p.d2_d_x;
-    S_(5, 5) = p.d3_b_x * p.d3_d_y - p.d3_b_y * p.d3_d_x;
+    S_(5, 0) = d.c10;
+    S_(5, 1) = d.c11;
+    S_(5, 2) = d.c12;
+    S_(5, 3) = d.c13;
+    S_(5, 4) = d.c14;
+    S_(5, 5) = d.c15;
   }
 }
 
 /// M, H and S together, sharing their temporaries.
-// Total ops: 641 (before CSE: 4136)
+// Total ops: 609 (before CSE: 4136)
 template <typename Scalar>
-void dynamics(const Params<Scalar>& p, const Vector6<Scalar>& q, const Vector6<Scalar>& qdot,
-              const Vector3<Scalar>& v_c_w, Matrix6<Scalar>* const M = nullptr,
-              Vector6<Scalar>* const H = nullptr, InputMatrix<Scalar>* const S = nullptr) noexcept {
+void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
+              const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
+              Matrix6<Scalar>* const M = nullptr, Vector6<Scalar>* const H = nullptr,
+              InputMatrix<Scalar>* const S = nullptr) noexcept {
+  const Params<Scalar>& p = prepared.params();
+  const DerivedParams<Scalar>& d = prepared.derived();
   const Scalar phi = q(3);
   const Scalar theta = q(4);
   const Scalar psi = q(5);
@@ -334,7 +490,7 @@ void dynamics(const Params<Scalar>& p, const Vector6<Scalar>& q, const Vector6<S
   const Scalar phi_dot_r = qdot(3);
   const Scalar theta_dot_r = qdot(4);
   const Scalar psi_dot_r = qdot(5);
-  // Intermediate terms (75)
+  // Intermediate terms (67)
   const Scalar _tmp0 = std::sin(theta);
   const Scalar _tmp1 = _tmp0 * _tmp0;
   const Scalar _tmp2 = std::cos(psi);
@@ -356,60 +512,52 @@ void dynamics(const Params<Scalar>& p, const Vector6<Scalar>& q, const Vector6<S
   const Scalar _tmp18 = _tmp4 * _tmp8 - _tmp10 * _tmp14;
   const Scalar _tmp19 = _tmp7 * p.m_az;
   const Scalar _tmp20 = _tmp15 * p.m_ax;
-  const Scalar _tmp21 = p.J_zz + p.J_zz_a;
-  const Scalar _tmp22 = -p.J_yy - p.J_yy_a;
-  const Scalar _tmp23 = -_tmp5 * _tmp22;
-  const Scalar _tmp24 = -p.J_xx - p.J_xx_a;
-  const Scalar _tmp25 = -_tmp3 * _tmp24;
-  const Scalar _tmp26 = _tmp22 - _tmp24;
+  const Scalar _tmp21 = -_tmp3 * d.c2;
+  const Scalar _tmp22 = -_tmp5 * d.c1;
+  const Scalar _tmp23 = _tmp4 * _tmp6;
+  const Scalar _tmp24 = _tmp2 * d.c3;
+  const Scalar _tmp25 = _tmp8 * y_dot_r - _tmp10 * z_dot_r;
+  const Scalar _tmp26 = _tmp6 * _tmp25 - _tmp0 * x_dot_r;
   const Scalar _tmp27 = _tmp2 * _tmp26;
-  const Scalar _tmp28 = _tmp4 * _tmp6;
-  const Scalar _tmp29 = _tmp8 * y_dot_r - _tmp10 * z_dot_r;
-  const Scalar _tmp30 = _tmp6 * _tmp29 - _tmp0 * x_dot_r;
-  const Scalar _tmp31 = _tmp2 * _tmp30;
-  const Scalar _tmp32 = (_tmp10 * z_dot_r - _tmp8 * y_dot_r) * _tmp6 + _tmp0 * x_dot_r;
-  const Scalar _tmp33 = _tmp32 * p.m_az;
-  const Scalar _tmp34 = _tmp4 * _tmp30;
-  const Scalar _tmp35 = _tmp0 * _tmp29 + _tmp6 * x_dot_r;
-  const Scalar _tmp36 = _tmp11 * y_dot_r + _tmp17 * z_dot_r - _tmp28 * x_dot_r;
-  const Scalar _tmp37 = _tmp2 * _tmp6;
-  const Scalar _tmp38 = _tmp15 * y_dot_r + _tmp18 * z_dot_r + _tmp37 * x_dot_r;
-  const Scalar _tmp39 = _tmp13 * _tmp38 - _tmp12 * _tmp36 - _tmp35 * p.m_az;
-  const Scalar _tmp40 = p.m_ay - p.m_ax;
-  const Scalar _tmp41 = _tmp38 * _tmp40;
-  const Scalar _tmp42 = _tmp17 * y_dot_r - _tmp11 * z_dot_r;
-  const Scalar _tmp43 = _tmp15 * z_dot_r - _tmp18 * y_dot_r;
-  const Scalar _tmp44 = (_tmp8 * z_dot_r + _tmp10 * y_dot_r) * _tmp6;
-  const Scalar _tmp45 = (-p.X_u - p.X_uu * std::abs(_tmp38)) * _tmp38;
-  const Scalar _tmp46 = (p.Y_v + p.Y_vv * std::abs(_tmp36)) * _tmp36;
-  const Scalar _tmp47 = (p.Z_w + p.Z_ww * std::abs(_tmp32)) * _tmp32;
-  const Scalar _tmp48 = _tmp36 * _tmp40;
-  const Scalar _tmp49 = _tmp34 * p.m_ay;
-  const Scalar _tmp50 = _tmp6 * p.m_az;
-  const Scalar _tmp51 = _tmp6 * _tmp8;
-  const Scalar _tmp52 = p.rho * p.volume;
-  const Scalar _tmp53 = _tmp6 * _tmp10;
-  const Scalar _tmp54 = _tmp38 * p.m_ax;
-  const Scalar _tmp55 = _tmp28 * phi_dot_r - _tmp2 * theta_dot_r;
-  const Scalar _tmp56 = (-p.M_q - p.M_qq * std::abs(_tmp55)) * _tmp55;
-  const Scalar _tmp57 = _tmp4 * theta_dot_r + _tmp37 * phi_dot_r;
-  const Scalar _tmp58 = (p.K_p + p.K_pp * std::abs(_tmp57)) * _tmp57;
-  const Scalar _tmp59 = _tmp0 * phi_dot_r + psi_dot_r;
-  const Scalar _tmp60 = (p.N_r + p.N_rr * std::abs(_tmp59)) * _tmp59;
-  const Scalar _tmp61 = _tmp52 * p.g;
-  const Scalar _tmp62 = _tmp24 - _tmp22;
-  const Scalar _tmp63 = _tmp57 * _tmp62;
-  const Scalar _tmp64 = -_tmp2 * _tmp24 * _tmp57;
-  const Scalar _tmp65 = _tmp6 * phi_dot_r;
-  const Scalar _tmp66 = _tmp4 * _tmp55;
-  const Scalar _tmp67 = -_tmp22 * _tmp66;
-  const Scalar _tmp68 = -_tmp6 * _tmp21 * _tmp59;
-  const Scalar _tmp69 = _tmp2 * p.s1_d_x - _tmp4 * p.s1_d_y;
-  const Scalar _tmp70 = _tmp2 * p.s2_d_x - _tmp4 * p.s2_d_y;
-  const Scalar _tmp71 = _tmp2 * p.s3_d_x - _tmp4 * p.s3_d_y;
-  const Scalar _tmp72 = _tmp2 * p.d1_d_x - _tmp4 * p.d1_d_y;
-  const Scalar _tmp73 = _tmp2 * p.d2_d_x - _tmp4 * p.d2_d_y;
-  const Scalar _tmp74 = _tmp2 * p.d3_d_x - _tmp4 * p.d3_d_y;
+  const Scalar _tmp28 = (_tmp10 * z_dot_r - _tmp8 * y_dot_r) * _tmp6 + _tmp0 * x_dot_r;
+  const Scalar _tmp29 = _tmp28 * p.m_az;
+  const Scalar _tmp30 = _tmp4 * _tmp26;
+  const Scalar _tmp31 = _tmp0 * _tmp25 + _tmp6 * x_dot_r;
+  const Scalar _tmp32 = _tmp11 * y_dot_r + _tmp17 * z_dot_r - _tmp23 * x_dot_r;
+  const Scalar _tmp33 = _tmp2 * _tmp6;
+  const Scalar _tmp34 = _tmp15 * y_dot_r + _tmp18 * z_dot_r + _tmp33 * x_dot_r;
+  const Scalar _tmp35 = _tmp13 * _tmp34 - _tmp12 * _tmp32 - _tmp31 * p.m_az;
+  const Scalar _tmp36 = _tmp34 * d.c4;
+  const Scalar _tmp37 = _tmp17 * y_dot_r - _tmp11 * z_dot_r;
+  const Scalar _tmp38 = _tmp15 * z_dot_r - _tmp18 * y_dot_r;
+  const Scalar _tmp39 = (_tmp8 * z_dot_r + _tmp10 * y_dot_r) * _tmp6;
+  const Scalar _tmp40 = (-p.X_u - p.X_uu * std::abs(_tmp34)) * _tmp34;
+  const Scalar _tmp41 = (p.Y_v + p.Y_vv * std::abs(_tmp32)) * _tmp32;
+  const Scalar _tmp42 = (p.Z_w + p.Z_ww * std::abs(_tmp28)) * _tmp28;
+  const Scalar _tmp43 = _tmp30 * p.m_ay;
+  const Scalar _tmp44 = _tmp6 * p.m_az;
+  const Scalar _tmp45 = _tmp6 * _tmp8;
+  const Scalar _tmp46 = _tmp32 * d.c4;
+  const Scalar _tmp47 = _tmp6 * _tmp10;
+  const Scalar _tmp48 = _tmp34 * p.m_ax;
+  const Scalar _tmp49 = _tmp23 * phi_dot_r - _tmp2 * theta_dot_r;
+  const Scalar _tmp50 = _tmp4 * theta_dot_r + _tmp33 * phi_dot_r;
+  const Scalar _tmp51 = (-p.M_q - p.M_qq * std::abs(_tmp49)) * _tmp49;
+  const Scalar _tmp52 = (p.K_p + p.K_pp * std::abs(_tmp50)) * _tmp50;
+  const Scalar _tmp53 = _tmp0 * phi_dot_r + psi_dot_r;
+  const Scalar _tmp54 = (p.N_r + p.N_rr * std::abs(_tmp53)) * _tmp53;
+  const Scalar _tmp55 = -_tmp6 * _tmp53 * d.c0;
+  const Scalar _tmp56 = _tmp4 * _tmp49;
+  const Scalar _tmp57 = -_tmp56 * d.c1;
+  const Scalar _tmp58 = _tmp6 * phi_dot_r;
+  const Scalar _tmp59 = _tmp2 * _tmp50;
+  const Scalar _tmp60 = -_tmp59 * d.c2;
+  const Scalar _tmp61 = _tmp2 * p.s1_d_x - _tmp4 * p.s1_d_y;
+  const Scalar _tmp62 = _tmp2 * p.s2_d_x - _tmp4 * p.s2_d_y;
+  const Scalar _tmp63 = _tmp2 * p.s3_d_x - _tmp4 * p.s3_d_y;
+  const Scalar _tmp64 = _tmp2 * p.d1_d_x - _tmp4 * p.d1_d_y;
+  const Scalar _tmp65 = _tmp2 * p.d2_d_x - _tmp4 * p.d2_d_y;
+  const Scalar _tmp66 = _tmp2 * p.d3_d_x - _tmp4 * p.d3_d_y;
   if (M != nullptr) {
     Matrix6<Scalar>& M_ = *M;
     M_(0, 0) = (_tmp3 * p.m_ax + _tmp5 * p.m_ay) * _tmp7 + _tmp1 * p.m_az + p.m;
@@ -427,12 +575,12 @@ void dynamics(const Params<Scalar>& p, const Vector6<Scalar>& q, const Vector6<S
     M_(2, 3) = Scalar(0);
     M_(2, 4) = Scalar(0);
     M_(2, 5) = Scalar(0);
-    M_(3, 3) = (_tmp23 + _tmp25) * _tmp7 + _tmp1 * _tmp21;
-    M_(3, 4) = _tmp27 * _tmp28;
-    M_(3, 5) = _tmp0 * _tmp21;
-    M_(4, 4) = -_tmp3 * _tmp22 - _tmp5 * _tmp24;
+    M_(3, 3) = (_tmp21 + _tmp22) * _tmp7 + _tmp1 * d.c0;
+    M_(3, 4) = _tmp23 * _tmp24;
+    M_(3, 5) = _tmp0 * d.c0;
+    M_(4, 4) = -_tmp3 * d.c1 - _tmp5 * d.c2;
     M_(4, 5) = Scalar(0);
-    M_(5, 5) = _tmp21;
+    M_(5, 5) = d.c0;
     // Lower triangle: M is symmetric.
     M_(1, 0) = M_(0, 1);
     M_(2, 0) = M_(0, 2);
@@ -452,99 +600,99 @@ void dynamics(const Params<Scalar>& p, const Vector6<Scalar>& q, const Vector6<S
   }
   if (H != nullptr) {
     Vector6<Scalar>& H_ = *H;
-    H_(0) = ((_tmp12 * _tmp42 + _tmp13 * _tmp43) * _tmp6 - _tmp16 * _tmp44) * phi_dot_r
-            + ((p.m_ax - p.m_ay) * _tmp2 * _tmp36 + _tmp4 * _tmp41) * _tmp6 * psi_dot_r
-            + (-_tmp2 * _tmp45 - _tmp4 * _tmp46) * _tmp6 + _tmp0 * _tmp47
-            - ((-_tmp12 * _tmp34 - _tmp13 * _tmp31 - _tmp33) * _tmp6 + _tmp0 * _tmp39)
+    H_(0) = ((_tmp12 * _tmp37 + _tmp13 * _tmp38) * _tmp6 - _tmp16 * _tmp39) * phi_dot_r
+            + (-_tmp2 * _tmp40 - _tmp4 * _tmp41) * _tmp6
+            + (_tmp2 * _tmp32 * d.c5 + _tmp4 * _tmp36) * _tmp6 * psi_dot_r + _tmp0 * _tmp42
+            - ((-_tmp12 * _tmp30 - _tmp13 * _tmp27 - _tmp29) * _tmp6 + _tmp0 * _tmp35)
             * theta_dot_r;
-    H_(1) = -(((_tmp12 * _tmp36 + _tmp35 * p.m_az - _tmp13 * _tmp38) * _tmp6 - _tmp16 * _tmp32)
-              * _tmp8 + _tmp11 * _tmp49 - _tmp20 * _tmp31) * theta_dot_r
-            - (_tmp11 * _tmp41 + _tmp15 * _tmp48) * psi_dot_r
-            + -((_tmp10 * _tmp32 - _tmp8 * _tmp44) * _tmp50
-                + (_tmp11 * _tmp42 + _tmp17 * _tmp36) * p.m_ay
-                + (_tmp18 * _tmp38 - _tmp15 * _tmp43) * p.m_ax) * phi_dot_r - _tmp15 * _tmp45
-            + _tmp11 * _tmp46 - _tmp47 * _tmp51;
-    H_(2) = ((-_tmp8 * _tmp32 - _tmp10 * _tmp44) * _tmp50
-             + (_tmp11 * _tmp36 - _tmp17 * _tmp42) * p.m_ay
-             + (_tmp15 * _tmp38 + _tmp18 * _tmp43) * p.m_ax) * phi_dot_r + (_tmp52 - p.m) * p.g
-            + _tmp17 * _tmp46 + _tmp47 * _tmp53
-            - ((_tmp6 * _tmp39 + _tmp16 * _tmp32) * _tmp10 + _tmp17 * _tmp49
-               - _tmp18 * _tmp31 * p.m_ax) * theta_dot_r
-            - (_tmp17 * _tmp41 + _tmp18 * _tmp48) * psi_dot_r - _tmp18 * _tmp45;
-    H_(3) = (_tmp2 * _tmp55 * _tmp62 + _tmp4 * _tmp63) * _tmp6 * psi_dot_r
-            + (_tmp2 * _tmp58 - _tmp4 * _tmp56) * _tmp6
-            + (_tmp11 * p.r_B_y + _tmp15 * p.r_B_x - _tmp51 * p.r_B_z) * _tmp61 + _tmp0 * _tmp60
-            + _tmp33 * _tmp44 + _tmp36 * p.m_ay * _tmp42
-            - (((_tmp23 + _tmp25 - _tmp21) * _tmp65 + _tmp64 + _tmp67) * _tmp0 + _tmp68)
-            * theta_dot_r - _tmp43 * _tmp54;
-    H_(4) = ((_tmp4 * p.r_B_y - _tmp2 * p.r_B_x) * _tmp6 - _tmp0 * p.r_B_z) * _tmp10 * _tmp61
-            + _tmp2 * _tmp56 + _tmp4 * _tmp58 - _tmp9 * _tmp27 * phi_dot_r * theta_dot_r
-            - (_tmp2 * _tmp63 + _tmp26 * _tmp66) * psi_dot_r - _tmp33 * _tmp35
-            + ((_tmp64 + _tmp67) * _tmp0 + _tmp68) * phi_dot_r + _tmp36 * _tmp49 - _tmp31 * _tmp54;
-    H_(5) = (_tmp17 * p.r_B_x - _tmp18 * p.r_B_y) * _tmp61 + _tmp21 * _tmp65 * theta_dot_r + _tmp60
-            + _tmp26 * _tmp55 * _tmp57 + _tmp36 * _tmp41;
+    H_(1) = -((_tmp10 * _tmp28 - _tmp8 * _tmp39) * _tmp44
+              + (_tmp11 * _tmp37 + _tmp17 * _tmp32) * p.m_ay
+              + (_tmp18 * _tmp34 - _tmp15 * _tmp38) * p.m_ax) * phi_dot_r - _tmp15 * _tmp40
+            + _tmp11 * _tmp41 - (((_tmp12 * _tmp32 + _tmp31 * p.m_az - _tmp13 * _tmp34) * _tmp6
+                                  - _tmp16 * _tmp28) * _tmp8 + _tmp11 * _tmp43 - _tmp20 * _tmp27)
+            * theta_dot_r - _tmp42 * _tmp45 - (_tmp11 * _tmp36 + _tmp15 * _tmp46) * psi_dot_r;
+    H_(2) = ((-_tmp8 * _tmp28 - _tmp10 * _tmp39) * _tmp44
+             + (_tmp11 * _tmp32 - _tmp17 * _tmp37) * p.m_ay
+             + (_tmp15 * _tmp34 + _tmp18 * _tmp38) * p.m_ax) * phi_dot_r + _tmp17 * _tmp41
+            + _tmp42 * _tmp47 + d.c6 - ((_tmp6 * _tmp35 + _tmp16 * _tmp28) * _tmp10
+                                        + _tmp17 * _tmp43 - _tmp18 * _tmp27 * p.m_ax) * theta_dot_r
+            - (_tmp17 * _tmp36 + _tmp18 * _tmp46) * psi_dot_r - _tmp18 * _tmp40;
+    H_(3) = (_tmp2 * _tmp49 * d.c9 + _tmp4 * _tmp50 * d.c9) * _tmp6 * psi_dot_r
+            + (_tmp2 * _tmp52 - _tmp4 * _tmp51) * _tmp6
+            + (_tmp11 * p.r_B_y + _tmp15 * p.r_B_x - _tmp45 * p.r_B_z) * d.c7 + _tmp0 * _tmp54
+            + _tmp29 * _tmp39 + _tmp32 * p.m_ay * _tmp37
+            - (((_tmp21 + _tmp22 + d.c8) * _tmp58 + _tmp57 + _tmp60) * _tmp0 + _tmp55) * theta_dot_r
+            - _tmp38 * _tmp48;
+    H_(4) = ((_tmp4 * p.r_B_y - _tmp2 * p.r_B_x) * _tmp6 - _tmp0 * p.r_B_z) * _tmp10 * d.c7
+            + ((_tmp57 + _tmp60) * _tmp0 + _tmp55) * phi_dot_r + _tmp2 * _tmp51 + _tmp4 * _tmp52
+            - (_tmp56 * d.c3 + _tmp59 * d.c9) * psi_dot_r + _tmp32 * _tmp43 - _tmp29 * _tmp31
+            - _tmp9 * _tmp24 * phi_dot_r * theta_dot_r - _tmp27 * _tmp48;
+    H_(5) = (_tmp17 * p.r_B_x - _tmp18 * p.r_B_y) * d.c7 + _tmp32 * _tmp36 + _tmp54
+            + _tmp58 * d.c0 * theta_dot_r + _tmp49 * _tmp50 * d.c3;
   }
   if (S != nullptr) {
     InputMatrix<Scalar>& S_ = *S;
-    S_(0, 0) = _tmp0 * p.s1_d_z + _tmp6 * _tmp69;
-    S_(0, 1) = _tmp0 * p.s2_d_z + _tmp6 * _tmp70;
-    S_(0, 2) = _tmp0 * p.s3_d_z + _tmp6 * _tmp71;
-    S_(0, 3) = _tmp0 * p.d1_d_z + _tmp6 * _tmp72;
-    S_(0, 4) = _tmp0 * p.d2_d_z + _tmp6 * _tmp73;
-    S_(0, 5) = _tmp0 * p.d3_d_z + _tmp6 * _tmp74;
-    S_(1, 0) = _tmp11 * p.s1_d_y + _tmp15 * p.s1_d_x - _tmp51 * p.s1_d_z;
-    S_(1, 1) = _tmp11 * p.s2_d_y + _tmp15 * p.s2_d_x - _tmp51 * p.s2_d_z;
-    S_(1, 2) = _tmp11 * p.s3_d_y + _tmp15 * p.s3_d_x - _tmp51 * p.s3_d_z;
-    S_(1, 3) = _tmp11 * p.d1_d_y + _tmp15 * p.d1_d_x - _tmp51 * p.d1_d_z;
-    S_(1, 4) = _tmp11 * p.d2_d_y + _tmp15 * p.d2_d_x - _tmp51 * p.d2_d_z;
-    S_(1, 5) = _tmp11 * p.d3_d_y + _tmp15 * p.d3_d_x - _tmp51 * p.d3_d_z;
-    S_(2, 0) = _tmp17 * p.s1_d_y + _tmp18 * p.s1_d_x + _tmp53 * p.s1_d_z;
-    S_(2, 1) = _tmp17 * p.s2_d_y + _tmp18 * p.s2_d_x + _tmp53 * p.s2_d_z;
-    S_(2, 2) = _tmp17 * p.s3_d_y + _tmp18 * p.s3_d_x + _tmp53 * p.s3_d_z;
-    S_(2, 3) = _tmp17 * p.d1_d_y + _tmp18 * p.d1_d_x + _tmp53 * p.d1_d_z;
-    S_(2, 4) = _tmp17 * p.d2_d_y + _tmp18 * p.d2_d_x + _tmp53 * p.d2_d_z;
-    S_(2, 5) = _tmp17 * p.d3_d_y + _tmp18 * p.d3_d_x + _tmp53 * p.d3_d_z;
-    S_(3, 0) = (-_tmp0 * p.s1_b_y - _tmp28 * p.s1_b_z) * p.s1_d_x
+    S_(0, 0) = _tmp0 * p.s1_d_z + _tmp6 * _tmp61;
+    S_(0, 1) = _tmp0 * p.s2_d_z + _tmp6 * _tmp62;
+    S_(0, 2) = _tmp0 * p.s3_d_z + _tmp6 * _tmp63;
+    S_(0, 3) = _tmp0 * p.d1_d_z + _tmp6 * _tmp64;
+    S_(0, 4) = _tmp0 * p.d2_d_z + _tmp6 * _tmp65;
+    S_(0, 5) = _tmp0 * p.d3_d_z + _tmp6 * _tmp66;
+    S_(1, 0) = _tmp11 * p.s1_d_y + _tmp15 * p.s1_d_x - _tmp45 * p.s1_d_z;
+    S_(1, 1) = _tmp11 * p.s2_d_y + _tmp15 * p.s2_d_x - _tmp45 * p.s2_d_z;
+    S_(1, 2) = _tmp11 * p.s3_d_y + _tmp15 * p.s3_d_x - _tmp45 * p.s3_d_z;
+    S_(1, 3) = _tmp11 * p.d1_d_y + _tmp15 * p.d1_d_x - _tmp45 * p.d1_d_z;
+    S_(1, 4) = _tmp11 * p.d2_d_y + _tmp15 * p.d2_d_x - _tmp45 * p.d2_d_z;
+    S_(1, 5) = _tmp11 * p.d3_d_y + _tmp15 * p.d3_d_x - _tmp45 * p.d3_d_z;
+    S_(2, 0) = _tmp17 * p.s1_d_y + _tmp18 * p.s1_d_x + _tmp47 * p.s1_d_z;
+    S_(2, 1) = _tmp17 * p.s2_d_y + _tmp18 * p.s2_d_x + _tmp47 * p.s2_d_z;
+    S_(2, 2) = _tmp17 * p.s3_d_y + _tmp18 * p.s3_d_x + _tmp47 * p.s3_d_z;
+    S_(2, 3) = _tmp17 * p.d1_d_y + _tmp18 * p.d1_d_x + _tmp47 * p.d1_d_z;
+    S_(2, 4) = _tmp17 * p.d2_d_y + _tmp18 * p.d2_d_x + _tmp47 * p.d2_d_z;
+    S_(2, 5) = _tmp17 * p.d3_d_y + _tmp18 * p.d3_d_x + _tmp47 * p.d3_d_z;
+    S_(3, 0) = (-_tmp0 * p.s1_b_y - _tmp23 * p.s1_b_z) * p.s1_d_x
                + (_tmp2 * p.s1_b_y + _tmp4 * p.s1_b_x) * _tmp6 * p.s1_d_z
-               - (_tmp37 * p.s1_b_z - _tmp0 * p.s1_b_x) * p.s1_d_y;
-    S_(3, 1) = (-_tmp0 * p.s2_b_y - _tmp28 * p.s2_b_z) * p.s2_d_x
+               - (_tmp33 * p.s1_b_z - _tmp0 * p.s1_b_x) * p.s1_d_y;
+    S_(3, 1) = (-_tmp0 * p.s2_b_y - _tmp23 * p.s2_b_z) * p.s2_d_x
                - (-_tmp2 * p.s2_b_y - _tmp4 * p.s2_b_x) * _tmp6 * p.s2_d_z
-               - (_tmp37 * p.s2_b_z - _tmp0 * p.s2_b_x) * p.s2_d_y;
-    S_(3, 2) = (-_tmp0 * p.s3_b_y - _tmp28 * p.s3_b_z) * p.s3_d_x
+               - (_tmp33 * p.s2_b_z - _tmp0 * p.s2_b_x) * p.s2_d_y;
+    S_(3, 2) = (-_tmp0 * p.s3_b_y - _tmp23 * p.s3_b_z) * p.s3_d_x
                - (-_tmp2 * p.s3_b_y - _tmp4 * p.s3_b_x) * _tmp6 * p.s3_d_z
-               - (_tmp37 * p.s3_b_z - _tmp0 * p.s3_b_x) * p.s3_d_y;
-    S_(3, 3) = (-_tmp0 * p.d1_b_y - _tmp28 * p.d1_b_z) * p.d1_d_x
+               - (_tmp33 * p.s3_b_z - _tmp0 * p.s3_b_x) * p.s3_d_y;
+    S_(3, 3) = (-_tmp0 * p.d1_b_y - _tmp23 * p.d1_b_z) * p.d1_d_x
                + (_tmp2 * p.d1_b_y + _tmp4 * p.d1_b_x) * _tmp6 * p.d1_d_z
-               - (_tmp37 * p.d1_b_z - _tmp0 * p.d1_b_x) * p.d1_d_y;
+               - (_tmp33 * p.d1_b_z - _tmp0 * p.d1_b_x) * p.d1_d_y;
     S_(3, 4) = -(-_tmp2 * p.d2_b_y - _tmp4 * p.d2_b_x) * _tmp6 * p.d2_d_z
-               - (_tmp0 * p.d2_b_y + _tmp28 * p.d2_b_z) * p.d2_d_x
-               - (_tmp37 * p.d2_b_z - _tmp0 * p.d2_b_x) * p.d2_d_y;
+               - (_tmp0 * p.d2_b_y + _tmp23 * p.d2_b_z) * p.d2_d_x
+               - (_tmp33 * p.d2_b_z - _tmp0 * p.d2_b_x) * p.d2_d_y;
     S_(3, 5) = (_tmp2 * p.d3_b_y + _tmp4 * p.d3_b_x) * _tmp6 * p.d3_d_z
-               - (_tmp0 * p.d3_b_y + _tmp28 * p.d3_b_z) * p.d3_d_x
-               - (_tmp37 * p.d3_b_z - _tmp0 * p.d3_b_x) * p.d3_d_y;
-    S_(4, 0) = (_tmp4 * p.s1_b_y - _tmp2 * p.s1_b_x) * p.s1_d_z + _tmp69 * p.s1_b_z;
-    S_(4, 1) = (_tmp4 * p.s2_b_y - _tmp2 * p.s2_b_x) * p.s2_d_z + _tmp70 * p.s2_b_z;
-    S_(4, 2) = (_tmp4 * p.s3_b_y - _tmp2 * p.s3_b_x) * p.s3_d_z + _tmp71 * p.s3_b_z;
-    S_(4, 3) = _tmp72 * p.d1_b_z - (_tmp2 * p.d1_b_x - _tmp4 * p.d1_b_y) * p.d1_d_z;
-    S_(4, 4) = _tmp73 * p.d2_b_z - (_tmp2 * p.d2_b_x - _tmp4 * p.d2_b_y) * p.d2_d_z;
-    S_(4, 5) = (_tmp4 * p.d3_b_y - _tmp2 * p.d3_b_x) * p.d3_d_z + _tmp74 * p.d3_b_z;
-    S_(5, 0) = p.s1_b_x * p.s1_d_y - p.s1_b_y * p.s1_d_x;
-    S_(5, 1) = p.s2_b_x * p.s2_d_y - p.s2_b_y * p.s2_d_x;
-    S_(5, 2) = p.s3_b_x * p.s3_d_y - p.s3_b_y * p.s3_d_x;
-    S_(5, 3) = p.d1_b_x * p.d1_d_y - p.d1_b_y * p.d1_d_x;
-    S_(5, 4) = p.d2_b_x * p.d2_d_y - p.d2_b_y * p.d2_d_x;
-    S_(5, 5) = p.d3_b_x * p.d3_d_y - p.d3_b_y * p.d3_d_x;
+               - (_tmp0 * p.d3_b_y + _tmp23 * p.d3_b_z) * p.d3_d_x
+               - (_tmp33 * p.d3_b_z - _tmp0 * p.d3_b_x) * p.d3_d_y;
+    S_(4, 0) = (_tmp4 * p.s1_b_y - _tmp2 * p.s1_b_x) * p.s1_d_z + _tmp61 * p.s1_b_z;
+    S_(4, 1) = (_tmp4 * p.s2_b_y - _tmp2 * p.s2_b_x) * p.s2_d_z + _tmp62 * p.s2_b_z;
+    S_(4, 2) = (_tmp4 * p.s3_b_y - _tmp2 * p.s3_b_x) * p.s3_d_z + _tmp63 * p.s3_b_z;
+    S_(4, 3) = _tmp64 * p.d1_b_z - (_tmp2 * p.d1_b_x - _tmp4 * p.d1_b_y) * p.d1_d_z;
+    S_(4, 4) = _tmp65 * p.d2_b_z - (_tmp2 * p.d2_b_x - _tmp4 * p.d2_b_y) * p.d2_d_z;
+    S_(4, 5) = (_tmp4 * p.d3_b_y - _tmp2 * p.d3_b_x) * p.d3_d_z + _tmp66 * p.d3_b_z;
+    S_(5, 0) = d.c10;
+    S_(5, 1) = d.c11;
+    S_(5, 2) = d.c12;
+    S_(5, 3) = d.c13;
+    S_(5, 4) = d.c14;
+    S_(5, 5) = d.c15;
   }
 }
 
 /// qddot = M^{-1} (S tau - H) [m/s^2, rad/s^2], through M^{-1} = J^{-1} M_b^{-1} J^{-T} (checked by
 /// the generator; singular at theta = ±pi/2).
-// Total ops: 735 (before CSE: 32424)
+// Total ops: 696 (before CSE: 32424)
 template <typename Scalar>
-void forward_dynamics(const Params<Scalar>& p, const Vector6<Scalar>& q,
+void forward_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
                       const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
                       const ThrustVector<Scalar>& tau,
                       Vector6<Scalar>* const qddot = nullptr) noexcept {
+  const Params<Scalar>& p = prepared.params();
+  const DerivedParams<Scalar>& d = prepared.derived();
   const Scalar phi = q(3);
   const Scalar theta = q(4);
   const Scalar psi = q(5);
@@ -554,185 +702,170 @@ void forward_dynamics(const Params<Scalar>& p, const Vector6<Scalar>& q,
   const Scalar phi_dot_r = qdot(3);
   const Scalar theta_dot_r = qdot(4);
   const Scalar psi_dot_r = qdot(5);
-  // Intermediate terms (79)
-  const Scalar _tmp0 = std::cos(theta);
-  const Scalar _tmp1 = std::sin(psi);
-  const Scalar _tmp2 = -p.m;
-  const Scalar _tmp3 = -p.m_ay;
-  const Scalar _tmp4 = std::sin(theta);
-  const Scalar _tmp5 = _tmp1 * _tmp4;
-  const Scalar _tmp6 = std::cos(phi);
-  const Scalar _tmp7 = std::sin(phi);
-  const Scalar _tmp8 = std::cos(psi);
-  const Scalar _tmp9 = _tmp5 * _tmp6 + _tmp7 * _tmp8;
-  const Scalar _tmp10 = _tmp0 * _tmp8;
-  const Scalar _tmp11 = _tmp4 * _tmp8;
-  const Scalar _tmp12 = _tmp1 * _tmp6 + _tmp7 * _tmp11;
-  const Scalar _tmp13 = _tmp1 * _tmp7 - _tmp6 * _tmp11;
-  const Scalar _tmp14 = _tmp10 * x_dot_r + _tmp12 * y_dot_r + _tmp13 * z_dot_r;
-  const Scalar _tmp15 = -p.m_ax;
-  const Scalar _tmp16 = _tmp15 + p.m_ay;
-  const Scalar _tmp17 = _tmp14 * _tmp16;
-  const Scalar _tmp18 = _tmp6 * _tmp8 - _tmp5 * _tmp7;
-  const Scalar _tmp19 = _tmp0 * _tmp1;
-  const Scalar _tmp20 = _tmp9 * z_dot_r + _tmp18 * y_dot_r - _tmp19 * x_dot_r;
-  const Scalar _tmp21 = _tmp16 * _tmp20;
-  const Scalar _tmp22 = _tmp0 * _tmp6;
-  const Scalar _tmp23 = (_tmp6 * z_dot_r - _tmp7 * y_dot_r) * _tmp0 + _tmp4 * x_dot_r;
-  const Scalar _tmp24 = (p.Z_w + p.Z_ww * std::abs(_tmp23)) * _tmp23;
-  const Scalar _tmp25 = _tmp7 * y_dot_r - _tmp6 * z_dot_r;
-  const Scalar _tmp26 = _tmp0 * _tmp25 - _tmp4 * x_dot_r;
-  const Scalar _tmp27 = _tmp1 * _tmp26;
-  const Scalar _tmp28 = _tmp27 * p.m_ay;
-  const Scalar _tmp29 = _tmp0 * x_dot_r + _tmp4 * _tmp25;
-  const Scalar _tmp30 = _tmp1 * p.m_ay;
-  const Scalar _tmp31 = _tmp8 * p.m_ax;
-  const Scalar _tmp32 = _tmp14 * _tmp31 - _tmp20 * _tmp30 - _tmp29 * p.m_az;
-  const Scalar _tmp33 = _tmp4 * p.m_az;
-  const Scalar _tmp34 = _tmp8 * _tmp26;
-  const Scalar _tmp35 = (p.Y_v + p.Y_vv * std::abs(_tmp20)) * _tmp20;
-  const Scalar _tmp36 = _tmp9 * y_dot_r - _tmp18 * z_dot_r;
-  const Scalar _tmp37 = _tmp0 * p.m_az;
-  const Scalar _tmp38 = (_tmp6 * y_dot_r + _tmp7 * z_dot_r) * _tmp0;
-  const Scalar _tmp39 = _tmp12 * z_dot_r - _tmp13 * y_dot_r;
-  const Scalar _tmp40 = (-p.X_u - p.X_uu * std::abs(_tmp14)) * _tmp14;
-  const Scalar _tmp41 = p.rho * p.volume;
-  const Scalar _tmp42 = ((_tmp0 * _tmp32 + _tmp23 * _tmp33) * _tmp6 + _tmp9 * _tmp28
-                         - _tmp13 * _tmp34 * p.m_ax) * theta_dot_r
-                        + (_tmp9 * _tmp17 + _tmp13 * _tmp21) * psi_dot_r
-                        + (_tmp9 * p.d2_d_y + _tmp13 * p.d2_d_x + _tmp22 * p.d2_d_z) * tau(4)
-                        + (_tmp9 * p.s1_d_y + _tmp13 * p.s1_d_x + _tmp22 * p.s1_d_z) * tau(0)
-                        + (_tmp9 * p.s3_d_y + _tmp13 * p.s3_d_x + _tmp22 * p.s3_d_z) * tau(2)
-                        + (p.m - _tmp41) * p.g + _tmp13 * _tmp40
-                        - ((-_tmp6 * _tmp38 - _tmp7 * _tmp23) * _tmp37
-                           + (_tmp12 * _tmp14 + _tmp13 * _tmp39) * p.m_ax
-                           + (_tmp18 * _tmp20 - _tmp9 * _tmp36) * p.m_ay) * phi_dot_r
-                        - (-_tmp9 * p.d1_d_y - _tmp13 * p.d1_d_x - _tmp22 * p.d1_d_z) * tau(3)
-                        - (-_tmp9 * p.d3_d_y - _tmp13 * p.d3_d_x - _tmp22 * p.d3_d_z) * tau(5)
-                        - (-_tmp9 * p.s2_d_y - _tmp13 * p.s2_d_x - _tmp22 * p.s2_d_z) * tau(1)
-                        - _tmp9 * _tmp35 - _tmp22 * _tmp24;
-  const Scalar _tmp43 = _tmp23 * p.m_az;
-  const Scalar _tmp44 = _tmp1 * p.s1_d_y - _tmp8 * p.s1_d_x;
-  const Scalar _tmp45 = _tmp1 * p.s2_d_y - _tmp8 * p.s2_d_x;
-  const Scalar _tmp46 = _tmp8 * p.d3_d_x - _tmp1 * p.d3_d_y;
-  const Scalar _tmp47 = _tmp8 * p.d1_d_x - _tmp1 * p.d1_d_y;
-  const Scalar _tmp48 = ((-_tmp27 * _tmp30 - _tmp31 * _tmp34 - _tmp43) * _tmp0 + _tmp4 * _tmp32)
-                        * theta_dot_r + ((_tmp8 * p.d2_d_x - _tmp1 * p.d2_d_y) * _tmp0
-                                         + _tmp4 * p.d2_d_z) * tau(4)
-                        + ((_tmp8 * p.s3_d_x - _tmp1 * p.s3_d_y) * _tmp0 + _tmp4 * p.s3_d_z)
-                        * tau(2) + (_tmp0 * _tmp46 + _tmp4 * p.d3_d_z) * tau(5)
-                        + (_tmp0 * _tmp47 + _tmp4 * p.d1_d_z) * tau(3)
-                        + (_tmp1 * _tmp35 + _tmp8 * _tmp40) * _tmp0
-                        - ((_tmp3 + p.m_ax) * _tmp8 * _tmp20 + _tmp1 * _tmp17) * _tmp0 * psi_dot_r
-                        - ((_tmp30 * _tmp36 + _tmp31 * _tmp39) * _tmp0 - _tmp33 * _tmp38)
-                        * phi_dot_r - (_tmp0 * _tmp44 - _tmp4 * p.s1_d_z) * tau(0)
-                        - (_tmp0 * _tmp45 - _tmp4 * p.s2_d_z) * tau(1) - _tmp4 * _tmp24;
-  const Scalar _tmp49 = _tmp0 * _tmp7;
-  const Scalar _tmp50 = (_tmp49 * p.d1_d_z - _tmp12 * p.d1_d_x - _tmp18 * p.d1_d_y) * tau(3)
-                        + (_tmp49 * p.d2_d_z - _tmp12 * p.d2_d_x - _tmp18 * p.d2_d_y) * tau(4)
-                        + (_tmp49 * p.s1_d_z - _tmp12 * p.s1_d_x - _tmp18 * p.s1_d_y) * tau(0)
-                        + -(((_tmp20 * _tmp30 + _tmp29 * p.m_az - _tmp14 * _tmp31) * _tmp0
-                             - _tmp23 * _tmp33) * _tmp7 + _tmp18 * _tmp28
-                            - _tmp12 * p.m_ax * _tmp34) * theta_dot_r
-                        - (_tmp12 * _tmp21 + _tmp17 * _tmp18) * psi_dot_r
-                        + -((_tmp6 * _tmp23 - _tmp7 * _tmp38) * _tmp37
-                            + (_tmp9 * _tmp20 + _tmp18 * _tmp36) * p.m_ay
-                            + (_tmp13 * _tmp14 - _tmp12 * _tmp39) * p.m_ax) * phi_dot_r
-                        - _tmp12 * _tmp40 + _tmp18 * _tmp35
-                        - (_tmp12 * p.d3_d_x + _tmp18 * p.d3_d_y - _tmp49 * p.d3_d_z) * tau(5)
-                        - (_tmp12 * p.s2_d_x + _tmp18 * p.s2_d_y - _tmp49 * p.s2_d_z) * tau(1)
-                        - (_tmp12 * p.s3_d_x + _tmp18 * p.s3_d_y - _tmp49 * p.s3_d_z) * tau(2)
-                        - _tmp24 * _tmp49;
-  const Scalar _tmp51 = (_tmp9 * _tmp42 - _tmp18 * _tmp50 - _tmp19 * _tmp48) / ((_tmp2 + _tmp3));
-  const Scalar _tmp52 = (_tmp10 * _tmp48 + _tmp13 * _tmp42 - _tmp12 * _tmp50) / ((_tmp2 + _tmp15));
-  const Scalar _tmp53 = ((_tmp6 * _tmp42 + _tmp7 * _tmp50) * _tmp0 + _tmp4 * _tmp48)
-                        / ((p.m + p.m_az));
-  const Scalar _tmp54 = Scalar(1) / _tmp0;
-  const Scalar _tmp55 = -p.J_xx - p.J_xx_a;
-  const Scalar _tmp56 = _tmp4 * phi_dot_r + psi_dot_r;
-  const Scalar _tmp57 = (p.N_r + p.N_rr * std::abs(_tmp56)) * _tmp56;
-  const Scalar _tmp58 = p.J_zz + p.J_zz_a;
-  const Scalar _tmp59 = _tmp0 * phi_dot_r;
-  const Scalar _tmp60 = _tmp41 * p.g;
-  const Scalar _tmp61 = -p.J_yy - p.J_yy_a;
-  const Scalar _tmp62 = _tmp61 - _tmp55;
-  const Scalar _tmp63 = _tmp1 * theta_dot_r + _tmp10 * phi_dot_r;
-  const Scalar _tmp64 = _tmp19 * phi_dot_r - _tmp8 * theta_dot_r;
-  const Scalar _tmp65 = (_tmp9 * p.r_B_x - _tmp13 * p.r_B_y) * _tmp60
-                        + _tmp58 * _tmp59 * theta_dot_r + _tmp57
-                        + (p.d1_b_y * p.d1_d_x - p.d1_b_x * p.d1_d_y) * tau(3)
-                        + (p.d2_b_y * p.d2_d_x - p.d2_b_x * p.d2_d_y) * tau(4)
-                        + (p.s1_b_y * p.s1_d_x - p.s1_b_x * p.s1_d_y) * tau(0)
-                        + (p.s2_b_y * p.s2_d_x - p.s2_b_x * p.s2_d_y) * tau(1)
-                        + (p.s3_b_y * p.s3_d_x - p.s3_b_x * p.s3_d_y) * tau(2) + _tmp17 * _tmp20
-                        + _tmp62 * _tmp63 * _tmp64 - (p.d3_b_x * p.d3_d_y - p.d3_b_y * p.d3_d_x)
-                        * tau(5);
-  const Scalar _tmp66 = _tmp55 - _tmp61;
-  const Scalar _tmp67 = _tmp63 * _tmp66;
-  const Scalar _tmp68 = -_tmp8 * _tmp55 * _tmp63;
-  const Scalar _tmp69 = _tmp1 * _tmp64;
-  const Scalar _tmp70 = -_tmp61 * _tmp69;
-  const Scalar _tmp71 = -_tmp0 * _tmp56 * _tmp58;
-  const Scalar _tmp72 = (p.K_p + p.K_pp * std::abs(_tmp63)) * _tmp63;
-  const Scalar _tmp73 = (-p.M_q - p.M_qq * std::abs(_tmp64)) * _tmp64;
-  const Scalar _tmp74 = _tmp14 * p.m_ax;
-  const Scalar _tmp75 = (((-_tmp1 * _tmp1 * _tmp61 - _tmp8 * _tmp8 * _tmp55 - _tmp58) * _tmp59
-                          + _tmp68 + _tmp70) * _tmp4 + _tmp71) * theta_dot_r
-                        + ((-_tmp4 * p.d1_b_y - _tmp19 * p.d1_b_z) * p.d1_d_x
-                           + (_tmp1 * p.d1_b_x + _tmp8 * p.d1_b_y) * _tmp0 * p.d1_d_z
-                           - (_tmp10 * p.d1_b_z - _tmp4 * p.d1_b_x) * p.d1_d_y) * tau(3)
-                        + ((-_tmp4 * p.s1_b_y - _tmp19 * p.s1_b_z) * p.s1_d_x
-                           + (_tmp1 * p.s1_b_x + _tmp8 * p.s1_b_y) * _tmp0 * p.s1_d_z
-                           - (_tmp10 * p.s1_b_z - _tmp4 * p.s1_b_x) * p.s1_d_y) * tau(0)
-                        + (-(-_tmp1 * p.d2_b_x - _tmp8 * p.d2_b_y) * _tmp0 * p.d2_d_z
-                           - (_tmp4 * p.d2_b_y + _tmp19 * p.d2_b_z) * p.d2_d_x
-                           - (_tmp10 * p.d2_b_z - _tmp4 * p.d2_b_x) * p.d2_d_y) * tau(4)
-                        + (_tmp1 * _tmp73 - _tmp8 * _tmp72) * _tmp0 + _tmp39 * _tmp74
-                        - ((-_tmp1 * p.s2_b_x - _tmp8 * p.s2_b_y) * _tmp0 * p.s2_d_z
-                           + (_tmp10 * p.s2_b_z - _tmp4 * p.s2_b_x) * p.s2_d_y
-                           - (-_tmp4 * p.s2_b_y - _tmp19 * p.s2_b_z) * p.s2_d_x) * tau(1)
-                        - ((-_tmp1 * p.s3_b_x - _tmp8 * p.s3_b_y) * _tmp0 * p.s3_d_z
-                           + (_tmp10 * p.s3_b_z - _tmp4 * p.s3_b_x) * p.s3_d_y
-                           - (-_tmp4 * p.s3_b_y - _tmp19 * p.s3_b_z) * p.s3_d_x) * tau(2)
-                        - ((_tmp4 * p.d3_b_y + _tmp19 * p.d3_b_z) * p.d3_d_x
-                           + (_tmp10 * p.d3_b_z - _tmp4 * p.d3_b_x) * p.d3_d_y
-                           - (_tmp1 * p.d3_b_x + _tmp8 * p.d3_b_y) * _tmp0 * p.d3_d_z) * tau(5)
-                        - (_tmp1 * _tmp67 + _tmp8 * _tmp64 * _tmp66) * _tmp0 * psi_dot_r
-                        - (_tmp12 * p.r_B_x + _tmp18 * p.r_B_y - _tmp49 * p.r_B_z) * _tmp60
-                        - _tmp4 * _tmp57 - _tmp20 * p.m_ay * _tmp36 - _tmp38 * _tmp43;
-  const Scalar _tmp76 = ((_tmp1 * p.d2_d_y - _tmp8 * p.d2_d_x) * p.d2_b_z
-                         + (_tmp8 * p.d2_b_x - _tmp1 * p.d2_b_y) * p.d2_d_z) * tau(4)
-                        + ((_tmp1 * p.r_B_y - _tmp8 * p.r_B_x) * _tmp0 - _tmp4 * p.r_B_z) * _tmp6
-                        * _tmp60 + _tmp1 * _tmp72 + _tmp8 * _tmp73
-                        - _tmp5 * _tmp8 * _tmp62 * phi_dot_r * theta_dot_r
-                        - (_tmp8 * _tmp67 + _tmp62 * _tmp69) * psi_dot_r - _tmp29 * _tmp43
-                        + ((_tmp68 + _tmp70) * _tmp4 + _tmp71) * phi_dot_r + _tmp20 * _tmp28
-                        + ((_tmp1 * p.s3_d_y - _tmp8 * p.s3_d_x) * p.s3_b_z
-                           - (_tmp1 * p.s3_b_y - _tmp8 * p.s3_b_x) * p.s3_d_z) * tau(2)
-                        + (_tmp44 * p.s1_b_z - (_tmp1 * p.s1_b_y - _tmp8 * p.s1_b_x) * p.s1_d_z)
-                        * tau(0) + (_tmp45 * p.s2_b_z - (_tmp1 * p.s2_b_y - _tmp8 * p.s2_b_x)
-                                    * p.s2_d_z) * tau(1) - ((_tmp1 * p.d3_b_y - _tmp8 * p.d3_b_x)
-                                                            * p.d3_d_z + _tmp46 * p.d3_b_z) * tau(5)
-                        - (_tmp47 * p.d1_b_z - (_tmp8 * p.d1_b_x - _tmp1 * p.d1_b_y) * p.d1_d_z)
-                        * tau(3) - _tmp34 * _tmp74;
-  const Scalar _tmp77 = ((-_tmp4 * _tmp65 - _tmp75) * _tmp8 * _tmp54 + _tmp1 * _tmp76) / _tmp55;
-  const Scalar _tmp78 = ((_tmp4 * _tmp65 + _tmp75) * _tmp1 * _tmp54 + _tmp8 * _tmp76) / _tmp61;
+  // Intermediate terms (68)
+  const Scalar _tmp0 = std::sin(psi);
+  const Scalar _tmp1 = std::sin(theta);
+  const Scalar _tmp2 = _tmp0 * _tmp1;
+  const Scalar _tmp3 = std::cos(phi);
+  const Scalar _tmp4 = std::sin(phi);
+  const Scalar _tmp5 = std::cos(psi);
+  const Scalar _tmp6 = _tmp2 * _tmp3 + _tmp4 * _tmp5;
+  const Scalar _tmp7 = _tmp1 * _tmp5;
+  const Scalar _tmp8 = _tmp0 * _tmp4 - _tmp3 * _tmp7;
+  const Scalar _tmp9 = std::cos(theta);
+  const Scalar _tmp10 = _tmp3 * _tmp9;
+  const Scalar _tmp11 = (_tmp3 * z_dot_r - _tmp4 * y_dot_r) * _tmp9 + _tmp1 * x_dot_r;
+  const Scalar _tmp12 = (p.Z_w + p.Z_ww * std::abs(_tmp11)) * _tmp11;
+  const Scalar _tmp13 = _tmp4 * y_dot_r - _tmp3 * z_dot_r;
+  const Scalar _tmp14 = _tmp9 * _tmp13 - _tmp1 * x_dot_r;
+  const Scalar _tmp15 = _tmp0 * _tmp14;
+  const Scalar _tmp16 = _tmp15 * p.m_ay;
+  const Scalar _tmp17 = _tmp1 * _tmp13 + _tmp9 * x_dot_r;
+  const Scalar _tmp18 = _tmp0 * p.m_ay;
+  const Scalar _tmp19 = _tmp3 * _tmp5 - _tmp2 * _tmp4;
+  const Scalar _tmp20 = _tmp0 * _tmp9;
+  const Scalar _tmp21 = _tmp6 * z_dot_r + _tmp19 * y_dot_r - _tmp20 * x_dot_r;
+  const Scalar _tmp22 = _tmp5 * p.m_ax;
+  const Scalar _tmp23 = _tmp5 * _tmp9;
+  const Scalar _tmp24 = _tmp0 * _tmp3 + _tmp4 * _tmp7;
+  const Scalar _tmp25 = _tmp8 * z_dot_r + _tmp23 * x_dot_r + _tmp24 * y_dot_r;
+  const Scalar _tmp26 = _tmp22 * _tmp25 - _tmp17 * p.m_az - _tmp18 * _tmp21;
+  const Scalar _tmp27 = _tmp1 * p.m_az;
+  const Scalar _tmp28 = _tmp5 * _tmp14;
+  const Scalar _tmp29 = (p.Y_v + p.Y_vv * std::abs(_tmp21)) * _tmp21;
+  const Scalar _tmp30 = _tmp6 * y_dot_r - _tmp19 * z_dot_r;
+  const Scalar _tmp31 = _tmp9 * p.m_az;
+  const Scalar _tmp32 = (_tmp3 * y_dot_r + _tmp4 * z_dot_r) * _tmp9;
+  const Scalar _tmp33 = _tmp24 * z_dot_r - _tmp8 * y_dot_r;
+  const Scalar _tmp34 = (-p.X_u - p.X_uu * std::abs(_tmp25)) * _tmp25;
+  const Scalar _tmp35 = _tmp25 * d.c4;
+  const Scalar _tmp36 = _tmp21 * d.c4;
+  const Scalar _tmp37 = ((_tmp9 * _tmp26 + _tmp11 * _tmp27) * _tmp3 + _tmp6 * _tmp16
+                         - _tmp8 * _tmp28 * p.m_ax) * theta_dot_r
+                        + (_tmp6 * _tmp35 + _tmp8 * _tmp36) * psi_dot_r
+                        + (_tmp6 * p.d2_d_y + _tmp8 * p.d2_d_x + _tmp10 * p.d2_d_z) * tau(4)
+                        + (_tmp6 * p.s1_d_y + _tmp8 * p.s1_d_x + _tmp10 * p.s1_d_z) * tau(0)
+                        + (_tmp6 * p.s3_d_y + _tmp8 * p.s3_d_x + _tmp10 * p.s3_d_z) * tau(2)
+                        + _tmp8 * _tmp34 + d.c16 - ((-_tmp3 * _tmp32 - _tmp4 * _tmp11) * _tmp31
+                                                    + (_tmp8 * _tmp33 + _tmp24 * _tmp25) * p.m_ax
+                                                    + (_tmp19 * _tmp21 - _tmp6 * _tmp30) * p.m_ay)
+                        * phi_dot_r - (-_tmp6 * p.d1_d_y - _tmp8 * p.d1_d_x - _tmp10 * p.d1_d_z)
+                        * tau(3) - (-_tmp6 * p.d3_d_y - _tmp8 * p.d3_d_x - _tmp10 * p.d3_d_z)
+                        * tau(5) - (-_tmp6 * p.s2_d_y - _tmp8 * p.s2_d_x - _tmp10 * p.s2_d_z)
+                        * tau(1) - _tmp6 * _tmp29 - _tmp10 * _tmp12;
+  const Scalar _tmp38 = _tmp4 * _tmp9;
+  const Scalar _tmp39 = (_tmp38 * p.d1_d_z - _tmp19 * p.d1_d_y - _tmp24 * p.d1_d_x) * tau(3)
+                        + (_tmp38 * p.d2_d_z - _tmp19 * p.d2_d_y - _tmp24 * p.d2_d_x) * tau(4)
+                        + (_tmp38 * p.s1_d_z - _tmp19 * p.s1_d_y - _tmp24 * p.s1_d_x) * tau(0)
+                        + -((_tmp3 * _tmp11 - _tmp4 * _tmp32) * _tmp31
+                            + (_tmp6 * _tmp21 + _tmp19 * _tmp30) * p.m_ay
+                            + (_tmp8 * _tmp25 - _tmp24 * _tmp33) * p.m_ax) * phi_dot_r
+                        - _tmp24 * _tmp34 + _tmp19 * _tmp29
+                        - (((_tmp17 * p.m_az + _tmp18 * _tmp21 - _tmp22 * _tmp25) * _tmp9
+                            - _tmp11 * _tmp27) * _tmp4 + _tmp16 * _tmp19 - _tmp24 * p.m_ax * _tmp28)
+                        * theta_dot_r - _tmp12 * _tmp38
+                        - (_tmp19 * _tmp35 + _tmp24 * _tmp36) * psi_dot_r
+                        - (_tmp19 * p.d3_d_y + _tmp24 * p.d3_d_x - _tmp38 * p.d3_d_z) * tau(5)
+                        - (_tmp19 * p.s2_d_y + _tmp24 * p.s2_d_x - _tmp38 * p.s2_d_z) * tau(1)
+                        - (_tmp19 * p.s3_d_y + _tmp24 * p.s3_d_x - _tmp38 * p.s3_d_z) * tau(2);
+  const Scalar _tmp40 = _tmp11 * p.m_az;
+  const Scalar _tmp41 = _tmp0 * p.s1_d_y - _tmp5 * p.s1_d_x;
+  const Scalar _tmp42 = _tmp0 * p.s2_d_y - _tmp5 * p.s2_d_x;
+  const Scalar _tmp43 = _tmp5 * p.d3_d_x - _tmp0 * p.d3_d_y;
+  const Scalar _tmp44 = _tmp5 * p.d1_d_x - _tmp0 * p.d1_d_y;
+  const Scalar _tmp45 = ((-_tmp15 * _tmp18 - _tmp22 * _tmp28 - _tmp40) * _tmp9 + _tmp1 * _tmp26)
+                        * theta_dot_r + ((_tmp5 * p.d2_d_x - _tmp0 * p.d2_d_y) * _tmp9
+                                         + _tmp1 * p.d2_d_z) * tau(4)
+                        + ((_tmp5 * p.s3_d_x - _tmp0 * p.s3_d_y) * _tmp9 + _tmp1 * p.s3_d_z)
+                        * tau(2) + (_tmp0 * _tmp29 + _tmp5 * _tmp34) * _tmp9
+                        + (_tmp1 * p.d1_d_z + _tmp9 * _tmp44) * tau(3)
+                        + (_tmp1 * p.d3_d_z + _tmp9 * _tmp43) * tau(5)
+                        - ((_tmp18 * _tmp30 + _tmp22 * _tmp33) * _tmp9 - _tmp27 * _tmp32)
+                        * phi_dot_r - (_tmp0 * _tmp35 + _tmp5 * _tmp21 * d.c5) * _tmp9 * psi_dot_r
+                        - (_tmp9 * _tmp41 - _tmp1 * p.s1_d_z) * tau(0)
+                        - (_tmp9 * _tmp42 - _tmp1 * p.s2_d_z) * tau(1) - _tmp1 * _tmp12;
+  const Scalar _tmp46 = (_tmp6 * _tmp37 - _tmp19 * _tmp39 - _tmp20 * _tmp45) * d.c17;
+  const Scalar _tmp47 = (_tmp8 * _tmp37 + _tmp23 * _tmp45 - _tmp24 * _tmp39) * d.c18;
+  const Scalar _tmp48 = ((_tmp3 * _tmp37 + _tmp4 * _tmp39) * _tmp9 + _tmp1 * _tmp45) * d.c19;
+  const Scalar _tmp49 = Scalar(1) / _tmp9;
+  const Scalar _tmp50 = _tmp25 * p.m_ax;
+  const Scalar _tmp51 = _tmp0 * theta_dot_r + _tmp23 * phi_dot_r;
+  const Scalar _tmp52 = (p.K_p + p.K_pp * std::abs(_tmp51)) * _tmp51;
+  const Scalar _tmp53 = _tmp20 * phi_dot_r - _tmp5 * theta_dot_r;
+  const Scalar _tmp54 = (-p.M_q - p.M_qq * std::abs(_tmp53)) * _tmp53;
+  const Scalar _tmp55 = _tmp1 * phi_dot_r + psi_dot_r;
+  const Scalar _tmp56 = -_tmp9 * _tmp55 * d.c0;
+  const Scalar _tmp57 = _tmp0 * _tmp53;
+  const Scalar _tmp58 = -_tmp57 * d.c1;
+  const Scalar _tmp59 = _tmp5 * _tmp51;
+  const Scalar _tmp60 = -_tmp59 * d.c2;
+  const Scalar _tmp61 = ((_tmp0 * p.d2_d_y - _tmp5 * p.d2_d_x) * p.d2_b_z
+                         + (_tmp5 * p.d2_b_x - _tmp0 * p.d2_b_y) * p.d2_d_z) * tau(4)
+                        + ((_tmp0 * p.r_B_y - _tmp5 * p.r_B_x) * _tmp9 - _tmp1 * p.r_B_z) * _tmp3
+                        * d.c7 + ((_tmp58 + _tmp60) * _tmp1 + _tmp56) * phi_dot_r + _tmp0 * _tmp52
+                        + _tmp5 * _tmp54 - (_tmp57 * d.c3 + _tmp59 * d.c9) * psi_dot_r
+                        + _tmp16 * _tmp21 - _tmp17 * _tmp40
+                        - _tmp2 * _tmp5 * d.c3 * phi_dot_r * theta_dot_r
+                        + ((_tmp0 * p.s3_d_y - _tmp5 * p.s3_d_x) * p.s3_b_z
+                           - (_tmp0 * p.s3_b_y - _tmp5 * p.s3_b_x) * p.s3_d_z) * tau(2)
+                        + (_tmp41 * p.s1_b_z - (_tmp0 * p.s1_b_y - _tmp5 * p.s1_b_x) * p.s1_d_z)
+                        * tau(0) + (_tmp42 * p.s2_b_z - (_tmp0 * p.s2_b_y - _tmp5 * p.s2_b_x)
+                                    * p.s2_d_z) * tau(1) - ((_tmp0 * p.d3_b_y - _tmp5 * p.d3_b_x)
+                                                            * p.d3_d_z + _tmp43 * p.d3_b_z) * tau(5)
+                        - (_tmp44 * p.d1_b_z - (_tmp5 * p.d1_b_x - _tmp0 * p.d1_b_y) * p.d1_d_z)
+                        * tau(3) - _tmp28 * _tmp50;
+  const Scalar _tmp62 = _tmp9 * phi_dot_r;
+  const Scalar _tmp63 = (p.N_r + p.N_rr * std::abs(_tmp55)) * _tmp55;
+  const Scalar _tmp64 = (((d.c8 - _tmp0 * _tmp0 * d.c1 - _tmp5 * _tmp5 * d.c2) * _tmp62 + _tmp58
+                          + _tmp60) * _tmp1 + _tmp56) * theta_dot_r
+                        + ((-_tmp1 * p.d1_b_y - _tmp20 * p.d1_b_z) * p.d1_d_x
+                           + (_tmp0 * p.d1_b_x + _tmp5 * p.d1_b_y) * _tmp9 * p.d1_d_z
+                           - (_tmp23 * p.d1_b_z - _tmp1 * p.d1_b_x) * p.d1_d_y) * tau(3)
+                        + ((-_tmp1 * p.s1_b_y - _tmp20 * p.s1_b_z) * p.s1_d_x
+                           + (_tmp0 * p.s1_b_x + _tmp5 * p.s1_b_y) * _tmp9 * p.s1_d_z
+                           - (_tmp23 * p.s1_b_z - _tmp1 * p.s1_b_x) * p.s1_d_y) * tau(0)
+                        + (-(-_tmp0 * p.d2_b_x - _tmp5 * p.d2_b_y) * _tmp9 * p.d2_d_z
+                           - (_tmp1 * p.d2_b_y + _tmp20 * p.d2_b_z) * p.d2_d_x
+                           - (_tmp23 * p.d2_b_z - _tmp1 * p.d2_b_x) * p.d2_d_y) * tau(4)
+                        + (_tmp0 * _tmp54 - _tmp5 * _tmp52) * _tmp9
+                        + (_tmp19 * p.r_B_y + _tmp24 * p.r_B_x - _tmp38 * p.r_B_z) * d.c26
+                        + _tmp33 * _tmp50 - ((-_tmp0 * p.s2_b_x - _tmp5 * p.s2_b_y) * _tmp9
+                                             * p.s2_d_z + (_tmp23 * p.s2_b_z - _tmp1 * p.s2_b_x)
+                                             * p.s2_d_y - (-_tmp1 * p.s2_b_y - _tmp20 * p.s2_b_z)
+                                             * p.s2_d_x) * tau(1) - ((-_tmp0 * p.s3_b_x
+                                                                      - _tmp5 * p.s3_b_y) * _tmp9
+                                                                     * p.s3_d_z + (_tmp23 * p.s3_b_z
+                        - _tmp1 * p.s3_b_x) * p.s3_d_y
+                                                                     - (-_tmp1 * p.s3_b_y
+                        - _tmp20 * p.s3_b_z) * p.s3_d_x) * tau(2)
+                        - ((_tmp1 * p.d3_b_y + _tmp20 * p.d3_b_z) * p.d3_d_x
+                           + (_tmp23 * p.d3_b_z - _tmp1 * p.d3_b_x) * p.d3_d_y
+                           - (_tmp0 * p.d3_b_x + _tmp5 * p.d3_b_y) * _tmp9 * p.d3_d_z) * tau(5)
+                        - (_tmp0 * _tmp51 * d.c9 + _tmp5 * _tmp53 * d.c9) * _tmp9 * psi_dot_r
+                        - _tmp1 * _tmp63 - _tmp21 * p.m_ay * _tmp30 - _tmp32 * _tmp40;
+  const Scalar _tmp65 = (_tmp6 * p.r_B_x - _tmp8 * p.r_B_y) * d.c7 + _tmp21 * _tmp35 + _tmp63
+                        + _tmp62 * d.c0 * theta_dot_r + _tmp51 * _tmp53 * d.c3 + d.c21 * tau(4)
+                        + d.c22 * tau(0) + d.c23 * tau(2) + d.c24 * tau(3) + d.c25 * tau(1)
+                        - d.c15 * tau(5);
+  const Scalar _tmp66 = ((_tmp1 * _tmp65 + _tmp64) * _tmp0 * _tmp49 + _tmp5 * _tmp61) * d.c20;
+  const Scalar _tmp67 = ((-_tmp1 * _tmp65 - _tmp64) * _tmp5 * _tmp49 + _tmp0 * _tmp61) * d.c27;
   if (qddot != nullptr) {
     Vector6<Scalar>& qddot_ = *qddot;
-    qddot_(0) = (_tmp1 * _tmp51 - _tmp8 * _tmp52) * _tmp0 + _tmp4 * _tmp53;
-    qddot_(1) = -_tmp12 * _tmp52 - _tmp18 * _tmp51 - _tmp49 * _tmp53;
-    qddot_(2) = _tmp22 * _tmp53 - _tmp9 * _tmp51 - _tmp13 * _tmp52;
-    qddot_(3) = (_tmp8 * _tmp77 - _tmp1 * _tmp78) * _tmp54;
-    qddot_(4) = _tmp1 * _tmp77 + _tmp8 * _tmp78;
-    qddot_(5) = (_tmp1 * _tmp78 - _tmp8 * _tmp77) * _tmp4 * _tmp54 - _tmp65 / _tmp58;
+    qddot_(0) = (_tmp0 * _tmp46 - _tmp5 * _tmp47) * _tmp9 + _tmp1 * _tmp48;
+    qddot_(1) = -_tmp19 * _tmp46 - _tmp24 * _tmp47 - _tmp38 * _tmp48;
+    qddot_(2) = _tmp10 * _tmp48 - _tmp6 * _tmp46 - _tmp8 * _tmp47;
+    qddot_(3) = (_tmp5 * _tmp67 - _tmp0 * _tmp66) * _tmp49;
+    qddot_(4) = _tmp0 * _tmp67 + _tmp5 * _tmp66;
+    qddot_(5) = (_tmp0 * _tmp66 - _tmp5 * _tmp67) * _tmp1 * _tmp49 - _tmp65 * d.c28;
   }
 }
 
 /// T(q, qdot_r) [J], paper eq. (11), at relative velocity.
-// Total ops: 82 (before CSE: 124)
+// Total ops: 70 (before CSE: 124)
 template <typename Scalar>
-Scalar kinetic_energy(const Params<Scalar>& p, const Vector6<Scalar>& q,
+Scalar kinetic_energy(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
                       const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w) noexcept {
+  const DerivedParams<Scalar>& d = prepared.derived();
   const Scalar phi = q(3);
   const Scalar theta = q(4);
   const Scalar psi = q(5);
@@ -743,37 +876,36 @@ Scalar kinetic_energy(const Params<Scalar>& p, const Vector6<Scalar>& q,
   const Scalar theta_dot_r = qdot(4);
   const Scalar psi_dot_r = qdot(5);
   // Intermediate terms (16)
-  const Scalar _tmp0 = std::sin(theta);
-  const Scalar _tmp1 = _tmp0 * phi_dot_r + psi_dot_r;
-  const Scalar _tmp2 = std::sin(phi);
+  const Scalar _tmp0 = std::cos(theta);
+  const Scalar _tmp1 = std::cos(psi);
+  const Scalar _tmp2 = _tmp0 * _tmp1;
   const Scalar _tmp3 = std::sin(psi);
-  const Scalar _tmp4 = _tmp0 * _tmp3;
-  const Scalar _tmp5 = std::cos(phi);
-  const Scalar _tmp6 = std::cos(psi);
-  const Scalar _tmp7 = std::cos(theta);
-  const Scalar _tmp8 = _tmp3 * _tmp7;
-  const Scalar _tmp9 = (_tmp2 * _tmp6 + _tmp4 * _tmp5) * z_dot_r
-                       + (_tmp5 * _tmp6 - _tmp2 * _tmp4) * y_dot_r - _tmp8 * x_dot_r;
-  const Scalar _tmp10 = _tmp6 * _tmp7;
-  const Scalar _tmp11 = _tmp0 * _tmp6;
-  const Scalar _tmp12 = (_tmp2 * _tmp3 - _tmp5 * _tmp11) * z_dot_r
-                        + (_tmp2 * _tmp11 + _tmp3 * _tmp5) * y_dot_r + _tmp10 * x_dot_r;
-  const Scalar _tmp13 = _tmp8 * phi_dot_r - _tmp6 * theta_dot_r;
-  const Scalar _tmp14 = _tmp3 * theta_dot_r + _tmp10 * phi_dot_r;
-  const Scalar _tmp15 = (_tmp5 * z_dot_r - _tmp2 * y_dot_r) * _tmp7 + _tmp0 * x_dot_r;
-  const Scalar T = Scalar(0.5) * (p.J_zz + p.J_zz_a) * _tmp1 * _tmp1
-                   + Scalar(0.5) * (x_dot_r * x_dot_r + y_dot_r * y_dot_r + z_dot_r * z_dot_r) * p.m
-                   + Scalar(0.5) * _tmp9 * _tmp9 * p.m_ay + Scalar(0.5) * _tmp12 * _tmp12 * p.m_ax
-                   + Scalar(0.5) * _tmp15 * _tmp15 * p.m_az
-                   - Scalar(0.5) * (-p.J_xx - p.J_xx_a) * _tmp14 * _tmp14
-                   - Scalar(0.5) * (-p.J_yy - p.J_yy_a) * _tmp13 * _tmp13;
+  const Scalar _tmp4 = std::cos(phi);
+  const Scalar _tmp5 = std::sin(phi);
+  const Scalar _tmp6 = std::sin(theta);
+  const Scalar _tmp7 = _tmp1 * _tmp6;
+  const Scalar _tmp8 = (_tmp3 * _tmp4 + _tmp5 * _tmp7) * y_dot_r
+                       + (_tmp3 * _tmp5 - _tmp4 * _tmp7) * z_dot_r + _tmp2 * x_dot_r;
+  const Scalar _tmp9 = _tmp3 * _tmp6;
+  const Scalar _tmp10 = _tmp0 * _tmp3;
+  const Scalar _tmp11 = (_tmp1 * _tmp4 - _tmp5 * _tmp9) * y_dot_r
+                        + (_tmp1 * _tmp5 + _tmp4 * _tmp9) * z_dot_r - _tmp10 * x_dot_r;
+  const Scalar _tmp12 = _tmp6 * phi_dot_r + psi_dot_r;
+  const Scalar _tmp13 = _tmp2 * phi_dot_r + _tmp3 * theta_dot_r;
+  const Scalar _tmp14 = (_tmp4 * z_dot_r - _tmp5 * y_dot_r) * _tmp0 + _tmp6 * x_dot_r;
+  const Scalar _tmp15 = _tmp10 * phi_dot_r - _tmp1 * theta_dot_r;
+  const Scalar T = (x_dot_r * x_dot_r + y_dot_r * y_dot_r + z_dot_r * z_dot_r) * d.c31
+                   + _tmp8 * _tmp8 * d.c29 + _tmp11 * _tmp11 * d.c34 + _tmp12 * _tmp12 * d.c33
+                   + _tmp13 * _tmp13 * d.c32 + _tmp14 * _tmp14 * d.c35 + _tmp15 * _tmp15 * d.c30;
   return T;
 }
 
 /// V(q) = V_g + V_b [J], paper eqs. (12)–(14).
-// Total ops: 28 (before CSE: 40)
+// Total ops: 26 (before CSE: 40)
 template <typename Scalar>
-Scalar potential_energy(const Params<Scalar>& p, const Vector6<Scalar>& q) noexcept {
+Scalar potential_energy(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q) noexcept {
+  const Params<Scalar>& p = prepared.params();
+  const DerivedParams<Scalar>& d = prepared.derived();
   const Scalar z = q(2);
   const Scalar phi = q(3);
   const Scalar theta = q(4);
@@ -785,34 +917,39 @@ Scalar potential_energy(const Params<Scalar>& p, const Vector6<Scalar>& q) noexc
   const Scalar _tmp3 = std::sin(theta);
   const Scalar _tmp4 = std::cos(psi);
   const Scalar _tmp5 = std::cos(theta);
-  const Scalar V = (-(-(_tmp0 * _tmp1 - _tmp2 * _tmp3 * _tmp4) * p.r_B_x
-                      - (_tmp0 * _tmp3 * _tmp2 + _tmp1 * _tmp4) * p.r_B_y - _tmp2 * _tmp5 * p.r_B_z
-                      - z) * p.rho * p.volume - p.m * z) * p.g;
+  const Scalar V = ((-(_tmp0 * _tmp1 - _tmp2 * _tmp3 * _tmp4) * p.r_B_x
+                     - (_tmp0 * _tmp3 * _tmp2 + _tmp1 * _tmp4) * p.r_B_y - _tmp2 * _tmp5 * p.r_B_z
+                     - z) * d.c36 - p.m * z) * p.g;
   return V;
 }
 
 #ifndef REMORA_MICRO_AUV_NO_EXTERN_TEMPLATES
 // Compiled for double in the vehicle's library (model.cpp).
-extern template void mass_matrix<double>(const Params<double>& p, const Vector6<double>& q,
+extern template DerivedParams<double> prepare<double>(const Params<double>& p) noexcept;
+extern template void mass_matrix<double>(const PreparedParams<double>& prepared,
+                                         const Vector6<double>& q,
                                          Matrix6<double>* const M) noexcept;
-extern template void bias_vector<double>(const Params<double>& p, const Vector6<double>& q,
-                                         const Vector6<double>& qdot, const Vector3<double>& v_c_w,
+extern template void bias_vector<double>(const PreparedParams<double>& prepared,
+                                         const Vector6<double>& q, const Vector6<double>& qdot,
+                                         const Vector3<double>& v_c_w,
                                          Vector6<double>* const H) noexcept;
-extern template void input_matrix<double>(const Params<double>& p, const Vector6<double>& q,
+extern template void input_matrix<double>(const PreparedParams<double>& prepared,
+                                          const Vector6<double>& q,
                                           InputMatrix<double>* const S) noexcept;
-extern template void dynamics<double>(const Params<double>& p, const Vector6<double>& q,
-                                      const Vector6<double>& qdot, const Vector3<double>& v_c_w,
-                                      Matrix6<double>* const M, Vector6<double>* const H,
+extern template void dynamics<double>(const PreparedParams<double>& prepared,
+                                      const Vector6<double>& q, const Vector6<double>& qdot,
+                                      const Vector3<double>& v_c_w, Matrix6<double>* const M,
+                                      Vector6<double>* const H,
                                       InputMatrix<double>* const S) noexcept;
-extern template void forward_dynamics<double>(const Params<double>& p, const Vector6<double>& q,
-                                              const Vector6<double>& qdot,
+extern template void forward_dynamics<double>(const PreparedParams<double>& prepared,
+                                              const Vector6<double>& q, const Vector6<double>& qdot,
                                               const Vector3<double>& v_c_w,
                                               const ThrustVector<double>& tau,
                                               Vector6<double>* const qddot) noexcept;
-extern template double kinetic_energy<double>(const Params<double>& p, const Vector6<double>& q,
-                                              const Vector6<double>& qdot,
+extern template double kinetic_energy<double>(const PreparedParams<double>& prepared,
+                                              const Vector6<double>& q, const Vector6<double>& qdot,
                                               const Vector3<double>& v_c_w) noexcept;
-extern template double potential_energy<double>(const Params<double>& p,
+extern template double potential_energy<double>(const PreparedParams<double>& prepared,
                                                 const Vector6<double>& q) noexcept;
 #endif
 
@@ -827,41 +964,50 @@ struct Model {
   static constexpr const auto& param_units = kParamUnits;
   template <typename Scalar>
   using ParamsT = Params<Scalar>;
+  template <typename Scalar>
+  using PreparedParamsT = PreparedParams<Scalar>;
   using Params = remora::micro_auv::Params<double>;
+  using DerivedParams = remora::micro_auv::DerivedParams<double>;
+  using PreparedParams = remora::micro_auv::PreparedParams<double>;
   using ThrustVector = remora::micro_auv::ThrustVector<double>;
   using InputMatrix = remora::micro_auv::InputMatrix<double>;
-  static void mass_matrix(const remora::micro_auv::Params<double>& p, const Vector6<double>& q,
-                          Matrix6<double>* const M = nullptr) noexcept {
-    return remora::micro_auv::mass_matrix<double>(p, q, M);
+  static void mass_matrix(const remora::micro_auv::PreparedParams<double>& prepared,
+                          const Vector6<double>& q, Matrix6<double>* const M = nullptr) noexcept {
+    return remora::micro_auv::mass_matrix<double>(prepared, q, M);
   }
-  static void bias_vector(const remora::micro_auv::Params<double>& p, const Vector6<double>& q,
-                          const Vector6<double>& qdot, const Vector3<double>& v_c_w,
+  static void bias_vector(const remora::micro_auv::PreparedParams<double>& prepared,
+                          const Vector6<double>& q, const Vector6<double>& qdot,
+                          const Vector3<double>& v_c_w,
                           Vector6<double>* const H = nullptr) noexcept {
-    return remora::micro_auv::bias_vector<double>(p, q, qdot, v_c_w, H);
+    return remora::micro_auv::bias_vector<double>(prepared, q, qdot, v_c_w, H);
   }
-  static void input_matrix(const remora::micro_auv::Params<double>& p, const Vector6<double>& q,
+  static void input_matrix(const remora::micro_auv::PreparedParams<double>& prepared,
+                           const Vector6<double>& q,
                            remora::micro_auv::InputMatrix<double>* const S = nullptr) noexcept {
-    return remora::micro_auv::input_matrix<double>(p, q, S);
+    return remora::micro_auv::input_matrix<double>(prepared, q, S);
   }
-  static void dynamics(const remora::micro_auv::Params<double>& p, const Vector6<double>& q,
-                       const Vector6<double>& qdot, const Vector3<double>& v_c_w,
-                       Matrix6<double>* const M = nullptr, Vector6<double>* const H = nullptr,
+  static void dynamics(const remora::micro_auv::PreparedParams<double>& prepared,
+                       const Vector6<double>& q, const Vector6<double>& qdot,
+                       const Vector3<double>& v_c_w, Matrix6<double>* const M = nullptr,
+                       Vector6<double>* const H = nullptr,
                        remora::micro_auv::InputMatrix<double>* const S = nullptr) noexcept {
-    return remora::micro_auv::dynamics<double>(p, q, qdot, v_c_w, M, H, S);
+    return remora::micro_auv::dynamics<double>(prepared, q, qdot, v_c_w, M, H, S);
   }
-  static void forward_dynamics(const remora::micro_auv::Params<double>& p, const Vector6<double>& q,
-                               const Vector6<double>& qdot, const Vector3<double>& v_c_w,
+  static void forward_dynamics(const remora::micro_auv::PreparedParams<double>& prepared,
+                               const Vector6<double>& q, const Vector6<double>& qdot,
+                               const Vector3<double>& v_c_w,
                                const remora::micro_auv::ThrustVector<double>& tau,
                                Vector6<double>* const qddot = nullptr) noexcept {
-    return remora::micro_auv::forward_dynamics<double>(p, q, qdot, v_c_w, tau, qddot);
+    return remora::micro_auv::forward_dynamics<double>(prepared, q, qdot, v_c_w, tau, qddot);
   }
-  static double kinetic_energy(const remora::micro_auv::Params<double>& p, const Vector6<double>& q,
-                               const Vector6<double>& qdot, const Vector3<double>& v_c_w) noexcept {
-    return remora::micro_auv::kinetic_energy<double>(p, q, qdot, v_c_w);
+  static double kinetic_energy(const remora::micro_auv::PreparedParams<double>& prepared,
+                               const Vector6<double>& q, const Vector6<double>& qdot,
+                               const Vector3<double>& v_c_w) noexcept {
+    return remora::micro_auv::kinetic_energy<double>(prepared, q, qdot, v_c_w);
   }
-  static double potential_energy(const remora::micro_auv::Params<double>& p,
+  static double potential_energy(const remora::micro_auv::PreparedParams<double>& prepared,
                                  const Vector6<double>& q) noexcept {
-    return remora::micro_auv::potential_energy<double>(p, q);
+    return remora::micro_auv::potential_energy<double>(prepared, q);
   }
 };
 

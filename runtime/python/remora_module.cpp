@@ -49,7 +49,7 @@ typename Model::Params params_from(const Array& values) {
 template <class Model>
 py::tuple dynamics_batch(const Array& params, const Array& q, const Array& qdot, const Array& vc) {
   constexpr int m = Model::num_thrusters;
-  const auto p = params_from<Model>(params);
+  const typename Model::PreparedParams p(params_from<Model>(params));  // prepared once
   const py::ssize_t n = q.ndim() == 2 ? q.shape(0) : 0;
   const double* q_ = rows_of(q, "q", 6, n);
   const double* qdot_ = rows_of(qdot, "qdot", 6, n);
@@ -82,7 +82,7 @@ template <class Model>
 Array forward_dynamics_batch(const Array& params, const Array& q, const Array& qdot,
                              const Array& vc, const Array& tau) {
   constexpr int m = Model::num_thrusters;
-  const auto p = params_from<Model>(params);
+  const typename Model::PreparedParams p(params_from<Model>(params));  // prepared once
   const py::ssize_t n = q.ndim() == 2 ? q.shape(0) : 0;
   const double* q_ = rows_of(q, "q", 6, n);
   const double* qdot_ = rows_of(qdot, "qdot", 6, n);

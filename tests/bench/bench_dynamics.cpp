@@ -1,7 +1,7 @@
 // Benchmarks of the generated model ("Performance"): ns per dynamics (M + H + S) and per
 // forward_dynamics call for the seed vehicle, beside the same quantities from the hand-written
-// Newton–Euler model of the tests, and the generator's wall time. Ratios are computed from the
-// medians of the same run and printed at the end.
+// Newton–Euler model of the tests, the same two functions in float, and the generator's wall
+// time. Ratios are computed from the medians of the same run and printed at the end.
 //
 //   ./build/tests/bench/remora_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -30,7 +30,7 @@ struct State {
 };
 
 void generated_dynamics(benchmark::State& st) {
-  const Model::Params p;
+  const Model::PreparedParams p;  // prepared once, as the plant and the controller hold it
   State s;
   remora::micro_auv::Matrix6<double> M;
   remora::micro_auv::Vector6<double> H;
@@ -45,12 +45,45 @@ void generated_dynamics(benchmark::State& st) {
 }
 
 void generated_forward_dynamics(benchmark::State& st) {
-  const Model::Params p;
+  const Model::PreparedParams p;  // prepared once, as the plant and the controller hold it
   State s;
   remora::micro_auv::Vector6<double> qddot;
   for (auto _ : st) {
     benchmark::DoNotOptimize(s.q.data());
     Model::forward_dynamics(p, s.q, s.qdot, s.v_c_w, s.tau, &qddot);
+    benchmark::DoNotOptimize(qddot.data());
+  }
+}
+
+// The same two functions instantiated for float (what examples/firmware runs on a Cortex-M4F),
+// at the same state rounded to float.
+void generated_dynamics_float(benchmark::State& st) {
+  const remora::micro_auv::PreparedParams<float> p;
+  const State s;
+  const remora::micro_auv::Vector6<float> q = s.q.cast<float>(), qdot = s.qdot.cast<float>();
+  const remora::micro_auv::Vector3<float> v_c_w = s.v_c_w.cast<float>();
+  remora::micro_auv::Matrix6<float> M;
+  remora::micro_auv::Vector6<float> H;
+  remora::micro_auv::InputMatrix<float> S;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(q.data());
+    remora::micro_auv::dynamics(p, q, qdot, v_c_w, &M, &H, &S);
+    benchmark::DoNotOptimize(M.data());
+    benchmark::DoNotOptimize(H.data());
+    benchmark::DoNotOptimize(S.data());
+  }
+}
+
+void generated_forward_dynamics_float(benchmark::State& st) {
+  const remora::micro_auv::PreparedParams<float> p;
+  const State s;
+  const remora::micro_auv::Vector6<float> q = s.q.cast<float>(), qdot = s.qdot.cast<float>();
+  const remora::micro_auv::Vector3<float> v_c_w = s.v_c_w.cast<float>();
+  const remora::micro_auv::ThrustVector<float> tau = s.tau.cast<float>();
+  remora::micro_auv::Vector6<float> qddot;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(q.data());
+    remora::micro_auv::forward_dynamics(p, q, qdot, v_c_w, tau, &qddot);
     benchmark::DoNotOptimize(qddot.data());
   }
 }
@@ -87,6 +120,8 @@ void generator_wall_time(benchmark::State& st) {
 
 BENCHMARK(generated_dynamics);
 BENCHMARK(newton_euler_dynamics);
+BENCHMARK(generated_dynamics_float);
+BENCHMARK(generated_forward_dynamics_float);
 BENCHMARK(generated_forward_dynamics);
 BENCHMARK(newton_euler_forward_dynamics);
 BENCHMARK(generator_wall_time)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
@@ -94,7 +129,11 @@ BENCHMARK(generator_wall_time)->Unit(benchmark::kMillisecond)->UseRealTime()->It
 }  // namespace
 
 int main(int argc, char** argv) {
-  remora::bench::run_with_ratios(&argc, argv, {{"generated_dynamics", "newton_euler_dynamics"}, {"generated_forward_dynamics", "newton_euler_forward_dynamics"}});
+  remora::bench::run_with_ratios(&argc, argv, {{"generated_dynamics", "newton_euler_dynamics"},
+                                    {"generated_forward_dynamics", "newton_euler_forward_dynamics"},
+                                    {"generated_dynamics_float", "generated_dynamics"},
+                                    {"generated_forward_dynamics_float",
+                                     "generated_forward_dynamics"}});
   for (const auto& f : remora::micro_auv::kFunctionCosts)
     std::printf("ops %-18s %5d after factoring+CSE, %6d as derived (trees)\n",
                 std::string(f.name).c_str(), f.ops, f.ops_before_cse);

@@ -355,7 +355,7 @@ class SlidingModeController {
   const InputMatrix& allocation() const noexcept { return B_; }
   /// B^+, computed at construction and at each set_failed_thrusters().
   const AllocationPseudoInverse& allocation_pseudo_inverse() const noexcept { return B_pinv_; }
-  const Params& params() const noexcept { return params_; }
+  const Params& params() const noexcept { return params_.params(); }
   const ControllerOutput<Model>& output() const noexcept { return output_; }
   long long step_count() const noexcept { return step_count_; }
 
@@ -402,7 +402,7 @@ class SlidingModeController {
         Model::name, rank, format_lost(lost_axes(B, rank)));
   }
 
-  Params params_;
+  typename Model::PreparedParams params_;  // nominal, with what derives from them alone
   SlidingModeGains gains_;
   InputMatrix B_;
   InputMatrix B_active_;  // B with the failed columns zeroed

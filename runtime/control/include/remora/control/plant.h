@@ -121,7 +121,7 @@ class Plant {
   /// state (see reset).
   explicit Plant(const Params& params, const PlantSettings& settings = {},
                  const PlantState& initial = {})
-      : params_(params), settings_(settings) {
+      : params_(params), prepared_(params), settings_(settings) {
     validate(settings_);
     reset(initial);
   }
@@ -223,21 +223,22 @@ class Plant {
     const Vector6 q0 = state_.q;
     const Vector6 v0 = state_.qdot;
     Vector6 a1, a2, a3, a4;  // qddot at the four stages
-    Model::forward_dynamics(params_, q0, v0, v_c_w, tau, &a1);
+    Model::forward_dynamics(prepared_, q0, v0, v_c_w, tau, &a1);
     const Vector6 q2 = q0 + 0.5 * h * v0;
     const Vector6 v2 = v0 + 0.5 * h * a1;
-    Model::forward_dynamics(params_, q2, v2, v_c_w, tau, &a2);
+    Model::forward_dynamics(prepared_, q2, v2, v_c_w, tau, &a2);
     const Vector6 q3 = q0 + 0.5 * h * v2;
     const Vector6 v3 = v0 + 0.5 * h * a2;
-    Model::forward_dynamics(params_, q3, v3, v_c_w, tau, &a3);
+    Model::forward_dynamics(prepared_, q3, v3, v_c_w, tau, &a3);
     const Vector6 q4 = q0 + h * v3;
     const Vector6 v4 = v0 + h * a3;
-    Model::forward_dynamics(params_, q4, v4, v_c_w, tau, &a4);
+    Model::forward_dynamics(prepared_, q4, v4, v_c_w, tau, &a4);
     state_.q = q0 + (h / 6.0) * (v0 + 2.0 * v2 + 2.0 * v3 + v4);
     state_.qdot = v0 + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
   }
 
   Params params_;
+  typename Model::PreparedParams prepared_;  // params_ and what derives from them alone
   PlantSettings settings_;
   PlantState state_;
   std::int64_t step_count_ = 0;
