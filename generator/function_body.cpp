@@ -61,7 +61,8 @@ std::vector<Entry> lower(Lowering& lowering, const FunctionSpec& f) {
 SymbolText symbol_text_of(const ModelSymbols& s, const FunctionSpec& f) {
   const Argument* p = f.argument(ArgumentRole::parameters);
   const Argument* tau = f.argument(ArgumentRole::thrusts);
-  return [&s, p, tau, name = f.name](const std::string& symbol) -> std::string {
+  const Argument* a = f.argument(ArgumentRole::accelerations);
+  return [&s, p, tau, a, name = f.name](const std::string& symbol) -> std::string {
     if (DerivedValues::is_derived(symbol)) {
       if (p == nullptr) throw std::logic_error(name + " reads derived values but takes none");
       return "d." + DerivedValues::field(DerivedValues::index_of(symbol));
@@ -70,6 +71,9 @@ SymbolText symbol_text_of(const ModelSymbols& s, const FunctionSpec& f) {
     switch (info.role) {
       case SymbolRole::coordinate: return symbol;
       case SymbolRole::velocity: return symbol + "_r";
+      case SymbolRole::acceleration:
+        if (a == nullptr) throw std::logic_error(name + " reads accelerations but takes none");
+        return fmt::format("{}({})", a->name, info.index);
       case SymbolRole::thrust:
         if (tau == nullptr) throw std::logic_error(name + " reads thrusts but takes none");
         return fmt::format("{}({})", tau->name, info.index);
@@ -130,6 +134,9 @@ FunctionBody print_body(const ExpressionGraph& graph, const ModelSymbols& s,
   }
   for (const auto& t : s.tau)
     if (block.used_symbols.count(t.get_name()) != 0) uses_tau = true;
+  bool uses_qddot = false;
+  for (const auto& a : s.qddot)
+    if (block.used_symbols.count(a.get_name()) != 0) uses_qddot = true;
   bool uses_raw = false, uses_derived = false;
   for (const auto& name : block.used_symbols) {
     if (DerivedValues::is_derived(name))
@@ -154,6 +161,7 @@ FunctionBody print_body(const ExpressionGraph& graph, const ModelSymbols& s,
       case ArgumentRole::velocities: used = uses_qdot; break;
       case ArgumentRole::current: used = uses_current; break;
       case ArgumentRole::thrusts: used = uses_tau; break;
+      case ArgumentRole::accelerations: used = uses_qddot; break;
       case ArgumentRole::output: used = true; break;
     }
     if (!used) line(2, fmt::format("static_cast<void>({});", a.name));

@@ -41,6 +41,7 @@ const Argument kQ{ValueType::vector6, "q", ArgumentRole::coordinates};
 const Argument kQdot{ValueType::vector6, "qdot", ArgumentRole::velocities};
 const Argument kCurrent{ValueType::vector3, "v_c_w", ArgumentRole::current};
 const Argument kTau{ValueType::thrust_vector, "tau", ArgumentRole::thrusts};
+const Argument kQddot{ValueType::vector6, "qddot", ArgumentRole::accelerations};
 
 OutputShape mass_matrix_output(const GiNaC::matrix& M) {
   return {"M", ValueType::matrix6, 6, 6, /*symmetric=*/true, /*returned=*/false, M};
@@ -90,6 +91,17 @@ std::vector<FunctionSpec> model_functions(const DerivedModel& d) {
   f.push_back(function("dynamics", "M, H and S together, sharing their temporaries.",
                        {kParams, kQ, kQdot, kCurrent},
                        {mass_matrix_output(M), bias_output(H), input_matrix_output(S)}));
+  GiNaC::matrix tau_gen(6, 1);  // M qddot + H: the generalized force that gives qddot
+  for (unsigned i = 0; i < 6; ++i) {
+    GiNaC::ex e = H(i, 0);
+    for (unsigned j = 0; j < 6; ++j) e += M(i, j) * d.symbols.qddot[j];
+    tau_gen(i, 0) = e;
+  }
+  f.push_back(function("inverse_dynamics",
+                       "tau_gen = M(q) qddot + H(q, qdot_r) [N, N m]: the generalized force that "
+                       "gives the accelerations qddot (no S; what eq. (43) needs).",
+                       {kParams, kQ, kQdot, kCurrent, kQddot},
+                       {{"tau_gen", ValueType::vector6, 6, 1, false, false, tau_gen}}));
   f.push_back(function("forward_dynamics",
                        "qddot = M^{-1} (S tau - H) [m/s^2, rad/s^2], through M^{-1} = J^{-1} "
                        "M_b^{-1} J^{-T} (checked by the generator; singular at theta = ±pi/2).",

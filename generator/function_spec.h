@@ -25,10 +25,11 @@ bool is_vehicle_type(ValueType type);
 
 /// What an argument carries, hence how the body reads it (spec §1–§3).
 enum class ArgumentRole {
-  parameters,   // the runtime parameters p, read as p.<name>
+  parameters,   // the prepared parameters: p.<name> and the derived d.cN
   coordinates,  // q = [x y z phi theta psi]
   velocities,   // qdot; the body works at the relative velocity qdot_r (spec §3, eq. 28)
   current,      // v_c_w, the world-frame water current
+  accelerations,  // qddot, the generalized accelerations (inverse dynamics' input)
   thrusts,      // tau, in kThrusterNames order
   output,       // an output written through a pointer that may be null
 };

@@ -25,6 +25,8 @@ ModelSymbols make_symbols(const VehicleDescription& vehicle) {
     s.qdot[i] = GiNaC::realsymbol(std::string(kCoordinateNames[i]) + "_dot");
     record(kCoordinateNames[i], SymbolRole::coordinate, i);
     record(std::string(kCoordinateNames[i]) + "_dot", SymbolRole::velocity, i);
+    s.qddot[i] = GiNaC::realsymbol(std::string(kCoordinateNames[i]) + "_ddot");
+    record(std::string(kCoordinateNames[i]) + "_ddot", SymbolRole::acceleration, i);
   }
   for (std::size_t i = 0; i < vehicle.thrusters.size(); ++i) {
     const std::string name = "tau_" + std::to_string(i);

@@ -15,7 +15,7 @@
 namespace remora::gen {
 
 /// What a symbol stands for; the printer maps it to C++ text.
-enum class SymbolRole { coordinate, velocity, thrust, parameter };
+enum class SymbolRole { coordinate, velocity, acceleration, thrust, parameter };
 
 struct SymbolInfo {
   SymbolRole role;
@@ -28,6 +28,7 @@ struct ModelSymbols {
   // for the relative velocity qdot_r = qdot - v_c (spec §3, paper eq. 28).
   std::array<GiNaC::realsymbol, 6> q;
   std::array<GiNaC::realsymbol, 6> qdot;
+  std::array<GiNaC::realsymbol, 6> qddot;  // accelerations, inputs of inverse dynamics
   std::vector<GiNaC::realsymbol> tau;
   std::vector<std::string> thruster_names;  // tau_i belongs to thruster_names[i]
   std::vector<GiNaC::realsymbol> params;  // in parameter_table() order

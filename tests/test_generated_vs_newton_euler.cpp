@@ -5,7 +5,8 @@
 // a thruster tilted out of the body planes; bluerov2_heavy: a real vehicle of 13.5 kg, eight
 // thrusters), at kSamples seeded random states:
 //   generated M, H, S (dynamics) and qddot (forward_dynamics) == oracle's, to kOracleTolerance
-//   relative to the matrix norm plus kAbsoluteFloor;
+//   relative to the matrix norm plus kAbsoluteFloor; inverse_dynamics == the oracle's
+//   M qddot + H, and == its S tau at its own forward dynamics;
 // and the generated entry points agree with each other: mass_matrix / bias_vector / input_matrix
 // with dynamics' outputs (kSameCodeTolerance), with null output pointers accepted.
 #include <gtest/gtest.h>
@@ -90,6 +91,44 @@ TYPED_TEST(GeneratedVsNewtonEuler, MHSAndQddotAgreeAtRandomStates) {
   worst_H.Report(kOracleTolerance);
   worst_S.Report(kOracleTolerance);
   worst_qddot.Report(kOracleTolerance);
+}
+
+// inverse_dynamics (M qddot + H in one function, what the controller's eq. (43) evaluates)
+// against the oracle's M qddot + H at random accelerations, and the round trip through the
+// oracle's forward dynamics: at the oracle's qddot(tau), tau_gen must be the oracle's S tau.
+TYPED_TEST(GeneratedVsNewtonEuler, InverseDynamicsAgreesWithTheOracle) {
+  using V = TypeParam;
+  using Model = typename V::Model;
+  const typename Model::PreparedParams p{typename V::Params{}};
+  const oracle::Vehicle vehicle = V::Oracle(p.params());
+  RandomStateGenerator rng;
+  WorstError worst("tau_gen error/(|tau_gen|+floor)"), worst_trip("S tau error/(|S tau|+floor)");
+  for (int k = 0; k < kSamples; ++k) {
+    const auto s = rng.template State<V::kNumThrusters>();
+    Vector6 a;
+    for (int i = 0; i < 6; ++i) a(i) = rng.Uniform(-5.0, 5.0);
+    SCOPED_TRACE(::testing::Message() << V::kName << " sample " << k << ", q = "
+                                      << s.q.transpose() << ", qdot = " << s.qdot.transpose()
+                                      << ", qddot = " << a.transpose());
+    const oracle::Generalized o = oracle::generalized_dynamics(vehicle, s.q, s.qdot, s.v_c_w);
+    Vector6 tau_gen;
+    Model::inverse_dynamics(p, s.q, s.qdot, s.v_c_w, a, &tau_gen);
+    ComparisonStats st;
+    ASSERT_TRUE(CompareMatrices(tau_gen, Vector6(o.M * a + o.H), kOracleTolerance,
+                                kAbsoluteFloor, &st))
+        << "M qddot + H";
+    worst.Update(st.normalized_error, k);
+
+    const Vector6 qddot =
+        oracle::forward_dynamics(vehicle, s.q, s.qdot, s.v_c_w, Eigen::VectorXd(s.tau));
+    Model::inverse_dynamics(p, s.q, s.qdot, s.v_c_w, qddot, &tau_gen);
+    ASSERT_TRUE(CompareMatrices(tau_gen, Vector6(o.S * Eigen::VectorXd(s.tau)), kOracleTolerance,
+                                kAbsoluteFloor, &st))
+        << "round trip";
+    worst_trip.Update(st.normalized_error, k);
+  }
+  worst.Report(kOracleTolerance);
+  worst_trip.Report(kOracleTolerance);
 }
 
 // mass_matrix, bias_vector and input_matrix are the same expressions as dynamics' M, H, S with a

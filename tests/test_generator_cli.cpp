@@ -182,7 +182,7 @@ TEST_P(GeneratedCode, EachFunctionCommentsItsCostsOnce) {
   const std::vector<FunctionText> functions = functions_of(model);
   ASSERT_EQ(functions.size(), count_of(model, "    FunctionCost{\""))
       << "one definition per kFunctionCosts entry";
-  ASSERT_EQ(functions.size(), 8u);  // prepare and the seven model functions
+  ASSERT_EQ(functions.size(), 9u);  // prepare and the eight model functions
   for (const FunctionText& f : functions) {
     EXPECT_EQ(count_of(f.text, "// Intermediate terms ("), 1u) << f.name << ":\n" << f.text;
     EXPECT_EQ(count_of(f.text, "// Total ops: "), 1u) << f.name;
@@ -204,7 +204,7 @@ TEST_P(GeneratedCode, OutputPointersDefaultToNullptr) {
     if (model.compare(pos + 10, 10, "constexpr ") == 0) continue;
     heads.push_back(model.substr(pos + 1, model.find(" {\n", pos) - pos));
   }
-  ASSERT_EQ(heads.size(), 15u);  // prepare and seven templates, seven Model members
+  ASSERT_EQ(heads.size(), 17u);  // prepare and eight templates, eight Model members
   std::size_t outputs = 0;
   for (const std::string& head : heads)
     for (auto m = std::sregex_iterator(head.begin(), head.end(), pointer);
@@ -212,8 +212,8 @@ TEST_P(GeneratedCode, OutputPointersDefaultToNullptr) {
       ++outputs;
       EXPECT_TRUE((*m)[2].matched) << "output " << (*m)[1] << " has no default in:\n" << head;
     }
-  // M, H, S, M H S, qddot: in the templates and in Model.
-  EXPECT_EQ(outputs, 2u * 7u);
+  // M, H, S, M H S, tau_gen, qddot: in the templates and in Model.
+  EXPECT_EQ(outputs, 2u * 8u);
   // An explicit instantiation may not repeat a default argument.
   EXPECT_EQ(count_of(file("model.cpp"), "nullptr"), 0u);
 }

@@ -25,6 +25,10 @@ template void dynamics<double>(const PreparedParams<double>& prepared, const Vec
                                const Vector6<double>& qdot, const Vector3<double>& v_c_w,
                                Matrix6<double>* const M, Vector6<double>* const H,
                                InputMatrix<double>* const S) noexcept;
+template void inverse_dynamics<double>(const PreparedParams<double>& prepared,
+                                       const Vector6<double>& q, const Vector6<double>& qdot,
+                                       const Vector3<double>& v_c_w, const Vector6<double>& qddot,
+                                       Vector6<double>* const tau_gen) noexcept;
 template void forward_dynamics<double>(const PreparedParams<double>& prepared,
                                        const Vector6<double>& q, const Vector6<double>& qdot,
                                        const Vector3<double>& v_c_w,

@@ -43,12 +43,13 @@ struct FunctionCost {
   int ops_before_cse;  // operations of the derived expressions as trees
   int temporaries;
 };
-inline constexpr std::array<FunctionCost, 8> kFunctionCosts = {
+inline constexpr std::array<FunctionCost, 9> kFunctionCosts = {
     FunctionCost{"prepare", 76, 122, 7},
     FunctionCost{"mass_matrix", 88, 276, 20},
     FunctionCost{"bias_vector", 320, 3131, 51},
     FunctionCost{"input_matrix", 254, 729, 22},
     FunctionCost{"dynamics", 609, 4136, 67},
+    FunctionCost{"inverse_dynamics", 410, 3606, 61},
     FunctionCost{"forward_dynamics", 696, 32424, 68},
     FunctionCost{"kinetic_energy", 70, 124, 16},
     FunctionCost{"potential_energy", 26, 40, 6},
@@ -249,7 +250,7 @@ void mass_matrix(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& 
     M_(0, 4) = Scalar(0);
     M_(0, 5) = Scalar(0);
     M_(1, 1) = _tmp8 * _tmp8 * _tmp19 + _tmp11 * _tmp11 * p.m_ay + _tmp15 * _tmp15 * p.m_ax + p.m;
-    M_(1, 2) = _tmp11 * _tmp17 * p.m_ay + _tmp15 * p.m_ax * _tmp18 - _tmp8 * _tmp10 * _tmp19;
+    M_(1, 2) = _tmp11 * _tmp17 * p.m_ay + _tmp15 * p.m_ax * _tmp18 - _tmp8 * _tmp19 * _tmp10;
     M_(1, 3) = Scalar(0);
     M_(1, 4) = Scalar(0);
     M_(1, 5) = Scalar(0);
@@ -302,87 +303,87 @@ void bias_vector(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& 
   const Scalar psi_dot_r = qdot(5);
   // Intermediate terms (51)
   const Scalar _tmp0 = std::cos(theta);
-  const Scalar _tmp1 = std::cos(psi);
-  const Scalar _tmp2 = _tmp1 * p.m_ax;
+  const Scalar _tmp1 = std::sin(phi);
+  const Scalar _tmp2 = std::sin(psi);
   const Scalar _tmp3 = std::sin(theta);
-  const Scalar _tmp4 = std::cos(phi);
-  const Scalar _tmp5 = std::sin(phi);
-  const Scalar _tmp6 = _tmp5 * y_dot_r - _tmp4 * z_dot_r;
-  const Scalar _tmp7 = _tmp0 * _tmp6 - _tmp3 * x_dot_r;
-  const Scalar _tmp8 = _tmp1 * _tmp7;
-  const Scalar _tmp9 = (_tmp4 * z_dot_r - _tmp5 * y_dot_r) * _tmp0 + _tmp3 * x_dot_r;
-  const Scalar _tmp10 = _tmp9 * p.m_az;
-  const Scalar _tmp11 = std::sin(psi);
-  const Scalar _tmp12 = _tmp7 * _tmp11;
-  const Scalar _tmp13 = _tmp11 * p.m_ay;
-  const Scalar _tmp14 = _tmp0 * x_dot_r + _tmp3 * _tmp6;
-  const Scalar _tmp15 = _tmp3 * _tmp11;
-  const Scalar _tmp16 = _tmp1 * _tmp4 - _tmp5 * _tmp15;
-  const Scalar _tmp17 = _tmp1 * _tmp5 + _tmp4 * _tmp15;
-  const Scalar _tmp18 = _tmp0 * _tmp11;
-  const Scalar _tmp19 = _tmp16 * y_dot_r + _tmp17 * z_dot_r - _tmp18 * x_dot_r;
-  const Scalar _tmp20 = _tmp0 * _tmp1;
-  const Scalar _tmp21 = _tmp1 * _tmp3;
-  const Scalar _tmp22 = _tmp4 * _tmp11 + _tmp5 * _tmp21;
-  const Scalar _tmp23 = _tmp5 * _tmp11 - _tmp4 * _tmp21;
-  const Scalar _tmp24 = _tmp20 * x_dot_r + _tmp22 * y_dot_r + _tmp23 * z_dot_r;
-  const Scalar _tmp25 = _tmp2 * _tmp24 - _tmp13 * _tmp19 - _tmp14 * p.m_az;
-  const Scalar _tmp26 = _tmp24 * d.c4;
-  const Scalar _tmp27 = _tmp17 * y_dot_r - _tmp16 * z_dot_r;
-  const Scalar _tmp28 = _tmp22 * z_dot_r - _tmp23 * y_dot_r;
-  const Scalar _tmp29 = _tmp3 * p.m_az;
-  const Scalar _tmp30 = (_tmp4 * y_dot_r + _tmp5 * z_dot_r) * _tmp0;
-  const Scalar _tmp31 = (-p.X_u - p.X_uu * std::abs(_tmp24)) * _tmp24;
-  const Scalar _tmp32 = (p.Y_v + p.Y_vv * std::abs(_tmp19)) * _tmp19;
-  const Scalar _tmp33 = (p.Z_w + p.Z_ww * std::abs(_tmp9)) * _tmp9;
-  const Scalar _tmp34 = _tmp12 * p.m_ay;
-  const Scalar _tmp35 = _tmp0 * p.m_az;
-  const Scalar _tmp36 = _tmp0 * _tmp5;
-  const Scalar _tmp37 = _tmp19 * d.c4;
-  const Scalar _tmp38 = _tmp24 * p.m_ax;
-  const Scalar _tmp39 = _tmp18 * phi_dot_r - _tmp1 * theta_dot_r;
-  const Scalar _tmp40 = _tmp11 * theta_dot_r + _tmp20 * phi_dot_r;
-  const Scalar _tmp41 = (-p.M_q - p.M_qq * std::abs(_tmp39)) * _tmp39;
-  const Scalar _tmp42 = (p.K_p + p.K_pp * std::abs(_tmp40)) * _tmp40;
-  const Scalar _tmp43 = _tmp3 * phi_dot_r + psi_dot_r;
-  const Scalar _tmp44 = (p.N_r + p.N_rr * std::abs(_tmp43)) * _tmp43;
-  const Scalar _tmp45 = -_tmp0 * _tmp43 * d.c0;
-  const Scalar _tmp46 = _tmp11 * _tmp39;
-  const Scalar _tmp47 = -_tmp46 * d.c1;
-  const Scalar _tmp48 = _tmp0 * phi_dot_r;
-  const Scalar _tmp49 = _tmp1 * _tmp40;
-  const Scalar _tmp50 = -_tmp49 * d.c2;
+  const Scalar _tmp4 = _tmp2 * _tmp3;
+  const Scalar _tmp5 = std::cos(phi);
+  const Scalar _tmp6 = std::cos(psi);
+  const Scalar _tmp7 = _tmp5 * _tmp6 - _tmp1 * _tmp4;
+  const Scalar _tmp8 = _tmp1 * _tmp6 + _tmp4 * _tmp5;
+  const Scalar _tmp9 = _tmp0 * _tmp2;
+  const Scalar _tmp10 = _tmp7 * y_dot_r + _tmp8 * z_dot_r - _tmp9 * x_dot_r;
+  const Scalar _tmp11 = _tmp0 * _tmp6;
+  const Scalar _tmp12 = _tmp3 * _tmp6;
+  const Scalar _tmp13 = _tmp1 * _tmp12 + _tmp2 * _tmp5;
+  const Scalar _tmp14 = _tmp1 * _tmp2 - _tmp5 * _tmp12;
+  const Scalar _tmp15 = _tmp11 * x_dot_r + _tmp13 * y_dot_r + _tmp14 * z_dot_r;
+  const Scalar _tmp16 = _tmp15 * d.c4;
+  const Scalar _tmp17 = (_tmp5 * z_dot_r - _tmp1 * y_dot_r) * _tmp0 + _tmp3 * x_dot_r;
+  const Scalar _tmp18 = (p.Z_w + p.Z_ww * std::abs(_tmp17)) * _tmp17;
+  const Scalar _tmp19 = _tmp6 * p.m_ax;
+  const Scalar _tmp20 = _tmp1 * y_dot_r - _tmp5 * z_dot_r;
+  const Scalar _tmp21 = _tmp0 * _tmp20 - _tmp3 * x_dot_r;
+  const Scalar _tmp22 = _tmp6 * _tmp21;
+  const Scalar _tmp23 = _tmp17 * p.m_az;
+  const Scalar _tmp24 = _tmp2 * _tmp21;
+  const Scalar _tmp25 = _tmp2 * p.m_ay;
+  const Scalar _tmp26 = _tmp0 * x_dot_r + _tmp3 * _tmp20;
+  const Scalar _tmp27 = _tmp15 * _tmp19 - _tmp10 * _tmp25 - _tmp26 * p.m_az;
+  const Scalar _tmp28 = _tmp8 * y_dot_r - _tmp7 * z_dot_r;
+  const Scalar _tmp29 = _tmp13 * z_dot_r - _tmp14 * y_dot_r;
+  const Scalar _tmp30 = _tmp3 * p.m_az;
+  const Scalar _tmp31 = (_tmp1 * z_dot_r + _tmp5 * y_dot_r) * _tmp0;
+  const Scalar _tmp32 = (-p.X_u - p.X_uu * std::abs(_tmp15)) * _tmp15;
+  const Scalar _tmp33 = (p.Y_v + p.Y_vv * std::abs(_tmp10)) * _tmp10;
+  const Scalar _tmp34 = _tmp0 * p.m_az;
+  const Scalar _tmp35 = _tmp10 * d.c4;
+  const Scalar _tmp36 = _tmp24 * p.m_ay;
+  const Scalar _tmp37 = _tmp0 * _tmp1;
+  const Scalar _tmp38 = _tmp3 * phi_dot_r + psi_dot_r;
+  const Scalar _tmp39 = (p.N_r + p.N_rr * std::abs(_tmp38)) * _tmp38;
+  const Scalar _tmp40 = _tmp15 * p.m_ax;
+  const Scalar _tmp41 = -_tmp0 * _tmp38 * d.c0;
+  const Scalar _tmp42 = _tmp2 * theta_dot_r + _tmp11 * phi_dot_r;
+  const Scalar _tmp43 = -_tmp6 * _tmp42 * d.c2;
+  const Scalar _tmp44 = _tmp9 * phi_dot_r - _tmp6 * theta_dot_r;
+  const Scalar _tmp45 = _tmp2 * _tmp44;
+  const Scalar _tmp46 = -_tmp45 * d.c1;
+  const Scalar _tmp47 = _tmp0 * phi_dot_r;
+  const Scalar _tmp48 = (-p.M_q - p.M_qq * std::abs(_tmp44)) * _tmp44;
+  const Scalar _tmp49 = (p.K_p + p.K_pp * std::abs(_tmp42)) * _tmp42;
+  const Scalar _tmp50 = _tmp6 * d.c9;
   if (H != nullptr) {
     Vector6<Scalar>& H_ = *H;
-    H_(0) = ((_tmp2 * _tmp28 + _tmp13 * _tmp27) * _tmp0 - _tmp29 * _tmp30) * phi_dot_r
-            + (-_tmp1 * _tmp31 - _tmp11 * _tmp32) * _tmp0
-            + (_tmp1 * _tmp19 * d.c5 + _tmp11 * _tmp26) * _tmp0 * psi_dot_r + _tmp3 * _tmp33
-            - ((-_tmp2 * _tmp8 - _tmp10 - _tmp12 * _tmp13) * _tmp0 + _tmp3 * _tmp25) * theta_dot_r;
-    H_(1) = -((_tmp4 * _tmp9 - _tmp5 * _tmp30) * _tmp35
-              + (_tmp16 * _tmp27 + _tmp17 * _tmp19) * p.m_ay
-              + (_tmp23 * _tmp24 - _tmp22 * _tmp28) * p.m_ax) * phi_dot_r - _tmp22 * _tmp31
-            + _tmp16 * _tmp32 - (((_tmp13 * _tmp19 + _tmp14 * p.m_az - _tmp2 * _tmp24) * _tmp0
-                                  - _tmp9 * _tmp29) * _tmp5 + _tmp16 * _tmp34
-                                 - _tmp8 * _tmp22 * p.m_ax) * theta_dot_r - _tmp33 * _tmp36
-            - (_tmp16 * _tmp26 + _tmp22 * _tmp37) * psi_dot_r;
-    H_(2) = ((-_tmp4 * _tmp30 - _tmp5 * _tmp9) * _tmp35
-             + (_tmp16 * _tmp19 - _tmp17 * _tmp27) * p.m_ay
-             + (_tmp22 * _tmp24 + _tmp23 * _tmp28) * p.m_ax) * phi_dot_r + _tmp0 * _tmp4 * _tmp33
-            + _tmp17 * _tmp32 + d.c6 - ((_tmp0 * _tmp25 + _tmp9 * _tmp29) * _tmp4 + _tmp17 * _tmp34
-                                        - _tmp8 * _tmp23 * p.m_ax) * theta_dot_r
-            - (_tmp17 * _tmp26 + _tmp23 * _tmp37) * psi_dot_r - _tmp23 * _tmp31;
-    H_(3) = (_tmp1 * _tmp39 * d.c9 + _tmp11 * _tmp40 * d.c9) * _tmp0 * psi_dot_r
-            + (_tmp1 * _tmp42 - _tmp11 * _tmp41) * _tmp0
-            + (_tmp16 * p.r_B_y + _tmp22 * p.r_B_x - _tmp36 * p.r_B_z) * d.c7 + _tmp3 * _tmp44
-            + _tmp10 * _tmp30 + _tmp19 * p.m_ay * _tmp27
-            - (((d.c8 - _tmp1 * _tmp1 * d.c2 - _tmp11 * _tmp11 * d.c1) * _tmp48 + _tmp47 + _tmp50)
-               * _tmp3 + _tmp45) * theta_dot_r - _tmp28 * _tmp38;
-    H_(4) = ((_tmp11 * p.r_B_y - _tmp1 * p.r_B_x) * _tmp0 - _tmp3 * p.r_B_z) * _tmp4 * d.c7
-            + ((_tmp47 + _tmp50) * _tmp3 + _tmp45) * phi_dot_r + _tmp1 * _tmp41 + _tmp11 * _tmp42
-            - (_tmp46 * d.c3 + _tmp49 * d.c9) * psi_dot_r + _tmp19 * _tmp34 - _tmp10 * _tmp14
-            - _tmp1 * d.c3 * _tmp15 * phi_dot_r * theta_dot_r - _tmp8 * _tmp38;
-    H_(5) = (_tmp17 * p.r_B_x - _tmp23 * p.r_B_y) * d.c7 + _tmp19 * _tmp26 + _tmp44
-            + _tmp48 * d.c0 * theta_dot_r + _tmp39 * _tmp40 * d.c3;
+    H_(0) = ((_tmp19 * _tmp29 + _tmp25 * _tmp28) * _tmp0 - _tmp30 * _tmp31) * phi_dot_r
+            - ((-_tmp19 * _tmp22 - _tmp23 - _tmp24 * _tmp25) * _tmp0 + _tmp3 * _tmp27) * theta_dot_r
+            + (_tmp2 * _tmp16 + _tmp6 * _tmp10 * d.c5) * _tmp0 * psi_dot_r + _tmp3 * _tmp18
+            + (-_tmp2 * _tmp33 - _tmp6 * _tmp32) * _tmp0;
+    H_(1) = -(_tmp7 * _tmp16 + _tmp13 * _tmp35) * psi_dot_r - _tmp13 * _tmp32 + _tmp7 * _tmp33
+            - (((_tmp10 * _tmp25 + _tmp26 * p.m_az - _tmp15 * _tmp19) * _tmp0 - _tmp17 * _tmp30)
+               * _tmp1 + _tmp7 * _tmp36 - _tmp13 * p.m_ax * _tmp22) * theta_dot_r
+            - ((_tmp5 * _tmp17 - _tmp1 * _tmp31) * _tmp34
+               + (_tmp7 * _tmp28 + _tmp8 * _tmp10) * p.m_ay
+               + (_tmp14 * _tmp15 - _tmp13 * _tmp29) * p.m_ax) * phi_dot_r - _tmp18 * _tmp37;
+    H_(2) = ((-_tmp1 * _tmp17 - _tmp5 * _tmp31) * _tmp34
+             + (_tmp7 * _tmp10 - _tmp8 * _tmp28) * p.m_ay
+             + (_tmp13 * _tmp15 + _tmp14 * _tmp29) * p.m_ax) * phi_dot_r + d.c6
+            + _tmp0 * _tmp5 * _tmp18 - _tmp14 * _tmp32
+            - (_tmp8 * _tmp16 + _tmp14 * _tmp35) * psi_dot_r
+            - ((_tmp0 * _tmp27 + _tmp17 * _tmp30) * _tmp5 + _tmp8 * _tmp36
+               - _tmp14 * _tmp22 * p.m_ax) * theta_dot_r + _tmp8 * _tmp33;
+    H_(3) = (_tmp2 * _tmp42 * d.c9 + _tmp44 * _tmp50) * _tmp0 * psi_dot_r
+            + (_tmp6 * _tmp49 - _tmp2 * _tmp48) * _tmp0 + _tmp10 * p.m_ay * _tmp28 + _tmp23 * _tmp31
+            + (_tmp7 * p.r_B_y + _tmp13 * p.r_B_x - _tmp37 * p.r_B_z) * d.c7
+            - (((d.c8 - _tmp2 * _tmp2 * d.c1 - _tmp6 * _tmp6 * d.c2) * _tmp47 + _tmp43 + _tmp46)
+               * _tmp3 + _tmp41) * theta_dot_r - _tmp29 * _tmp40 + _tmp3 * _tmp39;
+    H_(4) = ((_tmp2 * p.r_B_y - _tmp6 * p.r_B_x) * _tmp0 - _tmp3 * p.r_B_z) * _tmp5 * d.c7
+            - _tmp4 * _tmp6 * d.c3 * phi_dot_r * theta_dot_r
+            + ((_tmp43 + _tmp46) * _tmp3 + _tmp41) * phi_dot_r
+            - (_tmp42 * _tmp50 + _tmp45 * d.c3) * psi_dot_r + _tmp10 * _tmp36 + _tmp2 * _tmp49
+            + _tmp6 * _tmp48 - _tmp23 * _tmp26 - _tmp22 * _tmp40;
+    H_(5) = (_tmp8 * p.r_B_x - _tmp14 * p.r_B_y) * d.c7 + _tmp10 * _tmp16 + _tmp39
+            + _tmp42 * _tmp44 * d.c3 + _tmp47 * d.c0 * theta_dot_r;
   }
 }
 
@@ -516,42 +517,42 @@ void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
   const Scalar _tmp22 = -_tmp5 * d.c1;
   const Scalar _tmp23 = _tmp4 * _tmp6;
   const Scalar _tmp24 = _tmp2 * d.c3;
-  const Scalar _tmp25 = _tmp8 * y_dot_r - _tmp10 * z_dot_r;
-  const Scalar _tmp26 = _tmp6 * _tmp25 - _tmp0 * x_dot_r;
-  const Scalar _tmp27 = _tmp2 * _tmp26;
-  const Scalar _tmp28 = (_tmp10 * z_dot_r - _tmp8 * y_dot_r) * _tmp6 + _tmp0 * x_dot_r;
-  const Scalar _tmp29 = _tmp28 * p.m_az;
-  const Scalar _tmp30 = _tmp4 * _tmp26;
-  const Scalar _tmp31 = _tmp0 * _tmp25 + _tmp6 * x_dot_r;
-  const Scalar _tmp32 = _tmp11 * y_dot_r + _tmp17 * z_dot_r - _tmp23 * x_dot_r;
-  const Scalar _tmp33 = _tmp2 * _tmp6;
-  const Scalar _tmp34 = _tmp15 * y_dot_r + _tmp18 * z_dot_r + _tmp33 * x_dot_r;
-  const Scalar _tmp35 = _tmp13 * _tmp34 - _tmp12 * _tmp32 - _tmp31 * p.m_az;
-  const Scalar _tmp36 = _tmp34 * d.c4;
-  const Scalar _tmp37 = _tmp17 * y_dot_r - _tmp11 * z_dot_r;
-  const Scalar _tmp38 = _tmp15 * z_dot_r - _tmp18 * y_dot_r;
-  const Scalar _tmp39 = (_tmp8 * z_dot_r + _tmp10 * y_dot_r) * _tmp6;
-  const Scalar _tmp40 = (-p.X_u - p.X_uu * std::abs(_tmp34)) * _tmp34;
-  const Scalar _tmp41 = (p.Y_v + p.Y_vv * std::abs(_tmp32)) * _tmp32;
-  const Scalar _tmp42 = (p.Z_w + p.Z_ww * std::abs(_tmp28)) * _tmp28;
-  const Scalar _tmp43 = _tmp30 * p.m_ay;
-  const Scalar _tmp44 = _tmp6 * p.m_az;
-  const Scalar _tmp45 = _tmp6 * _tmp8;
-  const Scalar _tmp46 = _tmp32 * d.c4;
+  const Scalar _tmp25 = _tmp11 * y_dot_r + _tmp17 * z_dot_r - _tmp23 * x_dot_r;
+  const Scalar _tmp26 = _tmp2 * _tmp6;
+  const Scalar _tmp27 = _tmp15 * y_dot_r + _tmp18 * z_dot_r + _tmp26 * x_dot_r;
+  const Scalar _tmp28 = _tmp27 * d.c4;
+  const Scalar _tmp29 = (_tmp10 * z_dot_r - _tmp8 * y_dot_r) * _tmp6 + _tmp0 * x_dot_r;
+  const Scalar _tmp30 = (p.Z_w + p.Z_ww * std::abs(_tmp29)) * _tmp29;
+  const Scalar _tmp31 = _tmp8 * y_dot_r - _tmp10 * z_dot_r;
+  const Scalar _tmp32 = _tmp6 * _tmp31 - _tmp0 * x_dot_r;
+  const Scalar _tmp33 = _tmp2 * _tmp32;
+  const Scalar _tmp34 = _tmp29 * p.m_az;
+  const Scalar _tmp35 = _tmp4 * _tmp32;
+  const Scalar _tmp36 = _tmp0 * _tmp31 + _tmp6 * x_dot_r;
+  const Scalar _tmp37 = _tmp13 * _tmp27 - _tmp12 * _tmp25 - _tmp36 * p.m_az;
+  const Scalar _tmp38 = _tmp17 * y_dot_r - _tmp11 * z_dot_r;
+  const Scalar _tmp39 = _tmp15 * z_dot_r - _tmp18 * y_dot_r;
+  const Scalar _tmp40 = (_tmp8 * z_dot_r + _tmp10 * y_dot_r) * _tmp6;
+  const Scalar _tmp41 = (-p.X_u - p.X_uu * std::abs(_tmp27)) * _tmp27;
+  const Scalar _tmp42 = (p.Y_v + p.Y_vv * std::abs(_tmp25)) * _tmp25;
+  const Scalar _tmp43 = _tmp6 * p.m_az;
+  const Scalar _tmp44 = _tmp25 * d.c4;
+  const Scalar _tmp45 = _tmp35 * p.m_ay;
+  const Scalar _tmp46 = _tmp6 * _tmp8;
   const Scalar _tmp47 = _tmp6 * _tmp10;
-  const Scalar _tmp48 = _tmp34 * p.m_ax;
-  const Scalar _tmp49 = _tmp23 * phi_dot_r - _tmp2 * theta_dot_r;
-  const Scalar _tmp50 = _tmp4 * theta_dot_r + _tmp33 * phi_dot_r;
-  const Scalar _tmp51 = (-p.M_q - p.M_qq * std::abs(_tmp49)) * _tmp49;
-  const Scalar _tmp52 = (p.K_p + p.K_pp * std::abs(_tmp50)) * _tmp50;
-  const Scalar _tmp53 = _tmp0 * phi_dot_r + psi_dot_r;
-  const Scalar _tmp54 = (p.N_r + p.N_rr * std::abs(_tmp53)) * _tmp53;
-  const Scalar _tmp55 = -_tmp6 * _tmp53 * d.c0;
-  const Scalar _tmp56 = _tmp4 * _tmp49;
-  const Scalar _tmp57 = -_tmp56 * d.c1;
-  const Scalar _tmp58 = _tmp6 * phi_dot_r;
-  const Scalar _tmp59 = _tmp2 * _tmp50;
-  const Scalar _tmp60 = -_tmp59 * d.c2;
+  const Scalar _tmp48 = _tmp0 * phi_dot_r + psi_dot_r;
+  const Scalar _tmp49 = (p.N_r + p.N_rr * std::abs(_tmp48)) * _tmp48;
+  const Scalar _tmp50 = _tmp27 * p.m_ax;
+  const Scalar _tmp51 = -_tmp6 * _tmp48 * d.c0;
+  const Scalar _tmp52 = _tmp4 * theta_dot_r + _tmp26 * phi_dot_r;
+  const Scalar _tmp53 = -_tmp2 * _tmp52 * d.c2;
+  const Scalar _tmp54 = _tmp23 * phi_dot_r - _tmp2 * theta_dot_r;
+  const Scalar _tmp55 = _tmp4 * _tmp54;
+  const Scalar _tmp56 = -_tmp55 * d.c1;
+  const Scalar _tmp57 = _tmp6 * phi_dot_r;
+  const Scalar _tmp58 = (-p.M_q - p.M_qq * std::abs(_tmp54)) * _tmp54;
+  const Scalar _tmp59 = (p.K_p + p.K_pp * std::abs(_tmp52)) * _tmp52;
+  const Scalar _tmp60 = _tmp2 * d.c9;
   const Scalar _tmp61 = _tmp2 * p.s1_d_x - _tmp4 * p.s1_d_y;
   const Scalar _tmp62 = _tmp2 * p.s2_d_x - _tmp4 * p.s2_d_y;
   const Scalar _tmp63 = _tmp2 * p.s3_d_x - _tmp4 * p.s3_d_y;
@@ -567,7 +568,7 @@ void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
     M_(0, 4) = Scalar(0);
     M_(0, 5) = Scalar(0);
     M_(1, 1) = _tmp8 * _tmp8 * _tmp19 + _tmp11 * _tmp11 * p.m_ay + _tmp15 * _tmp15 * p.m_ax + p.m;
-    M_(1, 2) = _tmp11 * _tmp17 * p.m_ay + _tmp18 * _tmp20 - _tmp8 * _tmp10 * _tmp19;
+    M_(1, 2) = _tmp11 * _tmp17 * p.m_ay + _tmp18 * _tmp20 - _tmp8 * _tmp19 * _tmp10;
     M_(1, 3) = Scalar(0);
     M_(1, 4) = Scalar(0);
     M_(1, 5) = Scalar(0);
@@ -600,35 +601,34 @@ void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
   }
   if (H != nullptr) {
     Vector6<Scalar>& H_ = *H;
-    H_(0) = ((_tmp12 * _tmp37 + _tmp13 * _tmp38) * _tmp6 - _tmp16 * _tmp39) * phi_dot_r
-            + (-_tmp2 * _tmp40 - _tmp4 * _tmp41) * _tmp6
-            + (_tmp2 * _tmp32 * d.c5 + _tmp4 * _tmp36) * _tmp6 * psi_dot_r + _tmp0 * _tmp42
-            - ((-_tmp12 * _tmp30 - _tmp13 * _tmp27 - _tmp29) * _tmp6 + _tmp0 * _tmp35)
-            * theta_dot_r;
-    H_(1) = -((_tmp10 * _tmp28 - _tmp8 * _tmp39) * _tmp44
-              + (_tmp11 * _tmp37 + _tmp17 * _tmp32) * p.m_ay
-              + (_tmp18 * _tmp34 - _tmp15 * _tmp38) * p.m_ax) * phi_dot_r - _tmp15 * _tmp40
-            + _tmp11 * _tmp41 - (((_tmp12 * _tmp32 + _tmp31 * p.m_az - _tmp13 * _tmp34) * _tmp6
-                                  - _tmp16 * _tmp28) * _tmp8 + _tmp11 * _tmp43 - _tmp20 * _tmp27)
-            * theta_dot_r - _tmp42 * _tmp45 - (_tmp11 * _tmp36 + _tmp15 * _tmp46) * psi_dot_r;
-    H_(2) = ((-_tmp8 * _tmp28 - _tmp10 * _tmp39) * _tmp44
-             + (_tmp11 * _tmp32 - _tmp17 * _tmp37) * p.m_ay
-             + (_tmp15 * _tmp34 + _tmp18 * _tmp38) * p.m_ax) * phi_dot_r + _tmp17 * _tmp41
-            + _tmp42 * _tmp47 + d.c6 - ((_tmp6 * _tmp35 + _tmp16 * _tmp28) * _tmp10
-                                        + _tmp17 * _tmp43 - _tmp18 * _tmp27 * p.m_ax) * theta_dot_r
-            - (_tmp17 * _tmp36 + _tmp18 * _tmp46) * psi_dot_r - _tmp18 * _tmp40;
-    H_(3) = (_tmp2 * _tmp49 * d.c9 + _tmp4 * _tmp50 * d.c9) * _tmp6 * psi_dot_r
-            + (_tmp2 * _tmp52 - _tmp4 * _tmp51) * _tmp6
-            + (_tmp11 * p.r_B_y + _tmp15 * p.r_B_x - _tmp45 * p.r_B_z) * d.c7 + _tmp0 * _tmp54
-            + _tmp29 * _tmp39 + _tmp32 * p.m_ay * _tmp37
-            - (((_tmp21 + _tmp22 + d.c8) * _tmp58 + _tmp57 + _tmp60) * _tmp0 + _tmp55) * theta_dot_r
-            - _tmp38 * _tmp48;
+    H_(0) = ((_tmp12 * _tmp38 + _tmp13 * _tmp39) * _tmp6 - _tmp16 * _tmp40) * phi_dot_r
+            - ((-_tmp12 * _tmp35 - _tmp13 * _tmp33 - _tmp34) * _tmp6 + _tmp0 * _tmp37) * theta_dot_r
+            + (_tmp2 * _tmp25 * d.c5 + _tmp4 * _tmp28) * _tmp6 * psi_dot_r + _tmp0 * _tmp30
+            + (-_tmp2 * _tmp41 - _tmp4 * _tmp42) * _tmp6;
+    H_(1) = -(_tmp11 * _tmp28 + _tmp15 * _tmp44) * psi_dot_r - _tmp15 * _tmp41 + _tmp11 * _tmp42
+            - (((_tmp12 * _tmp25 + _tmp36 * p.m_az - _tmp13 * _tmp27) * _tmp6 - _tmp16 * _tmp29)
+               * _tmp8 + _tmp11 * _tmp45 - _tmp20 * _tmp33) * theta_dot_r
+            - ((_tmp10 * _tmp29 - _tmp8 * _tmp40) * _tmp43
+               + (_tmp11 * _tmp38 + _tmp17 * _tmp25) * p.m_ay
+               + (_tmp18 * _tmp27 - _tmp15 * _tmp39) * p.m_ax) * phi_dot_r - _tmp30 * _tmp46;
+    H_(2) = ((-_tmp8 * _tmp29 - _tmp10 * _tmp40) * _tmp43
+             + (_tmp11 * _tmp25 - _tmp17 * _tmp38) * p.m_ay
+             + (_tmp15 * _tmp27 + _tmp18 * _tmp39) * p.m_ax) * phi_dot_r + d.c6 + _tmp17 * _tmp42
+            + _tmp30 * _tmp47 - _tmp18 * _tmp41 - (_tmp17 * _tmp28 + _tmp18 * _tmp44) * psi_dot_r
+            - ((_tmp6 * _tmp37 + _tmp16 * _tmp29) * _tmp10 + _tmp17 * _tmp45
+               - _tmp18 * _tmp33 * p.m_ax) * theta_dot_r;
+    H_(3) = (_tmp2 * _tmp59 - _tmp4 * _tmp58) * _tmp6 + _tmp25 * p.m_ay * _tmp38 + _tmp34 * _tmp40
+            + (_tmp11 * p.r_B_y + _tmp15 * p.r_B_x - _tmp46 * p.r_B_z) * d.c7
+            - (((_tmp21 + _tmp22 + d.c8) * _tmp57 + _tmp53 + _tmp56) * _tmp0 + _tmp51) * theta_dot_r
+            + (_tmp4 * _tmp52 * d.c9 + _tmp54 * _tmp60) * _tmp6 * psi_dot_r - _tmp39 * _tmp50
+            + _tmp0 * _tmp49;
     H_(4) = ((_tmp4 * p.r_B_y - _tmp2 * p.r_B_x) * _tmp6 - _tmp0 * p.r_B_z) * _tmp10 * d.c7
-            + ((_tmp57 + _tmp60) * _tmp0 + _tmp55) * phi_dot_r + _tmp2 * _tmp51 + _tmp4 * _tmp52
-            - (_tmp56 * d.c3 + _tmp59 * d.c9) * psi_dot_r + _tmp32 * _tmp43 - _tmp29 * _tmp31
-            - _tmp9 * _tmp24 * phi_dot_r * theta_dot_r - _tmp27 * _tmp48;
-    H_(5) = (_tmp17 * p.r_B_x - _tmp18 * p.r_B_y) * d.c7 + _tmp32 * _tmp36 + _tmp54
-            + _tmp58 * d.c0 * theta_dot_r + _tmp49 * _tmp50 * d.c3;
+            - _tmp9 * _tmp24 * phi_dot_r * theta_dot_r
+            + ((_tmp53 + _tmp56) * _tmp0 + _tmp51) * phi_dot_r
+            - (_tmp52 * _tmp60 + _tmp55 * d.c3) * psi_dot_r + _tmp25 * _tmp45 + _tmp2 * _tmp58
+            + _tmp4 * _tmp59 - _tmp34 * _tmp36 - _tmp33 * _tmp50;
+    H_(5) = (_tmp17 * p.r_B_x - _tmp18 * p.r_B_y) * d.c7 + _tmp25 * _tmp28 + _tmp49
+            + _tmp52 * _tmp54 * d.c3 + _tmp57 * d.c0 * theta_dot_r;
   }
   if (S != nullptr) {
     InputMatrix<Scalar>& S_ = *S;
@@ -638,12 +638,12 @@ void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
     S_(0, 3) = _tmp0 * p.d1_d_z + _tmp6 * _tmp64;
     S_(0, 4) = _tmp0 * p.d2_d_z + _tmp6 * _tmp65;
     S_(0, 5) = _tmp0 * p.d3_d_z + _tmp6 * _tmp66;
-    S_(1, 0) = _tmp11 * p.s1_d_y + _tmp15 * p.s1_d_x - _tmp45 * p.s1_d_z;
-    S_(1, 1) = _tmp11 * p.s2_d_y + _tmp15 * p.s2_d_x - _tmp45 * p.s2_d_z;
-    S_(1, 2) = _tmp11 * p.s3_d_y + _tmp15 * p.s3_d_x - _tmp45 * p.s3_d_z;
-    S_(1, 3) = _tmp11 * p.d1_d_y + _tmp15 * p.d1_d_x - _tmp45 * p.d1_d_z;
-    S_(1, 4) = _tmp11 * p.d2_d_y + _tmp15 * p.d2_d_x - _tmp45 * p.d2_d_z;
-    S_(1, 5) = _tmp11 * p.d3_d_y + _tmp15 * p.d3_d_x - _tmp45 * p.d3_d_z;
+    S_(1, 0) = _tmp11 * p.s1_d_y + _tmp15 * p.s1_d_x - _tmp46 * p.s1_d_z;
+    S_(1, 1) = _tmp11 * p.s2_d_y + _tmp15 * p.s2_d_x - _tmp46 * p.s2_d_z;
+    S_(1, 2) = _tmp11 * p.s3_d_y + _tmp15 * p.s3_d_x - _tmp46 * p.s3_d_z;
+    S_(1, 3) = _tmp11 * p.d1_d_y + _tmp15 * p.d1_d_x - _tmp46 * p.d1_d_z;
+    S_(1, 4) = _tmp11 * p.d2_d_y + _tmp15 * p.d2_d_x - _tmp46 * p.d2_d_z;
+    S_(1, 5) = _tmp11 * p.d3_d_y + _tmp15 * p.d3_d_x - _tmp46 * p.d3_d_z;
     S_(2, 0) = _tmp17 * p.s1_d_y + _tmp18 * p.s1_d_x + _tmp47 * p.s1_d_z;
     S_(2, 1) = _tmp17 * p.s2_d_y + _tmp18 * p.s2_d_x + _tmp47 * p.s2_d_z;
     S_(2, 2) = _tmp17 * p.s3_d_y + _tmp18 * p.s3_d_x + _tmp47 * p.s3_d_z;
@@ -652,22 +652,22 @@ void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
     S_(2, 5) = _tmp17 * p.d3_d_y + _tmp18 * p.d3_d_x + _tmp47 * p.d3_d_z;
     S_(3, 0) = (-_tmp0 * p.s1_b_y - _tmp23 * p.s1_b_z) * p.s1_d_x
                + (_tmp2 * p.s1_b_y + _tmp4 * p.s1_b_x) * _tmp6 * p.s1_d_z
-               - (_tmp33 * p.s1_b_z - _tmp0 * p.s1_b_x) * p.s1_d_y;
+               - (_tmp26 * p.s1_b_z - _tmp0 * p.s1_b_x) * p.s1_d_y;
     S_(3, 1) = (-_tmp0 * p.s2_b_y - _tmp23 * p.s2_b_z) * p.s2_d_x
                - (-_tmp2 * p.s2_b_y - _tmp4 * p.s2_b_x) * _tmp6 * p.s2_d_z
-               - (_tmp33 * p.s2_b_z - _tmp0 * p.s2_b_x) * p.s2_d_y;
+               - (_tmp26 * p.s2_b_z - _tmp0 * p.s2_b_x) * p.s2_d_y;
     S_(3, 2) = (-_tmp0 * p.s3_b_y - _tmp23 * p.s3_b_z) * p.s3_d_x
                - (-_tmp2 * p.s3_b_y - _tmp4 * p.s3_b_x) * _tmp6 * p.s3_d_z
-               - (_tmp33 * p.s3_b_z - _tmp0 * p.s3_b_x) * p.s3_d_y;
+               - (_tmp26 * p.s3_b_z - _tmp0 * p.s3_b_x) * p.s3_d_y;
     S_(3, 3) = (-_tmp0 * p.d1_b_y - _tmp23 * p.d1_b_z) * p.d1_d_x
                + (_tmp2 * p.d1_b_y + _tmp4 * p.d1_b_x) * _tmp6 * p.d1_d_z
-               - (_tmp33 * p.d1_b_z - _tmp0 * p.d1_b_x) * p.d1_d_y;
+               - (_tmp26 * p.d1_b_z - _tmp0 * p.d1_b_x) * p.d1_d_y;
     S_(3, 4) = -(-_tmp2 * p.d2_b_y - _tmp4 * p.d2_b_x) * _tmp6 * p.d2_d_z
                - (_tmp0 * p.d2_b_y + _tmp23 * p.d2_b_z) * p.d2_d_x
-               - (_tmp33 * p.d2_b_z - _tmp0 * p.d2_b_x) * p.d2_d_y;
+               - (_tmp26 * p.d2_b_z - _tmp0 * p.d2_b_x) * p.d2_d_y;
     S_(3, 5) = (_tmp2 * p.d3_b_y + _tmp4 * p.d3_b_x) * _tmp6 * p.d3_d_z
                - (_tmp0 * p.d3_b_y + _tmp23 * p.d3_b_z) * p.d3_d_x
-               - (_tmp33 * p.d3_b_z - _tmp0 * p.d3_b_x) * p.d3_d_y;
+               - (_tmp26 * p.d3_b_z - _tmp0 * p.d3_b_x) * p.d3_d_y;
     S_(4, 0) = (_tmp4 * p.s1_b_y - _tmp2 * p.s1_b_x) * p.s1_d_z + _tmp61 * p.s1_b_z;
     S_(4, 1) = (_tmp4 * p.s2_b_y - _tmp2 * p.s2_b_x) * p.s2_d_z + _tmp62 * p.s2_b_z;
     S_(4, 2) = (_tmp4 * p.s3_b_y - _tmp2 * p.s3_b_x) * p.s3_d_z + _tmp63 * p.s3_b_z;
@@ -680,6 +680,131 @@ void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
     S_(5, 3) = d.c13;
     S_(5, 4) = d.c14;
     S_(5, 5) = d.c15;
+  }
+}
+
+/// tau_gen = M(q) qddot + H(q, qdot_r) [N, N m]: the generalized force that gives the accelerations
+/// qddot (no S; what eq. (43) needs).
+// Total ops: 410 (before CSE: 3606)
+template <typename Scalar>
+void inverse_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
+                      const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
+                      const Vector6<Scalar>& qddot,
+                      Vector6<Scalar>* const tau_gen = nullptr) noexcept {
+  const Params<Scalar>& p = prepared.params();
+  const DerivedParams<Scalar>& d = prepared.derived();
+  const Scalar phi = q(3);
+  const Scalar theta = q(4);
+  const Scalar psi = q(5);
+  const Scalar x_dot_r = qdot(0) - v_c_w(0);  // relative, eq. (28)
+  const Scalar y_dot_r = qdot(1) - v_c_w(1);  // relative, eq. (28)
+  const Scalar z_dot_r = qdot(2) - v_c_w(2);  // relative, eq. (28)
+  const Scalar phi_dot_r = qdot(3);
+  const Scalar theta_dot_r = qdot(4);
+  const Scalar psi_dot_r = qdot(5);
+  // Intermediate terms (61)
+  const Scalar _tmp0 = std::cos(theta);
+  const Scalar _tmp1 = std::sin(phi);
+  const Scalar _tmp2 = std::sin(psi);
+  const Scalar _tmp3 = std::sin(theta);
+  const Scalar _tmp4 = _tmp2 * _tmp3;
+  const Scalar _tmp5 = std::cos(phi);
+  const Scalar _tmp6 = std::cos(psi);
+  const Scalar _tmp7 = _tmp5 * _tmp6 - _tmp1 * _tmp4;
+  const Scalar _tmp8 = _tmp2 * p.m_ay;
+  const Scalar _tmp9 = _tmp3 * p.m_az;
+  const Scalar _tmp10 = _tmp6 * p.m_ax;
+  const Scalar _tmp11 = _tmp3 * _tmp6;
+  const Scalar _tmp12 = _tmp1 * _tmp11 + _tmp2 * _tmp5;
+  const Scalar _tmp13 = (_tmp1 * _tmp9 + _tmp7 * _tmp8 - _tmp10 * _tmp12) * _tmp0;
+  const Scalar _tmp14 = _tmp1 * _tmp6 + _tmp4 * _tmp5;
+  const Scalar _tmp15 = _tmp0 * _tmp2;
+  const Scalar _tmp16 = _tmp7 * y_dot_r + _tmp14 * z_dot_r - _tmp15 * x_dot_r;
+  const Scalar _tmp17 = _tmp0 * _tmp6;
+  const Scalar _tmp18 = _tmp1 * _tmp2 - _tmp5 * _tmp11;
+  const Scalar _tmp19 = _tmp12 * y_dot_r + _tmp17 * x_dot_r + _tmp18 * z_dot_r;
+  const Scalar _tmp20 = _tmp19 * d.c4;
+  const Scalar _tmp21 = (_tmp5 * z_dot_r - _tmp1 * y_dot_r) * _tmp0 + _tmp3 * x_dot_r;
+  const Scalar _tmp22 = (p.Z_w + p.Z_ww * std::abs(_tmp21)) * _tmp21;
+  const Scalar _tmp23 = _tmp1 * y_dot_r - _tmp5 * z_dot_r;
+  const Scalar _tmp24 = _tmp0 * _tmp23 - _tmp3 * x_dot_r;
+  const Scalar _tmp25 = _tmp6 * _tmp24;
+  const Scalar _tmp26 = _tmp21 * p.m_az;
+  const Scalar _tmp27 = _tmp2 * _tmp24;
+  const Scalar _tmp28 = _tmp0 * x_dot_r + _tmp3 * _tmp23;
+  const Scalar _tmp29 = _tmp10 * _tmp19 - _tmp8 * _tmp16 - _tmp28 * p.m_az;
+  const Scalar _tmp30 = _tmp14 * y_dot_r - _tmp7 * z_dot_r;
+  const Scalar _tmp31 = _tmp12 * z_dot_r - _tmp18 * y_dot_r;
+  const Scalar _tmp32 = (_tmp1 * z_dot_r + _tmp5 * y_dot_r) * _tmp0;
+  const Scalar _tmp33 = (-p.X_u - p.X_uu * std::abs(_tmp19)) * _tmp19;
+  const Scalar _tmp34 = (p.Y_v + p.Y_vv * std::abs(_tmp16)) * _tmp16;
+  const Scalar _tmp35 = _tmp3 * _tmp3;
+  const Scalar _tmp36 = _tmp6 * _tmp6;
+  const Scalar _tmp37 = _tmp2 * _tmp2;
+  const Scalar _tmp38 = _tmp0 * _tmp0;
+  const Scalar _tmp39 = (_tmp8 * _tmp14 - _tmp5 * _tmp9 - _tmp10 * _tmp18) * _tmp0;
+  const Scalar _tmp40 = _tmp38 * p.m_az;
+  const Scalar _tmp41 = _tmp0 * p.m_az;
+  const Scalar _tmp42 = _tmp16 * d.c4;
+  const Scalar _tmp43 = _tmp12 * p.m_ax;
+  const Scalar _tmp44 = _tmp27 * p.m_ay;
+  const Scalar _tmp45 = _tmp0 * _tmp1;
+  const Scalar _tmp46 = _tmp1 * _tmp40 * _tmp5 - _tmp7 * _tmp14 * p.m_ay - _tmp18 * _tmp43;
+  const Scalar _tmp47 = _tmp3 * phi_dot_r + psi_dot_r;
+  const Scalar _tmp48 = (p.N_r + p.N_rr * std::abs(_tmp47)) * _tmp47;
+  const Scalar _tmp49 = _tmp19 * p.m_ax;
+  const Scalar _tmp50 = -_tmp0 * _tmp47 * d.c0;
+  const Scalar _tmp51 = _tmp2 * theta_dot_r + _tmp17 * phi_dot_r;
+  const Scalar _tmp52 = -_tmp6 * _tmp51 * d.c2;
+  const Scalar _tmp53 = _tmp15 * phi_dot_r - _tmp6 * theta_dot_r;
+  const Scalar _tmp54 = _tmp2 * _tmp53;
+  const Scalar _tmp55 = -_tmp54 * d.c1;
+  const Scalar _tmp56 = _tmp0 * phi_dot_r;
+  const Scalar _tmp57 = (-p.M_q - p.M_qq * std::abs(_tmp53)) * _tmp53;
+  const Scalar _tmp58 = (p.K_p + p.K_pp * std::abs(_tmp51)) * _tmp51;
+  const Scalar _tmp59 = _tmp6 * d.c9;
+  const Scalar _tmp60 = _tmp15 * _tmp59;
+  if (tau_gen != nullptr) {
+    Vector6<Scalar>& tau_gen_ = *tau_gen;
+    tau_gen_(0) = ((_tmp8 * _tmp30 + _tmp10 * _tmp31) * _tmp0 - _tmp9 * _tmp32) * phi_dot_r
+                  - ((-_tmp8 * _tmp27 - _tmp10 * _tmp25 - _tmp26) * _tmp0 + _tmp3 * _tmp29)
+                  * theta_dot_r + (_tmp2 * _tmp20 + _tmp6 * _tmp16 * d.c5) * _tmp0 * psi_dot_r
+                  + _tmp3 * _tmp22 + ((_tmp36 * p.m_ax + _tmp37 * p.m_ay) * _tmp38 + _tmp35 * p.m_az
+                                      + p.m) * qddot(0) + (-_tmp2 * _tmp34 - _tmp6 * _tmp33) * _tmp0
+                  - _tmp13 * qddot(1) - _tmp39 * qddot(2);
+    tau_gen_(1) = -(_tmp7 * _tmp20 + _tmp12 * _tmp42) * psi_dot_r - _tmp12 * _tmp33 + _tmp7 * _tmp34
+                  - (((_tmp8 * _tmp16 + _tmp28 * p.m_az - _tmp10 * _tmp19) * _tmp0 - _tmp9 * _tmp21)
+                     * _tmp1 + _tmp7 * _tmp44 - _tmp25 * _tmp43) * theta_dot_r
+                  - ((_tmp5 * _tmp21 - _tmp1 * _tmp32) * _tmp41
+                     + (_tmp7 * _tmp30 + _tmp14 * _tmp16) * p.m_ay
+                     + (_tmp18 * _tmp19 - _tmp12 * _tmp31) * p.m_ax) * phi_dot_r - _tmp22 * _tmp45
+                  - (-_tmp1 * _tmp1 * _tmp40 - _tmp7 * _tmp7 * p.m_ay - _tmp12 * _tmp12 * p.m_ax
+                     - p.m) * qddot(1) - _tmp13 * qddot(0) - _tmp46 * qddot(2);
+    tau_gen_(2) = ((-_tmp1 * _tmp21 - _tmp5 * _tmp32) * _tmp41
+                   + (_tmp7 * _tmp16 - _tmp14 * _tmp30) * p.m_ay
+                   + (_tmp12 * _tmp19 + _tmp18 * _tmp31) * p.m_ax) * phi_dot_r + d.c6
+                  + (_tmp5 * _tmp5 * _tmp40 + _tmp14 * _tmp14 * p.m_ay + _tmp18 * _tmp18 * p.m_ax
+                     + p.m) * qddot(2) + _tmp0 * _tmp5 * _tmp22 - _tmp18 * _tmp33
+                  - (_tmp14 * _tmp20 + _tmp18 * _tmp42) * psi_dot_r
+                  - ((_tmp0 * _tmp29 + _tmp9 * _tmp21) * _tmp5 + _tmp14 * _tmp44
+                     - _tmp18 * _tmp25 * p.m_ax) * theta_dot_r + _tmp14 * _tmp34 - _tmp39 * qddot(0)
+                  - _tmp46 * qddot(1);
+    tau_gen_(3) = (_tmp2 * _tmp51 * d.c9 + _tmp53 * _tmp59) * _tmp0 * psi_dot_r
+                  + (_tmp6 * _tmp58 - _tmp2 * _tmp57) * _tmp0 + _tmp16 * p.m_ay * _tmp30
+                  + _tmp26 * _tmp32 + (_tmp7 * p.r_B_y + _tmp12 * p.r_B_x - _tmp45 * p.r_B_z) * d.c7
+                  - (((d.c8 - _tmp36 * d.c2 - _tmp37 * d.c1) * _tmp56 + _tmp52 + _tmp55) * _tmp3
+                     + _tmp50) * theta_dot_r - _tmp31 * _tmp49 + (_tmp48 + d.c0 * qddot(5)) * _tmp3
+                  - ((_tmp36 * d.c2 + _tmp37 * d.c1) * _tmp38 - _tmp35 * d.c0) * qddot(3)
+                  - _tmp60 * qddot(4);
+    tau_gen_(4) = ((_tmp2 * p.r_B_y - _tmp6 * p.r_B_x) * _tmp0 - _tmp3 * p.r_B_z) * _tmp5 * d.c7
+                  - _tmp4 * _tmp6 * d.c3 * phi_dot_r * theta_dot_r
+                  + ((_tmp52 + _tmp55) * _tmp3 + _tmp50) * phi_dot_r
+                  - (_tmp51 * _tmp59 + _tmp54 * d.c3) * psi_dot_r + _tmp16 * _tmp44 + _tmp2 * _tmp58
+                  + _tmp6 * _tmp57 - _tmp26 * _tmp28 - _tmp25 * _tmp49
+                  + (-_tmp36 * d.c1 - _tmp37 * d.c2) * qddot(4) - _tmp60 * qddot(3);
+    tau_gen_(5) = (_tmp3 * qddot(3) + _tmp56 * theta_dot_r + qddot(5)) * d.c0
+                  + (_tmp14 * p.r_B_x - _tmp18 * p.r_B_y) * d.c7 + _tmp16 * _tmp20 + _tmp48
+                  + _tmp51 * _tmp53 * d.c3;
   }
 }
 
@@ -703,160 +828,161 @@ void forward_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   const Scalar theta_dot_r = qdot(4);
   const Scalar psi_dot_r = qdot(5);
   // Intermediate terms (68)
-  const Scalar _tmp0 = std::sin(psi);
-  const Scalar _tmp1 = std::sin(theta);
-  const Scalar _tmp2 = _tmp0 * _tmp1;
-  const Scalar _tmp3 = std::cos(phi);
-  const Scalar _tmp4 = std::sin(phi);
-  const Scalar _tmp5 = std::cos(psi);
-  const Scalar _tmp6 = _tmp2 * _tmp3 + _tmp4 * _tmp5;
-  const Scalar _tmp7 = _tmp1 * _tmp5;
-  const Scalar _tmp8 = _tmp0 * _tmp4 - _tmp3 * _tmp7;
-  const Scalar _tmp9 = std::cos(theta);
-  const Scalar _tmp10 = _tmp3 * _tmp9;
-  const Scalar _tmp11 = (_tmp3 * z_dot_r - _tmp4 * y_dot_r) * _tmp9 + _tmp1 * x_dot_r;
+  const Scalar _tmp0 = std::cos(theta);
+  const Scalar _tmp1 = std::cos(phi);
+  const Scalar _tmp2 = std::sin(psi);
+  const Scalar _tmp3 = std::sin(theta);
+  const Scalar _tmp4 = _tmp2 * _tmp3;
+  const Scalar _tmp5 = std::sin(phi);
+  const Scalar _tmp6 = std::cos(psi);
+  const Scalar _tmp7 = _tmp1 * _tmp4 + _tmp5 * _tmp6;
+  const Scalar _tmp8 = _tmp3 * _tmp6;
+  const Scalar _tmp9 = _tmp2 * _tmp5 - _tmp1 * _tmp8;
+  const Scalar _tmp10 = _tmp0 * _tmp1;
+  const Scalar _tmp11 = (_tmp1 * z_dot_r - _tmp5 * y_dot_r) * _tmp0 + _tmp3 * x_dot_r;
   const Scalar _tmp12 = (p.Z_w + p.Z_ww * std::abs(_tmp11)) * _tmp11;
-  const Scalar _tmp13 = _tmp4 * y_dot_r - _tmp3 * z_dot_r;
-  const Scalar _tmp14 = _tmp9 * _tmp13 - _tmp1 * x_dot_r;
-  const Scalar _tmp15 = _tmp0 * _tmp14;
+  const Scalar _tmp13 = _tmp5 * y_dot_r - _tmp1 * z_dot_r;
+  const Scalar _tmp14 = _tmp0 * _tmp13 - _tmp3 * x_dot_r;
+  const Scalar _tmp15 = _tmp2 * _tmp14;
   const Scalar _tmp16 = _tmp15 * p.m_ay;
-  const Scalar _tmp17 = _tmp1 * _tmp13 + _tmp9 * x_dot_r;
-  const Scalar _tmp18 = _tmp0 * p.m_ay;
-  const Scalar _tmp19 = _tmp3 * _tmp5 - _tmp2 * _tmp4;
-  const Scalar _tmp20 = _tmp0 * _tmp9;
-  const Scalar _tmp21 = _tmp6 * z_dot_r + _tmp19 * y_dot_r - _tmp20 * x_dot_r;
-  const Scalar _tmp22 = _tmp5 * p.m_ax;
-  const Scalar _tmp23 = _tmp5 * _tmp9;
-  const Scalar _tmp24 = _tmp0 * _tmp3 + _tmp4 * _tmp7;
-  const Scalar _tmp25 = _tmp8 * z_dot_r + _tmp23 * x_dot_r + _tmp24 * y_dot_r;
+  const Scalar _tmp17 = _tmp0 * x_dot_r + _tmp3 * _tmp13;
+  const Scalar _tmp18 = _tmp2 * p.m_ay;
+  const Scalar _tmp19 = _tmp1 * _tmp6 - _tmp4 * _tmp5;
+  const Scalar _tmp20 = _tmp0 * _tmp2;
+  const Scalar _tmp21 = _tmp7 * z_dot_r + _tmp19 * y_dot_r - _tmp20 * x_dot_r;
+  const Scalar _tmp22 = _tmp6 * p.m_ax;
+  const Scalar _tmp23 = _tmp0 * _tmp6;
+  const Scalar _tmp24 = _tmp1 * _tmp2 + _tmp5 * _tmp8;
+  const Scalar _tmp25 = _tmp9 * z_dot_r + _tmp23 * x_dot_r + _tmp24 * y_dot_r;
   const Scalar _tmp26 = _tmp22 * _tmp25 - _tmp17 * p.m_az - _tmp18 * _tmp21;
-  const Scalar _tmp27 = _tmp1 * p.m_az;
-  const Scalar _tmp28 = _tmp5 * _tmp14;
+  const Scalar _tmp27 = _tmp3 * p.m_az;
+  const Scalar _tmp28 = _tmp6 * _tmp14;
   const Scalar _tmp29 = (p.Y_v + p.Y_vv * std::abs(_tmp21)) * _tmp21;
-  const Scalar _tmp30 = _tmp6 * y_dot_r - _tmp19 * z_dot_r;
-  const Scalar _tmp31 = _tmp9 * p.m_az;
-  const Scalar _tmp32 = (_tmp3 * y_dot_r + _tmp4 * z_dot_r) * _tmp9;
-  const Scalar _tmp33 = _tmp24 * z_dot_r - _tmp8 * y_dot_r;
+  const Scalar _tmp30 = _tmp7 * y_dot_r - _tmp19 * z_dot_r;
+  const Scalar _tmp31 = _tmp0 * p.m_az;
+  const Scalar _tmp32 = (_tmp1 * y_dot_r + _tmp5 * z_dot_r) * _tmp0;
+  const Scalar _tmp33 = _tmp24 * z_dot_r - _tmp9 * y_dot_r;
   const Scalar _tmp34 = (-p.X_u - p.X_uu * std::abs(_tmp25)) * _tmp25;
   const Scalar _tmp35 = _tmp25 * d.c4;
   const Scalar _tmp36 = _tmp21 * d.c4;
-  const Scalar _tmp37 = ((_tmp9 * _tmp26 + _tmp11 * _tmp27) * _tmp3 + _tmp6 * _tmp16
-                         - _tmp8 * _tmp28 * p.m_ax) * theta_dot_r
-                        + (_tmp6 * _tmp35 + _tmp8 * _tmp36) * psi_dot_r
-                        + (_tmp6 * p.d2_d_y + _tmp8 * p.d2_d_x + _tmp10 * p.d2_d_z) * tau(4)
-                        + (_tmp6 * p.s1_d_y + _tmp8 * p.s1_d_x + _tmp10 * p.s1_d_z) * tau(0)
-                        + (_tmp6 * p.s3_d_y + _tmp8 * p.s3_d_x + _tmp10 * p.s3_d_z) * tau(2)
-                        + _tmp8 * _tmp34 + d.c16 - ((-_tmp3 * _tmp32 - _tmp4 * _tmp11) * _tmp31
-                                                    + (_tmp8 * _tmp33 + _tmp24 * _tmp25) * p.m_ax
-                                                    + (_tmp19 * _tmp21 - _tmp6 * _tmp30) * p.m_ay)
-                        * phi_dot_r - (-_tmp6 * p.d1_d_y - _tmp8 * p.d1_d_x - _tmp10 * p.d1_d_z)
-                        * tau(3) - (-_tmp6 * p.d3_d_y - _tmp8 * p.d3_d_x - _tmp10 * p.d3_d_z)
-                        * tau(5) - (-_tmp6 * p.s2_d_y - _tmp8 * p.s2_d_x - _tmp10 * p.s2_d_z)
-                        * tau(1) - _tmp6 * _tmp29 - _tmp10 * _tmp12;
-  const Scalar _tmp38 = _tmp4 * _tmp9;
+  const Scalar _tmp37 = ((_tmp0 * _tmp26 + _tmp11 * _tmp27) * _tmp1 + _tmp7 * _tmp16
+                         - _tmp9 * _tmp28 * p.m_ax) * theta_dot_r
+                        + (_tmp7 * _tmp35 + _tmp9 * _tmp36) * psi_dot_r
+                        + (_tmp7 * p.d2_d_y + _tmp9 * p.d2_d_x + _tmp10 * p.d2_d_z) * tau(4)
+                        + (_tmp7 * p.s1_d_y + _tmp9 * p.s1_d_x + _tmp10 * p.s1_d_z) * tau(0)
+                        + (_tmp7 * p.s3_d_y + _tmp9 * p.s3_d_x + _tmp10 * p.s3_d_z) * tau(2)
+                        + _tmp9 * _tmp34 + d.c16 - ((-_tmp1 * _tmp32 - _tmp5 * _tmp11) * _tmp31
+                                                    + (_tmp9 * _tmp33 + _tmp24 * _tmp25) * p.m_ax
+                                                    + (_tmp19 * _tmp21 - _tmp7 * _tmp30) * p.m_ay)
+                        * phi_dot_r - (-_tmp7 * p.d1_d_y - _tmp9 * p.d1_d_x - _tmp10 * p.d1_d_z)
+                        * tau(3) - (-_tmp7 * p.d3_d_y - _tmp9 * p.d3_d_x - _tmp10 * p.d3_d_z)
+                        * tau(5) - (-_tmp7 * p.s2_d_y - _tmp9 * p.s2_d_x - _tmp10 * p.s2_d_z)
+                        * tau(1) - _tmp7 * _tmp29 - _tmp10 * _tmp12;
+  const Scalar _tmp38 = _tmp0 * _tmp5;
   const Scalar _tmp39 = (_tmp38 * p.d1_d_z - _tmp19 * p.d1_d_y - _tmp24 * p.d1_d_x) * tau(3)
                         + (_tmp38 * p.d2_d_z - _tmp19 * p.d2_d_y - _tmp24 * p.d2_d_x) * tau(4)
                         + (_tmp38 * p.s1_d_z - _tmp19 * p.s1_d_y - _tmp24 * p.s1_d_x) * tau(0)
-                        + -((_tmp3 * _tmp11 - _tmp4 * _tmp32) * _tmp31
-                            + (_tmp6 * _tmp21 + _tmp19 * _tmp30) * p.m_ay
-                            + (_tmp8 * _tmp25 - _tmp24 * _tmp33) * p.m_ax) * phi_dot_r
-                        - _tmp24 * _tmp34 + _tmp19 * _tmp29
-                        - (((_tmp17 * p.m_az + _tmp18 * _tmp21 - _tmp22 * _tmp25) * _tmp9
-                            - _tmp11 * _tmp27) * _tmp4 + _tmp16 * _tmp19 - _tmp24 * p.m_ax * _tmp28)
-                        * theta_dot_r - _tmp12 * _tmp38
-                        - (_tmp19 * _tmp35 + _tmp24 * _tmp36) * psi_dot_r
-                        - (_tmp19 * p.d3_d_y + _tmp24 * p.d3_d_x - _tmp38 * p.d3_d_z) * tau(5)
+                        + -(_tmp19 * _tmp35 + _tmp24 * _tmp36) * psi_dot_r - _tmp24 * _tmp34
+                        + _tmp19 * _tmp29 - (((_tmp17 * p.m_az + _tmp18 * _tmp21 - _tmp22 * _tmp25)
+                                              * _tmp0 - _tmp11 * _tmp27) * _tmp5 + _tmp16 * _tmp19
+                                             - _tmp24 * p.m_ax * _tmp28) * theta_dot_r
+                        - ((_tmp1 * _tmp11 - _tmp5 * _tmp32) * _tmp31
+                           + (_tmp7 * _tmp21 + _tmp19 * _tmp30) * p.m_ay
+                           + (_tmp9 * _tmp25 - _tmp24 * _tmp33) * p.m_ax) * phi_dot_r
+                        - _tmp12 * _tmp38 - (_tmp19 * p.d3_d_y + _tmp24 * p.d3_d_x
+                                             - _tmp38 * p.d3_d_z) * tau(5)
                         - (_tmp19 * p.s2_d_y + _tmp24 * p.s2_d_x - _tmp38 * p.s2_d_z) * tau(1)
                         - (_tmp19 * p.s3_d_y + _tmp24 * p.s3_d_x - _tmp38 * p.s3_d_z) * tau(2);
   const Scalar _tmp40 = _tmp11 * p.m_az;
-  const Scalar _tmp41 = _tmp0 * p.s1_d_y - _tmp5 * p.s1_d_x;
-  const Scalar _tmp42 = _tmp0 * p.s2_d_y - _tmp5 * p.s2_d_x;
-  const Scalar _tmp43 = _tmp5 * p.d3_d_x - _tmp0 * p.d3_d_y;
-  const Scalar _tmp44 = _tmp5 * p.d1_d_x - _tmp0 * p.d1_d_y;
-  const Scalar _tmp45 = ((-_tmp15 * _tmp18 - _tmp22 * _tmp28 - _tmp40) * _tmp9 + _tmp1 * _tmp26)
-                        * theta_dot_r + ((_tmp5 * p.d2_d_x - _tmp0 * p.d2_d_y) * _tmp9
-                                         + _tmp1 * p.d2_d_z) * tau(4)
-                        + ((_tmp5 * p.s3_d_x - _tmp0 * p.s3_d_y) * _tmp9 + _tmp1 * p.s3_d_z)
-                        * tau(2) + (_tmp0 * _tmp29 + _tmp5 * _tmp34) * _tmp9
-                        + (_tmp1 * p.d1_d_z + _tmp9 * _tmp44) * tau(3)
-                        + (_tmp1 * p.d3_d_z + _tmp9 * _tmp43) * tau(5)
-                        - ((_tmp18 * _tmp30 + _tmp22 * _tmp33) * _tmp9 - _tmp27 * _tmp32)
-                        * phi_dot_r - (_tmp0 * _tmp35 + _tmp5 * _tmp21 * d.c5) * _tmp9 * psi_dot_r
-                        - (_tmp9 * _tmp41 - _tmp1 * p.s1_d_z) * tau(0)
-                        - (_tmp9 * _tmp42 - _tmp1 * p.s2_d_z) * tau(1) - _tmp1 * _tmp12;
-  const Scalar _tmp46 = (_tmp6 * _tmp37 - _tmp19 * _tmp39 - _tmp20 * _tmp45) * d.c17;
-  const Scalar _tmp47 = (_tmp8 * _tmp37 + _tmp23 * _tmp45 - _tmp24 * _tmp39) * d.c18;
-  const Scalar _tmp48 = ((_tmp3 * _tmp37 + _tmp4 * _tmp39) * _tmp9 + _tmp1 * _tmp45) * d.c19;
-  const Scalar _tmp49 = Scalar(1) / _tmp9;
-  const Scalar _tmp50 = _tmp25 * p.m_ax;
-  const Scalar _tmp51 = _tmp0 * theta_dot_r + _tmp23 * phi_dot_r;
-  const Scalar _tmp52 = (p.K_p + p.K_pp * std::abs(_tmp51)) * _tmp51;
-  const Scalar _tmp53 = _tmp20 * phi_dot_r - _tmp5 * theta_dot_r;
-  const Scalar _tmp54 = (-p.M_q - p.M_qq * std::abs(_tmp53)) * _tmp53;
-  const Scalar _tmp55 = _tmp1 * phi_dot_r + psi_dot_r;
-  const Scalar _tmp56 = -_tmp9 * _tmp55 * d.c0;
-  const Scalar _tmp57 = _tmp0 * _tmp53;
-  const Scalar _tmp58 = -_tmp57 * d.c1;
-  const Scalar _tmp59 = _tmp5 * _tmp51;
-  const Scalar _tmp60 = -_tmp59 * d.c2;
-  const Scalar _tmp61 = ((_tmp0 * p.d2_d_y - _tmp5 * p.d2_d_x) * p.d2_b_z
-                         + (_tmp5 * p.d2_b_x - _tmp0 * p.d2_b_y) * p.d2_d_z) * tau(4)
-                        + ((_tmp0 * p.r_B_y - _tmp5 * p.r_B_x) * _tmp9 - _tmp1 * p.r_B_z) * _tmp3
-                        * d.c7 + ((_tmp58 + _tmp60) * _tmp1 + _tmp56) * phi_dot_r + _tmp0 * _tmp52
-                        + _tmp5 * _tmp54 - (_tmp57 * d.c3 + _tmp59 * d.c9) * psi_dot_r
-                        + _tmp16 * _tmp21 - _tmp17 * _tmp40
-                        - _tmp2 * _tmp5 * d.c3 * phi_dot_r * theta_dot_r
-                        + ((_tmp0 * p.s3_d_y - _tmp5 * p.s3_d_x) * p.s3_b_z
-                           - (_tmp0 * p.s3_b_y - _tmp5 * p.s3_b_x) * p.s3_d_z) * tau(2)
-                        + (_tmp41 * p.s1_b_z - (_tmp0 * p.s1_b_y - _tmp5 * p.s1_b_x) * p.s1_d_z)
-                        * tau(0) + (_tmp42 * p.s2_b_z - (_tmp0 * p.s2_b_y - _tmp5 * p.s2_b_x)
-                                    * p.s2_d_z) * tau(1) - ((_tmp0 * p.d3_b_y - _tmp5 * p.d3_b_x)
-                                                            * p.d3_d_z + _tmp43 * p.d3_b_z) * tau(5)
-                        - (_tmp44 * p.d1_b_z - (_tmp5 * p.d1_b_x - _tmp0 * p.d1_b_y) * p.d1_d_z)
-                        * tau(3) - _tmp28 * _tmp50;
-  const Scalar _tmp62 = _tmp9 * phi_dot_r;
-  const Scalar _tmp63 = (p.N_r + p.N_rr * std::abs(_tmp55)) * _tmp55;
-  const Scalar _tmp64 = (((d.c8 - _tmp0 * _tmp0 * d.c1 - _tmp5 * _tmp5 * d.c2) * _tmp62 + _tmp58
-                          + _tmp60) * _tmp1 + _tmp56) * theta_dot_r
-                        + ((-_tmp1 * p.d1_b_y - _tmp20 * p.d1_b_z) * p.d1_d_x
-                           + (_tmp0 * p.d1_b_x + _tmp5 * p.d1_b_y) * _tmp9 * p.d1_d_z
-                           - (_tmp23 * p.d1_b_z - _tmp1 * p.d1_b_x) * p.d1_d_y) * tau(3)
-                        + ((-_tmp1 * p.s1_b_y - _tmp20 * p.s1_b_z) * p.s1_d_x
-                           + (_tmp0 * p.s1_b_x + _tmp5 * p.s1_b_y) * _tmp9 * p.s1_d_z
-                           - (_tmp23 * p.s1_b_z - _tmp1 * p.s1_b_x) * p.s1_d_y) * tau(0)
-                        + (-(-_tmp0 * p.d2_b_x - _tmp5 * p.d2_b_y) * _tmp9 * p.d2_d_z
-                           - (_tmp1 * p.d2_b_y + _tmp20 * p.d2_b_z) * p.d2_d_x
-                           - (_tmp23 * p.d2_b_z - _tmp1 * p.d2_b_x) * p.d2_d_y) * tau(4)
-                        + (_tmp0 * _tmp54 - _tmp5 * _tmp52) * _tmp9
-                        + (_tmp19 * p.r_B_y + _tmp24 * p.r_B_x - _tmp38 * p.r_B_z) * d.c26
-                        + _tmp33 * _tmp50 - ((-_tmp0 * p.s2_b_x - _tmp5 * p.s2_b_y) * _tmp9
-                                             * p.s2_d_z + (_tmp23 * p.s2_b_z - _tmp1 * p.s2_b_x)
-                                             * p.s2_d_y - (-_tmp1 * p.s2_b_y - _tmp20 * p.s2_b_z)
-                                             * p.s2_d_x) * tau(1) - ((-_tmp0 * p.s3_b_x
-                                                                      - _tmp5 * p.s3_b_y) * _tmp9
-                                                                     * p.s3_d_z + (_tmp23 * p.s3_b_z
-                        - _tmp1 * p.s3_b_x) * p.s3_d_y
-                                                                     - (-_tmp1 * p.s3_b_y
-                        - _tmp20 * p.s3_b_z) * p.s3_d_x) * tau(2)
-                        - ((_tmp1 * p.d3_b_y + _tmp20 * p.d3_b_z) * p.d3_d_x
-                           + (_tmp23 * p.d3_b_z - _tmp1 * p.d3_b_x) * p.d3_d_y
-                           - (_tmp0 * p.d3_b_x + _tmp5 * p.d3_b_y) * _tmp9 * p.d3_d_z) * tau(5)
-                        - (_tmp0 * _tmp51 * d.c9 + _tmp5 * _tmp53 * d.c9) * _tmp9 * psi_dot_r
-                        - _tmp1 * _tmp63 - _tmp21 * p.m_ay * _tmp30 - _tmp32 * _tmp40;
-  const Scalar _tmp65 = (_tmp6 * p.r_B_x - _tmp8 * p.r_B_y) * d.c7 + _tmp21 * _tmp35 + _tmp63
-                        + _tmp62 * d.c0 * theta_dot_r + _tmp51 * _tmp53 * d.c3 + d.c21 * tau(4)
+  const Scalar _tmp41 = _tmp2 * p.s1_d_y - _tmp6 * p.s1_d_x;
+  const Scalar _tmp42 = _tmp2 * p.s2_d_y - _tmp6 * p.s2_d_x;
+  const Scalar _tmp43 = _tmp6 * p.d3_d_x - _tmp2 * p.d3_d_y;
+  const Scalar _tmp44 = _tmp6 * p.d1_d_x - _tmp2 * p.d1_d_y;
+  const Scalar _tmp45 = ((-_tmp15 * _tmp18 - _tmp22 * _tmp28 - _tmp40) * _tmp0 + _tmp3 * _tmp26)
+                        * theta_dot_r + ((_tmp6 * p.d2_d_x - _tmp2 * p.d2_d_y) * _tmp0
+                                         + _tmp3 * p.d2_d_z) * tau(4)
+                        + ((_tmp6 * p.s3_d_x - _tmp2 * p.s3_d_y) * _tmp0 + _tmp3 * p.s3_d_z)
+                        * tau(2) + (_tmp0 * _tmp43 + _tmp3 * p.d3_d_z) * tau(5)
+                        + (_tmp0 * _tmp44 + _tmp3 * p.d1_d_z) * tau(3)
+                        + (_tmp2 * _tmp29 + _tmp6 * _tmp34) * _tmp0
+                        - ((_tmp18 * _tmp30 + _tmp22 * _tmp33) * _tmp0 - _tmp27 * _tmp32)
+                        * phi_dot_r - (_tmp0 * _tmp41 - _tmp3 * p.s1_d_z) * tau(0)
+                        - (_tmp0 * _tmp42 - _tmp3 * p.s2_d_z) * tau(1)
+                        - (_tmp2 * _tmp35 + _tmp6 * _tmp21 * d.c5) * _tmp0 * psi_dot_r
+                        - _tmp3 * _tmp12;
+  const Scalar _tmp46 = ((_tmp1 * _tmp37 + _tmp5 * _tmp39) * _tmp0 + _tmp3 * _tmp45) * d.c19;
+  const Scalar _tmp47 = (_tmp7 * _tmp37 - _tmp19 * _tmp39 - _tmp20 * _tmp45) * d.c17;
+  const Scalar _tmp48 = (_tmp9 * _tmp37 + _tmp23 * _tmp45 - _tmp24 * _tmp39) * d.c18;
+  const Scalar _tmp49 = Scalar(1) / _tmp0;
+  const Scalar _tmp50 = _tmp3 * phi_dot_r + psi_dot_r;
+  const Scalar _tmp51 = (p.N_r + p.N_rr * std::abs(_tmp50)) * _tmp50;
+  const Scalar _tmp52 = _tmp2 * theta_dot_r + _tmp23 * phi_dot_r;
+  const Scalar _tmp53 = _tmp20 * phi_dot_r - _tmp6 * theta_dot_r;
+  const Scalar _tmp54 = _tmp0 * phi_dot_r;
+  const Scalar _tmp55 = (_tmp7 * p.r_B_x - _tmp9 * p.r_B_y) * d.c7 + _tmp21 * _tmp35 + _tmp51
+                        + _tmp52 * _tmp53 * d.c3 + _tmp54 * d.c0 * theta_dot_r + d.c21 * tau(4)
                         + d.c22 * tau(0) + d.c23 * tau(2) + d.c24 * tau(3) + d.c25 * tau(1)
                         - d.c15 * tau(5);
-  const Scalar _tmp66 = ((_tmp1 * _tmp65 + _tmp64) * _tmp0 * _tmp49 + _tmp5 * _tmp61) * d.c20;
-  const Scalar _tmp67 = ((-_tmp1 * _tmp65 - _tmp64) * _tmp5 * _tmp49 + _tmp0 * _tmp61) * d.c27;
+  const Scalar _tmp56 = _tmp6 * d.c9;
+  const Scalar _tmp57 = -_tmp0 * _tmp50 * d.c0;
+  const Scalar _tmp58 = -_tmp6 * _tmp52 * d.c2;
+  const Scalar _tmp59 = _tmp2 * _tmp53;
+  const Scalar _tmp60 = -_tmp59 * d.c1;
+  const Scalar _tmp61 = (p.K_p + p.K_pp * std::abs(_tmp52)) * _tmp52;
+  const Scalar _tmp62 = (-p.M_q - p.M_qq * std::abs(_tmp53)) * _tmp53;
+  const Scalar _tmp63 = _tmp25 * p.m_ax;
+  const Scalar _tmp64 = (((d.c8 - _tmp2 * _tmp2 * d.c1 - _tmp6 * _tmp6 * d.c2) * _tmp54 + _tmp58
+                          + _tmp60) * _tmp3 + _tmp57) * theta_dot_r
+                        + ((-_tmp3 * p.d1_b_y - _tmp20 * p.d1_b_z) * p.d1_d_x
+                           + (_tmp2 * p.d1_b_x + _tmp6 * p.d1_b_y) * _tmp0 * p.d1_d_z
+                           - (_tmp23 * p.d1_b_z - _tmp3 * p.d1_b_x) * p.d1_d_y) * tau(3)
+                        + ((-_tmp3 * p.s1_b_y - _tmp20 * p.s1_b_z) * p.s1_d_x
+                           + (_tmp2 * p.s1_b_x + _tmp6 * p.s1_b_y) * _tmp0 * p.s1_d_z
+                           - (_tmp23 * p.s1_b_z - _tmp3 * p.s1_b_x) * p.s1_d_y) * tau(0)
+                        + (-(-_tmp2 * p.d2_b_x - _tmp6 * p.d2_b_y) * _tmp0 * p.d2_d_z
+                           - (_tmp3 * p.d2_b_y + _tmp20 * p.d2_b_z) * p.d2_d_x
+                           - (_tmp23 * p.d2_b_z - _tmp3 * p.d2_b_x) * p.d2_d_y) * tau(4)
+                        + (_tmp2 * _tmp62 - _tmp6 * _tmp61) * _tmp0
+                        + (_tmp19 * p.r_B_y + _tmp24 * p.r_B_x - _tmp38 * p.r_B_z) * d.c26
+                        + _tmp33 * _tmp63 - ((-_tmp2 * p.s2_b_x - _tmp6 * p.s2_b_y) * _tmp0
+                                             * p.s2_d_z + (_tmp23 * p.s2_b_z - _tmp3 * p.s2_b_x)
+                                             * p.s2_d_y - (-_tmp3 * p.s2_b_y - _tmp20 * p.s2_b_z)
+                                             * p.s2_d_x) * tau(1) - ((-_tmp2 * p.s3_b_x
+                                                                      - _tmp6 * p.s3_b_y) * _tmp0
+                                                                     * p.s3_d_z + (_tmp23 * p.s3_b_z
+                        - _tmp3 * p.s3_b_x) * p.s3_d_y
+                                                                     - (-_tmp3 * p.s3_b_y
+                        - _tmp20 * p.s3_b_z) * p.s3_d_x) * tau(2)
+                        - ((_tmp3 * p.d3_b_y + _tmp20 * p.d3_b_z) * p.d3_d_x
+                           + (_tmp23 * p.d3_b_z - _tmp3 * p.d3_b_x) * p.d3_d_y
+                           - (_tmp2 * p.d3_b_x + _tmp6 * p.d3_b_y) * _tmp0 * p.d3_d_z) * tau(5)
+                        - (_tmp2 * _tmp52 * d.c9 + _tmp53 * _tmp56) * _tmp0 * psi_dot_r
+                        - _tmp3 * _tmp51 - _tmp21 * p.m_ay * _tmp30 - _tmp32 * _tmp40;
+  const Scalar _tmp65 = ((_tmp2 * p.d2_d_y - _tmp6 * p.d2_d_x) * p.d2_b_z
+                         + (_tmp6 * p.d2_b_x - _tmp2 * p.d2_b_y) * p.d2_d_z) * tau(4)
+                        + ((_tmp2 * p.r_B_y - _tmp6 * p.r_B_x) * _tmp0 - _tmp3 * p.r_B_z) * _tmp1
+                        * d.c7 - _tmp4 * _tmp6 * d.c3 * phi_dot_r * theta_dot_r
+                        + ((_tmp58 + _tmp60) * _tmp3 + _tmp57) * phi_dot_r
+                        - (_tmp52 * _tmp56 + _tmp59 * d.c3) * psi_dot_r + _tmp16 * _tmp21
+                        + _tmp2 * _tmp61 + _tmp6 * _tmp62 - _tmp17 * _tmp40 - _tmp28 * _tmp63
+                        + ((_tmp2 * p.s3_d_y - _tmp6 * p.s3_d_x) * p.s3_b_z
+                           - (_tmp2 * p.s3_b_y - _tmp6 * p.s3_b_x) * p.s3_d_z) * tau(2)
+                        + (_tmp41 * p.s1_b_z - (_tmp2 * p.s1_b_y - _tmp6 * p.s1_b_x) * p.s1_d_z)
+                        * tau(0) + (_tmp42 * p.s2_b_z - (_tmp2 * p.s2_b_y - _tmp6 * p.s2_b_x)
+                                    * p.s2_d_z) * tau(1) - ((_tmp2 * p.d3_b_y - _tmp6 * p.d3_b_x)
+                                                            * p.d3_d_z + _tmp43 * p.d3_b_z) * tau(5)
+                        - (_tmp44 * p.d1_b_z - (_tmp6 * p.d1_b_x - _tmp2 * p.d1_b_y) * p.d1_d_z)
+                        * tau(3);
+  const Scalar _tmp66 = ((_tmp3 * _tmp55 + _tmp64) * _tmp2 * _tmp49 + _tmp6 * _tmp65) * d.c20;
+  const Scalar _tmp67 = ((-_tmp3 * _tmp55 - _tmp64) * _tmp6 * _tmp49 + _tmp2 * _tmp65) * d.c27;
   if (qddot != nullptr) {
     Vector6<Scalar>& qddot_ = *qddot;
-    qddot_(0) = (_tmp0 * _tmp46 - _tmp5 * _tmp47) * _tmp9 + _tmp1 * _tmp48;
-    qddot_(1) = -_tmp19 * _tmp46 - _tmp24 * _tmp47 - _tmp38 * _tmp48;
-    qddot_(2) = _tmp10 * _tmp48 - _tmp6 * _tmp46 - _tmp8 * _tmp47;
-    qddot_(3) = (_tmp5 * _tmp67 - _tmp0 * _tmp66) * _tmp49;
-    qddot_(4) = _tmp0 * _tmp67 + _tmp5 * _tmp66;
-    qddot_(5) = (_tmp0 * _tmp66 - _tmp5 * _tmp67) * _tmp1 * _tmp49 - _tmp65 * d.c28;
+    qddot_(0) = (_tmp2 * _tmp47 - _tmp6 * _tmp48) * _tmp0 + _tmp3 * _tmp46;
+    qddot_(1) = -_tmp19 * _tmp47 - _tmp24 * _tmp48 - _tmp38 * _tmp46;
+    qddot_(2) = _tmp10 * _tmp46 - _tmp7 * _tmp47 - _tmp9 * _tmp48;
+    qddot_(3) = (_tmp6 * _tmp67 - _tmp2 * _tmp66) * _tmp49;
+    qddot_(4) = _tmp2 * _tmp67 + _tmp6 * _tmp66;
+    qddot_(5) = (_tmp2 * _tmp66 - _tmp6 * _tmp67) * _tmp3 * _tmp49 - _tmp55 * d.c28;
   }
 }
 
@@ -941,6 +1067,11 @@ extern template void dynamics<double>(const PreparedParams<double>& prepared,
                                       const Vector3<double>& v_c_w, Matrix6<double>* const M,
                                       Vector6<double>* const H,
                                       InputMatrix<double>* const S) noexcept;
+extern template void inverse_dynamics<double>(const PreparedParams<double>& prepared,
+                                              const Vector6<double>& q, const Vector6<double>& qdot,
+                                              const Vector3<double>& v_c_w,
+                                              const Vector6<double>& qddot,
+                                              Vector6<double>* const tau_gen) noexcept;
 extern template void forward_dynamics<double>(const PreparedParams<double>& prepared,
                                               const Vector6<double>& q, const Vector6<double>& qdot,
                                               const Vector3<double>& v_c_w,
@@ -992,6 +1123,12 @@ struct Model {
                        Vector6<double>* const H = nullptr,
                        remora::micro_auv::InputMatrix<double>* const S = nullptr) noexcept {
     return remora::micro_auv::dynamics<double>(prepared, q, qdot, v_c_w, M, H, S);
+  }
+  static void inverse_dynamics(const remora::micro_auv::PreparedParams<double>& prepared,
+                               const Vector6<double>& q, const Vector6<double>& qdot,
+                               const Vector3<double>& v_c_w, const Vector6<double>& qddot,
+                               Vector6<double>* const tau_gen = nullptr) noexcept {
+    return remora::micro_auv::inverse_dynamics<double>(prepared, q, qdot, v_c_w, qddot, tau_gen);
   }
   static void forward_dynamics(const remora::micro_auv::PreparedParams<double>& prepared,
                                const Vector6<double>& q, const Vector6<double>& qdot,

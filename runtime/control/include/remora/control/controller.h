@@ -322,11 +322,11 @@ class SlidingModeController {
     out.K = K_;
     out.u_a = auxiliary_control(K_, gains_.K2, out.sigma);  // spec §4, paper eq. (46)
 
-    // spec §4, paper eq. (43) with the typo fixed: nominal M, H, measured qdot, no current.
-    Matrix6 M;
-    Vector6 H;
-    Model::dynamics(params_, q, qdot, Eigen::Vector3d::Zero(), &M, &H, nullptr);
-    const Vector6 Q = M * (out.qddot_d - gains_.lambda * e_dot + out.u_a) + H;
+    // spec §4, paper eq. (43) with the typo fixed: Q = M a + H, nominal M, H, measured qdot, no
+    // current, a = qddot_d - lambda e_dot + u_a; the generated inverse dynamics, without S.
+    const Vector6 a = out.qddot_d - gains_.lambda * e_dot + out.u_a;
+    Vector6 Q;
+    Model::inverse_dynamics(params_, q, qdot, Eigen::Vector3d::Zero(), a, &Q);
     // S^+ Q = B^+ J^{-T} Q, J^{-T} = blockdiag(A, W^{-T}).
     Vector6 wrench_b;
     wrench_b.head<3>() = A * Q.head<3>();
