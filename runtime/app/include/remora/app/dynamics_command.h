@@ -76,8 +76,9 @@ nlohmann::json evaluate_dynamics(const typename Model::Params& p, const nlohmann
   Matrix6 M;
   Vector6 H, qddot;
   typename Model::InputMatrix S;
-  Model::dynamics(p, q, qdot, vc, &M, &H, &S);
-  Model::forward_dynamics(p, q, qdot, vc, tau, &qddot);
+  const typename Model::PreparedParams prepared(p);
+  Model::dynamics(prepared, q, qdot, vc, &M, &H, &S);
+  Model::forward_dynamics(prepared, q, qdot, vc, tau, &qddot);
   // Finite inputs can still overflow (qdot = 1e200 squares to infinity): not an answer.
   for (const auto& [what, finite] : {std::pair{"M", M.allFinite()}, std::pair{"H", H.allFinite()},
                                      std::pair{"S", S.allFinite()},
