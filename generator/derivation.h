@@ -23,8 +23,9 @@ struct DerivedModel {
   GiNaC::matrix qddot;  // structured forward dynamics (forward_dynamics.h)
 };
 
-/// The whole derivation of spec §2 for one vehicle. Throws std::runtime_error when the
-/// Lagrange-derived M does not factor as J^T M_b J (forward_dynamics.h).
+/// The whole derivation of spec §2 for one vehicle, the values the file marks `fixed: true`
+/// folded into M, H, S, qddot, T and V. Throws std::runtime_error when the Lagrange-derived M
+/// does not factor as J^T M_b J (forward_dynamics.h).
 DerivedModel derive_model(const VehicleDescription& vehicle);
 
 }  // namespace remora::gen

@@ -149,7 +149,9 @@ std::vector<RenderedFile> render_model(const RenderInput& in) {
   for (const Parameter& p : s.table) {
     const std::string comment =
         "[" + (p.unit.empty() ? std::string("-") : one_line(p.unit)) + "] " + one_line(p.meaning) +
-        " — " + (p.source.empty() ? std::string("no source given") : one_line(p.source));
+        " — " + (p.source.empty() ? std::string("no source given") : one_line(p.source)) +
+        (p.fixed ? " — fixed: folded into the generated code, changing it here has no effect"
+                 : "");
     mu::data pd;
     pd.set("name", p.name);
     pd.set("literal", scalar_literal(p.value));

@@ -49,6 +49,39 @@ TEST(GeneratorCli, SameInputSameBytesWhateverTheSymbolSerials) {
   }
 }
 
+// `fixed: true` on a vehicle-file field folds its value into the code: the seed's centre of
+// buoyancy is zero, so every r_B term vanishes from the functions and dynamics has fewer
+// operations, while the field stays in Params (documented as having no effect).
+TEST(GeneratorCli, FixedValuesAreFoldedAndTheirZerosVanish) {
+  ScratchDir dir("fixed");
+  const std::string seed = read_file(kSeedVehicle);
+  const std::string from = "center_of_buoyancy: {value: [0, 0, 0], unit: m,";
+  const std::size_t at = seed.find(from);
+  ASSERT_NE(at, std::string::npos);
+  std::string fixed = seed;
+  fixed.replace(at, from.size(), "center_of_buoyancy: {value: [0, 0, 0], unit: m, fixed: true,");
+  write_file(dir.path() / "micro_auv.yaml", fixed);
+  ASSERT_EQ(run_command(generate(dir.path() / "micro_auv.yaml", dir.path() / "fixed"), dir.path())
+                .status,
+            0);
+  ASSERT_EQ(run_command(generate(kSeedVehicle, dir.path() / "seed"), dir.path()).status, 0);
+  const std::string folded = read_file(dir.path() / "fixed/micro_auv/model.hpp");
+  const std::string seed_model = read_file(dir.path() / "seed/micro_auv/model.hpp");
+  EXPECT_NE(seed_model.find("p.r_B_y"), std::string::npos) << "the seed reads r_B at run time";
+  for (const char* field : {"p.r_B_x", "p.r_B_y", "p.r_B_z"})
+    EXPECT_EQ(folded.find(field), std::string::npos) << field << " was not folded";
+  const auto dynamics_ops = [](const std::string& model) {
+    std::smatch m;
+    const std::regex cost("FunctionCost\\{\"dynamics\", ([0-9]+),");
+    const bool found = std::regex_search(model, m, cost);
+    return found ? std::stol(m[1]) : -1L;
+  };
+  EXPECT_GT(dynamics_ops(folded), 0);
+  EXPECT_LT(dynamics_ops(folded), dynamics_ops(seed_model));
+  const std::string params = read_file(dir.path() / "fixed/micro_auv/params.hpp");
+  EXPECT_NE(params.find("— fixed: folded into"), std::string::npos);
+}
+
 TEST(GeneratorCli, BannerNamesGeneratorTemplateAndVehicleButNoDate) {
   ScratchDir dir("banner");
   ASSERT_EQ(run_command(generate(kSeedVehicle, dir.path()), dir.path()).status, 0);

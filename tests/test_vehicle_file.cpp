@@ -266,6 +266,30 @@ TEST(VehicleFileError, MessageFormat) {
   }
 }
 
+TEST(VehicleFile, FixedMarksAStructuralValue) {
+  const std::string text = replaced(kMinimal, "{value: 9.81,", "{value: 9.81, fixed: true,");
+  const VehicleDescription v = parse_vehicle(text, kFile);
+  EXPECT_TRUE(v.g.fixed);
+  EXPECT_FALSE(v.rho.fixed);
+  int fixed = 0;
+  for (const remora::Parameter& p : parameter_table(v)) {
+    if (p.fixed) {
+      EXPECT_EQ(p.name, "g");
+    }
+    fixed += p.fixed ? 1 : 0;
+  }
+  EXPECT_EQ(fixed, 1);
+  const std::string vector = replaced(kMinimal, "{value: [0, 0, -0.01], unit: m}",
+                                      "{value: [0, 0, -0.01], unit: m, fixed: true}");
+  EXPECT_TRUE(parse_vehicle(vector, kFile).center_of_buoyancy.fixed);
+}
+
+TEST(VehicleFileError, FixedMustBeTrueOrFalse) {
+  const std::string text = replaced(kMinimal, "{value: 9.81,", "{value: 9.81, fixed: maybe,");
+  EXPECT_TRUE(fails_with(text, line_of(text, "  g:"), "hydrostatics.g.fixed",
+                         "must be true or false, got 'maybe'"));
+}
+
 TEST(VehicleFileError, MissingKeyInQuantity) {
   const std::string text = replaced(kMinimal, "{value: 2.5, unit: kg, source: \"scale\"}",
                                     "{value: 2.5, source: \"scale\"}");

@@ -46,9 +46,19 @@ class Reader : public yaml::YamlReader<VehicleFileError> {
 
   enum class Bound { positive, non_negative };
 
-  // {value: <number>, unit: <expected_unit>, source: <string, optional>}
+  // `fixed: true | false` (optional, default false).
+  bool fixed(const Field& map) const {
+    const auto found = optional_child(map, "fixed");
+    if (!found) return false;
+    const std::string text = found->node.IsScalar() ? found->node.Scalar() : std::string("?");
+    if (text == "true") return true;
+    if (text == "false") return false;
+    fail(*found, "must be true or false, got '" + text + "'");
+  }
+
+  // {value: <number>, unit: <expected_unit>, source: <string, optional>, fixed: <bool, optional>}
   Quantity quantity(const Field& field, const std::string& expected_unit, Bound bound) const {
-    expect_map(field, {"value", "unit", "source"});
+    expect_map(field, {"value", "unit", "source", "fixed"});
     const Field value_field = child(field, "value");
     Quantity q;
     q.value = number(value_field);
@@ -58,6 +68,7 @@ class Reader : public yaml::YamlReader<VehicleFileError> {
       fail(value_field, "must be >= 0, got " + value_field.node.Scalar());
     q.unit = unit(field, expected_unit);
     q.source = optional_string(field, "source");
+    q.fixed = fixed(field);
     return q;
   }
 
@@ -66,13 +77,14 @@ class Reader : public yaml::YamlReader<VehicleFileError> {
     return quantity(child(map, key), expected_unit, bound);
   }
 
-  // {value: [x, y, z], unit: <expected_unit>, source: <string, optional>}
+  // {value: [x, y, z], unit: <expected_unit>, source: <string, optional>, fixed: <optional>}
   Vector3Quantity vector_quantity(const Field& field, const std::string& expected_unit) const {
-    expect_map(field, {"value", "unit", "source"});
+    expect_map(field, {"value", "unit", "source", "fixed"});
     Vector3Quantity q;
     q.value = numbers<3>(child(field, "value"));
     q.unit = unit(field, expected_unit);
     q.source = optional_string(field, "source");
+    q.fixed = fixed(field);
     return q;
   }
 };
@@ -315,14 +327,15 @@ VehicleDescription read_vehicle_file(const std::string& path) {
 std::vector<Parameter> parameter_table(const VehicleDescription& vehicle) {
   std::vector<Parameter> table;
   const auto add = [&](std::string name, const Quantity& q, std::string meaning) {
-    table.push_back({std::move(name), q.value, q.unit, q.source, std::move(meaning)});
+    table.push_back({std::move(name), q.value, q.unit, q.source, std::move(meaning), q.fixed});
   };
   const auto add_vector = [&](const std::string& prefix, const Vector3Quantity& q,
                               const std::string& meaning) {
     static const char* const axes[3] = {"x", "y", "z"};
     for (std::size_t i = 0; i < 3; ++i)
       table.push_back(
-          {prefix + "_" + axes[i], q.value[i], q.unit, q.source, meaning + ", body " + axes[i]});
+          {prefix + "_" + axes[i], q.value[i], q.unit, q.source, meaning + ", body " + axes[i],
+           q.fixed});
   };
   static const char* const axis_names[6] = {"surge", "sway", "heave", "roll", "pitch", "yaw"};
 

@@ -27,6 +27,7 @@ struct Quantity {
   double value = 0.0;
   std::string unit;    // canonical unit string, checked against the field's expected unit
   std::string source;  // where the value comes from, e.g. "Table 1: 0.36 × m_1"
+  bool fixed = false;  // `fixed: true`: folded into the generated code, not a runtime parameter
 };
 
 /// A 3-vector value of the file (body frame).
@@ -34,6 +35,7 @@ struct Vector3Quantity {
   std::array<double, 3> value{};
   std::string unit;
   std::string source;
+  bool fixed = false;  // as Quantity::fixed, for all three components
 };
 
 /// The optional actuator fields of a thruster (thrusters as they are). They are NOT
@@ -88,6 +90,7 @@ struct Parameter {
   std::string unit;
   std::string source;
   std::string meaning;  // one line, e.g. "added mass, surge"
+  bool fixed = false;   // structural: remora-gen folds the value into the code (zeros vanish)
 };
 
 /// Reads and validates a vehicle file. Throws VehicleFileError naming the file, the line and the
