@@ -49,6 +49,39 @@ TEST(GeneratorCli, SameInputSameBytesWhateverTheSymbolSerials) {
   }
 }
 
+// `fixed: true` on a vehicle-file field folds its value into the code: the seed's centre of
+// buoyancy is zero, so every r_B term vanishes from the functions and dynamics has fewer
+// operations, while the field stays in Params (documented as having no effect).
+TEST(GeneratorCli, FixedValuesAreFoldedAndTheirZerosVanish) {
+  ScratchDir dir("fixed");
+  const std::string seed = read_file(kSeedVehicle);
+  const std::string from = "center_of_buoyancy: {value: [0, 0, 0], unit: m,";
+  const std::size_t at = seed.find(from);
+  ASSERT_NE(at, std::string::npos);
+  std::string fixed = seed;
+  fixed.replace(at, from.size(), "center_of_buoyancy: {value: [0, 0, 0], unit: m, fixed: true,");
+  write_file(dir.path() / "micro_auv.yaml", fixed);
+  ASSERT_EQ(run_command(generate(dir.path() / "micro_auv.yaml", dir.path() / "fixed"), dir.path())
+                .status,
+            0);
+  ASSERT_EQ(run_command(generate(kSeedVehicle, dir.path() / "seed"), dir.path()).status, 0);
+  const std::string folded = read_file(dir.path() / "fixed/micro_auv/model.hpp");
+  const std::string seed_model = read_file(dir.path() / "seed/micro_auv/model.hpp");
+  EXPECT_NE(seed_model.find("p.r_B_y"), std::string::npos) << "the seed reads r_B at run time";
+  for (const char* field : {"p.r_B_x", "p.r_B_y", "p.r_B_z"})
+    EXPECT_EQ(folded.find(field), std::string::npos) << field << " was not folded";
+  const auto dynamics_ops = [](const std::string& model) {
+    std::smatch m;
+    const std::regex cost("FunctionCost\\{\"dynamics\", ([0-9]+),");
+    const bool found = std::regex_search(model, m, cost);
+    return found ? std::stol(m[1]) : -1L;
+  };
+  EXPECT_GT(dynamics_ops(folded), 0);
+  EXPECT_LT(dynamics_ops(folded), dynamics_ops(seed_model));
+  const std::string params = read_file(dir.path() / "fixed/micro_auv/params.hpp");
+  EXPECT_NE(params.find("— fixed: folded into"), std::string::npos);
+}
+
 TEST(GeneratorCli, BannerNamesGeneratorTemplateAndVehicleButNoDate) {
   ScratchDir dir("banner");
   ASSERT_EQ(run_command(generate(kSeedVehicle, dir.path()), dir.path()).status, 0);
@@ -121,7 +154,8 @@ std::vector<FunctionText> functions_of(const std::string& model_hpp) {
   for (std::size_t pos = model_hpp.find(marker); pos != std::string::npos;
        pos = model_hpp.find(marker, pos + 1)) {
     const std::size_t line = pos + marker.size();
-    if (model_hpp.compare(line, 6, "using ") == 0 || model_hpp.compare(line, 7, "struct ") == 0)
+    if (model_hpp.compare(line, 6, "using ") == 0 || model_hpp.compare(line, 7, "struct ") == 0 ||
+        model_hpp.compare(line, 6, "class ") == 0)
       continue;
     const std::size_t brace = model_hpp.find(" {\n", line);
     const std::size_t end = model_hpp.find("\n}\n", line);
@@ -181,7 +215,7 @@ TEST_P(GeneratedCode, EachFunctionCommentsItsCostsOnce) {
   const std::vector<FunctionText> functions = functions_of(model);
   ASSERT_EQ(functions.size(), count_of(model, "    FunctionCost{\""))
       << "one definition per kFunctionCosts entry";
-  ASSERT_EQ(functions.size(), 7u);
+  ASSERT_EQ(functions.size(), 9u);  // prepare and the eight model functions
   for (const FunctionText& f : functions) {
     EXPECT_EQ(count_of(f.text, "// Intermediate terms ("), 1u) << f.name << ":\n" << f.text;
     EXPECT_EQ(count_of(f.text, "// Total ops: "), 1u) << f.name;
@@ -203,7 +237,7 @@ TEST_P(GeneratedCode, OutputPointersDefaultToNullptr) {
     if (model.compare(pos + 10, 10, "constexpr ") == 0) continue;
     heads.push_back(model.substr(pos + 1, model.find(" {\n", pos) - pos));
   }
-  ASSERT_EQ(heads.size(), 14u);
+  ASSERT_EQ(heads.size(), 17u);  // prepare and eight templates, eight Model members
   std::size_t outputs = 0;
   for (const std::string& head : heads)
     for (auto m = std::sregex_iterator(head.begin(), head.end(), pointer);
@@ -211,8 +245,8 @@ TEST_P(GeneratedCode, OutputPointersDefaultToNullptr) {
       ++outputs;
       EXPECT_TRUE((*m)[2].matched) << "output " << (*m)[1] << " has no default in:\n" << head;
     }
-  // M, H, S, M H S, qddot: in the templates and in Model.
-  EXPECT_EQ(outputs, 2u * 7u);
+  // M, H, S, M H S, tau_gen, qddot: in the templates and in Model.
+  EXPECT_EQ(outputs, 2u * 8u);
   // An explicit instantiation may not repeat a default argument.
   EXPECT_EQ(count_of(file("model.cpp"), "nullptr"), 0u);
 }
