@@ -30,6 +30,11 @@ struct NewtonEuler {
   struct Params : Generated::Params {
     remora::oracle::Vehicle vehicle = remora::oracle::micro_auv_table1();
   };
+  // The oracle derives nothing from its parameters ahead of time: its prepared form is Params.
+  struct PreparedParams : Params {
+    PreparedParams(const Params& p) : Params(p) {}  // NOLINT(google-explicit-constructor)
+    const Params& params() const noexcept { return *this; }
+  };
   using ThrustVector = Generated::ThrustVector;
   using InputMatrix = Generated::InputMatrix;
   static void forward_dynamics(const Params& p, const remora::Vector6& q, const remora::Vector6& qdot,
@@ -47,6 +52,13 @@ struct NewtonEuler {
   }
   static void input_matrix(const Params& p, const remora::Vector6& q, InputMatrix* S) {
     dynamics(p, q, remora::Vector6::Zero(), Eigen::Vector3d::Zero(), nullptr, nullptr, S);
+  }
+  // M a + H (the controller's eq. 43), from the oracle's M and H.
+  static void inverse_dynamics(const Params& p, const remora::Vector6& q,
+                               const remora::Vector6& qdot, const Eigen::Vector3d& v_c_w,
+                               const remora::Vector6& qddot, remora::Vector6* tau_gen) {
+    const auto g = remora::oracle::generalized_dynamics(p.vehicle, q, qdot, v_c_w);
+    *tau_gen = g.M * qddot + g.H;
   }
 };
 

@@ -34,7 +34,7 @@ static_assert(MICRO_AUV_SYMPY_NUM_THRUSTERS == remora::micro_auv::kNumThrusters,
 /// Remora's generated model for one set of parameters.
 class RemoraModel {
  public:
-  explicit RemoraModel(const Params& p) : p_(p) {}
+  explicit RemoraModel(const Params& p) : p_(p) {}  // prepared once, as the plant holds it
   void dynamics(const Vector6& q, const Vector6& qdot, const Vector3& v_c_w, Matrix6* M,
                 Vector6* H, InputMatrix* S) const noexcept {
     remora::micro_auv::dynamics(p_, q, qdot, v_c_w, M, H, S);
@@ -45,7 +45,7 @@ class RemoraModel {
   }
 
  private:
-  Params p_;
+  remora::micro_auv::PreparedParams<double> p_;
 };
 
 /// The Params field `name`; throws std::invalid_argument if there is none.
