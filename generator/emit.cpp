@@ -33,7 +33,7 @@ EmitReport emit_model(const VehicleDescription& vehicle, const DerivedModel& mod
   files.reserve(rendered.size());
   for (const RenderedFile& r : rendered) files.push_back({folder / r.name, r.text});
   fs::create_directories(folder);
-  write_files_atomically(files);
+  write_files_atomically(files, options.before_renames);
 
   EmitReport report;
   for (std::size_t i = 0; i < functions.size(); ++i)

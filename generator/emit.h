@@ -3,6 +3,7 @@
 // (render.h), written atomically (output_files.h).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,9 @@ struct EmitOptions {
   std::string vehicle_sha256;
   std::string version;
   bool factor_sums = true;  // Horner-factor sums before CSE (factoring.h)
+  /// Called once every output is staged under its temporary name, before any is renamed (a test
+  /// stops the process there to kill it).
+  std::function<void()> before_renames;
 };
 
 struct FunctionReport {

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <vector>
@@ -28,7 +29,7 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
                "emit optimized C++ (Remora " REMORA_VERSION ")"};
   std::string vehicle_path, out_dir, source_root;
   std::string templates_dir = remora::data_dir("templates", REMORA_TEMPLATES_DIR);
-  bool quiet = false, no_factoring = false;
+  bool quiet = false, no_factoring = false, stop_before_rename = false;
   int dummy_symbols = 0;
   app.add_option("vehicle", vehicle_path, "vehicle description file (YAML)")->required();
   app.add_option("--out", out_dir, "output folder; files go to OUT/<vehicle name>/")->required();
@@ -46,6 +47,10 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
                  "create this many unused symbols first (tests that output does not depend on "
                  "GiNaC's symbol serials)")
       ->group("");  // hidden
+  app.add_flag("--stop-before-rename", stop_before_rename,
+               "stop (SIGSTOP) once the outputs are staged under their temporary names, before "
+               "any rename (tests kill it there)")
+      ->group("");  // hidden
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -55,7 +60,7 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
     const auto start = std::chrono::steady_clock::now();
     const remora::VehicleDescription vehicle = remora::read_vehicle_file(vehicle_path);
     if (!expect_name.empty() && vehicle.name != expect_name)
-      throw remora::VehicleFileError(vehicle_path, 0, "name",
+      throw remora::VehicleFileError(vehicle_path, vehicle.name_line, "name",
                                      "is '" + vehicle.name + "' but the build names this vehicle '" +
                                          expect_name + "'");
     const remora::gen::DerivedModel model = remora::gen::derive_model(vehicle);
@@ -71,6 +76,7 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
     options.vehicle_sha256 = remora::gen::sha256_of_file(vehicle_path);
     options.version = REMORA_VERSION;
     options.factor_sums = !no_factoring;
+    if (stop_before_rename) options.before_renames = [] { std::raise(SIGSTOP); };
     const remora::gen::EmitReport report = remora::gen::emit_model(vehicle, model, options);
     const auto end = std::chrono::steady_clock::now();
 

@@ -1,6 +1,7 @@
 #include "output_files.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <fmt/format.h>
 #include <openssl/evp.h>
@@ -10,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -42,10 +44,38 @@ std::string system_error(const std::string& what, const fs::path& path) {
   return fmt::format("cannot {} {}: {}", what, path.string(), std::strerror(errno));
 }
 
+fs::path folder_of(const fs::path& file) {
+  return file.parent_path().empty() ? fs::path(".") : file.parent_path();
+}
+
+// The template of a temporary name beside `file` for mkstemp: `.<file>.[old.]<pid>.XXXXXX`.
+std::string temporary_template(const fs::path& file, bool old_version) {
+  return (folder_of(file) / fmt::format(".{}.{}{}.XXXXXX", file.filename().string(),
+                                        old_version ? "old." : "", ::getpid()))
+      .string();
+}
+
+// The process id in a temporary name of `file` (as temporary_template makes them), or 0 when
+// `name` is not one.
+pid_t writer_of(const std::string& name, const std::string& file) {
+  const std::string prefix = "." + file + ".";
+  if (name.compare(0, prefix.size(), prefix) != 0) return 0;
+  std::string rest = name.substr(prefix.size());
+  if (rest.compare(0, 4, "old.") == 0) rest.erase(0, 4);
+  const std::size_t dot = rest.find('.');
+  if (dot == 0 || dot == std::string::npos || dot > 9 || rest.size() - dot - 1 != 6) return 0;
+  pid_t pid = 0;
+  for (std::size_t i = 0; i < dot; ++i) {
+    if (rest[i] < '0' || rest[i] > '9') return 0;
+    pid = pid * 10 + (rest[i] - '0');
+  }
+  return pid;
+}
+
 // A new temporary file beside `destination` holding `text`, flushed to disk; its path.
 fs::path stage(const OutputFile& file) {
-  const fs::path folder = file.path.parent_path().empty() ? fs::path(".") : file.path.parent_path();
-  std::string name = (folder / ("." + file.path.filename().string() + ".XXXXXX")).string();
+  const fs::path folder = folder_of(file.path);
+  std::string name = temporary_template(file.path, false);
   const int fd = ::mkstemp(name.data());
   if (fd < 0) throw std::runtime_error(system_error("create a temporary file in", folder));
   fs::path tmp = name;
@@ -79,7 +109,32 @@ fs::path stage(const OutputFile& file) {
 
 }  // namespace
 
-void write_files_atomically(const std::vector<OutputFile>& files) {
+std::vector<fs::path> remove_stale_temporaries(const std::vector<OutputFile>& files) {
+  std::vector<fs::path> removed;
+  std::set<fs::path> folders;
+  for (const OutputFile& f : files) folders.insert(folder_of(f.path));
+  for (const fs::path& folder : folders) {
+    std::error_code ec;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string name = it->path().filename().string();
+      for (const OutputFile& f : files) {
+        if (folder_of(f.path) != folder) continue;
+        const pid_t pid = writer_of(name, f.path.filename().string());
+        // kill(pid, 0) fails with ESRCH only when no such process exists: a writer still
+        // running (or one of another user, EPERM) keeps its temporaries.
+        if (pid <= 0 || pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+        std::error_code ignored;
+        if (fs::remove(it->path(), ignored)) removed.push_back(it->path());
+        break;
+      }
+    }
+  }
+  return removed;
+}
+
+void write_files_atomically(const std::vector<OutputFile>& files,
+                            const std::function<void()>& before_renames) {
+  remove_stale_temporaries(files);
   std::vector<fs::path> staged;
   auto remove_staged = [&staged](std::size_t from) {
     std::error_code ignored;
@@ -110,8 +165,7 @@ void write_files_atomically(const std::vector<OutputFile>& files) {
   for (const OutputFile& f : files) {
     std::error_code ec;
     if (!fs::exists(fs::symlink_status(f.path, ec))) continue;
-    const fs::path folder = f.path.parent_path().empty() ? fs::path(".") : f.path.parent_path();
-    std::string name = (folder / ("." + f.path.filename().string() + ".old.XXXXXX")).string();
+    std::string name = temporary_template(f.path, true);
     const int fd = ::mkstemp(name.data());
     if (fd >= 0) ::close(fd);
     if (fd < 0 || ::unlink(name.c_str()) != 0 || ::link(f.path.c_str(), name.c_str()) != 0) {
@@ -122,6 +176,7 @@ void write_files_atomically(const std::vector<OutputFile>& files) {
     }
     kept.emplace_back(f.path, name);
   }
+  if (before_renames) before_renames();
   for (std::size_t i = 0; i < staged.size(); ++i) {
     std::error_code ec;
     fs::rename(staged[i], files[i].path, ec);

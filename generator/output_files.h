@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,6 +26,17 @@ struct OutputFile {
 /// the way is refused before any), the files already renamed are restored to their old versions
 /// (kept as hard links until all renames succeed): the set is all old or all new. The folders
 /// must exist.
-void write_files_atomically(const std::vector<OutputFile>& files);
+///
+/// The temporary names carry the writer's process id: `.<file>.<pid>.XXXXXX` (the new text) and
+/// `.<file>.old.<pid>.XXXXXX` (the old version). A writer killed before it could remove them
+/// (SIGKILL) leaves them behind; the next write of the same files removes every such temporary
+/// whose process is gone, and never one of a writer still running. `before_renames`, when set,
+/// is called once everything is staged, before the first rename.
+void write_files_atomically(const std::vector<OutputFile>& files,
+                            const std::function<void()>& before_renames = {});
+
+/// Removes the temporaries that writers no longer running left beside `files` (the names above);
+/// the names of the removed ones. write_files_atomically calls it first.
+std::vector<std::filesystem::path> remove_stale_temporaries(const std::vector<OutputFile>& files);
 
 }  // namespace remora::gen

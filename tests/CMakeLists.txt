@@ -1,16 +1,29 @@
 include(GoogleTest)
 
-# remora_add_test(NAME SOURCES... [LIBS libs...]): one Google Test executable, registered with ctest.
+# remora_add_test(NAME SOURCES... [LIBS libs...] [TEST_FILTER filter]): one Google Test
+# executable, registered with ctest (only the tests TEST_FILTER selects, when given).
 function(remora_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TEST_FILTER" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main remora_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     REMORA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     REMORA_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(ARG_TEST_FILTER)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${ARG_TEST_FILTER}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
+
+# One `remora paper --no-figures` run (16 seeds, as the default) shared by the tests that read it
+# (the fixture paper_run): reproduction_is_up_to_date and the Table3.* tests of test_closed_loop.
+set(REMORA_PAPER_RUN "${CMAKE_CURRENT_BINARY_DIR}/paper_run")
+add_test(NAME paper_run
+         COMMAND ${CMAKE_COMMAND} -DREMORA=$<TARGET_FILE:remora> -DWORK=${REMORA_PAPER_RUN}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_paper.cmake)
+set_tests_properties(paper_run PROPERTIES FIXTURES_SETUP paper_run)
 
 # The hand-written Newton–Euler oracle: Eigen only, includes no generated header.
 add_library(remora_oracle STATIC oracle/newton_euler.cpp)
@@ -53,7 +66,10 @@ remora_add_test(test_scenario_file SOURCES test_scenario_file.cpp LIBS remora_ap
 target_compile_definitions(test_scenario_file PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")
 add_dependencies(test_scenario_file remora)
 
-remora_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS remora_app)
+remora_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS remora_app TEST_FILTER "-Table3.*")
+target_compile_definitions(test_closed_loop PRIVATE REMORA_PAPER_RUN="${REMORA_PAPER_RUN}")
+gtest_discover_tests(test_closed_loop DISCOVERY_TIMEOUT 60 TEST_FILTER "Table3.*"
+                     PROPERTIES FIXTURES_REQUIRED paper_run)
 
 # --- boundaries: GiNaC stays in the generator ---
 add_test(NAME boundary_runtime_does_not_link_ginac
@@ -99,10 +115,11 @@ endif()
 
 # --- docs/reproduction.md is what remora paper computes now (refresh: --target reproduction) ---
 add_test(NAME reproduction_is_up_to_date
-         COMMAND ${CMAKE_COMMAND} -DREMORA=$<TARGET_FILE:remora>
+         COMMAND ${CMAKE_COMMAND} -DPAPER_MD=${REMORA_PAPER_RUN}/paper.md
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/reproduction_check
                  -DCOMMITTED=${PROJECT_SOURCE_DIR}/docs/reproduction.md
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reproduction.cmake)
+set_tests_properties(reproduction_is_up_to_date PROPERTIES FIXTURES_REQUIRED paper_run)
 
 # --- campaigns ---
 remora_add_test(test_campaign SOURCES test_campaign.cpp

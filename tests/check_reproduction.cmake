@@ -1,8 +1,10 @@
 # Fails when docs/reproduction.md is not what `remora paper` computes now (cmake -P):
-#   -DREMORA=<remora>  -DWORK=<scratch folder>  -DCOMMITTED=<docs/reproduction.md>
+#   -DPAPER_MD=<the paper.md of a remora paper run (the fixture paper_run)>
+#   -DWORK=<scratch folder>  -DCOMMITTED=<docs/reproduction.md>
 cmake_minimum_required(VERSION 3.25)
+file(MAKE_DIRECTORY "${WORK}")
 set(fresh "${WORK}/reproduction.md")
-execute_process(COMMAND ${CMAKE_COMMAND} -DREMORA=${REMORA} -DWORK=${WORK}/run -DOUTPUT=${fresh}
+execute_process(COMMAND ${CMAKE_COMMAND} -DPAPER_MD=${PAPER_MD} -DOUTPUT=${fresh}
                         -P ${CMAKE_CURRENT_LIST_DIR}/../cmake/WriteReproduction.cmake
                 RESULT_VARIABLE status)
 if(NOT status EQUAL 0)

@@ -4,7 +4,6 @@
 // output folders that never hold a mix of two runs, even with concurrent or killed processes.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <signal.h>
 #include <spawn.h>
 #include <sys/mount.h>
 #include <sys/wait.h>
@@ -15,6 +14,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <regex>
 #include <set>
 #include <cmath>
@@ -82,6 +82,7 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs:
   posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   std::vector<std::string> copy = args;
   std::vector<char*> argv;
+  argv.reserve(copy.size() + 1);
   for (std::string& a : copy) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = -1;
@@ -108,7 +109,7 @@ bool wait_until(F ready) {
 
 // S1a, long enough (duration 1000 s, 10^6 steps) to be caught running.
 fs::path long_scenario(const fs::path& dir) {
-  const fs::path file = dir / "long.yaml";
+  fs::path file = dir / "long.yaml";
   write_file(file, replace_first(read_file(kScenarios / "S1a.yaml"), "duration: 10", "duration: 1000"));
   return file;
 }

@@ -4,11 +4,11 @@
 // mismatched folders are refused; the summary statistics are checked against an independent
 // Python computation (tests/campaign_check.py, run by ctest). And the damping margin of hand-built
 // draws (damping_margin.h) has the sign its derivation gives.
-#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <sstream>
 #include <string>

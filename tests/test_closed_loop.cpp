@@ -3,8 +3,13 @@
 // is measured (the README reports both).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "remora/app/paper.h"
 #include "remora/app/runner.h"
@@ -101,25 +106,66 @@ TEST(ClosedLoop, S3ConvergesInTheStepSize) {
               kLoopEffort);
 }
 
-// Table 3 on a seed study (paired seeds, all three controllers completing S3).
+// Table 3 on the seed study of one `remora paper` run (seeds 1..16, all three controllers on S1b,
+// S2, S3), which ctest runs once for every test that needs it (the fixture paper_run), from its
+// DIR/seed_study.csv.
+struct SeedStudyRow {
+  std::string scenario;
+  remora::ControllerKind controller;
+  std::uint64_t seed;
+  double N_rr_factor;
+  bool completed;
+  remora::IndicatorSummary indicators;
+};
+
+std::vector<SeedStudyRow> read_seed_study(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) return {};
+  EXPECT_EQ(line,
+            "scenario,controller,seed,N_rr_factor,completed,end_time,final_position_error,"
+            "tau_norm_integral,sigma_norm_integral,tau_norm_kurtosis_pearson");
+  std::vector<SeedStudyRow> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    if (f.size() != 10) {
+      ADD_FAILURE() << "not 10 fields: " << line;
+      continue;
+    }
+    SeedStudyRow r{f[0], remora::controller_kind_from_string(f[1]), std::stoull(f[2]),
+                   std::stod(f[3]), f[4] == "1", {}};
+    r.indicators.tau_norm_integral = std::stod(f[7]);
+    r.indicators.sigma_norm_integral = std::stod(f[8]);
+    r.indicators.tau_norm_kurtosis_pearson = std::stod(f[9]);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
 class Table3 : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    results_ = new remora::PaperResults(remora::run_paper(kScenarios, "", {}, 8));
+  static void SetUpTestSuite() { rows_ = read_seed_study(REMORA_PAPER_RUN "/seed_study.csv"); }
+  void SetUp() override {
+    ASSERT_FALSE(rows_.empty()) << "no seed study in " REMORA_PAPER_RUN
+                                   "/seed_study.csv: the ctest fixture paper_run writes it";
   }
-  static void TearDownTestSuite() { delete results_; }
-  static remora::PaperResults* results_;
+  static std::vector<SeedStudyRow> rows_;
 };
-remora::PaperResults* Table3::results_ = nullptr;
+std::vector<SeedStudyRow> Table3::rows_;
 
 TEST_F(Table3, AsmcHasTheSmallestSigmaIntegralOnEveryPairedSeed) {
   int paired = 0;
-  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+  std::uint64_t last_seed = 0;
+  for (const auto& r : rows_) last_seed = std::max(last_seed, r.seed);
+  EXPECT_EQ(last_seed, 16u) << "remora paper's default seed study";
+  for (std::uint64_t seed = 1; seed <= last_seed; ++seed) {
     std::array<const remora::IndicatorSummary*, 3> ind{};
     int completed = 0;
-    for (const auto& r : results_->sweep)
-      if (r.scenario == "S3" && r.seed == seed && r.result.completed) {
-        ind[static_cast<std::size_t>(r.controller)] = &r.result.indicators;
+    for (const auto& r : rows_)
+      if (r.scenario == "S3" && r.seed == seed && r.completed) {
+        ind[static_cast<std::size_t>(r.controller)] = &r.indicators;
         ++completed;
       }
     if (completed < 3) continue;
@@ -131,11 +177,14 @@ TEST_F(Table3, AsmcHasTheSmallestSigmaIntegralOnEveryPairedSeed) {
 }
 
 TEST_F(Table3, EveryDivergenceOfS1bComesWithALoweredYawDamping) {
-  for (const auto& r : results_->sweep)
+  int s1b = 0;
+  for (const auto& r : rows_)
     if (r.scenario == "S1b") {
-      EXPECT_EQ(r.result.completed, r.N_rr_factor > 1.0)
-          << remora::to_string(r.controller) << " seed " << r.seed << ": " << r.result.failure;
+      ++s1b;
+      EXPECT_EQ(r.completed, r.N_rr_factor > 1.0)
+          << remora::to_string(r.controller) << " seed " << r.seed;
     }
+  EXPECT_EQ(s1b, 3 * 16) << "three controllers, seeds 1..16";
 }
 
 }  // namespace

@@ -2,12 +2,15 @@
 // vehicle files refused with a message naming the file, the line and the field, a non-zero exit
 // status, and no output file written or truncated.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <random>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -370,8 +373,78 @@ TEST(GeneratorCli, BuildRefusesAFileWhoseNameDiffersFromTheTarget) {
   ScratchDir dir("name");
   const auto r =
       run_command(generate(kSeedVehicle, dir.path() / "out", "--expect-name other"), dir.path());
-  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("field 'name'"), std::string::npos) << r.err;
+  // FILE:LINE of the file's own `name:` line, found here by reading the file.
+  std::istringstream lines(read_file(kSeedVehicle));
+  int line = 0, name_line = 0;
+  for (std::string text; name_line == 0 && std::getline(lines, text);) {
+    ++line;
+    if (text.rfind("name:", 0) == 0) name_line = line;
+  }
+  ASSERT_GT(name_line, 0);
+  EXPECT_NE(r.err.find(kSeedVehicle.string() + ":" + std::to_string(name_line) + ":"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "out/micro_auv"));
+}
+
+// The dot-files in `folder` (the generator's temporaries are `.<file>.<pid>.XXXXXX` and
+// `.<file>.old.<pid>.XXXXXX`).
+std::vector<std::string> hidden_files(const fs::path& folder) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(folder))
+    if (e.path().filename().string()[0] == '.') names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(GeneratorCli, TemporariesOfAKilledRunAreRemovedByTheNextRun) {
+  ScratchDir dir("killed");
+  const fs::path out = dir.path() / "out", folder = out / "micro_auv";
+  ASSERT_EQ(run_command(generate(kSeedVehicle, out), dir.path()).status, 0);
+  ASSERT_TRUE(hidden_files(folder).empty());
+  std::vector<std::string> first;
+  first.reserve(kFiles.size());
+  for (const auto& f : kFiles) first.push_back(read_file(folder / f));
+  // A second run, stopped once its outputs are staged, then killed with SIGKILL: a real kill of
+  // a real process, at the one moment its temporaries exist.
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string vehicle = kSeedVehicle.string(), out_dir = out.string();
+    execl(REMORA_GEN, REMORA_GEN, vehicle.c_str(), "--out", out_dir.c_str(), "--quiet",
+          "--stop-before-rename", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, WUNTRACED), pid);
+  ASSERT_TRUE(WIFSTOPPED(status)) << "remora-gen ended (status " << status << ") before staging";
+  const std::vector<std::string> left = hidden_files(folder);
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  // Each output: its staged new text and its old version, named after the killed process.
+  ASSERT_EQ(left.size(), 2 * kFiles.size()) << ::testing::PrintToString(left);
+  const std::string pid_text = std::to_string(pid);
+  for (const auto& f : kFiles) {
+    const std::string escaped = std::regex_replace(f, std::regex("\\."), "\\.");
+    const std::regex staged("\\." + escaped + "\\.(old\\.)?" + pid_text + "\\.[A-Za-z0-9]{6}");
+    EXPECT_EQ(std::count_if(left.begin(), left.end(),
+                            [&](const std::string& n) { return std::regex_match(n, staged); }),
+              2)
+        << f << " in " << ::testing::PrintToString(left);
+  }
+  EXPECT_EQ(hidden_files(folder), left) << "the killed run left its temporaries";
+  // A temporary of a writer still running is not touched: this test process is alive.
+  const std::string live = ".model.hpp." + std::to_string(::getpid()) + ".abc123";
+  write_file(folder / live, "a live writer's temporary");
+  // The next run writes whole files and removes what the dead one left.
+  const auto next = run_command(generate(kSeedVehicle, out), dir.path());
+  ASSERT_EQ(next.status, 0) << next.err;
+  EXPECT_EQ(hidden_files(folder), std::vector<std::string>{live});
+  for (std::size_t i = 0; i < kFiles.size(); ++i)
+    EXPECT_TRUE(read_file(folder / kFiles[i]) == first[i]) << kFiles[i];
 }
 
 }  // namespace

@@ -146,6 +146,8 @@ int run_paper(const std::string& scenarios_dir, const std::string& out_dir, int 
   if (mat)
     for (const remora::PaperRun& run : results.runs) remora::write_run_mat_file(run.result);
   const std::string report = remora::paper_report(results);
+  if (seeds > 0)
+    remora::write_file_atomically(out_dir + "/seed_study.csv", remora::seed_study_csv(results));
   remora::write_file_atomically(out_dir + "/paper.md", report);
   std::cout << report << "\nCSV, JSON and this report (paper.md) are in " << out_dir << "\n";
   if (!figures_too) return 0;

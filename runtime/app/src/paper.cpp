@@ -69,6 +69,20 @@ PaperResults run_paper(const std::string& dir, const std::string& out_dir,
   return results;
 }
 
+std::string seed_study_csv(const PaperResults& results) {
+  std::string csv =
+      "scenario,controller,seed,N_rr_factor,completed,end_time,final_position_error,"
+      "tau_norm_integral,sigma_norm_integral,tau_norm_kurtosis_pearson\n";
+  for (const SeedRun& r : results.sweep) {
+    const IndicatorSummary& i = r.result.indicators;
+    csv += fmt::format("{},{},{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", r.scenario,
+                       to_string(r.controller), r.seed, r.N_rr_factor, r.result.completed ? 1 : 0,
+                       r.result.end_time, r.result.final_position_error, i.tau_norm_integral,
+                       i.sigma_norm_integral, i.tau_norm_kurtosis_pearson);
+  }
+  return csv;
+}
+
 Table3Claims check_table3(const std::array<const IndicatorSummary*, 3>& ind) {
   std::array<double, 3> effort{}, sigma{}, kurtosis{};
   for (std::size_t i = 0; i < 3; ++i) {

@@ -247,6 +247,7 @@ VehicleDescription read_document(const Reader& r, const Field& root) {
   VehicleDescription v;
   const Field name = r.child(root, "name");
   v.name = r.identifier(name);
+  v.name_line = name.line;
   if (const std::string problem = reserved_vehicle_name_problem(v.name); !problem.empty())
     r.fail(name, problem);
   v.description = r.optional_string(root, "description");

@@ -43,6 +43,11 @@ PaperResults run_paper(const std::string& scenarios_dir, const std::string& out_
 /// The report: Table 3 and the observations, as plain text (Markdown tables).
 std::string paper_report(const PaperResults& results);
 
+/// The seed study run by run, as CSV (`remora paper` writes it to DIR/seed_study.csv): scenario,
+/// controller, seed, N_rr_factor, completed (0/1), end_time and the indicators of Table 3,
+/// every number with the digits to read it back exactly.
+std::string seed_study_csv(const PaperResults& results);
+
 /// One indicator of the paper's Table 3 (S3; units unstated, spec §7): how Remora computes it
 /// from a run's indicators, and the paper's published values for ASMC, SMC, CTC-PD.
 struct Table3Indicator {
