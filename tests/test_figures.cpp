@@ -43,8 +43,8 @@ const std::vector<std::string> kComparisonFigures = {"S1_asmc_trajectory_3d", "S
                                                      "S3_trajectory_3d", "S3_tau_norm",
                                                      "S3_sigma_norm"};
 // "Plausible size": an empty gnuplot plot is already about this big.
-constexpr std::uintmax_t kMinPngBytes = 5 * 1024;
-constexpr std::uintmax_t kMinSvgBytes = 2 * 1024;
+constexpr std::uintmax_t kMinPngBytes = std::uintmax_t{5} * 1024;
+constexpr std::uintmax_t kMinSvgBytes = std::uintmax_t{2} * 1024;
 // Position values in the CSV are written with 9 significant digits.
 constexpr double kCsvTolerance = 1e-6;
 
@@ -77,6 +77,7 @@ Csv read_csv(const fs::path& path) {
       continue;
     }
     std::vector<double> row;
+    row.reserve(cells.size());
     for (const std::string& c : cells) row.push_back(std::stod(c));
     csv.rows.push_back(row);
   }
