@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -88,7 +89,8 @@ int line_of(const std::string& text, const std::string& needle) {
     ADD_FAILURE() << "'" << needle << "' is not in the test document";
     return -1;
   }
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+  return 1 + static_cast<int>(
+                 std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
 }
 
 // The text without the line that contains `needle`.
