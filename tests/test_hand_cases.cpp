@@ -132,7 +132,7 @@ typename V::ThrustVector SurgeAllocation(const typename V::Params& p, double for
   wrench(0) = force;
   // Minimum-norm solution = S^+ wrench (S has full row rank, checked below).
   const Eigen::MatrixXd S_dyn = S;
-  const typename V::ThrustVector tau = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(S_dyn).solve(wrench);
+  typename V::ThrustVector tau = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(S_dyn).solve(wrench);
   EXPECT_TRUE(CompareMatrices(Vector6(S * tau), wrench, kClosedFormTolerance, 0.0))
       << "S S^+ w != w";
   return tau;

@@ -277,7 +277,7 @@ TEST(Reconfiguration, TheExactlyActuatedSeedVehicleNamesItsLostDofs) {
   s3.set(2);
   const AllocationStatus& status = c.set_failed_thrusters(s3, names);
   std::vector<std::string> lost;
-  for (const LostAxis& a : status.lost) lost.push_back(a.name);
+  for (const LostAxis& a : status.lost) lost.emplace_back(a.name);
   EXPECT_NE(std::find(lost.begin(), lost.end(), "sway"), lost.end()) << status.message;
   EXPECT_EQ(std::find(lost.begin(), lost.end(), "heave"), lost.end()) << status.message;
   EXPECT_EQ(c.allocation_status().rank, 5);
@@ -479,7 +479,7 @@ TEST(ThrusterFailureClosedLoop, TheSeedVehicleReportsTheDofsItLoses) {
   EXPECT_DOUBLE_EQ(f.time, 5.0);
   EXPECT_EQ(f.allocation_rank, 5);
   std::vector<std::string> lost;
-  for (const LostAxis& a : f.lost_dofs) lost.push_back(a.name);
+  for (const LostAxis& a : f.lost_dofs) lost.emplace_back(a.name);
   EXPECT_NE(std::find(lost.begin(), lost.end(), "sway"), lost.end()) << f.message;
   EXPECT_NE(f.message.find("cannot produce"), std::string::npos);
   EXPECT_EQ(r.final_allocation.rank, 5);

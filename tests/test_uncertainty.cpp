@@ -27,6 +27,7 @@ using TiltedParams = tilted_auv::Model::Params;
 
 std::vector<double> factors_of(const std::vector<ParameterDraw>& draw) {
   std::vector<double> out;
+  out.reserve(draw.size());
   for (const ParameterDraw& d : draw) out.push_back(d.factor);
   return out;
 }
