@@ -129,7 +129,9 @@ def serve(folder, results):
 
 def test_report_figures_load_in_chromium(tmp_path, remora_exe):
     out = tmp_path / "paper"
-    done = run_cli(remora_exe, "paper", "--out", str(out), "--quiet", timeout=600)
+    # A campaign of 4 draws per scenario and reading: the report's every section, at test speed.
+    done = run_cli(remora_exe, "paper", "--out", str(out), "--quiet", "--draws", "4",
+                   timeout=600)
     assert done.returncode == 0, done.stderr
     assert (out / "report.html").is_file()
     artifacts = os.environ.get("REMORA_ARTIFACT_DIR", str(tmp_path / "artifacts"))
