@@ -162,8 +162,8 @@ TEST(Table3, UniformReadingRunsBothSignsBesideThePerParameterOne) {
       EXPECT_GT(low, 0) << name << ": per_parameter draws both signs";
       EXPECT_GT(high, 0) << name;
       std::array<double, 2> sigma{};
-      for (int i = 0; i < 2; ++i) {
-        const remora::Reading reading = remora::kPaperReadings[static_cast<std::size_t>(i + 1)];
+      for (std::size_t i = 0; i < 2; ++i) {
+        const remora::Reading reading = remora::kPaperReadings[i + 1];
         const remora::PaperRun& run = results.get(name, kind, reading);
         EXPECT_EQ(run.scenario.uncertainty.mode, remora::UncertaintyParams::Mode::uniform);
         EXPECT_EQ(run.result.uniform_sign, reading.sign) << name;
@@ -173,8 +173,8 @@ TEST(Table3, UniformReadingRunsBothSignsBesideThePerParameterOne) {
             EXPECT_EQ(d.factor, expected) << name << " " << d.name;
           }
         ASSERT_TRUE(run.result.completed) << name << " " << run.result.failure;
-        sigma[static_cast<std::size_t>(i)] = run.result.indicators.sigma_norm_integral;
-        EXPECT_NE(sigma[static_cast<std::size_t>(i)], own.indicators.sigma_norm_integral) << name;
+        sigma[i] = run.result.indicators.sigma_norm_integral;
+        EXPECT_NE(sigma[i], own.indicators.sigma_norm_integral) << name;
       }
       EXPECT_NE(sigma[0], sigma[1]) << name << ": s = +1 and s = -1 are other plants";
     }

@@ -72,7 +72,7 @@ py::tuple dynamics_batch(const Array& params, const Array& q, const Array& qdot,
       Model::dynamics(p, qk, qdotk, vck, &Mk, &Hk, &Sk);
       Eigen::Map<RowMajor6>(M_ + 36 * k) = Mk;
       Eigen::Map<Eigen::Matrix<double, 6, 1>>(H_ + 6 * k) = Hk;
-      Eigen::Map<RowMajorS>(S_ + 6 * m * k) = Sk;
+      Eigen::Map<RowMajorS>(S_ + 6 * k * m) = Sk;
     }
   }
   return py::make_tuple(M, H, S);
@@ -245,7 +245,8 @@ PYBIND11_MODULE(_remora, m) {
   m.doc() = "Remora's compiled core: generated vehicle models and the closed-loop runner";
   // Bad input files are the caller's fault: ValueError, with the file, line and field.
   py::register_exception<remora::InputFileError>(m, "InputFileError", PyExc_ValueError);
-  py::register_exception_translator([](std::exception_ptr e) {
+  // pybind11 takes a void(*)(std::exception_ptr): the parameter is by value.
+  py::register_exception_translator([](std::exception_ptr e) {  // NOLINT(performance-unnecessary-value-param)
     try {
       if (e) std::rethrow_exception(e);
     } catch (const YAML::Exception& x) {

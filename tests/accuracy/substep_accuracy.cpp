@@ -130,8 +130,7 @@ int main(int argc, char** argv) {
                 same_outcome ? "" : " (old or new ends otherwise)",
                 static_cast<double>(steps) * s.step, e_old.position, e_old.attitude,
                 e_new.position, e_new.attitude, per_step(old_rule), per_step(new_rule),
-                static_cast<long long>(4 * old_rule.result.rk4_substeps),
-                static_cast<long long>(4 * new_rule.result.rk4_substeps),
+                4LL * old_rule.result.rk4_substeps, 4LL * new_rule.result.rk4_substeps,
                 no_worse ? "" : " **worse**");
     std::fflush(stdout);
   }

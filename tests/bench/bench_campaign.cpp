@@ -12,7 +12,7 @@
 //       --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include <time.h>
+#include <ctime>
 #include <unistd.h>
 
 #include <filesystem>

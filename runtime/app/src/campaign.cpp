@@ -158,7 +158,7 @@ std::vector<std::string> campaign_columns(const DrawPreview& draw) {
                                 "run_seed", "current_seed", "draw_seed", "outcome",
                                 "end_time", "cause",      "margin_min", "margin_axis"};
   for (const char* axis : kWrenchAxisNames) c.push_back(std::string("margin_") + axis);
-  c.push_back("predicted_divergence");
+  c.emplace_back("predicted_divergence");
   for (const IndicatorColumn& ind : kIndicatorColumns) c.emplace_back(ind.name);
   for (int i = 1; i <= 6; ++i) c.push_back("K_peak_" + std::to_string(i));
   for (const ParameterDraw& p : draw.parameters) c.push_back("factor_" + p.name);
@@ -189,7 +189,7 @@ std::string row_line(const Task& t, const Scenario& s, const RunResult& r) {
                                           r.margin.worst_axis)]
                                     : ""};
   for (int a = 0; a < 6; ++a) f.push_back(format_number(r.margin.margin(a)));
-  f.push_back(r.margin.predicts_divergence() ? "1" : "0");
+  f.emplace_back(r.margin.predicts_divergence() ? "1" : "0");
   for (const IndicatorColumn& ind : kIndicatorColumns) f.push_back(format_number(ind.get(r)));
   for (int i = 0; i < 6; ++i) f.push_back(format_number(r.K_peak(i)));
   for (const ParameterDraw& p : r.draw) f.push_back(format_number(p.factor));

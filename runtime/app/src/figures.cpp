@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 #include <fcntl.h>
 #include <spawn.h>
-#include <signal.h>
+#include <csignal>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -198,7 +198,7 @@ std::string write_waypoints(const Scenario& s, const std::string& out_dir,
     output->write(name, text);
     return output->temporary(name);
   }
-  const std::string path = out_dir + "/" + name;
+  std::string path = out_dir + "/" + name;
   write_file_atomically(path, text);
   return path;
 }

@@ -58,6 +58,7 @@ Var double_var(const char* name, const double* values, std::size_t rows, std::si
 
 Var struct_var(const char* name, const std::vector<std::string>& fields) {
   std::vector<const char*> names;
+  names.reserve(fields.size());
   for (const std::string& f : fields) names.push_back(f.c_str());
   size_t dims[2] = {1, 1};
   return Var(Mat_VarCreateStruct(name, 2, dims, names.data(),
@@ -69,7 +70,7 @@ void set_field(matvar_t* s, const std::string& field, Var value, const std::stri
   if (!value) throw std::runtime_error("cannot create the field '" + field + "' of " + path);
   if (Mat_VarSetStructFieldByName(s, field.c_str(), 0, value.get()) != nullptr)
     throw std::runtime_error("cannot set the field '" + field + "' of " + path);
-  value.release();
+  static_cast<void>(value.release());  // the struct owns it now
 }
 
 }  // namespace
@@ -185,7 +186,7 @@ std::string write_run_mat_file(const RunResult& result) {
   std::string stem = result.csv_path;
   if (stem.size() > 4 && stem.compare(stem.size() - 4, 4, ".csv") == 0)
     stem.resize(stem.size() - 4);
-  const std::string path = stem + ".mat";
+  std::string path = stem + ".mat";
   write_mat_file(path, result.csv_path, result.json_path,
                  result.scenario + "_" + result.controller);
   return path;

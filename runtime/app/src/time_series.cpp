@@ -120,7 +120,7 @@ OutputTransaction::~OutputTransaction() {
 }
 
 std::string OutputTransaction::add(const std::string& name, bool marker) {
-  const std::string tmp = make_temporary(dir_);
+  std::string tmp = make_temporary(dir_);
   entries_.push_back({name, tmp, marker});
   return tmp;
 }
