@@ -393,19 +393,19 @@ std::uint64_t derived_seed(std::uint64_t seed, std::uint64_t stream) {
 
 Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
   const Reader r(file);
-  std::vector<YAML::Node> documents;
+  yaml::Documents documents;
   try {
-    documents = YAML::LoadAll(yaml_text);
+    documents = yaml::load_documents(yaml_text);
   } catch (const YAML::Exception& e) {
     r.fail(e.mark.line >= 0 ? e.mark.line + 1 : 1, "", "YAML syntax error: " + e.msg);
   }
-  if (documents.size() > 1)
-    r.fail(yaml::line_of(documents[1], 1), "",
-           "expected one YAML document, got " + std::to_string(documents.size()) +
+  if (documents.count > 1)
+    r.fail(documents.second_line, "",
+           "expected one YAML document, got " + yaml::documents_found(documents) +
                " (a second one starts here)");
-  if (documents.empty() || !documents[0].IsDefined() || documents[0].IsNull())
+  if (documents.count == 0 || !documents.first.IsDefined() || documents.first.IsNull())
     r.fail(1, "", "the file is empty");
-  Scenario s = read_document(r, Field{documents[0], "", yaml::line_of(documents[0], 1)});
+  Scenario s = read_document(r, Field{documents.first, "", yaml::line_of(documents.first, 1)});
   s.file = file;
   return s;
 }

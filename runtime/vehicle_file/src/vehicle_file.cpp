@@ -299,20 +299,20 @@ VehicleDescription read_document(const Reader& r, const Field& root) {
 
 VehicleDescription parse_vehicle(const std::string& yaml_text, const std::string& file) {
   const Reader reader(file);
-  std::vector<YAML::Node> documents;
+  yaml::Documents documents;
   try {
-    documents = YAML::LoadAll(yaml_text);
+    documents = yaml::load_documents(yaml_text);
   } catch (const YAML::Exception& e) {
     throw VehicleFileError(file, e.mark.line >= 0 ? e.mark.line + 1 : 1, "",
                            "YAML syntax error: " + e.msg);
   }
-  if (documents.empty()) reader.fail(1, "", "the file is empty");
-  if (documents.size() > 1)
-    reader.fail(line_of(documents[1], 1), "",
-                "expected one YAML document, got " + std::to_string(documents.size()));
+  if (documents.count == 0) reader.fail(1, "", "the file is empty");
+  if (documents.count > 1)
+    reader.fail(documents.second_line, "",
+                "expected one YAML document, got " + yaml::documents_found(documents));
 
   VehicleDescription vehicle =
-      read_document(reader, Field{documents[0], "", line_of(documents[0], 1)});
+      read_document(reader, Field{documents.first, "", line_of(documents.first, 1)});
   vehicle.file = file;
   parameter_table(vehicle);  // checks that the parameter names are unique
   return vehicle;

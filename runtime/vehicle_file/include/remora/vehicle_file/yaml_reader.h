@@ -4,6 +4,7 @@
 #pragma once
 
 #include <sys/stat.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include <initializer_list>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -122,6 +124,71 @@ inline int line_of(const YAML::Node& node, int fallback) {
 
 inline std::string join(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
+}
+
+// The documents of a YAML text: the first as a node, how many there are (at most
+// kMaxDocuments is counted) and the line where the second one's content starts. YAML::LoadAll
+// is not used: on some malformed texts (yaml-cpp 0.7, a lone ",") it yields empty documents
+// forever. Throws YAML::Exception on a syntax error.
+inline constexpr int kMaxDocuments = 64;
+struct Documents {
+  YAML::Node first;
+  int count = 0;
+  int second_line = 0;  // 1-based; 0 when there is no second document
+};
+
+inline Documents load_documents(const std::string& text) {
+  class Counter : public YAML::EventHandler {
+   public:
+    int count = 0;
+    int second_line = 0;
+    void OnDocumentStart(const YAML::Mark& mark) override {
+      if (++count == 2) second_line = mark.line + 1;
+      in_second_ = count == 2;
+    }
+    void OnDocumentEnd() override { in_second_ = false; }
+    void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { content(mark); }
+    void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { content(mark); }
+    void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  const std::string&) override {
+      content(mark);
+    }
+    void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                         YAML::EmitterStyle::value) override {
+      content(mark);
+    }
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                    YAML::EmitterStyle::value) override {
+      content(mark);
+    }
+    void OnMapEnd() override {}
+
+   private:
+    void content(const YAML::Mark& mark) {  // the second document's first node, once
+      if (in_second_ && mark.line >= 0) second_line = mark.line + 1;
+      in_second_ = false;
+    }
+    bool in_second_ = false;
+  };
+  Documents documents;
+  {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    Counter counter;
+    while (counter.count < kMaxDocuments && parser.HandleNextDocument(counter)) {
+    }
+    documents.count = counter.count;
+    documents.second_line = counter.second_line;
+  }
+  if (documents.count > 0) documents.first = YAML::Load(text);
+  return documents;
+}
+
+// "got 2", or "got more than 63" when counting stopped at the limit.
+inline std::string documents_found(const Documents& d) {
+  return d.count >= kMaxDocuments ? "more than " + std::to_string(kMaxDocuments - 1)
+                                  : std::to_string(d.count);
 }
 
 template <class Error>
