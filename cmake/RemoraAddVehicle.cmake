@@ -1,8 +1,9 @@
-# remora_add_vehicle(NAME FILE)
+# remora_add_vehicle(NAME FILE [FORM factored|expanded])
 #
 # Generates the model of the vehicle file FILE at build time with remora-gen and compiles it into
 # a static library target NAME (headers under <NAME>/params.hpp and <NAME>/model.hpp, namespace
-# remora::NAME). FILE's `name:` field must be NAME. Editing the vehicle file, a template or the
+# remora::NAME). FILE's `name:` field must be NAME. FORM is remora-gen's --form (default
+# factored: Kirchhoff's body-frame form where it is proved equal to Lagrange's). Editing the vehicle file, a template or the
 # generator regenerates the model on the next build.
 #
 # Works in Remora's own tree (generator target remora-gen, templates from the source tree) and
@@ -12,6 +13,11 @@
 set(REMORA_TEMPLATE_FILES banner.mustache params.hpp.mustache model.hpp.mustache model.cpp.mustache)
 
 function(remora_add_vehicle name file)
+  cmake_parse_arguments(PARSE_ARGV 2 ARG "" "FORM" "")
+  set(form_option)
+  if(ARG_FORM)
+    set(form_option --form ${ARG_FORM})
+  endif()
   if(NOT IS_ABSOLUTE "${file}")
     set(file "${CMAKE_CURRENT_SOURCE_DIR}/${file}")
   endif()
@@ -29,7 +35,7 @@ function(remora_add_vehicle name file)
   add_custom_command(
     OUTPUT ${outputs}
     COMMAND ${generator} "${file}" --out "${out}" --templates "${REMORA_TEMPLATES_DIR}"
-            --source-root "${PROJECT_SOURCE_DIR}" --expect-name "${name}" --quiet
+            --source-root "${PROJECT_SOURCE_DIR}" --expect-name "${name}" ${form_option} --quiet
     DEPENDS ${generator} "${file}" ${templates}
     COMMENT "remora-gen: deriving the ${name} model from ${file}"
     VERBATIM)

@@ -1,7 +1,7 @@
 # The symbolic derivation and code emission: the only code that links GiNaC.
 add_library(remora_symbolic STATIC
   symbols.cpp kinematics.cpp energies.cpp generalized_forces.cpp lagrange.cpp
-  forward_dynamics.cpp derivation.cpp expression_graph.cpp factoring.cpp common_operands.cpp cse.cpp
+  forward_dynamics.cpp body_frame.cpp form_check.cpp derivation.cpp expression_graph.cpp factoring.cpp common_operands.cpp cse.cpp
   parameter_hoisting.cpp
   printer.cpp line_breaking.cpp function_spec.cpp function_body.cpp render.cpp output_files.cpp
   emit.cpp)

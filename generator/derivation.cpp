@@ -4,7 +4,22 @@
 
 namespace remora::gen {
 
-DerivedModel derive_model(const VehicleDescription& vehicle) {
+namespace {
+
+// Lagrange's outputs as derived: tau_gen = M qddot + H.
+EmittedOutputs expanded_outputs(const DerivedModel& d) {
+  EmittedOutputs out{{}, d.eom.M, d.eom.H, d.eom.S, d.qddot, GiNaC::matrix(6, 1)};
+  for (unsigned i = 0; i < 6; ++i) {
+    GiNaC::ex e = d.eom.H(i, 0);
+    for (unsigned j = 0; j < 6; ++j) e += d.eom.M(i, j) * d.symbols.qddot[j];
+    out.tau_gen(i, 0) = e;
+  }
+  return out;
+}
+
+}  // namespace
+
+DerivedModel derive_model(const VehicleDescription& vehicle, const DerivationOptions& options) {
   DerivedModel d;
   d.symbols = make_symbols(vehicle);
   d.kinematics = make_kinematics(d.symbols);
@@ -13,6 +28,27 @@ DerivedModel derive_model(const VehicleDescription& vehicle) {
   d.eom = derive_equations_of_motion(d.symbols, d.energies, d.forces);
   check_mass_matrix_factorisation(d.symbols, d.kinematics, d.energies, d.eom);
   d.qddot = structured_forward_dynamics(d.symbols, d.kinematics, d.energies, d.eom);
+
+  d.form = options.form;
+  d.emitted = expanded_outputs(d);
+  if (options.form == EmittedForm::factored) {
+    const EmittedOutputs expanded = d.emitted;
+    d.emitted = body_frame_form(d.symbols, d.kinematics, d.energies, d.forces, d.eom,
+                                options.perturbation);
+    d.proof = prove_against_lagrange(d.symbols, d.eom, d.emitted, options.proof_points);
+    // Where the proof fails, the output falls back to Lagrange's expanded expressions.
+    const std::pair<const char*, GiNaC::matrix EmittedOutputs::*> outputs[] = {
+        {"M", &EmittedOutputs::M},         {"H", &EmittedOutputs::H},
+        {"S", &EmittedOutputs::S},         {"qddot", &EmittedOutputs::qddot},
+        {"tau_gen", &EmittedOutputs::tau_gen}};
+    for (const auto& [name, member] : outputs) {
+      const OutputProof& p = d.proof.of(name);
+      if (p.equal) continue;
+      d.emitted.*member = expanded.*member;
+      d.notes.push_back(std::string("the body-frame form of ") + name + " is not Lagrange's (" +
+                        p.mismatch + "): " + name + " is emitted in the expanded form");
+    }
+  }
 
   // Structural values (`fixed: true` in the vehicle file) are folded into what is emitted, so
   // that a zero removes its terms; every other value stays a runtime parameter.
@@ -26,10 +62,12 @@ DerivedModel derive_model(const VehicleDescription& vehicle) {
     const auto fold = [&fixed](GiNaC::matrix& m) {
       m = GiNaC::ex_to<GiNaC::matrix>(m.subs(fixed));
     };
-    fold(d.eom.M);
-    fold(d.eom.H);
-    fold(d.eom.S);
-    fold(d.qddot);
+    for (Binding& b : d.emitted.bindings) b.value = b.value.subs(fixed);
+    fold(d.emitted.M);
+    fold(d.emitted.H);
+    fold(d.emitted.S);
+    fold(d.emitted.qddot);
+    fold(d.emitted.tau_gen);
     d.energies.T = d.energies.T.subs(fixed);
     d.energies.V = d.energies.V.subs(fixed);
   }

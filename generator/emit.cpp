@@ -1,5 +1,7 @@
 #include "emit.h"
 
+#include <fmt/format.h>
+
 #include <filesystem>
 
 #include "function_body.h"
@@ -11,10 +13,27 @@ namespace remora::gen {
 
 namespace fs = std::filesystem;
 
+std::string form_description(const DerivedModel& model) {
+  return model.form == EmittedForm::expanded
+             ? "expanded: Lagrange's equations as derived (remora-gen --form)"
+             : "factored: Kirchhoff's equations in body velocities (remora-gen --form)";
+}
+
+std::string proof_description(const DerivedModel& model) {
+  if (model.form == EmittedForm::expanded) return "";
+  std::string proved, expanded;
+  for (const OutputProof& p : model.proof.outputs) (p.equal ? proved : expanded) += " " + p.output;
+  std::string text = fmt::format("equal to Lagrange's at {} exact random points:{}",
+                                 model.proof.points, proved.empty() ? " none" : proved);
+  if (!expanded.empty()) text += "; expanded:" + expanded;
+  return text;
+}
+
 EmitReport emit_model(const VehicleDescription& vehicle, const DerivedModel& model,
                       const EmitOptions& options) {
   const std::vector<FunctionSpec> functions = model_functions(model);
-  const ModelBodies bodies = print_function_bodies(model.symbols, functions, options.factor_sums);
+  const ModelBodies bodies = print_function_bodies(model.symbols, functions, model.emitted.bindings,
+                                                   options.factor_sums);
 
   RenderInput input;
   input.vehicle = &vehicle;
@@ -25,6 +44,9 @@ EmitReport emit_model(const VehicleDescription& vehicle, const DerivedModel& mod
   input.vehicle_label = options.vehicle_label;
   input.vehicle_sha256 = options.vehicle_sha256;
   input.version = options.version;
+  input.form = form_description(model);
+  input.proof = proof_description(model);
+  if (model.form == EmittedForm::expanded) input.form_flag = " --form expanded";
   const std::vector<RenderedFile> rendered = render_model(input);
 
   const fs::path folder = fs::path(options.out_dir) / vehicle.name;

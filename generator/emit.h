@@ -36,6 +36,12 @@ struct EmitReport {
   std::vector<FunctionReport> functions;
 };
 
+/// The banner's "Form:" line: the form asked for.
+std::string form_description(const DerivedModel& model);
+/// The banner's "Proved:" line (factored form only, else empty): which outputs the proof holds
+/// for, and which are emitted expanded because it does not.
+std::string proof_description(const DerivedModel& model);
+
 /// Emits the model's files into options.out_dir/<vehicle name>/: all of them or, on failure,
 /// none (an earlier output stays as it was).
 EmitReport emit_model(const VehicleDescription& vehicle, const DerivedModel& model,

@@ -127,6 +127,28 @@ int ExpressionGraph::rebuild(const Node& n, std::vector<int> children) {
   return intern(std::move(m));
 }
 
+int ExpressionGraph::substitute(int id, const std::unordered_map<std::string, int>& bound,
+                                std::unordered_map<int, int>* memo) {
+  const auto cached = memo->find(id);
+  if (cached != memo->end()) return cached->second;
+  const Node n = nodes_[static_cast<std::size_t>(id)];
+  int result = id;
+  if (n.kind == NodeKind::symbol) {
+    const auto it = bound.find(n.name);
+    if (it != bound.end()) result = it->second;
+  } else if (!n.children.empty()) {
+    std::vector<int> children;
+    bool changed = false;
+    for (int c : n.children) {
+      children.push_back(substitute(c, bound, memo));
+      changed = changed || children.back() != c;
+    }
+    if (changed) result = rebuild(n, std::move(children));
+  }
+  memo->emplace(id, result);
+  return result;
+}
+
 int ExpressionGraph::negate(int id) {
   const Node n = nodes_[static_cast<std::size_t>(id)];
   switch (n.kind) {

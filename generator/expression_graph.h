@@ -53,6 +53,10 @@ class ExpressionGraph {
   int function(const std::string& name, std::vector<int> args);
   /// A node like `n` (kind, name, exponent) with its children replaced.
   int rebuild(const Node& n, std::vector<int> children);
+  /// Node `id` with every symbol named in `bound` replaced by the node it maps to; the nodes of
+  /// the bound values are shared, not copied (memo caches per `bound`).
+  int substitute(int id, const std::unordered_map<std::string, int>& bound,
+                 std::unordered_map<int, int>* memo);
 
  private:
   // GiNaC may store a sum a - b as -(b - a) depending on its term order, so the sign of a sum

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <stdexcept>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "common_operands.h"
@@ -23,12 +24,20 @@ struct Entry {
   Assignment assignment;
 };
 
-// GiNaC expression -> graph node, raw and factored.
+// GiNaC expression -> graph node, raw and factored. A bound intermediate (body_frame.h) is
+// lowered once, and every expression that names it shares its node.
 class Lowering {
  public:
-  explicit Lowering(bool factor) : factoring_(graph), factor_(factor) {}
+  Lowering(bool factor, const std::vector<Binding>& bindings) : factoring_(graph), factor_(factor) {
+    for (const Binding& b : bindings) {
+      memo_.clear();  // the memo is valid for one set of bound names only
+      const int node = graph.substitute(graph.add(b.value), bound_, &memo_);
+      bound_.emplace(b.symbol.get_name(), node);
+    }
+    memo_.clear();
+  }
   Assignment operator()(std::string target, const GiNaC::ex& e) {
-    const int raw = graph.add(e);
+    const int raw = graph.substitute(graph.add(e), bound_, &memo_);
     return {std::move(target), factor_ ? factoring_.factor(raw) : raw, raw};
   }
   ExpressionGraph graph;
@@ -36,6 +45,8 @@ class Lowering {
  private:
   Factoring factoring_;
   bool factor_;
+  std::unordered_map<std::string, int> bound_;
+  std::unordered_map<int, int> memo_;
 };
 
 // The entries of a function's outputs in the order the body computes them: row by row, the upper
@@ -230,8 +241,9 @@ void print_prepare(const ExpressionGraph& graph, const DerivedValues& derived, M
 }  // namespace
 
 ModelBodies print_function_bodies(const ModelSymbols& symbols,
-                                  const std::vector<FunctionSpec>& functions, bool factor_sums) {
-  Lowering lowering(factor_sums);
+                                  const std::vector<FunctionSpec>& functions,
+                                  const std::vector<Binding>& bindings, bool factor_sums) {
+  Lowering lowering(factor_sums, bindings);
   std::vector<std::vector<Entry>> entries;
   entries.reserve(functions.size());
   for (const FunctionSpec& f : functions) entries.push_back(lower(lowering, f));

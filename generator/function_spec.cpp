@@ -73,9 +73,9 @@ FunctionSpec function(std::string name, std::string doc, std::vector<Argument> i
 }  // namespace
 
 std::vector<FunctionSpec> model_functions(const DerivedModel& d) {
-  const GiNaC::matrix& M = d.eom.M;
-  const GiNaC::matrix& H = d.eom.H;
-  const GiNaC::matrix& S = d.eom.S;
+  const GiNaC::matrix& M = d.emitted.M;
+  const GiNaC::matrix& H = d.emitted.H;
+  const GiNaC::matrix& S = d.emitted.S;
   std::vector<FunctionSpec> f;
   f.push_back(function("mass_matrix",
                        "M(q) = d2T/dqdot2 [kg, kg m, kg m^2] (spec §2; full, not diagonal — "
@@ -91,22 +91,16 @@ std::vector<FunctionSpec> model_functions(const DerivedModel& d) {
   f.push_back(function("dynamics", "M, H and S together, sharing their temporaries.",
                        {kParams, kQ, kQdot, kCurrent},
                        {mass_matrix_output(M), bias_output(H), input_matrix_output(S)}));
-  GiNaC::matrix tau_gen(6, 1);  // M qddot + H: the generalized force that gives qddot
-  for (unsigned i = 0; i < 6; ++i) {
-    GiNaC::ex e = H(i, 0);
-    for (unsigned j = 0; j < 6; ++j) e += M(i, j) * d.symbols.qddot[j];
-    tau_gen(i, 0) = e;
-  }
   f.push_back(function("inverse_dynamics",
                        "tau_gen = M(q) qddot + H(q, qdot_r) [N, N m]: the generalized force that "
                        "gives the accelerations qddot (no S; what eq. (43) needs).",
                        {kParams, kQ, kQdot, kCurrent, kQddot},
-                       {{"tau_gen", ValueType::vector6, 6, 1, false, false, tau_gen}}));
+                       {{"tau_gen", ValueType::vector6, 6, 1, false, false, d.emitted.tau_gen}}));
   f.push_back(function("forward_dynamics",
                        "qddot = M^{-1} (S tau - H) [m/s^2, rad/s^2], through M^{-1} = J^{-1} "
                        "M_b^{-1} J^{-T} (checked by the generator; singular at theta = ±pi/2).",
                        {kParams, kQ, kQdot, kCurrent, kTau},
-                       {{"qddot", ValueType::vector6, 6, 1, false, false, d.qddot}}));
+                       {{"qddot", ValueType::vector6, 6, 1, false, false, d.emitted.qddot}}));
   f.push_back(function("kinetic_energy", "T(q, qdot_r) [J], paper eq. (11), at relative velocity.",
                        {kParams, kQ, kQdot, kCurrent}, {returned_scalar("T", d.energies.T)}));
   f.push_back(function("potential_energy", "V(q) = V_g + V_b [J], paper eqs. (12)–(14).",

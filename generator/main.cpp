@@ -29,7 +29,8 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
                "emit optimized C++ (Remora " REMORA_VERSION ")"};
   std::string vehicle_path, out_dir, source_root;
   std::string templates_dir = remora::data_dir("templates", REMORA_TEMPLATES_DIR);
-  bool quiet = false, no_factoring = false, stop_before_rename = false;
+  bool quiet = false, no_factoring = false, stop_before_rename = false, perturb = false;
+  std::string form = "factored";
   int dummy_symbols = 0;
   app.add_option("vehicle", vehicle_path, "vehicle description file (YAML)")->required();
   app.add_option("--out", out_dir, "output folder; files go to OUT/<vehicle name>/")->required();
@@ -41,11 +42,20 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
   app.add_option("--expect-name", expect_name,
                  "fail unless the file's name field is this (used by remora_add_vehicle)");
   app.add_flag("--quiet", quiet, "print nothing on success");
+  app.add_option("--form", form,
+                 "factored: Kirchhoff's body-frame form over shared intermediates, emitted where "
+                 "it is proved equal to Lagrange's; expanded: Lagrange's expressions as derived")
+      ->check(CLI::IsMember({"factored", "expanded"}))
+      ->capture_default_str();
   app.add_flag("--no-factoring", no_factoring,
                "skip the Horner factoring of sums before CSE (to measure what it gains)");
   app.add_option("--dummy-symbols", dummy_symbols,
                  "create this many unused symbols first (tests that output does not depend on "
                  "GiNaC's symbol serials)")
+      ->group("");  // hidden
+  app.add_flag("--perturb-body-frame", perturb,
+               "leave the Coriolis terms out of the body-frame form (tests that the proof fails "
+               "and the expanded form is emitted)")
       ->group("");  // hidden
   app.add_flag("--stop-before-rename", stop_before_rename,
                "stop (SIGSTOP) once the outputs are staged under their temporary names, before "
@@ -63,7 +73,13 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
       throw remora::VehicleFileError(vehicle_path, vehicle.name_line, "name",
                                      "is '" + vehicle.name + "' but the build names this vehicle '" +
                                          expect_name + "'");
-    const remora::gen::DerivedModel model = remora::gen::derive_model(vehicle);
+    remora::gen::DerivationOptions derivation;
+    derivation.form =
+        form == "expanded" ? remora::gen::EmittedForm::expanded : remora::gen::EmittedForm::factored;
+    if (perturb) derivation.perturbation = remora::gen::BodyFramePerturbation::drop_coriolis;
+    const remora::gen::DerivedModel model = remora::gen::derive_model(vehicle, derivation);
+    for (const std::string& note : model.notes)
+      std::cerr << "remora-gen: " << vehicle_path << ": " << note << "\n";
     const auto derived = std::chrono::steady_clock::now();
 
     remora::gen::EmitOptions options;
@@ -88,6 +104,9 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
                  ms(derived - start).count(), ms(end - derived).count());
       fmt::print("  {:<18} {:>12} {:>11} {:>12}\n", "function", "ops (tree)", "ops (CSE)",
                  "temporaries");
+      fmt::print("  form: {}\n", remora::gen::form_description(model));
+      if (model.form == remora::gen::EmittedForm::factored)
+        fmt::print("  proved: {}\n", remora::gen::proof_description(model));
       for (const auto& f : report.functions)
         fmt::print("  {:<18} {:>12} {:>11} {:>12}\n", f.name, f.ops_before_cse, f.ops_after_cse,
                    f.temporaries);

@@ -185,6 +185,10 @@ std::vector<RenderedFile> render_model(const RenderInput& in) {
     b.set("template", template_name);
     b.set("vehicle_file", one_line(in.vehicle_label));
     b.set("vehicle_sha256", in.vehicle_sha256);
+    b.set("form", in.form);
+    b.set("has_proof", !in.proof.empty());
+    b.set("proof", in.proof);
+    b.set("form_flag", in.form_flag);
     std::string text = render(tdir / "banner.mustache", b);
     if (!text.empty() && text.back() == '\n') text.pop_back();
     return text;

@@ -34,6 +34,9 @@ struct RenderInput {
   std::string vehicle_label;   // the vehicle file's path as the banner shows it
   std::string vehicle_sha256;
   std::string version;
+  std::string form;   // what the banner's "Form:" line says
+  std::string proof;  // its "Proved:" line; none when empty
+  std::string form_flag;  // " --form expanded" for its "Regenerate:" line, or empty
 };
 
 struct RenderedFile {

@@ -19,12 +19,22 @@ target_link_libraries(remora_oracle PUBLIC Eigen3::Eigen PRIVATE remora_warnings
 
 # A second vehicle (non-zero r_B, a tilted thruster) through the same build-time pipeline.
 remora_add_vehicle(tilted_auv ${CMAKE_CURRENT_SOURCE_DIR}/vehicles/tilted_auv.yaml)
+# The seed vehicle in Lagrange's expanded form (remora-gen --form expanded), under its own name:
+# the tests of the generated model run on both forms, and the benchmarks compare them.
+set(_seed_file ${PROJECT_SOURCE_DIR}/generator/vehicles/micro_auv.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_seed_file})
+file(READ ${_seed_file} _seed)
+string(REPLACE "\nname: micro_auv\n" "\nname: micro_auv_expanded\n" _seed "${_seed}")
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/vehicles/micro_auv_expanded.yaml CONTENT "${_seed}")
+remora_add_vehicle(micro_auv_expanded ${CMAKE_CURRENT_BINARY_DIR}/vehicles/micro_auv_expanded.yaml
+                   FORM expanded)
 
 remora_add_test(test_vehicle_file SOURCES test_vehicle_file.cpp LIBS remora_vehicle_file)
 remora_add_test(test_oracle_self SOURCES test_oracle_self.cpp LIBS remora_oracle)
 
 # --- generated model against the oracles (tests of the generated code) ---
-set(REMORA_MODEL_TEST_LIBS micro_auv tilted_auv bluerov2_heavy remora_oracle remora_vehicle_file)
+set(REMORA_MODEL_TEST_LIBS micro_auv micro_auv_expanded tilted_auv bluerov2_heavy remora_oracle
+                            remora_vehicle_file)
 foreach(t test_generated_vs_newton_euler test_lagrange_from_energies test_physics_identities
           test_hand_cases test_runtime_params test_no_allocation)
   remora_add_test(${t} SOURCES ${t}.cpp LIBS ${REMORA_MODEL_TEST_LIBS})
@@ -37,7 +47,7 @@ remora_add_test(test_float_model SOURCES test_float_model.cpp LIBS micro_auv)
 # translation unit (under its throwing eigen_assert) instead of the libraries' copies.
 target_compile_definitions(test_no_allocation PRIVATE EIGEN_RUNTIME_NO_MALLOC
                            REMORA_MICRO_AUV_NO_EXTERN_TEMPLATES REMORA_TILTED_AUV_NO_EXTERN_TEMPLATES
-                           REMORA_BLUEROV2_HEAVY_NO_EXTERN_TEMPLATES)
+                           REMORA_BLUEROV2_HEAVY_NO_EXTERN_TEMPLATES REMORA_MICRO_AUV_EXPANDED_NO_EXTERN_TEMPLATES)
 
 # --- the SymPy-derived C of the seed vehicle (tests/bench/sympy_model.py writes it; a fixture,
 # not generated at build time): an independent check of remora-gen and the benchmarks'
@@ -97,7 +107,7 @@ remora_add_test(test_uncertainty SOURCES test_uncertainty.cpp LIBS remora_contro
 # --- benchmarks (Google Benchmark; not a test: speed is measured, never asserted) ---
 if(REMORA_BUILD_BENCHMARKS)
 add_executable(remora_bench bench/bench_dynamics.cpp)
-target_link_libraries(remora_bench PRIVATE micro_auv remora_oracle benchmark::benchmark remora_warnings)
+target_link_libraries(remora_bench PRIVATE micro_auv micro_auv_expanded remora_oracle benchmark::benchmark remora_warnings)
 target_compile_definitions(remora_bench PRIVATE REMORA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            REMORA_GEN="$<TARGET_FILE:remora-gen>")
 add_dependencies(remora_bench remora-gen)

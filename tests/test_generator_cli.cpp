@@ -85,6 +85,88 @@ TEST(GeneratorCli, FixedValuesAreFoldedAndTheirZerosVanish) {
   EXPECT_NE(params.find("— fixed: folded into"), std::string::npos);
 }
 
+// The cost the generator records for a function in kFunctionCosts: {ops, ops before CSE}.
+std::pair<long, long> function_cost(const std::string& model_hpp, const std::string& function) {
+  std::smatch m;
+  const std::regex cost("FunctionCost\\{\"" + function + "\", ([0-9]+), ([0-9]+),");
+  if (!std::regex_search(model_hpp, m, cost)) return {-1, -1};
+  return {std::stol(m[1]), std::stol(m[2])};
+}
+
+// The default form is Kirchhoff's body-frame form, emitted because the generator proved it equal
+// to Lagrange's; `--form expanded` emits Lagrange's expressions as derived. The banner says which.
+// The factored form must cost fewer operations in each function the closed loop calls.
+TEST(GeneratorCli, FactoredFormIsProvedAndCheaperThanTheExpandedForm) {
+  ScratchDir dir("form");
+  ASSERT_EQ(run_command(generate(kSeedVehicle, dir.path() / "factored"), dir.path()).status, 0);
+  const auto expanded_run =
+      run_command(generate(kSeedVehicle, dir.path() / "expanded", "--form expanded"), dir.path());
+  ASSERT_EQ(expanded_run.status, 0) << expanded_run.err;
+  const std::string factored = read_file(dir.path() / "factored/micro_auv/model.hpp");
+  const std::string expanded = read_file(dir.path() / "expanded/micro_auv/model.hpp");
+  EXPECT_NE(factored.find("\n// Form:         factored: Kirchhoff's equations in body velocities "
+                          "(remora-gen --form)\n// Proved:       equal to Lagrange's at 4 exact "
+                          "random points: M H S qddot tau_gen\n"),
+            std::string::npos);
+  EXPECT_NE(expanded.find("\n// Form:         expanded: Lagrange's equations as derived "
+                          "(remora-gen --form)\n// Regenerate:"),
+            std::string::npos);
+  EXPECT_NE(expanded.find("--out DIR --form expanded\n"),
+            std::string::npos);
+  for (const char* f : {"dynamics", "inverse_dynamics", "forward_dynamics", "input_matrix"}) {
+    const long ops_factored = function_cost(factored, f).first;
+    const long ops_expanded = function_cost(expanded, f).first;
+    EXPECT_GT(ops_factored, 0) << f;
+    EXPECT_LT(ops_factored, ops_expanded) << f;
+  }
+}
+
+// Where the proof fails, the output is emitted in the expanded form and remora-gen says so. A
+// hidden flag leaves the Coriolis terms out of the body-frame form: M and S do not contain them
+// and stay factored; H, qddot and tau_gen do, and fall back, each with a message naming it.
+TEST(GeneratorCli, WhereTheProofFailsTheExpandedFormIsEmittedWithAMessage) {
+  ScratchDir dir("fallback");
+  const auto r = run_command(
+      generate(kSeedVehicle, dir.path() / "perturbed", "--perturb-body-frame"), dir.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* output : {"H", "qddot", "tau_gen"})
+    EXPECT_NE(r.err.find(std::string("the body-frame form of ") + output + " is not Lagrange's"),
+              std::string::npos)
+        << output << "\n" << r.err;
+  for (const char* output : {"M", "S"})
+    EXPECT_EQ(r.err.find(std::string("the body-frame form of ") + output + " is not"),
+              std::string::npos)
+        << output << "\n" << r.err;
+  ASSERT_EQ(run_command(generate(kSeedVehicle, dir.path() / "expanded", "--form expanded"),
+                        dir.path())
+                .status,
+            0);
+  ASSERT_EQ(run_command(generate(kSeedVehicle, dir.path() / "factored"), dir.path()).status, 0);
+  const std::string perturbed = read_file(dir.path() / "perturbed/micro_auv/model.hpp");
+  const std::string expanded = read_file(dir.path() / "expanded/micro_auv/model.hpp");
+  const std::string factored = read_file(dir.path() / "factored/micro_auv/model.hpp");
+  EXPECT_NE(perturbed.find("\n// Proved:       equal to Lagrange's at 4 exact random points: M S; "
+                           "expanded: H qddot tau_gen\n"),
+            std::string::npos);
+  // The emitted H is Lagrange's expression: the same tree as the expanded form's, not the
+  // factored one's; M is the factored one's.
+  EXPECT_EQ(function_cost(perturbed, "bias_vector").second,
+            function_cost(expanded, "bias_vector").second);
+  EXPECT_NE(function_cost(perturbed, "bias_vector").second,
+            function_cost(factored, "bias_vector").second);
+  EXPECT_EQ(function_cost(perturbed, "mass_matrix").second,
+            function_cost(factored, "mass_matrix").second);
+}
+
+TEST(GeneratorCli, AnUnknownFormIsRefused) {
+  ScratchDir dir("unknown_form");
+  const auto r =
+      run_command(generate(kSeedVehicle, dir.path(), "--form kirchhoff"), dir.path());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--form"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "micro_auv"));
+}
+
 TEST(GeneratorCli, BannerNamesGeneratorTemplateAndVehicleButNoDate) {
   ScratchDir dir("banner");
   ASSERT_EQ(run_command(generate(kSeedVehicle, dir.path()), dir.path()).status, 0);

@@ -34,6 +34,7 @@
 
 #include "bluerov2_heavy/model.hpp"
 #include "micro_auv/model.hpp"
+#include "micro_auv_expanded/model.hpp"
 #include "oracle/newton_euler.h"
 #include "tilted_auv/model.hpp"
 
@@ -402,6 +403,19 @@ struct TiltedAuv {
   static oracle::Vehicle Oracle(const Params& p) { return ToOracleVehicle(p, kThrusterNames); }
 };
 
+/// The seed vehicle emitted in Lagrange's expanded form (remora-gen --form expanded; the build
+/// renames it micro_auv_expanded): every test of the generated model runs on both forms.
+struct MicroAuvExpanded {
+  using Model = remora::micro_auv_expanded::Model;
+  using Params = remora::micro_auv_expanded::Params<double>;
+  static constexpr int kNumThrusters = remora::micro_auv_expanded::kNumThrusters;
+  using ThrustVector = remora::micro_auv_expanded::ThrustVector<double>;
+  using InputMatrix = remora::micro_auv_expanded::InputMatrix<double>;
+  static constexpr const auto& kThrusterNames = remora::micro_auv_expanded::kThrusterNames;
+  static constexpr const char* kName = "micro_auv_expanded";
+  static oracle::Vehicle Oracle(const Params& p) { return ToOracleVehicle(p, kThrusterNames); }
+};
+
 /// The BlueROV2 Heavy of generator/vehicles/bluerov2_heavy.yaml: a real vehicle, about
 /// five times heavier than the seed, eight thrusters (S is 6x8, over-actuated).
 struct BlueRov2Heavy {
@@ -416,9 +430,10 @@ struct BlueRov2Heavy {
 };
 
 using BothVehicles = ::testing::Types<MicroAuv, TiltedAuv>;
-/// Every generated vehicle: the tests of the generated model run for each (the
-/// BlueROV2 Heavy through the same oracle and identity tests as the seed and the test vehicle).
-using AllVehicles = ::testing::Types<MicroAuv, TiltedAuv, BlueRov2Heavy>;
+/// Every generated vehicle: the tests of the generated model run for each (the seed in both
+/// forms; the BlueROV2 Heavy through the same oracle and identity tests as the seed and the test
+/// vehicle).
+using AllVehicles = ::testing::Types<MicroAuv, MicroAuvExpanded, TiltedAuv, BlueRov2Heavy>;
 
 /// Names the typed-test instances after the vehicle ("micro_auv", "tilted_auv", "bluerov2_heavy").
 struct VehicleName {

@@ -1,7 +1,8 @@
 // Benchmarks of the generated model ("Performance"): ns per dynamics (M + H + S) and per
 // forward_dynamics call for the seed vehicle, beside the same quantities from the hand-written
-// Newton–Euler model of the tests, the same two functions in float, and the generator's wall
-// time. Ratios are computed from the medians of the same run and printed at the end.
+// Newton–Euler model of the tests, from the seed emitted in Lagrange's expanded form
+// (micro_auv_expanded, remora-gen --form expanded), the same two functions in float, and the
+// generator's wall time. Ratios are computed from the medians of the same run and printed at the end.
 //
 //   ./build/tests/bench/remora_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "micro_auv/model.hpp"
+#include "micro_auv_expanded/model.hpp"
 #include "bench/ratio_reporter.h"
 #include "oracle/newton_euler.h"
 
@@ -29,31 +31,40 @@ struct State {
   }
 };
 
-void generated_dynamics(benchmark::State& st) {
-  const Model::PreparedParams p;  // prepared once, as the plant and the controller hold it
+// The Vector6, Matrix6 and thrust types of both forms are the same Eigen types.
+template <typename M>
+void dynamics_of(benchmark::State& st) {
+  const typename M::PreparedParams p;  // prepared once, as the plant and the controller hold it
   State s;
-  remora::micro_auv::Matrix6<double> M;
+  remora::micro_auv::Matrix6<double> matrix;
   remora::micro_auv::Vector6<double> H;
-  Model::InputMatrix S;
+  typename M::InputMatrix S;
   for (auto _ : st) {
     benchmark::DoNotOptimize(s.q.data());
-    Model::dynamics(p, s.q, s.qdot, s.v_c_w, &M, &H, &S);
-    benchmark::DoNotOptimize(M.data());
+    M::dynamics(p, s.q, s.qdot, s.v_c_w, &matrix, &H, &S);
+    benchmark::DoNotOptimize(matrix.data());
     benchmark::DoNotOptimize(H.data());
     benchmark::DoNotOptimize(S.data());
   }
 }
 
-void generated_forward_dynamics(benchmark::State& st) {
-  const Model::PreparedParams p;  // prepared once, as the plant and the controller hold it
+template <typename M>
+void forward_dynamics_of(benchmark::State& st) {
+  const typename M::PreparedParams p;  // prepared once, as the plant and the controller hold it
   State s;
   remora::micro_auv::Vector6<double> qddot;
   for (auto _ : st) {
     benchmark::DoNotOptimize(s.q.data());
-    Model::forward_dynamics(p, s.q, s.qdot, s.v_c_w, s.tau, &qddot);
+    M::forward_dynamics(p, s.q, s.qdot, s.v_c_w, s.tau, &qddot);
     benchmark::DoNotOptimize(qddot.data());
   }
 }
+
+using Expanded = remora::micro_auv_expanded::Model;
+void generated_dynamics(benchmark::State& st) { dynamics_of<Model>(st); }
+void generated_forward_dynamics(benchmark::State& st) { forward_dynamics_of<Model>(st); }
+void expanded_dynamics(benchmark::State& st) { dynamics_of<Expanded>(st); }
+void expanded_forward_dynamics(benchmark::State& st) { forward_dynamics_of<Expanded>(st); }
 
 // The same two functions instantiated for float (what examples/firmware runs on a Cortex-M4F),
 // at the same state rounded to float.
@@ -119,24 +130,31 @@ void generator_wall_time(benchmark::State& st) {
 }
 
 BENCHMARK(generated_dynamics);
+BENCHMARK(expanded_dynamics);
 BENCHMARK(newton_euler_dynamics);
 BENCHMARK(generated_dynamics_float);
 BENCHMARK(generated_forward_dynamics_float);
 BENCHMARK(generated_forward_dynamics);
+BENCHMARK(expanded_forward_dynamics);
 BENCHMARK(newton_euler_forward_dynamics);
 BENCHMARK(generator_wall_time)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  remora::bench::run_with_ratios(&argc, argv, {{"generated_dynamics", "newton_euler_dynamics"},
+  remora::bench::run_with_ratios(&argc, argv, {{"generated_dynamics", "expanded_dynamics"},
+                                    {"generated_forward_dynamics", "expanded_forward_dynamics"},
+                                    {"generated_dynamics", "newton_euler_dynamics"},
                                     {"generated_forward_dynamics", "newton_euler_forward_dynamics"},
                                     {"generated_dynamics_float", "generated_dynamics"},
                                     {"generated_forward_dynamics_float",
                                      "generated_forward_dynamics"}});
-  for (const auto& f : remora::micro_auv::kFunctionCosts)
-    std::printf("ops %-18s %5d after factoring+CSE, %6d as derived (trees)\n",
-                std::string(f.name).c_str(), f.ops, f.ops_before_cse);
+  for (std::size_t i = 0; i < remora::micro_auv::kFunctionCosts.size(); ++i) {
+    const auto& f = remora::micro_auv::kFunctionCosts[i];
+    const auto& e = remora::micro_auv_expanded::kFunctionCosts[i];
+    std::printf("ops %-18s %5d factored, %5d expanded (after factoring+CSE; %6d and %6d as trees)\n",
+                std::string(f.name).c_str(), f.ops, e.ops, f.ops_before_cse, e.ops_before_cse);
+  }
   benchmark::Shutdown();
   return 0;
 }
