@@ -121,7 +121,7 @@ target_include_directories(remora_bench_sympy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 set_target_properties(remora_bench_sympy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 
 add_executable(remora_bench_loop bench/bench_closed_loop.cpp)
-target_link_libraries(remora_bench_loop PRIVATE remora_app micro_auv remora_oracle benchmark::benchmark remora_warnings)
+target_link_libraries(remora_bench_loop PRIVATE remora_app micro_auv micro_auv_expanded remora_oracle benchmark::benchmark remora_warnings)
 target_compile_definitions(remora_bench_loop PRIVATE REMORA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(remora_bench_loop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 

@@ -1,7 +1,8 @@
 // Benchmarks of the closed loop ("Performance"): ns per closed-loop step (one RK4 plant
 // step = 4 model evaluations, plus one controller update with the structured pseudo-inverse) and
-// the wall time of the whole 60 s S3, beside the same loop on the hand-written Newton–Euler
-// model of the tests; the ratios come from the medians of the same run.
+// the wall time of the whole 60 s S3, beside the same loop on the seed emitted in Lagrange's
+// expanded form (micro_auv_expanded) and on the hand-written Newton–Euler model of the tests;
+// the ratios come from the medians of the same run.
 //
 //   ./build/tests/bench/remora_bench_loop --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -13,6 +14,7 @@
 
 #include "remora/control/controller.h"
 #include "micro_auv/model.hpp"
+#include "micro_auv_expanded/model.hpp"
 #include "bench/ratio_reporter.h"
 #include "oracle/newton_euler.h"
 #include "remora/control/plant.h"
@@ -22,6 +24,7 @@
 namespace {
 
 using Generated = remora::micro_auv::Model;
+using Expanded = remora::micro_auv_expanded::Model;
 
 // The same Model interface over the hand-written Newton–Euler oracle (LDLT forward dynamics).
 struct NewtonEuler {
@@ -87,6 +90,7 @@ void closed_loop_step(benchmark::State& st) {
 }
 
 void generated_closed_loop_step(benchmark::State& st) { closed_loop_step<Generated>(st); }
+void expanded_closed_loop_step(benchmark::State& st) { closed_loop_step<Expanded>(st); }
 void newton_euler_closed_loop_step(benchmark::State& st) { closed_loop_step<NewtonEuler>(st); }
 
 // S3 through the runner: without a time series (RunOptions{}, what `remora campaign` runs), or
@@ -116,18 +120,26 @@ void s3_wall_time(benchmark::State& st, bool with_csv = false) {
 
 void generated_s3_60s(benchmark::State& st) { s3_wall_time<Generated>(st); }
 void generated_s3_60s_csv(benchmark::State& st) { s3_wall_time<Generated>(st, true); }
+void expanded_s3_60s(benchmark::State& st) { s3_wall_time<Expanded>(st); }
 void newton_euler_s3_60s(benchmark::State& st) { s3_wall_time<NewtonEuler>(st); }
 
 BENCHMARK(generated_closed_loop_step);
+BENCHMARK(expanded_closed_loop_step);
 BENCHMARK(newton_euler_closed_loop_step);
 BENCHMARK(generated_s3_60s)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(generated_s3_60s_csv)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(expanded_s3_60s)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(newton_euler_s3_60s)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  remora::bench::run_with_ratios(&argc, argv, {{"generated_closed_loop_step", "newton_euler_closed_loop_step"}, {"generated_s3_60s", "newton_euler_s3_60s"}, {"generated_s3_60s", "generated_s3_60s_csv"}});
+  remora::bench::run_with_ratios(&argc, argv,
+                                 {{"generated_closed_loop_step", "expanded_closed_loop_step"},
+                                  {"generated_closed_loop_step", "newton_euler_closed_loop_step"},
+                                  {"generated_s3_60s", "expanded_s3_60s"},
+                                  {"generated_s3_60s", "newton_euler_s3_60s"},
+                                  {"generated_s3_60s", "generated_s3_60s_csv"}});
   benchmark::Shutdown();
   return 0;
 }
