@@ -113,22 +113,23 @@ EmittedOutputs body_frame_form(const ModelSymbols& s, const Kinematics& k, const
   const matrix damping = GiNaC::ex_to<matrix>(f.damping.subs(at_identity));
   const matrix B = GiNaC::ex_to<matrix>(eom.S.subs(at_identity));
 
-  // Gravity and buoyancy in body components: g_b = J^{-T} dV/dq (eqs. 12–14).
+  // Gravity and buoyancy (eqs. 12–14): Lagrange's dV/dq itself where the equations are in q
+  // (J^T g_b = dV/dq), and in body components g_b = J^{-T} dV/dq where they are in nu.
   matrix dV(6, 1);
   for (unsigned i = 0; i < 6; ++i) dV(i, 0) = e.V.diff(s.q[i]);
-  const matrix gravity = J_inv_T.mul(dV);
+  const matrix gravity_body = J_inv_T.mul(dV);
 
-  // Everything but the inertia: C_b nu + g_b - d_b.
-  const matrix rest = bind.vector("w", coriolis.add(gravity).sub(damping));
+  // The velocity terms of the body wrench: C_b nu - d_b.
+  const matrix rest = bind.vector("w", coriolis.sub(damping));
   const matrix& M_b = e.M_body;
 
   out.M = J.transpose().mul(M_b).mul(J);
   out.S = J.transpose().mul(B);
-  out.H = J.transpose().mul(bind.vector("h", M_b.mul(Jdot_qdot).add(rest)));
+  out.H = J.transpose().mul(bind.vector("h", M_b.mul(Jdot_qdot).add(rest))).add(dV);
   const matrix nudot = bind.vector("nudot", J.mul(qddot).add(Jdot_qdot));
-  out.tau_gen = J.transpose().mul(bind.vector("f", M_b.mul(nudot).add(rest)));
-  // Forward dynamics: nudot = M_b^{-1} (B tau - rest), qddot = J^{-1} (nudot - Jdot qdot).
-  const matrix wrench = bind.vector("u", B.mul(tau).sub(rest));
+  out.tau_gen = J.transpose().mul(bind.vector("f", M_b.mul(nudot).add(rest))).add(dV);
+  // Forward dynamics: nudot = M_b^{-1} (B tau - rest - g_b), qddot = J^{-1} (nudot - Jdot qdot).
+  const matrix wrench = bind.vector("u", B.mul(tau).sub(rest).sub(gravity_body));
   const matrix nudot_free = M_b.inverse().mul(wrench);
   out.qddot = J_inv.mul(bind.vector("a", nudot_free.sub(Jdot_qdot)));
   return out;

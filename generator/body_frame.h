@@ -4,8 +4,8 @@
 //   M_b nudot + C_b(nu) nu + g_b(q) - d_b(nu) = B tau,   nudot = J qddot + Jdot qdot,
 // with C_b(nu) nu = [w x dT/dv ; w x dT/dw + v x dT/dv] (nu = [v; w]), g_b = J^{-T} dV/dq,
 // d_b and B the damping and thrust wrenches in body components. Multiplied by J^T they give
-// Lagrange's M, H, S back:
-//   M = J^T M_b J,   H = J^T (M_b Jdot qdot + C_b nu + g_b - d_b),   S = J^T B.
+// Lagrange's M, H, S back (J^T g_b = dV/dq):
+//   M = J^T M_b J,   H = J^T (M_b Jdot qdot + C_b nu - d_b) + dV/dq,   S = J^T B.
 // Written over named intermediates (rotation entries, nu, the body wrench), so that the emitted
 // code computes each of them once. form_check.h proves this form equal to Lagrange's.
 #pragma once

@@ -150,12 +150,13 @@ TEST(BlueRov2Heavy, S3CompletesWithAsmcAtTheFileSeed) {
   EXPECT_LT(r.final_position_error, 0.05);
 }
 
-TEST(BlueRov2Heavy, S3CompletesWithAsmcAtSeedsOneToSixteen) {
-  // Unlike the seed micro-AUV (README: every draw with N_rr -15 % diverges), the BlueROV2 Heavy's
-  // yaw inertia (J_zz + J_zz^a = 0.59 kg m^2 against N_rr = 1.5 N m s^2) absorbs the ±15 % draw:
-  // every seed completes. Measured: 16/16 for ASMC, SMC and CTC-PD alike.
+// Unlike the seed micro-AUV (README: every draw with N_rr -15 % diverges), the BlueROV2 Heavy's
+// yaw inertia (J_zz + J_zz^a = 0.59 kg m^2 against N_rr = 1.5 N m s^2) absorbs the ±15 % draw:
+// every seed completes. Measured: 16/16 for ASMC, SMC and CTC-PD alike. Seeds 1-16 in two halves,
+// so that ctest can run them side by side; each half draws N_rr -15 % at least once.
+void expect_s3_completes_with_asmc(std::uint64_t first_seed, std::uint64_t last_seed) {
   int completed = 0, finished = 0, with_lower_yaw_damping = 0;
-  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+  for (std::uint64_t seed = first_seed; seed <= last_seed; ++seed) {
     const RunResult r = run_scenario(scenario("bluerov2_S3", seed, ControllerKind::asmc), {});
     EXPECT_TRUE(r.completed) << "seed " << seed << ": " << r.failure;
     completed += r.completed ? 1 : 0;
@@ -163,12 +164,19 @@ TEST(BlueRov2Heavy, S3CompletesWithAsmcAtSeedsOneToSixteen) {
     for (const auto& d : r.draw)
       if (d.name == "N_rr" && d.factor < 1.0 && r.completed) ++with_lower_yaw_damping;
   }
-  std::printf("bluerov2_S3, ASMC, seeds 1-16: %d completed, %d finished the route, %d of them "
+  const int seeds = static_cast<int>(last_seed - first_seed + 1);
+  std::printf("bluerov2_S3, ASMC, seeds %d-%d: %d completed, %d finished the route, %d of them "
               "with N_rr -15 %%\n",
-              completed, finished, with_lower_yaw_damping);
-  EXPECT_EQ(completed, 16);
-  EXPECT_EQ(finished, 16);
+              static_cast<int>(first_seed), static_cast<int>(last_seed), completed, finished,
+              with_lower_yaw_damping);
+  EXPECT_EQ(completed, seeds);
+  EXPECT_EQ(finished, seeds);
   EXPECT_GT(with_lower_yaw_damping, 0) << "no draw with the lower yaw damping was exercised";
+}
+
+TEST(BlueRov2Heavy, S3CompletesWithAsmcAtSeedsOneToEight) { expect_s3_completes_with_asmc(1, 8); }
+TEST(BlueRov2Heavy, S3CompletesWithAsmcAtSeedsNineToSixteen) {
+  expect_s3_completes_with_asmc(9, 16);
 }
 
 /// Reads the x, y, z columns of a run's CSV: the position error of S2, where x_d = q0 = 0.

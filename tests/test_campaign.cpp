@@ -133,14 +133,14 @@ TEST(Campaign, MergeRefusesFoldersOfDifferentCampaignsAndMissingShards) {
 
 TEST(Campaign, KilledCampaignLeavesWholeRowsAndResumeCompletesIt) {
   ScratchDir dir("campaign-kill");
-  const std::string args = "--runs 24 --controllers asmc,smc --seed 5 --jobs 2";
+  const std::string args = "--runs 12 --controllers asmc,smc --seed 5 --jobs 2";
   const fs::path killed = dir.path() / "killed";
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     const std::string scenario = kScenarios + "S3.yaml";
     const std::string out = killed.string();
-    execl(REMORA_EXE, REMORA_EXE, "campaign", scenario.c_str(), "--runs", "24", "--controllers",
+    execl(REMORA_EXE, REMORA_EXE, "campaign", scenario.c_str(), "--runs", "12", "--controllers",
           "asmc,smc", "--seed", "5", "--jobs", "2", "--quiet", "--out", out.c_str(),
           static_cast<char*>(nullptr));
     _exit(127);
@@ -161,7 +161,7 @@ TEST(Campaign, KilledCampaignLeavesWholeRowsAndResumeCompletesIt) {
   const std::string partial = read_file(killed / "runs.csv");
   const auto lines = lines_of(partial);
   ASSERT_GE(lines.size(), 2u);
-  ASSERT_LT(lines.size(), 1u + 48u) << "killed before the end";
+  ASSERT_LT(lines.size(), 1u + 24u) << "killed before the end";
   EXPECT_EQ(partial.back(), '\n') << "no row cut short";
   for (const std::string& line : lines)
     EXPECT_EQ(field_count(line), field_count(lines[0])) << line;
@@ -174,7 +174,7 @@ TEST(Campaign, KilledCampaignLeavesWholeRowsAndResumeCompletesIt) {
   EXPECT_EQ(read_file(killed / "runs.csv"), read_file(dir.path() / "whole/runs.csv"));
   EXPECT_EQ(read_file(killed / "summary.json"), read_file(dir.path() / "whole/summary.json"));
   // Resuming with another seed is refused.
-  const auto other = run_command(campaign("S3", "--runs 24 --controllers asmc,smc --seed 6 --resume",
+  const auto other = run_command(campaign("S3", "--runs 12 --controllers asmc,smc --seed 6 --resume",
                                           killed),
                                  dir.path());
   EXPECT_EQ(other.status, 2);

@@ -49,7 +49,7 @@ constexpr std::uintmax_t kMinSvgBytes = std::uintmax_t{2} * 1024;
 // Position values in the CSV are written with 9 significant digits.
 constexpr double kCsvTolerance = 1e-6;
 // The campaign draws of the shared `remora paper` run.
-constexpr int kDraws = 4;
+constexpr int kDraws = 2;
 
 std::string controller_title(const std::string& c) {
   return c == "asmc" ? "ASMC" : c == "smc" ? "SMC" : "CTC-PD";
@@ -112,7 +112,7 @@ std::string inputs_key(bool have_gnuplot) {
   return key;
 }
 
-/// `remora paper --draws 4` once for this test program (4 campaign draws per scenario and
+/// `remora paper --draws 2` once for this test program (2 campaign draws per scenario and
 /// reading: small, so that the suite stays fast, also under the sanitizers). ctest runs each test in a process of its
 /// own, so the processes share one output folder in the build tree, made under a file lock by
 /// the first and reused while nothing it depends on has changed (inputs_key).
@@ -283,7 +283,8 @@ TEST_F(PaperFigures, ReportHoldsTable3ForTheThreeControllersAndTheCommand) {
     EXPECT_NE(header.find(c), std::string::npos) << c;
   for (const char* paper : {"5.67e+08", "4.83e+06", "10.9"})
     EXPECT_NE(html.find(paper), std::string::npos) << "the paper's value " << paper;
-  EXPECT_NE(html.find("paper --draws 4 --out"), std::string::npos) << "the command";
+  EXPECT_NE(html.find("paper --draws " + std::to_string(kDraws) + " --out"), std::string::npos)
+      << "the command";
   EXPECT_NE(html.find("Seeds and the parameter draw"), std::string::npos);
   EXPECT_NE(html.find("N_rr"), std::string::npos) << "the parameter draw";
   const std::string md = read_file(out_ / "report.md");

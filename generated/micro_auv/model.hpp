@@ -46,18 +46,18 @@ struct FunctionCost {
   int temporaries;
 };
 inline constexpr std::array<FunctionCost, 9> kFunctionCosts = {
-    FunctionCost{"prepare", 105, 170, 8},
+    FunctionCost{"prepare", 111, 177, 8},
     FunctionCost{"mass_matrix", 89, 327, 22},
-    FunctionCost{"bias_vector", 214, 4275, 37},
+    FunctionCost{"bias_vector", 192, 3780, 33},
     FunctionCost{"input_matrix", 168, 679, 16},
-    FunctionCost{"dynamics", 419, 5281, 43},
-    FunctionCost{"inverse_dynamics", 243, 4536, 37},
-    FunctionCost{"forward_dynamics", 290, 5080, 40},
+    FunctionCost{"dynamics", 397, 4786, 39},
+    FunctionCost{"inverse_dynamics", 221, 4041, 33},
+    FunctionCost{"forward_dynamics", 292, 5090, 40},
     FunctionCost{"kinetic_energy", 70, 124, 16},
     FunctionCost{"potential_energy", 26, 40, 6},
 };
 
-/// What the parameters alone decide (50 values): every subexpression of the functions
+/// What the parameters alone decide (52 values): every subexpression of the functions
 /// below that reads parameters only, computed once per parameter set by prepare(p).
 template <typename Scalar>
 struct DerivedParams {
@@ -73,19 +73,19 @@ struct DerivedParams {
   Scalar c4{};
   /// -p.J_xx - p.J_xx_a
   Scalar c5{};
-  /// p.m + p.m_ax
-  Scalar c6{};
   /// p.m + p.m_ay
+  Scalar c6{};
+  /// p.m + p.m_ax
   Scalar c7{};
-  /// (p.m - p.rho * p.volume) * p.g
+  /// (p.rho * p.volume - p.m) * p.g
   Scalar c8{};
-  /// -p.J_xx - p.J_xx_a - (-p.J_yy - p.J_yy_a)
+  /// -(-p.J_xx - p.J_xx_a) - (p.J_zz + p.J_zz_a)
   Scalar c9{};
   /// p.g * p.rho * p.volume
   Scalar c10{};
   /// -p.J_yy - p.J_yy_a + p.J_zz + p.J_zz_a
   Scalar c11{};
-  /// -(-p.J_xx - p.J_xx_a) - (p.J_zz + p.J_zz_a)
+  /// -p.J_xx - p.J_xx_a - (-p.J_yy - p.J_yy_a)
   Scalar c12{};
   /// p.s1_b_x * p.s1_d_z - p.s1_b_z * p.s1_d_x
   Scalar c13{};
@@ -133,38 +133,42 @@ struct DerivedParams {
   Scalar c34{};
   /// p.d2_b_x * p.d2_d_y - p.d2_b_y * p.d2_d_x
   Scalar c35{};
-  /// Scalar(1) / ((-p.m - p.m_ax))
+  /// (p.m - p.rho * p.volume) * p.g
   Scalar c36{};
-  /// Scalar(1) / ((p.m + p.m_az))
-  Scalar c37{};
   /// Scalar(1) / ((-p.m - p.m_ay))
+  Scalar c37{};
+  /// Scalar(1) / ((-p.m - p.m_ax))
   Scalar c38{};
-  /// Scalar(1) / ((-p.J_yy - p.J_yy_a))
+  /// Scalar(1) / ((p.m + p.m_az))
   Scalar c39{};
-  /// Scalar(1) / ((-p.J_xx - p.J_xx_a))
+  /// Scalar(1) / ((-p.J_yy - p.J_yy_a))
   Scalar c40{};
-  /// Scalar(1) / ((p.J_zz + p.J_zz_a))
+  /// Scalar(1) / ((-p.J_xx - p.J_xx_a))
   Scalar c41{};
-  /// Scalar(0.5) * p.m_ax
+  /// -p.g * p.rho * p.volume
   Scalar c42{};
-  /// -Scalar(0.5) * (-p.J_yy - p.J_yy_a)
+  /// Scalar(1) / ((p.J_zz + p.J_zz_a))
   Scalar c43{};
-  /// Scalar(0.5) * p.m
+  /// Scalar(0.5) * p.m_ax
   Scalar c44{};
-  /// -Scalar(0.5) * (-p.J_xx - p.J_xx_a)
+  /// -Scalar(0.5) * (-p.J_yy - p.J_yy_a)
   Scalar c45{};
-  /// Scalar(0.5) * (p.J_zz + p.J_zz_a)
+  /// Scalar(0.5) * p.m
   Scalar c46{};
-  /// Scalar(0.5) * p.m_ay
+  /// -Scalar(0.5) * (-p.J_xx - p.J_xx_a)
   Scalar c47{};
-  /// Scalar(0.5) * p.m_az
+  /// Scalar(0.5) * (p.J_zz + p.J_zz_a)
   Scalar c48{};
-  /// -p.rho * p.volume
+  /// Scalar(0.5) * p.m_ay
   Scalar c49{};
+  /// Scalar(0.5) * p.m_az
+  Scalar c50{};
+  /// -p.rho * p.volume
+  Scalar c51{};
 };
 
 /// The derived values of a parameter set.
-// Total ops: 105 (before CSE: 170)
+// Total ops: 111 (before CSE: 177)
 template <typename Scalar>
 DerivedParams<Scalar> prepare(const Params<Scalar>& p) noexcept {
   DerivedParams<Scalar> d;
@@ -183,13 +187,13 @@ DerivedParams<Scalar> prepare(const Params<Scalar>& p) noexcept {
   d.c3 = _tmp4;
   d.c4 = _tmp5;
   d.c5 = _tmp6;
-  d.c6 = p.m + p.m_ax;
-  d.c7 = p.m + p.m_ay;
-  d.c8 = (_tmp7 + p.m) * p.g;
-  d.c9 = _tmp6 - _tmp4;
+  d.c6 = p.m + p.m_ay;
+  d.c7 = p.m + p.m_ax;
+  d.c8 = (_tmp1 + p.rho * p.volume) * p.g;
+  d.c9 = -_tmp5 - _tmp6;
   d.c10 = p.g * p.rho * p.volume;
   d.c11 = _tmp4 + _tmp5;
-  d.c12 = -_tmp5 - _tmp6;
+  d.c12 = _tmp6 - _tmp4;
   d.c13 = p.s1_b_x * p.s1_d_z - p.s1_b_z * p.s1_d_x;
   d.c14 = p.s1_b_y * p.s1_d_x - p.s1_b_x * p.s1_d_y;
   d.c15 = p.s1_b_y * p.s1_d_z - p.s1_b_z * p.s1_d_y;
@@ -213,20 +217,22 @@ DerivedParams<Scalar> prepare(const Params<Scalar>& p) noexcept {
   d.c33 = p.s3_b_x * p.s3_d_y - p.s3_b_y * p.s3_d_x;
   d.c34 = p.d1_b_x * p.d1_d_y - p.d1_b_y * p.d1_d_x;
   d.c35 = p.d2_b_x * p.d2_d_y - p.d2_b_y * p.d2_d_x;
-  d.c36 = Scalar(1) / _tmp3;
-  d.c37 = Scalar(1) / _tmp0;
-  d.c38 = Scalar(1) / _tmp2;
-  d.c39 = Scalar(1) / _tmp4;
-  d.c40 = Scalar(1) / _tmp6;
-  d.c41 = Scalar(1) / _tmp5;
-  d.c42 = Scalar(0.5) * p.m_ax;
-  d.c43 = -Scalar(0.5) * _tmp4;
-  d.c44 = Scalar(0.5) * p.m;
-  d.c45 = -Scalar(0.5) * _tmp6;
-  d.c46 = Scalar(0.5) * _tmp5;
-  d.c47 = Scalar(0.5) * p.m_ay;
-  d.c48 = Scalar(0.5) * p.m_az;
-  d.c49 = _tmp7;
+  d.c36 = (_tmp7 + p.m) * p.g;
+  d.c37 = Scalar(1) / _tmp2;
+  d.c38 = Scalar(1) / _tmp3;
+  d.c39 = Scalar(1) / _tmp0;
+  d.c40 = Scalar(1) / _tmp4;
+  d.c41 = Scalar(1) / _tmp6;
+  d.c42 = -p.g * p.rho * p.volume;
+  d.c43 = Scalar(1) / _tmp5;
+  d.c44 = Scalar(0.5) * p.m_ax;
+  d.c45 = -Scalar(0.5) * _tmp4;
+  d.c46 = Scalar(0.5) * p.m;
+  d.c47 = -Scalar(0.5) * _tmp6;
+  d.c48 = Scalar(0.5) * _tmp5;
+  d.c49 = Scalar(0.5) * p.m_ay;
+  d.c50 = Scalar(0.5) * p.m_az;
+  d.c51 = _tmp7;
   return d;
 }
 
@@ -328,7 +334,7 @@ void mass_matrix(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& 
 
 /// H(q, qdot_r): Coriolis/centripetal, damping at relative velocity, gravity and buoyancy [N, N m]
 /// (spec §2–3).
-// Total ops: 214 (before CSE: 4275)
+// Total ops: 192 (before CSE: 3780)
 template <typename Scalar>
 void bias_vector(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
                  const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
@@ -344,68 +350,64 @@ void bias_vector(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& 
   const Scalar phi_dot_r = qdot(3);
   const Scalar theta_dot_r = qdot(4);
   const Scalar psi_dot_r = qdot(5);
-  // Intermediate terms (37)
+  // Intermediate terms (33)
   const Scalar _tmp0 = std::cos(theta);
   const Scalar _tmp1 = std::cos(psi);
   const Scalar _tmp2 = _tmp0 * _tmp1;
   const Scalar _tmp3 = std::sin(psi);
-  const Scalar _tmp4 = std::cos(phi);
-  const Scalar _tmp5 = std::sin(phi);
-  const Scalar _tmp6 = std::sin(theta);
-  const Scalar _tmp7 = _tmp1 * _tmp6;
-  const Scalar _tmp8 = _tmp3 * _tmp4 + _tmp5 * _tmp7;
-  const Scalar _tmp9 = _tmp3 * _tmp5 - _tmp4 * _tmp7;
-  const Scalar _tmp10 = _tmp2 * x_dot_r + _tmp8 * y_dot_r + _tmp9 * z_dot_r;
-  const Scalar _tmp11 = _tmp6 * phi_dot_r + psi_dot_r;
-  const Scalar _tmp12 = _tmp2 * phi_dot_r + _tmp3 * theta_dot_r;
-  const Scalar _tmp13 = _tmp0 * _tmp4;
-  const Scalar _tmp14 = -_tmp0 * _tmp5;
-  const Scalar _tmp15 = _tmp6 * x_dot_r + _tmp13 * z_dot_r + _tmp14 * y_dot_r;
-  const Scalar _tmp16 = _tmp3 * _tmp6;
-  const Scalar _tmp17 = _tmp1 * _tmp5 + _tmp4 * _tmp16;
-  const Scalar _tmp18 = _tmp10 * d.c6;
-  const Scalar _tmp19 = _tmp15 * d.c0;
-  const Scalar _tmp20 = _tmp1 * _tmp4 - _tmp5 * _tmp16;
-  const Scalar _tmp21 = _tmp0 * _tmp3;
-  const Scalar _tmp22 = -_tmp21;
-  const Scalar _tmp23 = _tmp17 * z_dot_r + _tmp20 * y_dot_r + _tmp22 * x_dot_r;
-  const Scalar _tmp24 = (_tmp10 * _tmp11 - _tmp12 * _tmp15) * d.c1
-                        + (p.Y_v + p.Y_vv * std::abs(_tmp23)) * _tmp23 + _tmp11 * _tmp18
-                        - _tmp12 * _tmp19 - _tmp17 * d.c8;
-  const Scalar _tmp25 = _tmp23 * d.c7;
-  const Scalar _tmp26 = _tmp1 * theta_dot_r + _tmp22 * phi_dot_r;
-  const Scalar _tmp27 = (_tmp15 * _tmp26 - _tmp11 * _tmp23) * d.c2
-                        + (p.X_u + p.X_uu * std::abs(_tmp10)) * _tmp10 + _tmp19 * _tmp26
-                        - _tmp9 * d.c8 - _tmp11 * _tmp25;
-  const Scalar _tmp28 = (_tmp10 * _tmp26 - _tmp12 * _tmp23) * d.c0
-                        + (p.Z_w + p.Z_ww * std::abs(_tmp15)) * _tmp15 + _tmp12 * _tmp25
-                        - _tmp13 * d.c8 - _tmp18 * _tmp26;
-  const Scalar _tmp29 = _tmp17 * p.r_B_x - _tmp9 * p.r_B_y;
-  const Scalar _tmp30 = (p.N_r + p.N_rr * std::abs(_tmp11)) * _tmp11 + _tmp10 * _tmp25
-                        + _tmp12 * _tmp26 * d.c9 + _tmp29 * d.c10 - _tmp18 * _tmp23
-                        + _tmp0 * phi_dot_r * theta_dot_r * d.c4;
-  const Scalar _tmp31 = ((_tmp3 * p.r_B_y - _tmp1 * p.r_B_x) * _tmp0 - _tmp6 * p.r_B_z) * _tmp4;
-  const Scalar _tmp32 = Scalar(1) / _tmp0;
-  const Scalar _tmp33 = _tmp8 * p.r_B_x + _tmp20 * p.r_B_y - _tmp0 * p.r_B_z * _tmp5;
-  const Scalar _tmp34 = psi_dot_r * theta_dot_r;
-  const Scalar _tmp35 = (-_tmp3 * _tmp32 * _tmp33 + _tmp1 * _tmp31 + _tmp16 * _tmp32 * _tmp29)
-                        * d.c10 + (p.M_q + p.M_qq * std::abs(_tmp26)) * _tmp26
-                        + _tmp11 * _tmp12 * d.c12 + _tmp15 * _tmp18 - _tmp10 * _tmp19
-                        - ((_tmp16 * theta_dot_r - _tmp2 * psi_dot_r) * phi_dot_r - _tmp3 * _tmp34)
-                        * d.c3;
-  const Scalar _tmp36 = (-_tmp7 * _tmp32 * _tmp29 + _tmp1 * _tmp32 * _tmp33 + _tmp3 * _tmp31)
-                        * d.c10 + (p.K_p + p.K_pp * std::abs(_tmp12)) * _tmp12
-                        + _tmp11 * _tmp26 * d.c11 + _tmp19 * _tmp23 - _tmp15 * _tmp25
-                        - ((-_tmp7 * theta_dot_r - _tmp21 * psi_dot_r) * phi_dot_r + _tmp1 * _tmp34)
+  const Scalar _tmp4 = _tmp0 * _tmp3;
+  const Scalar _tmp5 = -_tmp4;
+  const Scalar _tmp6 = _tmp1 * theta_dot_r + _tmp5 * phi_dot_r;
+  const Scalar _tmp7 = std::sin(theta);
+  const Scalar _tmp8 = std::cos(phi);
+  const Scalar _tmp9 = _tmp0 * _tmp8;
+  const Scalar _tmp10 = std::sin(phi);
+  const Scalar _tmp11 = -_tmp0 * _tmp10;
+  const Scalar _tmp12 = _tmp7 * x_dot_r + _tmp9 * z_dot_r + _tmp11 * y_dot_r;
+  const Scalar _tmp13 = _tmp3 * _tmp7;
+  const Scalar _tmp14 = _tmp1 * _tmp8 - _tmp10 * _tmp13;
+  const Scalar _tmp15 = _tmp1 * _tmp10 + _tmp8 * _tmp13;
+  const Scalar _tmp16 = _tmp5 * x_dot_r + _tmp14 * y_dot_r + _tmp15 * z_dot_r;
+  const Scalar _tmp17 = _tmp7 * phi_dot_r + psi_dot_r;
+  const Scalar _tmp18 = _tmp16 * d.c6;
+  const Scalar _tmp19 = _tmp12 * d.c0;
+  const Scalar _tmp20 = _tmp1 * _tmp7;
+  const Scalar _tmp21 = _tmp3 * _tmp8 + _tmp10 * _tmp20;
+  const Scalar _tmp22 = _tmp3 * _tmp10 - _tmp8 * _tmp20;
+  const Scalar _tmp23 = _tmp2 * x_dot_r + _tmp21 * y_dot_r + _tmp22 * z_dot_r;
+  const Scalar _tmp24 = (_tmp6 * _tmp12 - _tmp16 * _tmp17) * d.c2
+                        + (p.X_u + p.X_uu * std::abs(_tmp23)) * _tmp23 + _tmp6 * _tmp19
+                        - _tmp17 * _tmp18;
+  const Scalar _tmp25 = _tmp2 * phi_dot_r + _tmp3 * theta_dot_r;
+  const Scalar _tmp26 = _tmp23 * d.c7;
+  const Scalar _tmp27 = (_tmp17 * _tmp23 - _tmp12 * _tmp25) * d.c1
+                        + (p.Y_v + p.Y_vv * std::abs(_tmp16)) * _tmp16 + _tmp17 * _tmp26
+                        - _tmp19 * _tmp25;
+  const Scalar _tmp28 = (_tmp6 * _tmp23 - _tmp16 * _tmp25) * d.c0
+                        + (p.Z_w + p.Z_ww * std::abs(_tmp12)) * _tmp12 + _tmp18 * _tmp25
+                        - _tmp6 * _tmp26;
+  const Scalar _tmp29 = psi_dot_r * theta_dot_r;
+  const Scalar _tmp30 = (p.K_p + p.K_pp * std::abs(_tmp25)) * _tmp25 + _tmp6 * _tmp17 * d.c11
+                        + _tmp16 * _tmp19 - _tmp12 * _tmp18
+                        - ((-_tmp4 * psi_dot_r - _tmp20 * theta_dot_r) * phi_dot_r + _tmp1 * _tmp29)
                         * d.c5;
+  const Scalar _tmp31 = (p.M_q + p.M_qq * std::abs(_tmp6)) * _tmp6 + _tmp12 * _tmp26
+                        + _tmp17 * _tmp25 * d.c9 - _tmp19 * _tmp23
+                        - ((_tmp13 * theta_dot_r - _tmp2 * psi_dot_r) * phi_dot_r - _tmp3 * _tmp29)
+                        * d.c3;
+  const Scalar _tmp32 = (p.N_r + p.N_rr * std::abs(_tmp17)) * _tmp17 + _tmp6 * _tmp25 * d.c12
+                        + _tmp18 * _tmp23 - _tmp16 * _tmp26
+                        + _tmp0 * phi_dot_r * theta_dot_r * d.c4;
   if (H != nullptr) {
     Vector6<Scalar>& H_ = *H;
-    H_(0) = _tmp2 * _tmp27 + _tmp6 * _tmp28 + _tmp22 * _tmp24;
-    H_(1) = _tmp8 * _tmp27 + _tmp14 * _tmp28 + _tmp20 * _tmp24;
-    H_(2) = _tmp9 * _tmp27 + _tmp13 * _tmp28 + _tmp17 * _tmp24;
-    H_(3) = _tmp2 * _tmp36 + _tmp6 * _tmp30 + _tmp22 * _tmp35;
-    H_(4) = _tmp1 * _tmp35 + _tmp3 * _tmp36;
-    H_(5) = _tmp30;
+    H_(0) = _tmp2 * _tmp24 + _tmp5 * _tmp27 + _tmp7 * _tmp28;
+    H_(1) = _tmp11 * _tmp28 + _tmp14 * _tmp27 + _tmp21 * _tmp24;
+    H_(2) = _tmp9 * _tmp28 + _tmp15 * _tmp27 + _tmp22 * _tmp24 + d.c8;
+    H_(3) = (_tmp14 * p.r_B_y + _tmp21 * p.r_B_x - _tmp0 * p.r_B_z * _tmp10) * d.c10
+            + _tmp2 * _tmp30 + _tmp5 * _tmp31 + _tmp7 * _tmp32;
+    H_(4) = ((_tmp3 * p.r_B_y - _tmp1 * p.r_B_x) * _tmp0 - _tmp7 * p.r_B_z) * _tmp8 * d.c10
+            + _tmp1 * _tmp31 + _tmp3 * _tmp30;
+    H_(5) = (_tmp15 * p.r_B_x - _tmp22 * p.r_B_y) * d.c10 + _tmp32;
   }
 }
 
@@ -478,7 +480,7 @@ void input_matrix(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>&
 }
 
 /// M, H and S together, sharing their temporaries.
-// Total ops: 419 (before CSE: 5281)
+// Total ops: 397 (before CSE: 4786)
 template <typename Scalar>
 void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
               const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
@@ -495,7 +497,7 @@ void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
   const Scalar phi_dot_r = qdot(3);
   const Scalar theta_dot_r = qdot(4);
   const Scalar psi_dot_r = qdot(5);
-  // Intermediate terms (43)
+  // Intermediate terms (39)
   const Scalar _tmp0 = std::sin(psi);
   const Scalar _tmp1 = std::cos(theta);
   const Scalar _tmp2 = _tmp0 * _tmp1;
@@ -519,42 +521,36 @@ void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
   const Scalar _tmp20 = _tmp0 * _tmp10 - _tmp12 * _tmp18;
   const Scalar _tmp21 = _tmp7 * _tmp10 + _tmp11 * _tmp12;
   const Scalar _tmp22 = _tmp1 * _tmp12;
-  const Scalar _tmp23 = _tmp8 * x_dot_r + _tmp19 * y_dot_r + _tmp20 * z_dot_r;
-  const Scalar _tmp24 = _tmp5 * phi_dot_r + psi_dot_r;
-  const Scalar _tmp25 = _tmp0 * theta_dot_r + _tmp8 * phi_dot_r;
-  const Scalar _tmp26 = _tmp5 * x_dot_r + _tmp15 * y_dot_r + _tmp22 * z_dot_r;
-  const Scalar _tmp27 = _tmp23 * d.c6;
-  const Scalar _tmp28 = _tmp26 * d.c0;
-  const Scalar _tmp29 = _tmp3 * x_dot_r + _tmp13 * y_dot_r + _tmp21 * z_dot_r;
-  const Scalar _tmp30 = (_tmp23 * _tmp24 - _tmp25 * _tmp26) * d.c1
-                        + (p.Y_v + p.Y_vv * std::abs(_tmp29)) * _tmp29 + _tmp24 * _tmp27
-                        - _tmp21 * d.c8 - _tmp25 * _tmp28;
-  const Scalar _tmp31 = _tmp29 * d.c7;
-  const Scalar _tmp32 = _tmp3 * phi_dot_r + _tmp7 * theta_dot_r;
-  const Scalar _tmp33 = (_tmp26 * _tmp32 - _tmp24 * _tmp29) * d.c2
-                        + (p.X_u + p.X_uu * std::abs(_tmp23)) * _tmp23 + _tmp28 * _tmp32
-                        - _tmp20 * d.c8 - _tmp24 * _tmp31;
-  const Scalar _tmp34 = (_tmp23 * _tmp32 - _tmp25 * _tmp29) * d.c0
-                        + (p.Z_w + p.Z_ww * std::abs(_tmp26)) * _tmp26 + _tmp25 * _tmp31
-                        - _tmp22 * d.c8 - _tmp27 * _tmp32;
-  const Scalar _tmp35 = _tmp21 * p.r_B_x - _tmp20 * p.r_B_y;
-  const Scalar _tmp36 = (p.N_r + p.N_rr * std::abs(_tmp24)) * _tmp24 + _tmp23 * _tmp31
-                        + _tmp25 * _tmp32 * d.c9 + _tmp35 * d.c10 - _tmp27 * _tmp29
-                        + _tmp1 * phi_dot_r * theta_dot_r * d.c4;
-  const Scalar _tmp37 = ((_tmp0 * p.r_B_y - _tmp7 * p.r_B_x) * _tmp1 - _tmp5 * p.r_B_z) * _tmp12;
-  const Scalar _tmp38 = Scalar(1) / _tmp1;
-  const Scalar _tmp39 = _tmp13 * p.r_B_y + _tmp19 * p.r_B_x - _tmp1 * p.r_B_z * _tmp10;
-  const Scalar _tmp40 = psi_dot_r * theta_dot_r;
-  const Scalar _tmp41 = (-_tmp0 * _tmp38 * _tmp39 + _tmp7 * _tmp37 + _tmp11 * _tmp38 * _tmp35)
-                        * d.c10 + (p.M_q + p.M_qq * std::abs(_tmp32)) * _tmp32
-                        + _tmp24 * _tmp25 * d.c12 + _tmp26 * _tmp27 - _tmp23 * _tmp28
-                        - ((_tmp11 * theta_dot_r - _tmp8 * psi_dot_r) * phi_dot_r - _tmp0 * _tmp40)
-                        * d.c3;
-  const Scalar _tmp42 = (-_tmp18 * _tmp38 * _tmp35 + _tmp0 * _tmp37 + _tmp7 * _tmp38 * _tmp39)
-                        * d.c10 + (p.K_p + p.K_pp * std::abs(_tmp25)) * _tmp25
-                        + _tmp24 * _tmp32 * d.c11 + _tmp28 * _tmp29 - _tmp26 * _tmp31
-                        - ((-_tmp2 * psi_dot_r - _tmp18 * theta_dot_r) * phi_dot_r + _tmp7 * _tmp40)
+  const Scalar _tmp23 = _tmp3 * phi_dot_r + _tmp7 * theta_dot_r;
+  const Scalar _tmp24 = _tmp5 * x_dot_r + _tmp15 * y_dot_r + _tmp22 * z_dot_r;
+  const Scalar _tmp25 = _tmp3 * x_dot_r + _tmp13 * y_dot_r + _tmp21 * z_dot_r;
+  const Scalar _tmp26 = _tmp5 * phi_dot_r + psi_dot_r;
+  const Scalar _tmp27 = _tmp25 * d.c6;
+  const Scalar _tmp28 = _tmp24 * d.c0;
+  const Scalar _tmp29 = _tmp8 * x_dot_r + _tmp19 * y_dot_r + _tmp20 * z_dot_r;
+  const Scalar _tmp30 = (_tmp23 * _tmp24 - _tmp25 * _tmp26) * d.c2
+                        + (p.X_u + p.X_uu * std::abs(_tmp29)) * _tmp29 + _tmp23 * _tmp28
+                        - _tmp26 * _tmp27;
+  const Scalar _tmp31 = _tmp0 * theta_dot_r + _tmp8 * phi_dot_r;
+  const Scalar _tmp32 = _tmp29 * d.c7;
+  const Scalar _tmp33 = (_tmp26 * _tmp29 - _tmp24 * _tmp31) * d.c1
+                        + (p.Y_v + p.Y_vv * std::abs(_tmp25)) * _tmp25 + _tmp26 * _tmp32
+                        - _tmp28 * _tmp31;
+  const Scalar _tmp34 = (_tmp23 * _tmp29 - _tmp25 * _tmp31) * d.c0
+                        + (p.Z_w + p.Z_ww * std::abs(_tmp24)) * _tmp24 + _tmp27 * _tmp31
+                        - _tmp23 * _tmp32;
+  const Scalar _tmp35 = psi_dot_r * theta_dot_r;
+  const Scalar _tmp36 = (p.K_p + p.K_pp * std::abs(_tmp31)) * _tmp31 + _tmp23 * _tmp26 * d.c11
+                        + _tmp25 * _tmp28 - _tmp24 * _tmp27
+                        - ((-_tmp2 * psi_dot_r - _tmp18 * theta_dot_r) * phi_dot_r + _tmp7 * _tmp35)
                         * d.c5;
+  const Scalar _tmp37 = (p.M_q + p.M_qq * std::abs(_tmp23)) * _tmp23 + _tmp24 * _tmp32
+                        + _tmp26 * _tmp31 * d.c9 - _tmp28 * _tmp29
+                        - ((_tmp11 * theta_dot_r - _tmp8 * psi_dot_r) * phi_dot_r - _tmp0 * _tmp35)
+                        * d.c3;
+  const Scalar _tmp38 = (p.N_r + p.N_rr * std::abs(_tmp26)) * _tmp26 + _tmp23 * _tmp31 * d.c12
+                        + _tmp27 * _tmp29 - _tmp25 * _tmp32
+                        + _tmp1 * phi_dot_r * theta_dot_r * d.c4;
   if (M != nullptr) {
     Matrix6<Scalar>& M_ = *M;
     M_(0, 0) = _tmp6 * d.c0 - _tmp4 * d.c1 - _tmp9 * d.c2;
@@ -597,12 +593,14 @@ void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
   }
   if (H != nullptr) {
     Vector6<Scalar>& H_ = *H;
-    H_(0) = _tmp3 * _tmp30 + _tmp5 * _tmp34 + _tmp8 * _tmp33;
-    H_(1) = _tmp13 * _tmp30 + _tmp15 * _tmp34 + _tmp19 * _tmp33;
-    H_(2) = _tmp20 * _tmp33 + _tmp21 * _tmp30 + _tmp22 * _tmp34;
-    H_(3) = _tmp3 * _tmp41 + _tmp5 * _tmp36 + _tmp8 * _tmp42;
-    H_(4) = _tmp0 * _tmp42 + _tmp7 * _tmp41;
-    H_(5) = _tmp36;
+    H_(0) = _tmp3 * _tmp33 + _tmp5 * _tmp34 + _tmp8 * _tmp30;
+    H_(1) = _tmp13 * _tmp33 + _tmp15 * _tmp34 + _tmp19 * _tmp30;
+    H_(2) = _tmp20 * _tmp30 + _tmp21 * _tmp33 + _tmp22 * _tmp34 + d.c8;
+    H_(3) = (_tmp13 * p.r_B_y + _tmp19 * p.r_B_x - _tmp1 * p.r_B_z * _tmp10) * d.c10
+            + _tmp3 * _tmp37 + _tmp5 * _tmp38 + _tmp8 * _tmp36;
+    H_(4) = ((_tmp0 * p.r_B_y - _tmp7 * p.r_B_x) * _tmp1 - _tmp5 * p.r_B_z) * _tmp12 * d.c10
+            + _tmp0 * _tmp36 + _tmp7 * _tmp37;
+    H_(5) = (_tmp21 * p.r_B_x - _tmp20 * p.r_B_y) * d.c10 + _tmp38;
   }
   if (S != nullptr) {
     InputMatrix<Scalar>& S_ = *S;
@@ -647,7 +645,7 @@ void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
 
 /// tau_gen = M(q) qddot + H(q, qdot_r) [N, N m]: the generalized force that gives the accelerations
 /// qddot (no S; what eq. (43) needs).
-// Total ops: 243 (before CSE: 4536)
+// Total ops: 221 (before CSE: 4041)
 template <typename Scalar>
 void inverse_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
                       const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
@@ -664,7 +662,7 @@ void inverse_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   const Scalar phi_dot_r = qdot(3);
   const Scalar theta_dot_r = qdot(4);
   const Scalar psi_dot_r = qdot(5);
-  // Intermediate terms (37)
+  // Intermediate terms (33)
   const Scalar _tmp0 = std::cos(theta);
   const Scalar _tmp1 = std::cos(phi);
   const Scalar _tmp2 = _tmp0 * _tmp1;
@@ -686,54 +684,49 @@ void inverse_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   const Scalar _tmp18 = _tmp3 * _tmp6 - _tmp1 * _tmp16;
   const Scalar _tmp19 = _tmp14 * x_dot_r + _tmp17 * y_dot_r + _tmp18 * z_dot_r;
   const Scalar _tmp20 = _tmp8 * theta_dot_r + _tmp12 * phi_dot_r;
-  const Scalar _tmp21 = _tmp19 * d.c6;
-  const Scalar _tmp22 = _tmp2 * z_dot_r + _tmp4 * y_dot_r + _tmp5 * x_dot_r;
-  const Scalar _tmp23 = _tmp13 * d.c7;
+  const Scalar _tmp21 = _tmp2 * z_dot_r + _tmp4 * y_dot_r + _tmp5 * x_dot_r;
+  const Scalar _tmp22 = _tmp13 * d.c6;
+  const Scalar _tmp23 = _tmp19 * d.c7;
   const Scalar _tmp24 = (_tmp2 * qddot(2) + _tmp4 * qddot(1) + _tmp5 * qddot(0) + _tmp19 * _tmp20
-                         - _tmp13 * _tmp15) * d.c0 + (p.Z_w + p.Z_ww * std::abs(_tmp22)) * _tmp22
-                        + _tmp15 * _tmp23 - _tmp2 * d.c8 - _tmp20 * _tmp21;
+                         - _tmp13 * _tmp15) * d.c0 + (p.Z_w + p.Z_ww * std::abs(_tmp21)) * _tmp21
+                        + _tmp15 * _tmp22 - _tmp20 * _tmp23;
   const Scalar _tmp25 = _tmp5 * phi_dot_r + psi_dot_r;
-  const Scalar _tmp26 = _tmp22 * d.c0;
+  const Scalar _tmp26 = _tmp21 * d.c0;
   const Scalar _tmp27 = (p.X_u + p.X_uu * std::abs(_tmp19)) * _tmp19 + _tmp20 * _tmp26
-                        - _tmp18 * d.c8 - _tmp23 * _tmp25
-                        - (_tmp13 * _tmp25 + _tmp14 * qddot(0) + _tmp17 * qddot(1)
-                           + _tmp18 * qddot(2) - _tmp20 * _tmp22) * d.c2;
-  const Scalar _tmp28 = (p.Y_v + p.Y_vv * std::abs(_tmp13)) * _tmp13 + _tmp21 * _tmp25
-                        - _tmp10 * d.c8 - _tmp15 * _tmp26
-                        - (_tmp9 * qddot(1) + _tmp10 * qddot(2) + _tmp12 * qddot(0)
-                           + _tmp15 * _tmp22 - _tmp19 * _tmp25) * d.c1;
-  const Scalar _tmp29 = _tmp10 * p.r_B_x - _tmp18 * p.r_B_y;
-  const Scalar _tmp30 = Scalar(1) / _tmp0;
-  const Scalar _tmp31 = ((_tmp6 * p.r_B_y - _tmp8 * p.r_B_x) * _tmp0 - _tmp5 * p.r_B_z) * _tmp1;
-  const Scalar _tmp32 = _tmp9 * p.r_B_y + _tmp17 * p.r_B_x - _tmp0 * p.r_B_z * _tmp3;
-  const Scalar _tmp33 = psi_dot_r * theta_dot_r;
-  const Scalar _tmp34 = (-_tmp16 * _tmp30 * _tmp29 + _tmp6 * _tmp31 + _tmp8 * _tmp30 * _tmp32)
-                        * d.c10 + (p.K_p + p.K_pp * std::abs(_tmp15)) * _tmp15 + _tmp13 * _tmp26
-                        + _tmp20 * _tmp25 * d.c11 - _tmp22 * _tmp23
-                        - ((-_tmp11 * psi_dot_r - _tmp16 * theta_dot_r) * phi_dot_r + _tmp8 * _tmp33
+                        - _tmp22 * _tmp25 - (_tmp13 * _tmp25 + _tmp14 * qddot(0) + _tmp17 * qddot(1)
+                                             + _tmp18 * qddot(2) - _tmp20 * _tmp21) * d.c2;
+  const Scalar _tmp28 = (p.Y_v + p.Y_vv * std::abs(_tmp13)) * _tmp13 + _tmp23 * _tmp25
+                        - _tmp15 * _tmp26 - (_tmp9 * qddot(1) + _tmp10 * qddot(2)
+                                             + _tmp12 * qddot(0) + _tmp15 * _tmp21
+                                             - _tmp19 * _tmp25) * d.c1;
+  const Scalar _tmp29 = (_tmp0 * phi_dot_r * theta_dot_r + _tmp5 * qddot(3) + qddot(5)) * d.c4
+                        + (p.N_r + p.N_rr * std::abs(_tmp25)) * _tmp25 + _tmp15 * _tmp20 * d.c12
+                        + _tmp19 * _tmp22 - _tmp13 * _tmp23;
+  const Scalar _tmp30 = psi_dot_r * theta_dot_r;
+  const Scalar _tmp31 = (p.K_p + p.K_pp * std::abs(_tmp15)) * _tmp15 + _tmp13 * _tmp26
+                        + _tmp20 * _tmp25 * d.c11 - _tmp21 * _tmp22
+                        - ((-_tmp11 * psi_dot_r - _tmp16 * theta_dot_r) * phi_dot_r + _tmp8 * _tmp30
                            + _tmp6 * qddot(4) + _tmp14 * qddot(3)) * d.c5;
-  const Scalar _tmp35 = (_tmp0 * phi_dot_r * theta_dot_r + _tmp5 * qddot(3) + qddot(5)) * d.c4
-                        + (p.N_r + p.N_rr * std::abs(_tmp25)) * _tmp25 + _tmp15 * _tmp20 * d.c9
-                        + _tmp19 * _tmp23 + _tmp29 * d.c10 - _tmp13 * _tmp21;
-  const Scalar _tmp36 = (-_tmp6 * _tmp30 * _tmp32 + _tmp7 * _tmp30 * _tmp29 + _tmp8 * _tmp31)
-                        * d.c10 + (p.M_q + p.M_qq * std::abs(_tmp20)) * _tmp20
-                        + _tmp15 * _tmp25 * d.c12 + _tmp21 * _tmp22 - _tmp19 * _tmp26
-                        - ((_tmp7 * theta_dot_r - _tmp14 * psi_dot_r) * phi_dot_r - _tmp6 * _tmp33
+  const Scalar _tmp32 = (p.M_q + p.M_qq * std::abs(_tmp20)) * _tmp20 + _tmp15 * _tmp25 * d.c9
+                        + _tmp21 * _tmp23 - _tmp19 * _tmp26
+                        - ((_tmp7 * theta_dot_r - _tmp14 * psi_dot_r) * phi_dot_r - _tmp6 * _tmp30
                            + _tmp8 * qddot(4) + _tmp12 * qddot(3)) * d.c3;
   if (tau_gen != nullptr) {
     Vector6<Scalar>& tau_gen_ = *tau_gen;
     tau_gen_(0) = _tmp5 * _tmp24 + _tmp12 * _tmp28 + _tmp14 * _tmp27;
     tau_gen_(1) = _tmp4 * _tmp24 + _tmp9 * _tmp28 + _tmp17 * _tmp27;
-    tau_gen_(2) = _tmp2 * _tmp24 + _tmp10 * _tmp28 + _tmp18 * _tmp27;
-    tau_gen_(3) = _tmp5 * _tmp35 + _tmp12 * _tmp36 + _tmp14 * _tmp34;
-    tau_gen_(4) = _tmp6 * _tmp34 + _tmp8 * _tmp36;
-    tau_gen_(5) = _tmp35;
+    tau_gen_(2) = _tmp2 * _tmp24 + _tmp10 * _tmp28 + _tmp18 * _tmp27 + d.c8;
+    tau_gen_(3) = (_tmp9 * p.r_B_y + _tmp17 * p.r_B_x - _tmp0 * p.r_B_z * _tmp3) * d.c10
+                  + _tmp5 * _tmp29 + _tmp12 * _tmp32 + _tmp14 * _tmp31;
+    tau_gen_(4) = ((_tmp6 * p.r_B_y - _tmp8 * p.r_B_x) * _tmp0 - _tmp5 * p.r_B_z) * _tmp1 * d.c10
+                  + _tmp6 * _tmp31 + _tmp8 * _tmp32;
+    tau_gen_(5) = (_tmp10 * p.r_B_x - _tmp18 * p.r_B_y) * d.c10 + _tmp29;
   }
 }
 
 /// qddot = M^{-1} (S tau - H) [m/s^2, rad/s^2], through M^{-1} = J^{-1} M_b^{-1} J^{-T} (checked by
 /// the generator; singular at theta = ±pi/2).
-// Total ops: 290 (before CSE: 5080)
+// Total ops: 292 (before CSE: 5090)
 template <typename Scalar>
 void forward_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
                       const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
@@ -755,80 +748,77 @@ void forward_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   const Scalar _tmp1 = std::cos(psi);
   const Scalar _tmp2 = _tmp0 * _tmp1;
   const Scalar _tmp3 = std::sin(psi);
-  const Scalar _tmp4 = _tmp0 * _tmp3;
-  const Scalar _tmp5 = -_tmp4;
-  const Scalar _tmp6 = _tmp1 * theta_dot_r + _tmp5 * phi_dot_r;
-  const Scalar _tmp7 = std::sin(theta);
-  const Scalar _tmp8 = std::cos(phi);
-  const Scalar _tmp9 = _tmp0 * _tmp8;
-  const Scalar _tmp10 = std::sin(phi);
-  const Scalar _tmp11 = -_tmp0 * _tmp10;
-  const Scalar _tmp12 = _tmp7 * x_dot_r + _tmp9 * z_dot_r + _tmp11 * y_dot_r;
-  const Scalar _tmp13 = _tmp3 * _tmp7;
-  const Scalar _tmp14 = _tmp1 * _tmp8 - _tmp10 * _tmp13;
-  const Scalar _tmp15 = _tmp1 * _tmp10 + _tmp8 * _tmp13;
-  const Scalar _tmp16 = _tmp5 * x_dot_r + _tmp14 * y_dot_r + _tmp15 * z_dot_r;
-  const Scalar _tmp17 = _tmp16 * d.c7;
-  const Scalar _tmp18 = _tmp7 * phi_dot_r + psi_dot_r;
-  const Scalar _tmp19 = _tmp1 * _tmp7;
-  const Scalar _tmp20 = _tmp3 * _tmp10 - _tmp8 * _tmp19;
-  const Scalar _tmp21 = _tmp12 * d.c0;
-  const Scalar _tmp22 = _tmp3 * _tmp8 + _tmp10 * _tmp19;
-  const Scalar _tmp23 = _tmp2 * x_dot_r + _tmp20 * z_dot_r + _tmp22 * y_dot_r;
-  const Scalar _tmp24 = _tmp6 * _tmp12 - (p.d1_d_x * tau(3) + p.d2_d_x * tau(4) + p.d3_d_x * tau(5)
-                                          + p.s1_d_x * tau(0) + p.s2_d_x * tau(1)
-                                          + p.s3_d_x * tau(2) - ((p.X_u + p.X_uu * std::abs(_tmp23))
-                                                                 * _tmp23 + _tmp6 * _tmp21
-                                                                 - _tmp17 * _tmp18 - _tmp20 * d.c8))
-                        * d.c36 - _tmp16 * _tmp18;
-  const Scalar _tmp25 = _tmp2 * phi_dot_r + _tmp3 * theta_dot_r;
-  const Scalar _tmp26 = _tmp23 * d.c6;
-  const Scalar _tmp27 = (p.d1_d_z * tau(3) + p.d2_d_z * tau(4) + p.d3_d_z * tau(5)
+  const Scalar _tmp4 = std::cos(phi);
+  const Scalar _tmp5 = std::sin(phi);
+  const Scalar _tmp6 = std::sin(theta);
+  const Scalar _tmp7 = _tmp1 * _tmp6;
+  const Scalar _tmp8 = _tmp3 * _tmp4 + _tmp5 * _tmp7;
+  const Scalar _tmp9 = _tmp3 * _tmp5 - _tmp4 * _tmp7;
+  const Scalar _tmp10 = _tmp2 * x_dot_r + _tmp8 * y_dot_r + _tmp9 * z_dot_r;
+  const Scalar _tmp11 = _tmp0 * _tmp3;
+  const Scalar _tmp12 = -_tmp11;
+  const Scalar _tmp13 = _tmp1 * theta_dot_r + _tmp12 * phi_dot_r;
+  const Scalar _tmp14 = _tmp0 * _tmp4;
+  const Scalar _tmp15 = -_tmp0 * _tmp5;
+  const Scalar _tmp16 = _tmp6 * x_dot_r + _tmp14 * z_dot_r + _tmp15 * y_dot_r;
+  const Scalar _tmp17 = _tmp3 * _tmp6;
+  const Scalar _tmp18 = _tmp1 * _tmp4 - _tmp5 * _tmp17;
+  const Scalar _tmp19 = _tmp1 * _tmp5 + _tmp4 * _tmp17;
+  const Scalar _tmp20 = _tmp12 * x_dot_r + _tmp18 * y_dot_r + _tmp19 * z_dot_r;
+  const Scalar _tmp21 = _tmp20 * d.c6;
+  const Scalar _tmp22 = _tmp2 * phi_dot_r + _tmp3 * theta_dot_r;
+  const Scalar _tmp23 = _tmp10 * d.c7;
+  const Scalar _tmp24 = (_tmp14 * d.c36 + p.d1_d_z * tau(3) + p.d2_d_z * tau(4) + p.d3_d_z * tau(5)
                          + p.s1_d_z * tau(0) + p.s2_d_z * tau(1) + p.s3_d_z * tau(2)
-                         - ((p.Z_w + p.Z_ww * std::abs(_tmp12)) * _tmp12 + _tmp17 * _tmp25
-                            - _tmp6 * _tmp26 - _tmp9 * d.c8)) * d.c37 + _tmp16 * _tmp25
-                        - _tmp6 * _tmp23;
-  const Scalar _tmp28 = _tmp18 * _tmp23 - (p.d1_d_y * tau(3) + p.d2_d_y * tau(4) + p.d3_d_y * tau(5)
-                                           + p.s1_d_y * tau(0) + p.s2_d_y * tau(1)
-                                           + p.s3_d_y * tau(2) - ((p.Y_v
-                                                                   + p.Y_vv * std::abs(_tmp16))
-                                                                  * _tmp16 + _tmp18 * _tmp26
-                                                                  - _tmp15 * d.c8
-                                                                  - _tmp21 * _tmp25)) * d.c38
-                        - _tmp12 * _tmp25;
+                         - ((p.Z_w + p.Z_ww * std::abs(_tmp16)) * _tmp16 + _tmp21 * _tmp22
+                            - _tmp13 * _tmp23)) * d.c39 + _tmp20 * _tmp22 - _tmp10 * _tmp13;
+  const Scalar _tmp25 = _tmp6 * phi_dot_r + psi_dot_r;
+  const Scalar _tmp26 = _tmp16 * d.c0;
+  const Scalar _tmp27 = _tmp13 * _tmp16 - (_tmp9 * d.c36 + p.d1_d_x * tau(3) + p.d2_d_x * tau(4)
+                                           + p.d3_d_x * tau(5) + p.s1_d_x * tau(0)
+                                           + p.s2_d_x * tau(1) + p.s3_d_x * tau(2)
+                                           - ((p.X_u + p.X_uu * std::abs(_tmp10)) * _tmp10
+                                              + _tmp13 * _tmp26 - _tmp21 * _tmp25)) * d.c38
+                        - _tmp20 * _tmp25;
+  const Scalar _tmp28 = _tmp10 * _tmp25 - (_tmp19 * d.c36 + p.d1_d_y * tau(3) + p.d2_d_y * tau(4)
+                                           + p.d3_d_y * tau(5) + p.s1_d_y * tau(0)
+                                           + p.s2_d_y * tau(1) + p.s3_d_y * tau(2)
+                                           - ((p.Y_v + p.Y_vv * std::abs(_tmp20)) * _tmp20
+                                              + _tmp23 * _tmp25 - _tmp22 * _tmp26)) * d.c37
+                        - _tmp16 * _tmp22;
   const Scalar _tmp29 = psi_dot_r * theta_dot_r;
-  const Scalar _tmp30 = ((_tmp3 * p.r_B_y - _tmp1 * p.r_B_x) * _tmp0 - _tmp7 * p.r_B_z) * _tmp8;
+  const Scalar _tmp30 = _tmp8 * p.r_B_x + _tmp18 * p.r_B_y - _tmp0 * p.r_B_z * _tmp5;
   const Scalar _tmp31 = Scalar(1) / _tmp0;
-  const Scalar _tmp32 = -_tmp3 * _tmp31;
-  const Scalar _tmp33 = _tmp14 * p.r_B_y + _tmp22 * p.r_B_x - _tmp0 * p.r_B_z * _tmp10;
-  const Scalar _tmp34 = _tmp15 * p.r_B_x - _tmp20 * p.r_B_y;
-  const Scalar _tmp35 = _tmp13 * _tmp31;
-  const Scalar _tmp36 = -((_tmp13 * theta_dot_r - _tmp2 * psi_dot_r) * phi_dot_r - _tmp3 * _tmp29)
-                        - (d.c20 * tau(2) + d.c30 * tau(5)
-                           - ((_tmp1 * _tmp30 + _tmp32 * _tmp33 + _tmp34 * _tmp35) * d.c10
-                              + (p.M_q + p.M_qq * std::abs(_tmp6)) * _tmp6 + _tmp12 * _tmp26
-                              + _tmp18 * _tmp25 * d.c12 - _tmp21 * _tmp23) - d.c13 * tau(0)
-                           - d.c18 * tau(1) - d.c24 * tau(3) - d.c26 * tau(4)) * d.c39;
-  const Scalar _tmp37 = -_tmp19 * _tmp31;
-  const Scalar _tmp38 = _tmp1 * _tmp31;
-  const Scalar _tmp39 = -((-_tmp4 * psi_dot_r - _tmp19 * theta_dot_r) * phi_dot_r + _tmp1 * _tmp29)
-                        - (d.c15 * tau(0) + d.c23 * tau(3) + d.c28 * tau(5)
-                           - ((_tmp3 * _tmp30 + _tmp33 * _tmp38 + _tmp34 * _tmp37) * d.c10
-                              + (p.K_p + p.K_pp * std::abs(_tmp25)) * _tmp25
-                              + _tmp6 * _tmp18 * d.c11 + _tmp16 * _tmp21 - _tmp12 * _tmp17)
-                           - d.c16 * tau(1) - d.c21 * tau(2) - d.c27 * tau(4)) * d.c40;
+  const Scalar _tmp32 = _tmp1 * _tmp31;
+  const Scalar _tmp33 = _tmp19 * p.r_B_x - _tmp9 * p.r_B_y;
+  const Scalar _tmp34 = -_tmp7 * _tmp31;
+  const Scalar _tmp35 = ((_tmp3 * p.r_B_y - _tmp1 * p.r_B_x) * _tmp0 - _tmp6 * p.r_B_z) * _tmp4;
+  const Scalar _tmp36 = -((-_tmp3 * _tmp35 - _tmp30 * _tmp32 - _tmp33 * _tmp34) * d.c10
+                          + d.c15 * tau(0) + d.c23 * tau(3) + d.c28 * tau(5)
+                          - ((p.K_p + p.K_pp * std::abs(_tmp22)) * _tmp22 + _tmp13 * _tmp25 * d.c11
+                             + _tmp20 * _tmp26 - _tmp16 * _tmp21) - d.c16 * tau(1) - d.c21 * tau(2)
+                          - d.c27 * tau(4)) * d.c41 - ((-_tmp7 * theta_dot_r - _tmp11 * psi_dot_r)
+                                                       * phi_dot_r + _tmp1 * _tmp29);
+  const Scalar _tmp37 = -_tmp3 * _tmp31;
+  const Scalar _tmp38 = _tmp17 * _tmp31;
+  const Scalar _tmp39 = -((-_tmp1 * _tmp35 - _tmp30 * _tmp37 - _tmp33 * _tmp38) * d.c10
+                          + d.c20 * tau(2) + d.c30 * tau(5)
+                          - ((p.M_q + p.M_qq * std::abs(_tmp13)) * _tmp13 + _tmp16 * _tmp23
+                             + _tmp22 * _tmp25 * d.c9 - _tmp10 * _tmp26) - d.c13 * tau(0)
+                          - d.c18 * tau(1) - d.c24 * tau(3) - d.c26 * tau(4)) * d.c40
+                        - ((_tmp17 * theta_dot_r - _tmp2 * psi_dot_r) * phi_dot_r - _tmp3 * _tmp29);
   if (qddot != nullptr) {
     Vector6<Scalar>& qddot_ = *qddot;
-    qddot_(0) = _tmp2 * _tmp24 + _tmp5 * _tmp28 + _tmp7 * _tmp27;
-    qddot_(1) = _tmp11 * _tmp27 + _tmp14 * _tmp28 + _tmp22 * _tmp24;
-    qddot_(2) = _tmp9 * _tmp27 + _tmp15 * _tmp28 + _tmp20 * _tmp24;
-    qddot_(3) = _tmp32 * _tmp36 + _tmp38 * _tmp39;
-    qddot_(4) = _tmp1 * _tmp36 + _tmp3 * _tmp39;
-    qddot_(5) = (d.c29 * tau(5) - ((p.N_r + p.N_rr * std::abs(_tmp18)) * _tmp18
-                                   + _tmp6 * _tmp25 * d.c9 + _tmp17 * _tmp23 + _tmp34 * d.c10
-                                   - _tmp16 * _tmp26) - d.c14 * tau(0) - d.c17 * tau(1)
-                 - d.c19 * tau(2) - d.c22 * tau(3) - d.c25 * tau(4)) * d.c41
-                - _tmp0 * phi_dot_r * theta_dot_r + _tmp35 * _tmp36 + _tmp37 * _tmp39;
+    qddot_(0) = _tmp2 * _tmp27 + _tmp6 * _tmp24 + _tmp12 * _tmp28;
+    qddot_(1) = _tmp8 * _tmp27 + _tmp15 * _tmp24 + _tmp18 * _tmp28;
+    qddot_(2) = _tmp9 * _tmp27 + _tmp14 * _tmp24 + _tmp19 * _tmp28;
+    qddot_(3) = _tmp32 * _tmp36 + _tmp37 * _tmp39;
+    qddot_(4) = _tmp1 * _tmp39 + _tmp3 * _tmp36;
+    qddot_(5) = (_tmp33 * d.c42 + d.c29 * tau(5)
+                 - ((p.N_r + p.N_rr * std::abs(_tmp25)) * _tmp25 + _tmp10 * _tmp21
+                    + _tmp13 * _tmp22 * d.c12 - _tmp20 * _tmp23) - d.c14 * tau(0) - d.c17 * tau(1)
+                 - d.c19 * tau(2) - d.c22 * tau(3) - d.c25 * tau(4)) * d.c43
+                - _tmp0 * phi_dot_r * theta_dot_r + _tmp34 * _tmp36 + _tmp38 * _tmp39;
   }
 }
 
@@ -848,27 +838,27 @@ Scalar kinetic_energy(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   const Scalar theta_dot_r = qdot(4);
   const Scalar psi_dot_r = qdot(5);
   // Intermediate terms (16)
-  const Scalar _tmp0 = std::cos(theta);
-  const Scalar _tmp1 = std::cos(psi);
-  const Scalar _tmp2 = _tmp0 * _tmp1;
-  const Scalar _tmp3 = std::sin(psi);
-  const Scalar _tmp4 = std::cos(phi);
-  const Scalar _tmp5 = std::sin(phi);
-  const Scalar _tmp6 = std::sin(theta);
-  const Scalar _tmp7 = _tmp1 * _tmp6;
-  const Scalar _tmp8 = (_tmp3 * _tmp4 + _tmp5 * _tmp7) * y_dot_r
-                       + (_tmp3 * _tmp5 - _tmp4 * _tmp7) * z_dot_r + _tmp2 * x_dot_r;
-  const Scalar _tmp9 = _tmp6 * phi_dot_r + psi_dot_r;
-  const Scalar _tmp10 = _tmp0 * _tmp3;
-  const Scalar _tmp11 = _tmp3 * _tmp6;
-  const Scalar _tmp12 = (_tmp1 * _tmp4 - _tmp5 * _tmp11) * y_dot_r
-                        + (_tmp1 * _tmp5 + _tmp4 * _tmp11) * z_dot_r - _tmp10 * x_dot_r;
-  const Scalar _tmp13 = _tmp10 * phi_dot_r - _tmp1 * theta_dot_r;
-  const Scalar _tmp14 = (_tmp4 * z_dot_r - _tmp5 * y_dot_r) * _tmp0 + _tmp6 * x_dot_r;
-  const Scalar _tmp15 = _tmp2 * phi_dot_r + _tmp3 * theta_dot_r;
-  const Scalar T = (x_dot_r * x_dot_r + y_dot_r * y_dot_r + z_dot_r * z_dot_r) * d.c44
-                   + _tmp8 * _tmp8 * d.c42 + _tmp9 * _tmp9 * d.c46 + _tmp12 * _tmp12 * d.c47
-                   + _tmp13 * _tmp13 * d.c43 + _tmp14 * _tmp14 * d.c48 + _tmp15 * _tmp15 * d.c45;
+  const Scalar _tmp0 = std::sin(theta);
+  const Scalar _tmp1 = _tmp0 * phi_dot_r + psi_dot_r;
+  const Scalar _tmp2 = std::sin(psi);
+  const Scalar _tmp3 = std::cos(theta);
+  const Scalar _tmp4 = std::cos(psi);
+  const Scalar _tmp5 = _tmp3 * _tmp4;
+  const Scalar _tmp6 = _tmp2 * theta_dot_r + _tmp5 * phi_dot_r;
+  const Scalar _tmp7 = _tmp2 * _tmp3;
+  const Scalar _tmp8 = _tmp7 * phi_dot_r - _tmp4 * theta_dot_r;
+  const Scalar _tmp9 = std::sin(phi);
+  const Scalar _tmp10 = std::cos(phi);
+  const Scalar _tmp11 = (_tmp10 * z_dot_r - _tmp9 * y_dot_r) * _tmp3 + _tmp0 * x_dot_r;
+  const Scalar _tmp12 = _tmp0 * _tmp2;
+  const Scalar _tmp13 = (_tmp4 * _tmp9 + _tmp10 * _tmp12) * z_dot_r
+                        + (_tmp4 * _tmp10 - _tmp9 * _tmp12) * y_dot_r - _tmp7 * x_dot_r;
+  const Scalar _tmp14 = _tmp0 * _tmp4;
+  const Scalar _tmp15 = (_tmp2 * _tmp9 - _tmp10 * _tmp14) * z_dot_r
+                        + (_tmp2 * _tmp10 + _tmp9 * _tmp14) * y_dot_r + _tmp5 * x_dot_r;
+  const Scalar T = (x_dot_r * x_dot_r + y_dot_r * y_dot_r + z_dot_r * z_dot_r) * d.c46
+                   + _tmp1 * _tmp1 * d.c48 + _tmp6 * _tmp6 * d.c47 + _tmp8 * _tmp8 * d.c45
+                   + _tmp11 * _tmp11 * d.c50 + _tmp13 * _tmp13 * d.c49 + _tmp15 * _tmp15 * d.c44;
   return T;
 }
 
@@ -891,7 +881,7 @@ Scalar potential_energy(const PreparedParams<Scalar>& prepared, const Vector6<Sc
   const Scalar _tmp5 = std::cos(theta);
   const Scalar V = ((-(_tmp0 * _tmp1 - _tmp2 * _tmp3 * _tmp4) * p.r_B_x
                      - (_tmp0 * _tmp3 * _tmp2 + _tmp1 * _tmp4) * p.r_B_y - _tmp2 * _tmp5 * p.r_B_z
-                     - z) * d.c49 - p.m * z) * p.g;
+                     - z) * d.c51 - p.m * z) * p.g;
   return V;
 }
 
