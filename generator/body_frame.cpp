@@ -39,16 +39,6 @@ matrix stack(const matrix& a, const matrix& b) {
   return column({a(0, 0), a(1, 0), a(2, 0), b(0, 0), b(1, 0), b(2, 0)});
 }
 
-matrix block_diagonal(const matrix& a, const matrix& b) {
-  matrix m(6, 6);
-  for (unsigned i = 0; i < 3; ++i)
-    for (unsigned j = 0; j < 3; ++j) {
-      m(i, j) = a(i, j);
-      m(3 + i, 3 + j) = b(i, j);
-    }
-  return m;
-}
-
 }  // namespace
 
 EmittedOutputs body_frame_form(const ModelSymbols& s, const Kinematics& k, const Energies& e,

@@ -11,16 +11,6 @@ using GiNaC::matrix;
 
 namespace {
 
-matrix block_diagonal(const matrix& a, const matrix& b) {
-  matrix m(6, 6);
-  for (unsigned i = 0; i < 3; ++i)
-    for (unsigned j = 0; j < 3; ++j) {
-      m(i, j) = a(i, j);
-      m(3 + i, 3 + j) = b(i, j);
-    }
-  return m;
-}
-
 double to_double(const ex& e) {
   const ex v = GiNaC::evalf(e);
   if (!GiNaC::is_a<GiNaC::numeric>(v)) throw std::logic_error("not numeric after substitution");

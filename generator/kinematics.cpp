@@ -45,6 +45,16 @@ Kinematics make_kinematics(const ModelSymbols& s) {
   return k;
 }
 
+matrix block_diagonal(const matrix& a, const matrix& b) {
+  matrix m(6, 6);
+  for (unsigned i = 0; i < 3; ++i)
+    for (unsigned j = 0; j < 3; ++j) {
+      m(i, j) = a(i, j);
+      m(3 + i, 3 + j) = b(i, j);
+    }
+  return m;
+}
+
 ex time_derivative(const ex& e, const ModelSymbols& s) {
   ex d = 0;
   for (int k = 0; k < 6; ++k) d += e.diff(s.q[k]) * s.qdot[k];

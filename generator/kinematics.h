@@ -29,6 +29,9 @@ struct Kinematics {
 
 Kinematics make_kinematics(const ModelSymbols& s);
 
+/// The 6x6 block-diagonal diag(a, b) of two 3x3 blocks: J = diag(A, W) and its inverses.
+GiNaC::matrix block_diagonal(const GiNaC::matrix& a, const GiNaC::matrix& b);
+
 /// d/dt of an expression of q only, by the chain rule: sum_k d(e)/d(q_k) qdot_k.
 GiNaC::ex time_derivative(const GiNaC::ex& e, const ModelSymbols& s);
 
