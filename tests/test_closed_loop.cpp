@@ -83,7 +83,7 @@ TEST(ClosedLoop, DrawsThatLowerTheYawDampingDivergeForEveryController) {
 TEST(ClosedLoop, S3ConvergesInTheStepSize) {
   auto base = scenario("S3", kGoodSeed);
   const auto at_1ms = remora::run_scenario(base, {});
-  // Plant integration: 4 RK4 substeps per 1 ms control step against 1 (the loop is the same).
+  // Plant integration: 4 substeps per 1 ms control step against 1 (the loop is the same).
   auto finer_plant = base;
   finer_plant.plant_substeps = 4;
   const auto plant4 = remora::run_scenario(finer_plant, {});

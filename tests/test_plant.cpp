@@ -1,5 +1,6 @@
-// The plant (spec §3, §6): RK4 convergence order, divergence detection (pitch singularity,
-// non-finite state), settings and state validation, time keeping.
+// The plant (spec §3, §6): the convergence order of both integrators, the exponential
+// integrator's phi functions and its exact treatment of the stiff damping, divergence detection
+// (pitch singularity, non-finite state), settings and state validation, time keeping.
 #include "remora/control/plant.h"
 
 #include <algorithm>
@@ -43,9 +44,10 @@ typename Model::Params smooth_params() {
 // A free drift (no thrust) through a constant current, from a state with every velocity
 // component non-zero. Returns the state after `duration` with step h.
 template <class Model>
-PlantState drift(double h, double duration) {
+PlantState drift(Integrator integrator, double h, double duration) {
   PlantSettings settings;
   settings.step = h;
+  settings.integrator = integrator;
   PlantState initial;
   initial.q << 0.5, -0.3, 2.0, 0.2, -0.15, 0.7;
   initial.qdot << 0.8, -0.4, 0.3, 0.6, -0.5, 0.9;
@@ -63,27 +65,79 @@ double state_error(const PlantState& a, const PlantState& b) {
 }
 
 template <class Model>
-void check_fourth_order(const char* name) {
+void check_fourth_order(Integrator integrator, const char* name) {
   const double duration = 1.0;
   const double h = 0.01;
-  const PlantState coarse = drift<Model>(h, duration);
-  const PlantState half = drift<Model>(h / 2.0, duration);
-  const PlantState reference = drift<Model>(h / 8.0, duration);
+  const PlantState coarse = drift<Model>(integrator, h, duration);
+  const PlantState half = drift<Model>(integrator, h / 2.0, duration);
+  const PlantState reference = drift<Model>(integrator, h / 8.0, duration);
   const double error_h = state_error(coarse, reference);
   const double error_h2 = state_error(half, reference);
   const double ratio = error_h / error_h2;
   // error(h) / error(h/2) -> 2^4 = 16 for a fourth-order method (Euler would give 2, a
   // second-order method 4); the h/8 reference's own error (8^-4 of error(h)) shifts it by < 0.5 %.
-  std::printf("%s RK4 free drift, 1 s: error(h = %g) = %.3e, error(h/2) = %.3e, ratio %.2f\n",
-              name, h, error_h, error_h2, ratio);
+  std::printf("%s %s free drift, 1 s: error(h = %g) = %.3e, error(h/2) = %.3e, ratio %.2f\n",
+              name, to_string(integrator), h, error_h, error_h2, ratio);
   EXPECT_GT(error_h2, 1e-12) << "errors at the round-off level say nothing about the order";
   EXPECT_GT(ratio, 12.0);
   EXPECT_LT(ratio, 20.0);
 }
 
 TEST(Plant, Rk4IsFourthOrder) {
-  check_fourth_order<micro_auv::Model>("micro_auv");
-  check_fourth_order<tilted_auv::Model>("tilted_auv");
+  check_fourth_order<micro_auv::Model>(Integrator::rk4, "micro_auv");
+  check_fourth_order<tilted_auv::Model>(Integrator::rk4, "tilted_auv");
+}
+
+// The exponential RK4 is fourth order too on a smooth problem: its linear part (here the linear
+// damping, lambda = X_u / (m + m_ax), ...) is exact, the rest goes through RK4-like stages.
+TEST(Plant, ExponentialRk4IsFourthOrder) {
+  check_fourth_order<micro_auv::Model>(Integrator::exponential, "micro_auv");
+  check_fourth_order<tilted_auv::Model>(Integrator::exponential, "tilted_auv");
+}
+
+// phi_k(x) against their closed forms in long double (x away from 0, where they do not cancel
+// much), against their Taylor series summed in long double (x near 0), and the values at x = -1
+// from e^-1 alone: phi1 = 1 - 1/e, phi2 = 1/e, phi3 = 1/2 - 1/e.
+TEST(Plant, PhiFunctionsMatchTheirDefinitions) {
+  const auto closed = [](long double x, int k) {
+    long double e = std::exp(x);
+    if (k == 0) return e;
+    long double num = e - 1.0L, fact = 1.0L, power = 1.0L;
+    for (int j = 1; j < k; ++j) {
+      power *= x;
+      fact *= j;
+      num -= power / fact;
+    }
+    return num / (power * x);
+  };
+  const auto series = [](long double x, int k) {
+    long double sum = 0.0L, term = 1.0L;
+    for (int j = 1; j <= k; ++j) term /= j;  // 1/k!
+    for (int j = 0; j < 40; ++j) {
+      sum += term;
+      term *= x / (j + k + 1);
+    }
+    return sum;
+  };
+  for (const double x : {-0.0, -1e-12, -1e-5, -0.01, -0.3, -0.7, -0.999999, -1.0, -1.000001,
+                         -1.5, -2.785, -4.0, -9.5, -40.0, -700.0, -1e5}) {
+    const detail::PhiFunctions f = detail::phi_functions(x);
+    const double got[4] = {f.exp, f.phi1, f.phi2, f.phi3};
+    for (int k = 0; k < 4; ++k) {
+      const long double want = std::abs(x) < 0.5 ? series(x, k) : closed(x, k);
+      EXPECT_NEAR(got[k], static_cast<double>(want),
+                  2e-15 * std::abs(static_cast<double>(want)) + 1e-300)
+          << "phi" << k << "(" << x << ")";
+    }
+  }
+  const double inv_e = std::exp(-1.0);
+  const detail::PhiFunctions at_minus_one = detail::phi_functions(-1.0);
+  EXPECT_NEAR(at_minus_one.phi1, 1.0 - inv_e, 2e-16);
+  EXPECT_NEAR(at_minus_one.phi2, inv_e, 2e-16);
+  EXPECT_NEAR(at_minus_one.phi3, 0.5 - inv_e, 2e-16);
+  // Continuous across the switch between the series and the closed forms.
+  const detail::PhiFunctions below = detail::phi_functions(std::nextafter(-1.0, 0.0));
+  EXPECT_NEAR(below.phi3, at_minus_one.phi3, 1e-15);
 }
 
 TEST(Plant, TimeIsStepCountTimesStep) {
@@ -189,7 +243,9 @@ TEST(Plant, StiffYawGetsSubstepsFromTheDampingRate) {
   EXPECT_NEAR(stiffness, 9679.0, 1.0);
   PlantState spin;
   spin.qdot(5) = 0.9;  // psi_dot = r at zero roll and pitch; RK4 at 1 ms is unstable above 0.288
-  MicroPlant plant(params, PlantSettings{}, spin);
+  PlantSettings rk4;
+  rk4.integrator = Integrator::rk4;
+  MicroPlant plant(params, rk4, spin);
   EXPECT_NEAR(plant.damping_rate(Eigen::Vector3d::Zero()), stiffness * 0.9, 1e-9 * stiffness);
   double previous = spin.qdot(5);
   for (int k = 1; k <= 100; ++k) {
@@ -208,7 +264,7 @@ TEST(Plant, StiffYawGetsSubstepsFromTheDampingRate) {
   EXPECT_NEAR(previous, exact, 1e-3 * exact);
 
   // Too stiff to integrate within max_substeps: the run stops with the cause.
-  PlantSettings capped;
+  PlantSettings capped = rk4;
   capped.max_substeps = 4;
   MicroPlant limited(params, capped, spin);
   try {
@@ -219,11 +275,62 @@ TEST(Plant, StiffYawGetsSubstepsFromTheDampingRate) {
   }
 }
 
+// The same free yaw spin, 0.9 rad/s (lambda h = 8.7 at 1 ms), with the exponential RK4: its
+// default bound |lambda h_sub| <= 4 gives 3 substeps where RK4 takes 9, and with one substep per
+// step (bound 1000, where RK4 would blow up) it is still stable and monotone. This free decay is
+// the exponential RK4's worst case: the rate falls by 80 % within the first step, far from the
+// linearisation at its start, and its error against the closed form
+// r(t) = r0 / (1 + (N_rr / J) r0 t) is larger than RK4's with 9 substeps (docs/closed-loop.md,
+// "Substeps and accuracy": in the closed loops, where the rates change little within a step, it
+// is the more accurate one).
+TEST(Plant, ExponentialRk4TakesTheStiffYawWithFewerSubsteps) {
+  const micro_auv::Model::Params params;
+  const double J = params.J_zz + params.J_zz_a;
+  PlantState spin;
+  spin.qdot(5) = 0.9;
+  const auto run = [&](Integrator integrator, double bound, int* first_substeps,
+                       std::int64_t* substeps) {
+    PlantSettings settings;
+    settings.integrator = integrator;
+    settings.stiffness_bound = bound;
+    MicroPlant plant(params, settings, spin);
+    double worst = 0.0, previous = spin.qdot(5);
+    for (int k = 1; k <= 200; ++k) {
+      const double r = plant.step(Thrust::Zero(), Eigen::Vector3d::Zero()).qdot(5);
+      if (k == 1) *first_substeps = plant.last_substeps();
+      EXPECT_GT(r, 0.0) << k;
+      EXPECT_LT(r, previous) << k;
+      previous = r;
+      const double exact = 0.9 / (1.0 + params.N_rr / J * 0.9 * plant.time());
+      worst = std::max(worst, std::abs(r - exact) / exact);
+    }
+    *substeps = plant.substep_count();
+    return worst;
+  };
+  int first_rk4 = 0, first_exp = 0, first_one = 0;
+  std::int64_t n_rk4 = 0, n_exp = 0, n_one = 0;
+  const double e_rk4 = run(Integrator::rk4, 0.0, &first_rk4, &n_rk4);
+  const double e_exp = run(Integrator::exponential, 0.0, &first_exp, &n_exp);
+  const double e_one = run(Integrator::exponential, 1000.0, &first_one, &n_one);
+  std::printf("free yaw spin, 200 steps: relative error rk4 %.3e (%lld substeps), exponential "
+              "%.3e (%lld), exponential at one substep %.3e (%lld)\n",
+              e_rk4, static_cast<long long>(n_rk4), e_exp, static_cast<long long>(n_exp), e_one,
+              static_cast<long long>(n_one));
+  EXPECT_EQ(first_rk4, 9);  // ceil(1e-3 * 9679 * 0.9 / 1)
+  EXPECT_EQ(first_exp, 3);  // ceil(1e-3 * 9679 * 0.9 / 4)
+  EXPECT_EQ(first_one, 1);
+  EXPECT_EQ(n_one, 200);
+  EXPECT_EQ(n_exp, 202);  // 3 substeps in the first step, 1 after it
+  EXPECT_LT(e_rk4, 1e-3);
+  EXPECT_LT(e_exp, 1e-2);
+  EXPECT_LT(e_one, 1e-1);
+}
+
 // substep_count() is the sum of every step's substeps (the runner reports 4 forward_dynamics
 // calls per substep); reset() clears it.
 TEST(Plant, SubstepCountSumsTheStepsSubsteps) {
   PlantState spin;
-  spin.qdot(5) = 0.9;  // stiff yaw: 9 substeps at first, fewer as it decays
+  spin.qdot(5) = 0.9;  // stiff yaw: 3 substeps at first (exponential RK4), fewer as it decays
   MicroPlant plant(micro_auv::Model::Params{}, PlantSettings{}, spin);
   std::int64_t sum = 0;
   for (int k = 0; k < 50; ++k) {
@@ -266,17 +373,39 @@ TEST(Plant, InvalidSettingsThrowNamingTheField) {
     EXPECT_NE(settings_message(s).find("settings.substeps must be >= 1"), std::string::npos)
         << substeps;
   }
-  // The stiffness bound: up to just inside RK4's real-axis stability limit, 2.785.
-  for (const double bound : {0.0, -1.0, 2.79, nan}) {
+  // The stiffness bound: 0 is the integrator's default; for RK4 up to just inside its
+  // real-axis stability limit, 2.785; the exponential RK4 up to 1000.
+  for (const double bound : {-1.0, 2.79, nan, inf}) {
+    s = PlantSettings{};
+    s.integrator = Integrator::rk4;
+    s.stiffness_bound = bound;
+    EXPECT_NE(settings_message(s).find(
+                  "settings.stiffness_bound must be in [0, 2.78] for the rk4 integrator"),
+              std::string::npos)
+        << bound;
+  }
+  for (const double bound : {-1.0, 1000.5, nan}) {
     s = PlantSettings{};
     s.stiffness_bound = bound;
-    EXPECT_NE(settings_message(s).find("settings.stiffness_bound must be in (0, 2.78]"),
+    EXPECT_NE(settings_message(s).find(
+                  "settings.stiffness_bound must be in [0, 1000] for the exponential integrator"),
               std::string::npos)
         << bound;
   }
   s = PlantSettings{};
+  s.integrator = Integrator::rk4;
   s.stiffness_bound = 2.78;
   EXPECT_EQ(settings_message(s), "<no exception>");
+  s.stiffness_bound = 0.0;
+  EXPECT_EQ(effective_stiffness_bound(s), 1.0);
+  s.integrator = Integrator::exponential;
+  EXPECT_EQ(effective_stiffness_bound(s), 4.0);
+  s.stiffness_bound = 100.0;
+  EXPECT_EQ(settings_message(s), "<no exception>");
+  EXPECT_EQ(effective_stiffness_bound(s), 100.0);
+  s.integrator = static_cast<Integrator>(7);
+  EXPECT_NE(settings_message(s).find("settings.integrator must be rk4 or exponential"),
+            std::string::npos);
   for (const double margin : {0.0, -0.1, kHalfPi, 2.0, nan}) {
     s = PlantSettings{};
     s.pitch_margin = margin;

@@ -2,8 +2,8 @@
 // scenario and seed runs three times through the runner, the same closed loop (controller at the
 // scenario's step, thrust and current held over it) with three plants:
 //   reference  RK4 at 1/64 of the step (at least 64 substeps, more where the damping needs them);
-//   old        today's former rule, n = ceil(h lambda_max / 1.0), |lambda h_sub| <= 1;
-//   new        PlantSettings' default rule.
+//   old        classical RK4 with n = ceil(h lambda_max / 1.0), |lambda h_sub| <= 1;
+//   new        PlantSettings' default integrator and rule (or --integrator, --bound).
 // The trajectory error of a rule is the max over the run of |p - p_ref| (position, m) and of
 // max_i |angle_i - angle_i,ref| (attitude, rad), over the steps all three runs reached; a draw
 // that diverges is compared up to its divergence (until the reference's angular rate first
@@ -11,8 +11,9 @@
 // rule's error exceeds the old rule's on any row, or when the reference, old and new runs do not
 // end the same way (divergence detection must not move).
 //
-//   substep_accuracy [--scenarios DIR] [--quick] [--bound B]
-// (--quick: the rows ctest runs; --bound: try another |lambda h_sub| bound as the new rule)
+//   substep_accuracy [--scenarios DIR] [--quick] [--integrator rk4|exponential] [--bound B]
+// (--quick: the rows ctest runs; --integrator, --bound: try another integrator or
+// |lambda h_sub| bound as the new rule; 0, the default, is the integrator's default bound)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -31,13 +32,15 @@ struct Trajectory {
   remora::RunResult result;
 };
 
-Trajectory run(const remora::Scenario& s, int min_substeps, double bound) {
+Trajectory run(const remora::Scenario& s, int min_substeps, remora::Integrator integrator,
+               double bound) {
   Trajectory out;
   out.q.reserve(static_cast<std::size_t>(std::llround(s.duration / s.step)) + 1);
   remora::RunOptions options;
   options.adjust_plant = [&](remora::PlantSettings& p) {
     p.substeps = std::max(p.substeps, min_substeps);
-    if (bound > 0) p.stiffness_bound = bound;
+    p.integrator = integrator;
+    p.stiffness_bound = bound;
     if (min_substeps > 1) p.max_substeps = std::max(p.max_substeps, min_substeps * 1000);
   };
   options.observe_plant = [&](double, const remora::PlantState& x) {
@@ -68,17 +71,26 @@ Error error_of(const Trajectory& a, const Trajectory& ref, std::size_t steps) {
 int main(int argc, char** argv) {
   std::string dir = std::string(REMORA_SOURCE_DIR) + "/runtime/app/scenarios";
   bool quick = false;
-  double new_bound = remora::PlantSettings{}.stiffness_bound;
+  remora::PlantSettings defaults;
+  double new_bound = 0.0;  // the integrator's default
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") {
       quick = true;
     } else if (a == "--bound" && i + 1 < argc) {
       new_bound = std::atof(argv[++i]);
+    } else if (a == "--integrator" && i + 1 < argc) {
+      const std::string name = argv[++i];
+      if (name != "rk4" && name != "exponential") {
+        std::fprintf(stderr, "substep_accuracy: --integrator must be rk4 or exponential\n");
+        return 2;
+      }
+      defaults.integrator = name == "rk4" ? remora::Integrator::rk4 : remora::Integrator::exponential;
     } else if (a == "--scenarios" && i + 1 < argc) {
       dir = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: substep_accuracy [--scenarios DIR] [--quick] [--bound B]\n");
+      std::fprintf(stderr, "usage: substep_accuracy [--scenarios DIR] [--quick] [--integrator rk4|exponential] "
+                   "[--bound B]\n");
       return 2;
     }
   }
@@ -93,9 +105,10 @@ int main(int argc, char** argv) {
     for (const char* name : {"S1b", "S2", "S3"})
       for (const std::uint64_t seed : {1, 2, 3, 4, 5, 2019}) cases.push_back({name, seed});
   }
-  std::printf("new rule: |lambda h_sub| <= %g; old rule: |lambda h_sub| <= 1; reference: RK4 at "
-              "1/64 of the step\n\n",
-              new_bound);
+  defaults.stiffness_bound = new_bound;
+  std::printf("new rule: %s, |lambda h_sub| <= %g; old rule: rk4, |lambda h_sub| <= 1; "
+              "reference: rk4 at 1/64 of the step\n\n",
+              remora::to_string(defaults.integrator), remora::effective_stiffness_bound(defaults));
   std::printf("| scenario | seed | outcome | compared [s] | old error (m, rad) | new error (m, rad) "
               "| substeps per step old / new | forward_dynamics calls old / new |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
@@ -103,9 +116,9 @@ int main(int argc, char** argv) {
   for (const Case& c : cases) {
     remora::Scenario s = remora::read_scenario_file(dir + "/" + c.scenario + ".yaml");
     s.set_seed(c.seed);
-    const Trajectory ref = run(s, 64, 1.0);
-    const Trajectory old_rule = run(s, 1, 1.0);
-    const Trajectory new_rule = run(s, 1, new_bound);
+    const Trajectory ref = run(s, 64, remora::Integrator::rk4, 1.0);
+    const Trajectory old_rule = run(s, 1, remora::Integrator::rk4, 1.0);
+    const Trajectory new_rule = run(s, 1, defaults.integrator, new_bound);
     // Up to the divergence: the steps every run reached, and, when the reference diverges, only
     // before its angular rate first exceeds 1 rad/s (the finite-time runaway of a lowered yaw damping,
     // where a shift of the blow-up time alone makes any error large).

@@ -98,6 +98,7 @@ std::string summary_json(const RunResult& r, const Scenario& s) {
   if (!r.completed) j["failure"] = r.failure;
   j["duration"] = s.duration;
   j["step"] = s.step;
+  j["plant_integrator"] = to_string(s.plant_integrator);
   j["end_time"] = r.end_time;
   j["indicators"] = {
       {"int_tau_norm_dt", json_number(i.tau_norm_integral)},

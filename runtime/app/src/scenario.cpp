@@ -237,7 +237,7 @@ Scenario read_document(const Reader& r, const Field& root) {
   if (r.string(schema) != kSchema)
     r.fail(schema, std::string("must be '") + kSchema + "', got " + yaml::describe(schema.node));
   r.expect_map(root, {"schema", "name", "description", "vehicle", "vehicle_file", "duration",
-                      "step", "plant_substeps", "pitch_margin", "sample_period", "controller", "current",
+                      "step", "plant_substeps", "plant_integrator", "pitch_margin", "sample_period", "controller", "current",
                       "uncertainty", "seed", "command", "route", "initial_state",
                       "thrusters", "max_steps"});
   Scenario s;
@@ -287,6 +287,15 @@ Scenario read_document(const Reader& r, const Field& root) {
     if (!(n >= 1 && n <= 1000 && n == static_cast<double>(static_cast<int>(n))))
       r.fail(*x, "must be an integer in [1, 1000], got " + x->node.Scalar());
     s.plant_substeps = static_cast<int>(n);
+  }
+  if (auto x = r.optional_child(root, "plant_integrator")) {
+    const std::string name = r.string(*x);
+    if (name == "rk4")
+      s.plant_integrator = Integrator::rk4;
+    else if (name == "exponential")
+      s.plant_integrator = Integrator::exponential;
+    else
+      r.fail(*x, "must be rk4 or exponential, got '" + name + "'");
   }
   if (auto x = r.optional_child(root, "pitch_margin")) {
     s.pitch_margin = positive(r, *x);

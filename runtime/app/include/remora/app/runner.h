@@ -74,7 +74,8 @@ struct RunResult {
   RunOutcome outcome = RunOutcome::completed;
   std::string failure;
   double end_time = 0.0;  // [s]
-  std::int64_t rk4_substeps = 0;  // of the plant over the run (4 forward_dynamics calls each)
+  std::int64_t rk4_substeps = 0;  // of the plant over the run, either integrator (4
+                                  // forward_dynamics calls each)
   IndicatorSummary indicators;
   Vector6 final_q = Vector6::Zero(), final_qdot = Vector6::Zero();
   Vector6 final_error = Vector6::Zero();  // e = q - x_d at the end
@@ -293,6 +294,7 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   settings.step = s.step;
   settings.pitch_margin = s.pitch_margin;
   settings.substeps = s.plant_substeps;
+  settings.integrator = s.plant_integrator;
   if (options.adjust_plant) options.adjust_plant(settings);
   Plant<Model> plant(perturbed.params, settings, PlantState{s.q0, s.qdot0});
   SlidingModeController<Model> controller(controller_params, s.gains(), s.q0);

@@ -15,6 +15,7 @@
 #include "remora/control/controller.h"
 #include "remora/control/current.h"
 #include "remora/control/guidance.h"
+#include "remora/control/plant.h"
 #include "remora/control/thrusters.h"
 #include "remora/control/uncertainty.h"
 #include "remora/vehicle_file/yaml_reader.h"
@@ -106,7 +107,8 @@ struct Scenario {
   double duration = 10.0;             // [s] > 0
   double step = 1e-3;                 // [s] > 0, plant and controller (spec §6: 1 kHz)
   double pitch_margin = 0.05;         // [rad], see PlantSettings
-  int plant_substeps = 1;             // minimum RK4 substeps per step, see PlantSettings
+  int plant_substeps = 1;             // minimum substeps per step, see PlantSettings
+  Integrator plant_integrator = Integrator::exponential;  // see PlantSettings
   double sample_period = 0.01;        // [s] CSV rows; indicators use every step; <= duration
   double max_steps = kDefaultMaxSteps;  // duration / step must not exceed it (integer)
   ControllerKind controller = ControllerKind::asmc;

@@ -1,6 +1,7 @@
 // The simulated vehicle (spec §3, §6): the generated equations of motion
-// M(q) qddot + H(q, qdot - [v_c_w; 0]) = S(q) tau integrated by classical fourth-order
-// Runge–Kutta over fixed steps, with the plant's own (possibly perturbed) parameters.
+// M(q) qddot + H(q, qdot - [v_c_w; 0]) = S(q) tau integrated over fixed steps, with the plant's
+// own (possibly perturbed) parameters: classical fourth-order Runge–Kutta, or (the default) an
+// exponential fourth-order Runge–Kutta that integrates the stiff per-axis damping exactly.
 //
 // Runtime code: links the generated model, Eigen and fmt only.
 #pragma once
@@ -19,19 +20,51 @@
 
 namespace remora {
 
+/// How the plant integrates a substep (docs/closed-loop.md, "Substeps and accuracy").
+enum class Integrator {
+  // Classical RK4 on (q, qdot). Its stability needs |lambda h_sub| < 2.785 on the stiff damping.
+  rk4,
+  // Exponential RK4 (Cox & Matthews' ETDRK4) in the body velocities z = J(q0)(qdot - [v_c; 0])
+  // of the substep's start: z' = -Lambda z + N(q, z), Lambda = diag(lambda_i) the per-axis
+  // damping rates there (the stiff part, integrated exactly through phi functions), N the rest
+  // (integrated by the four stages). With Lambda = 0 it is classical RK4.
+  exponential,
+};
+
+/// "rk4" or "exponential".
+inline const char* to_string(Integrator integrator) noexcept {
+  return integrator == Integrator::rk4 ? "rk4" : "exponential";
+}
+
 struct PlantSettings {
   double step = 1e-3;          // h [s], finite and > 0 (spec §6: 1 kHz)
   double pitch_margin = 0.05;  // [rad] in (0, pi/2): |theta| must stay below pi/2 - margin
-  // RK4 substeps per step (thrust and current held over the whole step): at least `substeps`,
-  // and more when the damping makes the state stiff. The seed vehicle's yaw is: linearised,
-  // d(r)/dt = -2 N_rr |r| r / (J_zz + J_zz^a) has the eigenvalue -9679 |r| 1/s, and RK4 is
-  // stable only for |lambda h| < 2.785, i.e. |r| < 0.288 rad/s at h = 1 ms. Each step therefore
-  // uses n = max(substeps, ceil(h lambda_max / stiffness_bound)) substeps, lambda_max the
-  // largest per-axis damping rate (2 X_uu |u_r| + X_u) / (m + m_ax), ... at the step's start.
+  Integrator integrator = Integrator::exponential;
+  // Substeps per step (thrust and current held over the whole step): at least `substeps`, and
+  // more when the damping makes the state stiff. The seed vehicle's yaw is: linearised,
+  // d(r)/dt = -2 N_rr |r| r / (J_zz + J_zz^a) has the eigenvalue -9679 |r| 1/s (RK4 is stable
+  // only for |lambda h| < 2.785, i.e. |r| < 0.288 rad/s at h = 1 ms). Each step uses
+  // n = max(substeps, ceil(h lambda_max / stiffness_bound)) substeps, lambda_max the largest
+  // per-axis damping rate (2 X_uu |u_r| + X_u) / (m + m_ax), ... at the step's start.
+  // stiffness_bound = 0 takes the integrator's default (default_stiffness_bound).
   int substeps = 1;
-  double stiffness_bound = 1.0;  // |lambda h_sub| kept below this (0 < bound <= 2.78)
-  int max_substeps = 1000;       // beyond it the run stops (PlantDiverged): too stiff
+  double stiffness_bound = 0.0;
+  int max_substeps = 1000;  // beyond it the run stops (PlantDiverged): too stiff
 };
+
+/// The |lambda h_sub| bound an integrator uses by default: 1 for RK4 (its error on the stiff
+/// mode grows with |lambda h|; 2.78 would keep it stable only), 4 for the exponential RK4, whose
+/// stiff part is exact and whose remainder stays mild up to there (both measured against RK4 at
+/// 1/64 of the step: tests/accuracy/substep_accuracy.cpp).
+inline double default_stiffness_bound(Integrator integrator) noexcept {
+  return integrator == Integrator::rk4 ? 1.0 : 4.0;
+}
+
+/// The bound a plant with these settings uses.
+inline double effective_stiffness_bound(const PlantSettings& settings) noexcept {
+  return settings.stiffness_bound != 0.0 ? settings.stiffness_bound
+                                        : default_stiffness_bound(settings.integrator);
+}
 
 /// Throws std::invalid_argument naming the field and value when step is not finite and > 0 or
 /// pitch_margin is not finite and in (0, pi/2).
@@ -50,9 +83,19 @@ inline void validate(const PlantSettings& settings) {
     throw std::invalid_argument(
         fmt::format("plant: settings.substeps must be >= 1, got {}", settings.substeps));
   }
-  if (!(settings.stiffness_bound > 0.0 && settings.stiffness_bound <= 2.78)) {
+  if (settings.integrator != Integrator::rk4 && settings.integrator != Integrator::exponential) {
+    throw std::invalid_argument(fmt::format("plant: settings.integrator must be rk4 or "
+                                            "exponential, got {}",
+                                            static_cast<int>(settings.integrator)));
+  }
+  // 0: the integrator's default. RK4 is stable only below 2.785; the exponential RK4 is stable
+  // for any bound, and 1000 keeps the too-stiff check meaningful.
+  const double limit = settings.integrator == Integrator::rk4 ? 2.78 : 1000.0;
+  if (!(settings.stiffness_bound >= 0.0 && settings.stiffness_bound <= limit)) {
     throw std::invalid_argument(fmt::format(
-        "plant: settings.stiffness_bound must be in (0, 2.78], got {}", settings.stiffness_bound));
+        "plant: settings.stiffness_bound must be in [0, {}] for the {} integrator (0: its "
+        "default), got {}",
+        limit, to_string(settings.integrator), settings.stiffness_bound));
   }
   if (settings.max_substeps < settings.substeps) {
     throw std::invalid_argument(fmt::format(
@@ -70,6 +113,40 @@ inline std::string format_vector(const Vector6& v) {
   return fmt::format("[{:.6g}, {:.6g}, {:.6g}, {:.6g}, {:.6g}, {:.6g}]", v(0), v(1), v(2), v(3),
                      v(4), v(5));
 }
+
+// phi_0..phi_3 of the exponential integrators at x <= 0: phi0 = e^x, phi1 = (e^x - 1)/x,
+// phi2 = (e^x - 1 - x)/x^2, phi3 = (e^x - 1 - x - x^2/2)/x^3 (1, 1/2, 1/6 at x = 0). For
+// |x| < 1 phi3 is its Taylor series sum_j x^j / (j+3)! (18 terms: below 1e-19 there) and the
+// others follow from phi_k = 1/k! + x phi_{k+1}, free of the cancellation of the closed forms;
+// beyond, the closed forms (their cancellation costs at most a factor 6 there).
+struct PhiFunctions {
+  double exp, phi1, phi2, phi3;
+};
+inline PhiFunctions phi_functions(double x) noexcept {
+  PhiFunctions f{};
+  if (std::abs(x) < 1.0) {
+    // 1/(j+3)! for j = 17 down to 0.
+    constexpr double kInverseFactorial[18] = {
+        1.0 / 6.0,          1.0 / 24.0,         1.0 / 120.0,        1.0 / 720.0,
+        1.0 / 5040.0,       1.0 / 40320.0,      1.0 / 362880.0,     1.0 / 3628800.0,
+        1.0 / 39916800.0,   1.0 / 479001600.0,  1.0 / 6227020800.0, 1.0 / 87178291200.0,
+        1.0 / 1307674368000.0,     1.0 / 20922789888000.0,   1.0 / 355687428096000.0,
+        1.0 / 6402373705728000.0,  1.0 / 121645100408832000.0,
+        1.0 / 2432902008176640000.0};
+    double s = kInverseFactorial[17];
+    for (int j = 16; j >= 0; --j) s = s * x + kInverseFactorial[j];
+    f.phi3 = s;
+    f.phi2 = 0.5 + x * f.phi3;
+    f.phi1 = 1.0 + x * f.phi2;
+    f.exp = 1.0 + x * f.phi1;
+  } else {
+    f.exp = std::exp(x);
+    f.phi1 = (f.exp - 1.0) / x;
+    f.phi2 = (f.phi1 - 1.0) / x;
+    f.phi3 = (f.phi2 - 0.5) / x;
+  }
+  return f;
+}
 }  // namespace detail
 
 /// The plant left its domain: a non-finite state, or theta within pitch_margin of the Euler
@@ -82,7 +159,7 @@ class PlantDiverged : public std::runtime_error {
   enum class Kind {
     non_finite,  // the state or its derivative became NaN or infinite
     singular,    // theta reached the Euler singularity (within pitch_margin of ±pi/2)
-    too_stiff,   // the damping rate needed more than max_substeps RK4 substeps
+    too_stiff,   // the damping rate needed more than max_substeps substeps
   };
   PlantDiverged(double time, const PlantState& state, std::string cause,
                 Kind kind = Kind::non_finite)
@@ -123,6 +200,7 @@ class Plant {
                  const PlantState& initial = {})
       : params_(params), prepared_(params), settings_(settings) {
     validate(settings_);
+    bound_ = effective_stiffness_bound(settings_);
     reset(initial);
   }
 
@@ -146,17 +224,16 @@ class Plant {
   }
 
   /// Advances one step h with thrust tau [N] (Model::num_thrusters, kThrusterNames order) and
-  /// world current v_c_w [m/s] held over it; returns the new state. Classical RK4 over
-  /// `substeps` equal substeps of length h_s = step / substeps:
-  /// k1 = f(x), k2 = f(x + h_s/2 k1), k3 = f(x + h_s/2 k2), k4 = f(x + h_s k3),
-  /// x += h_s/6 (k1 + 2 k2 + 2 k3 + k4), with x = (q, qdot) and f = (qdot, qddot).
+  /// world current v_c_w [m/s] held over it; returns the new state, after n equal substeps of
+  /// length h_s = step / n (see PlantSettings) of the settings' integrator (see rk4 and
+  /// exponential_rk4 below).
   /// The divergence checks run once, at the end of the step.
   /// Throws PlantDiverged when the new state is not finite (e.g. a NaN thrust) or its |theta|
   /// exceeds pi/2 - pitch_margin; the plant then keeps the diverged state (reset() to go on).
   /// No heap allocation (except when throwing).
   [[nodiscard]] const PlantState& step(const ThrustVector& tau, const Eigen::Vector3d& v_c_w) {
     const double lambda = damping_rate(v_c_w);
-    const double wanted = std::ceil(settings_.step * lambda / settings_.stiffness_bound);
+    const double wanted = std::ceil(settings_.step * lambda / bound_);
     if (!(wanted <= settings_.max_substeps)) {
       const Vector6 nu = body_velocity(state_.q, state_.qdot);
       Eigen::Index axis = 0;
@@ -164,14 +241,19 @@ class Plant {
       constexpr const char* kRate[3] = {"roll rate p", "pitch rate q", "yaw rate r"};
       throw PlantDiverged(time(), state_,
                           fmt::format("the state is too stiff to integrate ({} = {:.4g} rad/s, "
-                                      "damping rate {:.4g} 1/s would need more than {} RK4 "
-                                      "substeps per step)",
-                                      kRate[axis], nu(3 + axis), lambda, settings_.max_substeps),
+                                      "damping rate {:.4g} 1/s would need more than {} "
+                                      "substeps per step of the {} integrator)",
+                                      kRate[axis], nu(3 + axis), lambda, settings_.max_substeps,
+                                      to_string(settings_.integrator)),
                           PlantDiverged::Kind::too_stiff);
     }
     substeps_ = std::max(settings_.substeps, static_cast<int>(wanted));
     const double h = settings_.step / substeps_;
-    for (int i = 0; i < substeps_; ++i) rk4(tau, v_c_w, h);
+    if (settings_.integrator == Integrator::rk4) {
+      for (int i = 0; i < substeps_; ++i) rk4(tau, v_c_w, h);
+    } else {
+      for (int i = 0; i < substeps_; ++i) exponential_rk4(tau, v_c_w, h);
+    }
     ++step_count_;
     substep_count_ += substeps_;
 
@@ -196,33 +278,43 @@ class Plant {
   /// [s] number of steps since reset() times h (no accumulated round-off).
   double time() const noexcept { return static_cast<double>(step_count_) * settings_.step; }
   std::int64_t step_count() const noexcept { return step_count_; }
-  /// RK4 substeps the last step used.
+  /// Substeps the last step used.
   int last_substeps() const noexcept { return substeps_; }
-  /// RK4 substeps since reset() (4 Model::forward_dynamics calls each).
+  /// Substeps since reset() (4 Model::forward_dynamics calls each, either integrator).
   std::int64_t substep_count() const noexcept { return substep_count_; }
 
   /// The largest per-axis damping rate [1/s] at the current state: for each body axis,
   /// d(drag)/d(nu_r) over the body inertia of that axis (Fossen's diagonal damping, M_b diagonal
   /// for this family). Bounds the eigenvalues that make RK4 need substeps.
   double damping_rate(const Eigen::Vector3d& v_c_w) const noexcept {
-    const Params& p = params_;
     Vector6 qdot_r = state_.qdot;
     qdot_r.head<3>() -= v_c_w;
-    const Vector6 nu_r = body_velocity(state_.q, qdot_r);
-    const double linear[6] = {p.X_u, p.Y_v, p.Z_w, p.K_p, p.M_q, p.N_r};
-    const double quadratic[6] = {p.X_uu, p.Y_vv, p.Z_ww, p.K_pp, p.M_qq, p.N_rr};
-    const double inertia[6] = {p.m + p.m_ax, p.m + p.m_ay, p.m + p.m_az,
-                               p.J_xx + p.J_xx_a, p.J_yy + p.J_yy_a, p.J_zz + p.J_zz_a};
-    double rate = 0.0;
-    for (int i = 0; i < 6; ++i)
-      rate = std::max(rate, (2.0 * quadratic[i] * std::abs(nu_r(i)) + linear[i]) / inertia[i]);
-    return std::isfinite(rate) ? rate : 0.0;
+    return axis_damping_rates(body_velocity(state_.q, qdot_r)).maxCoeff();
   }
   const Params& params() const noexcept { return params_; }
   const PlantSettings& settings() const noexcept { return settings_; }
 
  private:
-  // One classical RK4 step of length h on (q, qdot), qddot from the generated forward dynamics.
+  // The per-axis damping rates lambda_i = (2 quadratic_i |nu_r,i| + linear_i) / inertia_i [1/s]
+  // at the relative body velocity nu_r: the diagonal of -M_b^-1 d(drag)/d(nu_r) when M_b is
+  // diagonal (this family). Non-finite rates (a non-finite state) read as 0.
+  Vector6 axis_damping_rates(const Vector6& nu_r) const noexcept {
+    const Params& p = params_;
+    const double linear[6] = {p.X_u, p.Y_v, p.Z_w, p.K_p, p.M_q, p.N_r};
+    const double quadratic[6] = {p.X_uu, p.Y_vv, p.Z_ww, p.K_pp, p.M_qq, p.N_rr};
+    const double inertia[6] = {p.m + p.m_ax, p.m + p.m_ay, p.m + p.m_az,
+                               p.J_xx + p.J_xx_a, p.J_yy + p.J_yy_a, p.J_zz + p.J_zz_a};
+    Vector6 rate;
+    for (int i = 0; i < 6; ++i) {
+      const double r = (2.0 * quadratic[i] * std::abs(nu_r(i)) + linear[i]) / inertia[i];
+      rate(i) = std::isfinite(r) ? r : 0.0;
+    }
+    return rate;
+  }
+
+  // One classical RK4 step of length h on (q, qdot), qddot from the generated forward dynamics:
+  // k1 = f(x), k2 = f(x + h/2 k1), k3 = f(x + h/2 k2), k4 = f(x + h k3),
+  // x += h/6 (k1 + 2 k2 + 2 k3 + k4), with x = (q, qdot) and f = (qdot, qddot).
   void rk4(const ThrustVector& tau, const Eigen::Vector3d& v_c_w, double h) {
     const Vector6 q0 = state_.q;
     const Vector6 v0 = state_.qdot;
@@ -241,6 +333,75 @@ class Plant {
     state_.qdot = v0 + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
   }
 
+  // One exponential RK4 step of length h (Cox & Matthews 2002, "ETDRK4"). In the body
+  // velocities z = J0 (qdot - c) of the frame J0 = J(q0) frozen at the step's start
+  // (c = [v_c_w; 0]; z(0) is nu_r), z' = J0 qddot = -Lambda z + N_z with Lambda = diag(lambda_i)
+  // the damping rates at z(0), and q' = J0^-1 z + c = N_q (rate 0). Per component of rate
+  // -lambda and x = -lambda h, with N at the stage states u, a, b, c:
+  //   a = e^{x/2} u + h/2 phi1(x/2) N(u)
+  //   b = e^{x/2} u + h/2 phi1(x/2) N(a)
+  //   c = e^{x/2} a + h/2 phi1(x/2) (2 N(b) - N(u))
+  //   u+ = e^x u + h [f1 N(u) + 2 f2 (N(a) + N(b)) + f3 N(c)],
+  //   f1 = phi1 - 3 phi2 + 4 phi3, f2 = phi2 - 2 phi3, f3 = -phi2 + 4 phi3 at x.
+  // At lambda = 0 (every q component) this is classical RK4. Four forward_dynamics calls.
+  void exponential_rk4(const ThrustVector& tau, const Eigen::Vector3d& v_c_w, double h) {
+    const Vector6 q0 = state_.q;
+    const Vector6 v0 = state_.qdot;
+    const Eigen::Matrix3d A = rotation_world_to_body(q0(3), q0(4), q0(5));
+    const Eigen::Matrix3d W = angular_rate_map(q0(4), q0(5));
+    const Eigen::Matrix3d W_inv = angular_rate_map_inverse(q0(4), q0(5));
+    const auto to_body = [&](const Vector6& x) {  // J0 x
+      Vector6 y;
+      y.head<3>() = A * x.head<3>();
+      y.tail<3>() = W * x.tail<3>();
+      return y;
+    };
+    const auto to_rates = [&](const Vector6& z) {  // J0^-1 z + c
+      Vector6 y;
+      y.head<3>() = A.transpose() * z.head<3>() + v_c_w;
+      y.tail<3>() = W_inv * z.tail<3>();
+      return y;
+    };
+    Vector6 c = Vector6::Zero();
+    c.head<3>() = v_c_w;
+    const Vector6 z0 = to_body(v0 - c);
+    const Vector6 lambda = axis_damping_rates(z0);
+    Vector6 e, e_half, q_half, f1, f2, f3;  // e^x, e^{x/2}, h/2 phi1(x/2), h f1, h f2, h f3
+    for (int i = 0; i < 6; ++i) {
+      const detail::PhiFunctions full = detail::phi_functions(-lambda(i) * h);
+      const detail::PhiFunctions half = detail::phi_functions(-0.5 * lambda(i) * h);
+      e(i) = full.exp;
+      e_half(i) = half.exp;
+      q_half(i) = 0.5 * h * half.phi1;
+      f1(i) = h * (full.phi1 - 3.0 * full.phi2 + 4.0 * full.phi3);
+      f2(i) = h * (full.phi2 - 2.0 * full.phi3);
+      f3(i) = h * (4.0 * full.phi3 - full.phi2);
+    }
+    // N_z at a stage: J0 qddot + Lambda z.
+    const auto remainder = [&](const Vector6& q, const Vector6& qdot, const Vector6& z) {
+      Vector6 qddot;
+      Model::forward_dynamics(prepared_, q, qdot, v_c_w, tau, &qddot);
+      return Vector6(to_body(qddot) + lambda.cwiseProduct(z));
+    };
+    const Vector6 n_u = remainder(q0, v0, z0);
+    const Vector6 q_a = q0 + 0.5 * h * v0;
+    const Vector6 z_a = e_half.cwiseProduct(z0) + q_half.cwiseProduct(n_u);
+    const Vector6 v_a = to_rates(z_a);
+    const Vector6 n_a = remainder(q_a, v_a, z_a);
+    const Vector6 q_b = q0 + 0.5 * h * v_a;
+    const Vector6 z_b = e_half.cwiseProduct(z0) + q_half.cwiseProduct(n_a);
+    const Vector6 v_b = to_rates(z_b);
+    const Vector6 n_b = remainder(q_b, v_b, z_b);
+    const Vector6 q_c = q0 + h * v_b;
+    const Vector6 z_c = e_half.cwiseProduct(z_a) + q_half.cwiseProduct(2.0 * n_b - n_u);
+    const Vector6 v_c = to_rates(z_c);
+    const Vector6 n_c = remainder(q_c, v_c, z_c);
+    state_.q = q0 + (h / 6.0) * (v0 + 2.0 * v_a + 2.0 * v_b + v_c);
+    const Vector6 z1 = e.cwiseProduct(z0) + f1.cwiseProduct(n_u) +
+                       2.0 * f2.cwiseProduct(n_a + n_b) + f3.cwiseProduct(n_c);
+    state_.qdot = to_rates(z1);
+  }
+
   Params params_;
   typename Model::PreparedParams prepared_;  // params_ and what derives from them alone
   PlantSettings settings_;
@@ -248,6 +409,7 @@ class Plant {
   std::int64_t step_count_ = 0;
   std::int64_t substep_count_ = 0;
   int substeps_ = 1;
+  double bound_ = 1.0;  // effective_stiffness_bound(settings_)
 };
 
 }  // namespace remora
