@@ -234,6 +234,21 @@ TEST(Kinematics, DerivativesMatchCentralDifferences) {
                   .cwiseAbs()
                   .maxCoeff(),
               kFiniteDifferenceTolerance);
+    // The frame (one sincos per angle, what the controller and the plant use) against the
+    // separate functions, and its derivative of A^T against the finite difference.
+    const AttitudeFrame f = attitude_frame(q);
+    EXPECT_LT((f.A - rotation_world_to_body(angles(0), angles(1), angles(2))).cwiseAbs().maxCoeff(),
+              1e-15);
+    EXPECT_LT((f.W - angular_rate_map(angles(1), angles(2))).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_LT((f.W_inv - angular_rate_map_inverse(angles(1), angles(2))).cwiseAbs().maxCoeff(),
+              1e-13 * (1.0 + angular_rate_map_inverse(angles(1), angles(2)).cwiseAbs().maxCoeff()));
+    EXPECT_LT((f.W * f.W_inv - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((rotation_body_to_world_derivative(f, eta_dot) - dAT_fd).cwiseAbs().maxCoeff(),
+              kFiniteDifferenceTolerance);
+    Vector6 x;
+    x << 0.3, -0.2, 0.1, 0.5, -0.4, 0.25;
+    EXPECT_LT((f.from_body(f.to_body(x)) - x).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((f.to_body(x) - body_velocity(q, x)).cwiseAbs().maxCoeff(), 1e-15);
   }
 }
 

@@ -1,7 +1,8 @@
-// Benchmarks of the closed loop ("Performance"): ns per closed-loop step (one RK4 plant
-// step = 4 model evaluations, plus one controller update with the structured pseudo-inverse) and
-// the wall time of the whole 60 s S3, beside the same loop on the seed emitted in Lagrange's
-// expanded form (micro_auv_expanded) and on the hand-written Newton–Euler model of the tests;
+// Benchmarks of the closed loop ("Performance"): ns per closed-loop step (one plant step = 4
+// model evaluations per substep, plus one controller update with the structured pseudo-inverse)
+// and the wall time of the whole 60 s S3, beside the same loop with classical RK4 instead of the
+// default exponential RK4 (_rk4), on the seed emitted in Lagrange's expanded form
+// (micro_auv_expanded) and on the hand-written Newton–Euler model of the tests;
 // the ratios come from the medians of the same run.
 //
 //   ./build/tests/bench/remora_bench_loop --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
@@ -66,12 +67,15 @@ struct NewtonEuler {
 };
 
 template <class Model>
-void closed_loop_step(benchmark::State& st) {
+void closed_loop_step(benchmark::State& st,
+                      remora::Integrator integrator = remora::Integrator::exponential) {
   const typename Model::Params p;
+  remora::PlantSettings settings;
+  settings.integrator = integrator;
   remora::PlantState x0;
   x0.q << 0.5, -0.2, 0.3, 0.02, -0.03, 0.4;
   x0.qdot << 0.4, 0.05, 0.02, 0.01, 0.0, 0.05;
-  remora::Plant<Model> plant(p, {}, x0);
+  remora::Plant<Model> plant(p, settings, x0);
   remora::SlidingModeController<Model> controller(p, remora::SlidingModeGains::asmc(), x0.q);
   remora::Vector6 V_d;
   V_d << 0.5, 0, 0, 0, 0, 0.05;
@@ -90,15 +94,20 @@ void closed_loop_step(benchmark::State& st) {
 }
 
 void generated_closed_loop_step(benchmark::State& st) { closed_loop_step<Generated>(st); }
+void generated_closed_loop_step_rk4(benchmark::State& st) {
+  closed_loop_step<Generated>(st, remora::Integrator::rk4);
+}
 void expanded_closed_loop_step(benchmark::State& st) { closed_loop_step<Expanded>(st); }
 void newton_euler_closed_loop_step(benchmark::State& st) { closed_loop_step<NewtonEuler>(st); }
 
 // S3 through the runner: without a time series (RunOptions{}, what `remora campaign` runs), or
 // with the CSV and the JSON written to a temporary folder (what `remora run` writes).
 template <class Model>
-void s3_wall_time(benchmark::State& st, bool with_csv = false) {
+void s3_wall_time(benchmark::State& st, bool with_csv = false,
+                  remora::Integrator integrator = remora::Integrator::exponential) {
   remora::Scenario s = remora::read_scenario_file(std::string(REMORA_SOURCE_DIR) +
                                                   "/runtime/app/scenarios/S3.yaml");
+  s.plant_integrator = integrator;
   s.set_seed(1);  // a draw that completes S3 (README)
   const typename Model::Params nominal;
   remora::RunOptions options;
@@ -120,14 +129,19 @@ void s3_wall_time(benchmark::State& st, bool with_csv = false) {
 
 void generated_s3_60s(benchmark::State& st) { s3_wall_time<Generated>(st); }
 void generated_s3_60s_csv(benchmark::State& st) { s3_wall_time<Generated>(st, true); }
+void generated_s3_60s_rk4(benchmark::State& st) {
+  s3_wall_time<Generated>(st, false, remora::Integrator::rk4);
+}
 void expanded_s3_60s(benchmark::State& st) { s3_wall_time<Expanded>(st); }
 void newton_euler_s3_60s(benchmark::State& st) { s3_wall_time<NewtonEuler>(st); }
 
 BENCHMARK(generated_closed_loop_step);
+BENCHMARK(generated_closed_loop_step_rk4);
 BENCHMARK(expanded_closed_loop_step);
 BENCHMARK(newton_euler_closed_loop_step);
 BENCHMARK(generated_s3_60s)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(generated_s3_60s_csv)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(generated_s3_60s_rk4)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(expanded_s3_60s)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(newton_euler_s3_60s)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -136,8 +150,10 @@ BENCHMARK(newton_euler_s3_60s)->Unit(benchmark::kMillisecond)->UseRealTime();
 int main(int argc, char** argv) {
   remora::bench::run_with_ratios(&argc, argv,
                                  {{"generated_closed_loop_step", "expanded_closed_loop_step"},
+                                  {"generated_closed_loop_step", "generated_closed_loop_step_rk4"},
                                   {"generated_closed_loop_step", "newton_euler_closed_loop_step"},
                                   {"generated_s3_60s", "expanded_s3_60s"},
+                                  {"generated_s3_60s", "generated_s3_60s_rk4"},
                                   {"generated_s3_60s", "newton_euler_s3_60s"},
                                   {"generated_s3_60s", "generated_s3_60s_csv"}});
   benchmark::Shutdown();

@@ -299,9 +299,9 @@ class SlidingModeController {
   [[nodiscard]] const ControllerOutput<Model>& update(const Vector6& q, const Vector6& qdot,
                                                       const Vector6& V_d, double dt) {
     check_input(q, qdot, V_d, dt);
-    const double phi = q(3), theta = q(4), psi = q(5);
-    const Eigen::Matrix3d A = rotation_world_to_body(phi, theta, psi);
-    const Eigen::Matrix3d W_inv = angular_rate_map_inverse(theta, psi);
+    const AttitudeFrame frame = attitude_frame(q);  // one sincos per angle for the whole step
+    const Eigen::Matrix3d& A = frame.A;
+    const Eigen::Matrix3d& W_inv = frame.W_inv;
     const Eigen::Vector3d euler_rates = qdot.tail<3>();
     const Eigen::Vector3d v_d_b = V_d.head<3>();
     const Eigen::Vector3d omega_d_b = V_d.tail<3>();
@@ -312,9 +312,9 @@ class SlidingModeController {
     out.qdot_d.template tail<3>() = W_inv * omega_d_b;
     // d/dt qdot_d with V_d held, along the measured rates.
     out.qddot_d.template head<3>() =
-        rotation_body_to_world_derivative(phi, theta, psi, euler_rates) * v_d_b;
+        rotation_body_to_world_derivative(frame, euler_rates) * v_d_b;
     out.qddot_d.template tail<3>() =
-        angular_rate_map_inverse_derivative(theta, psi, qdot(4), qdot(5)) * omega_d_b;
+        angular_rate_map_inverse_derivative(frame, qdot(4), qdot(5)) * omega_d_b;
 
     out.e = q - x_d_;                                // paper eq. (40)
     const Vector6 e_dot = qdot - out.qdot_d;

@@ -85,6 +85,50 @@ inline constexpr double kHalfPi = 1.57079632679489661923;
   return nu;
 }
 
+/// A, W and W^{-1} at one attitude, from one evaluation of the sines and cosines (the three
+/// functions above each evaluate their own): J(q) = blockdiag(A, W) and its inverse
+/// blockdiag(A^T, W^{-1}). Singular (W^{-1}) at theta = ±pi/2.
+struct AttitudeFrame {
+  Eigen::Matrix3d A, W, W_inv;
+  double cos_theta, sin_theta, cos_psi, sin_psi;
+  /// J x: [A x_lin; W x_ang].
+  [[nodiscard]] Vector6 to_body(const Vector6& x) const noexcept {
+    Vector6 y;
+    y.head<3>() = A * x.head<3>();
+    y.tail<3>() = W * x.tail<3>();
+    return y;
+  }
+  /// J^{-1} z: [A^T z_lin; W^{-1} z_ang].
+  [[nodiscard]] Vector6 from_body(const Vector6& z) const noexcept {
+    Vector6 y;
+    y.head<3>() = A.transpose() * z.head<3>();
+    y.tail<3>() = W_inv * z.tail<3>();
+    return y;
+  }
+};
+
+[[nodiscard]] inline AttitudeFrame attitude_frame(const Vector6& q) noexcept {
+  const double cf = std::cos(q(3)), sf = std::sin(q(3));
+  const double ct = std::cos(q(4)), st = std::sin(q(4));
+  const double cp = std::cos(q(5)), sp = std::sin(q(5));
+  const double sec = 1.0 / ct, tt = st * sec;
+  AttitudeFrame f;
+  f.cos_theta = ct;
+  f.sin_theta = st;
+  f.cos_psi = cp;
+  f.sin_psi = sp;
+  f.A << cp * ct, cp * st * sf + sp * cf, -cp * st * cf + sp * sf,  // as rotation_world_to_body
+      -sp * ct, -sp * st * sf + cp * cf, sp * st * cf + cp * sf,    //
+      st, -ct * sf, ct * cf;
+  f.W << ct * cp, sp, 0.0,  // as angular_rate_map
+      -ct * sp, cp, 0.0,    //
+      st, 0.0, 1.0;
+  f.W_inv << cp * sec, -sp * sec, 0.0,  // as angular_rate_map_inverse
+      sp, cp, 0.0,                      //
+      -tt * cp, tt * sp, 1.0;
+  return f;
+}
+
 /// [w]x, so that [w]x v = w × v.
 [[nodiscard]] inline Eigen::Matrix3d skew(const Eigen::Vector3d& w) noexcept {
   Eigen::Matrix3d S;
@@ -103,22 +147,37 @@ inline constexpr double kHalfPi = 1.57079632679489661923;
          skew(angular_rate_map(theta, psi) * euler_rates);
 }
 
-/// d/dt W^{-1}(theta, psi) = dW^{-1}/dtheta thetadot + dW^{-1}/dpsi psidot, analytic
-/// (W^{-1} does not depend on phi). [rad] and [rad/s] in, [1/s] out. Singular at theta = ±pi/2.
+/// d/dt A^T from a frame (no trigonometry): A^T [W eta_dot]x.
+[[nodiscard]] inline Eigen::Matrix3d rotation_body_to_world_derivative(
+    const AttitudeFrame& f, const Eigen::Vector3d& euler_rates) noexcept {
+  return f.A.transpose() * skew(f.W * euler_rates);
+}
+
+/// d/dt W^{-1}(theta, psi) = dW^{-1}/dtheta thetadot + dW^{-1}/dpsi psidot, analytic, from the
+/// sines and cosines of theta and psi (W^{-1} does not depend on phi). [1/s].
 [[nodiscard]] inline Eigen::Matrix3d angular_rate_map_inverse_derivative(
-    double theta, double psi, double theta_dot, double psi_dot) noexcept {
-  const double ct = std::cos(theta), st = std::sin(theta), tt = std::tan(theta);
-  const double cp = std::cos(psi), sp = std::sin(psi);
-  const double sec2 = 1.0 / (ct * ct);  // d tan(theta) / d theta
-  const double st_sec2 = st * sec2;     // d sec(theta) / d theta = sin / cos^2
+    const AttitudeFrame& f, double theta_dot, double psi_dot) noexcept {
+  const double ct = f.cos_theta, st = f.sin_theta, cp = f.cos_psi, sp = f.sin_psi;
+  const double sec = 1.0 / ct, tt = st * sec;
+  const double sec2 = sec * sec;     // d tan(theta) / d theta
+  const double st_sec2 = st * sec2;  // d sec(theta) / d theta = sin / cos^2
   Eigen::Matrix3d D;
   // Row by row: d/dtheta (...) thetadot + d/dpsi (...) psidot of
   // [[cp/ct, -sp/ct, 0], [sp, cp, 0], [-tt cp, tt sp, 1]].
-  D << cp * st_sec2 * theta_dot - sp / ct * psi_dot, -sp * st_sec2 * theta_dot - cp / ct * psi_dot,
+  D << cp * st_sec2 * theta_dot - sp * sec * psi_dot, -sp * st_sec2 * theta_dot - cp * sec * psi_dot,
       0.0,                                         //
       cp * psi_dot, -sp * psi_dot, 0.0,            //
       -cp * sec2 * theta_dot + tt * sp * psi_dot, sp * sec2 * theta_dot + tt * cp * psi_dot, 0.0;
   return D;
+}
+
+/// The same at angles (theta, psi) [rad]. Singular at theta = ±pi/2.
+[[nodiscard]] inline Eigen::Matrix3d angular_rate_map_inverse_derivative(
+    double theta, double psi, double theta_dot, double psi_dot) noexcept {
+  Vector6 q = Vector6::Zero();
+  q(4) = theta;
+  q(5) = psi;
+  return angular_rate_map_inverse_derivative(attitude_frame(q), theta_dot, psi_dot);
 }
 
 }  // namespace remora

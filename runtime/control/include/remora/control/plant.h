@@ -232,7 +232,11 @@ class Plant {
   /// exceeds pi/2 - pitch_margin; the plant then keeps the diverged state (reset() to go on).
   /// No heap allocation (except when throwing).
   [[nodiscard]] const PlantState& step(const ThrustVector& tau, const Eigen::Vector3d& v_c_w) {
-    const double lambda = damping_rate(v_c_w);
+    // The frame and the damping rates at the step's start: they give the substeps, and the
+    // exponential RK4's first substep starts from them.
+    AttitudeFrame frame = attitude_frame(state_.q);
+    Vector6 rates = axis_damping_rates(frame.to_body(relative_rates(state_.qdot, v_c_w)));
+    const double lambda = rates.maxCoeff();
     const double wanted = std::ceil(settings_.step * lambda / bound_);
     if (!(wanted <= settings_.max_substeps)) {
       const Vector6 nu = body_velocity(state_.q, state_.qdot);
@@ -252,7 +256,13 @@ class Plant {
     if (settings_.integrator == Integrator::rk4) {
       for (int i = 0; i < substeps_; ++i) rk4(tau, v_c_w, h);
     } else {
-      for (int i = 0; i < substeps_; ++i) exponential_rk4(tau, v_c_w, h);
+      for (int i = 0; i < substeps_; ++i) {
+        if (i > 0) {
+          frame = attitude_frame(state_.q);
+          rates = axis_damping_rates(frame.to_body(relative_rates(state_.qdot, v_c_w)));
+        }
+        exponential_rk4(tau, v_c_w, h, frame, rates);
+      }
     }
     ++step_count_;
     substep_count_ += substeps_;
@@ -287,14 +297,20 @@ class Plant {
   /// d(drag)/d(nu_r) over the body inertia of that axis (Fossen's diagonal damping, M_b diagonal
   /// for this family). Bounds the eigenvalues that make RK4 need substeps.
   double damping_rate(const Eigen::Vector3d& v_c_w) const noexcept {
-    Vector6 qdot_r = state_.qdot;
-    qdot_r.head<3>() -= v_c_w;
-    return axis_damping_rates(body_velocity(state_.q, qdot_r)).maxCoeff();
+    return axis_damping_rates(body_velocity(state_.q, relative_rates(state_.qdot, v_c_w)))
+        .maxCoeff();
   }
   const Params& params() const noexcept { return params_; }
   const PlantSettings& settings() const noexcept { return settings_; }
 
  private:
+  // qdot_r = qdot - [v_c_w; 0]: the rates relative to the water (spec §3).
+  static Vector6 relative_rates(const Vector6& qdot, const Eigen::Vector3d& v_c_w) noexcept {
+    Vector6 qdot_r = qdot;
+    qdot_r.head<3>() -= v_c_w;
+    return qdot_r;
+  }
+
   // The per-axis damping rates lambda_i = (2 quadratic_i |nu_r,i| + linear_i) / inertia_i [1/s]
   // at the relative body velocity nu_r: the diagonal of -M_b^-1 d(drag)/d(nu_r) when M_b is
   // diagonal (this family). Non-finite rates (a non-finite state) read as 0.
@@ -344,30 +360,29 @@ class Plant {
   //   u+ = e^x u + h [f1 N(u) + 2 f2 (N(a) + N(b)) + f3 N(c)],
   //   f1 = phi1 - 3 phi2 + 4 phi3, f2 = phi2 - 2 phi3, f3 = -phi2 + 4 phi3 at x.
   // At lambda = 0 (every q component) this is classical RK4. Four forward_dynamics calls.
-  void exponential_rk4(const ThrustVector& tau, const Eigen::Vector3d& v_c_w, double h) {
+  // `frame` is J(q0), `rates` the damping rates at the step's start. An axis whose
+  // lambda h is below kExactFrom keeps rate 0 (classical RK4 for it: its RK4 error, of order
+  // (lambda h)^5 / 120 < 3e-9 relative per step, is below the rest's) and needs no phi functions.
+  void exponential_rk4(const ThrustVector& tau, const Eigen::Vector3d& v_c_w, double h,
+                       const AttitudeFrame& frame, Vector6 lambda) {
+    constexpr double kExactFrom = 0.05;
     const Vector6 q0 = state_.q;
     const Vector6 v0 = state_.qdot;
-    const Eigen::Matrix3d A = rotation_world_to_body(q0(3), q0(4), q0(5));
-    const Eigen::Matrix3d W = angular_rate_map(q0(4), q0(5));
-    const Eigen::Matrix3d W_inv = angular_rate_map_inverse(q0(4), q0(5));
-    const auto to_body = [&](const Vector6& x) {  // J0 x
-      Vector6 y;
-      y.head<3>() = A * x.head<3>();
-      y.tail<3>() = W * x.tail<3>();
+    const auto to_rates = [&](const Vector6& z) {  // J0^-1 z + [v_c_w; 0]
+      Vector6 y = frame.from_body(z);
+      y.head<3>() += v_c_w;
       return y;
     };
-    const auto to_rates = [&](const Vector6& z) {  // J0^-1 z + c
-      Vector6 y;
-      y.head<3>() = A.transpose() * z.head<3>() + v_c_w;
-      y.tail<3>() = W_inv * z.tail<3>();
-      return y;
-    };
-    Vector6 c = Vector6::Zero();
-    c.head<3>() = v_c_w;
-    const Vector6 z0 = to_body(v0 - c);
-    const Vector6 lambda = axis_damping_rates(z0);
-    Vector6 e, e_half, q_half, f1, f2, f3;  // e^x, e^{x/2}, h/2 phi1(x/2), h f1, h f2, h f3
+    const Vector6 z0 = frame.to_body(relative_rates(v0, v_c_w));
+    // e^x, e^{x/2}, h/2 phi1(x/2), h f1, h f2, h f3 per component (x = -lambda h); at rate 0
+    // 1, 1, h/2, h/6, h/6, h/6.
+    Vector6 e = Vector6::Ones(), e_half = Vector6::Ones(), q_half = Vector6::Constant(0.5 * h);
+    Vector6 f1 = Vector6::Constant(h / 6.0), f2 = f1, f3 = f1;
     for (int i = 0; i < 6; ++i) {
+      if (!(lambda(i) * h >= kExactFrom)) {
+        lambda(i) = 0.0;
+        continue;
+      }
       const detail::PhiFunctions full = detail::phi_functions(-lambda(i) * h);
       const detail::PhiFunctions half = detail::phi_functions(-0.5 * lambda(i) * h);
       e(i) = full.exp;
@@ -381,7 +396,7 @@ class Plant {
     const auto remainder = [&](const Vector6& q, const Vector6& qdot, const Vector6& z) {
       Vector6 qddot;
       Model::forward_dynamics(prepared_, q, qdot, v_c_w, tau, &qddot);
-      return Vector6(to_body(qddot) + lambda.cwiseProduct(z));
+      return Vector6(frame.to_body(qddot) + lambda.cwiseProduct(z));
     };
     const Vector6 n_u = remainder(q0, v0, z0);
     const Vector6 q_a = q0 + 0.5 * h * v0;
