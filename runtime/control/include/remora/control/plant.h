@@ -44,12 +44,15 @@ struct PlantSettings {
   // more when the damping makes the state stiff. The seed vehicle's yaw is: linearised,
   // d(r)/dt = -2 N_rr |r| r / (J_zz + J_zz^a) has the eigenvalue -9679 |r| 1/s (RK4 is stable
   // only for |lambda h| < 2.785, i.e. |r| < 0.288 rad/s at h = 1 ms). Each step uses
-  // n = max(substeps, ceil(h lambda_max / stiffness_bound)) substeps, lambda_max the largest
-  // per-axis damping rate (2 X_uu |u_r| + X_u) / (m + m_ax), ... at the step's start.
+  // n = max(substeps, min(max_substeps, ceil(h lambda_max / stiffness_bound))) substeps,
+  // lambda_max the largest per-axis damping rate (2 X_uu |u_r| + X_u) / (m + m_ax), ... at the
+  // step's start.
   // stiffness_bound = 0 takes the integrator's default (default_stiffness_bound).
   int substeps = 1;
   double stiffness_bound = 0.0;
-  int max_substeps = 1000;  // beyond it the run stops (PlantDiverged): too stiff
+  // The most substeps a step takes; a damping rate over max_substeps / h (1e6 1/s at the
+  // defaults) stops the run (PlantDiverged): too stiff.
+  int max_substeps = 1000;
 };
 
 /// The |lambda h_sub| bound an integrator uses by default: 1 for RK4 (its error on the stiff
@@ -66,8 +69,9 @@ inline double effective_stiffness_bound(const PlantSettings& settings) noexcept 
                                         : default_stiffness_bound(settings.integrator);
 }
 
-/// Throws std::invalid_argument naming the field and value when step is not finite and > 0 or
-/// pitch_margin is not finite and in (0, pi/2).
+/// Throws std::invalid_argument naming the field and value when step is not finite and > 0,
+/// pitch_margin is not finite and in (0, pi/2), substeps < 1, the integrator unknown,
+/// stiffness_bound outside [0, the integrator's limit] or max_substeps < substeps.
 inline void validate(const PlantSettings& settings) {
   if (!(std::isfinite(settings.step) && settings.step > 0.0)) {
     throw std::invalid_argument(
@@ -159,7 +163,7 @@ class PlantDiverged : public std::runtime_error {
   enum class Kind {
     non_finite,  // the state or its derivative became NaN or infinite
     singular,    // theta reached the Euler singularity (within pitch_margin of ±pi/2)
-    too_stiff,   // the damping rate needed more than max_substeps substeps
+    too_stiff,   // the damping rate exceeded max_substeps / step
   };
   PlantDiverged(double time, const PlantState& state, std::string cause,
                 Kind kind = Kind::non_finite)
@@ -183,8 +187,10 @@ class PlantDiverged : public std::runtime_error {
   Kind kind_;
 };
 
-/// A vehicle integrated with classical RK4 (spec §6) on (q, qdot), qddot from
-/// Model::forward_dynamics. The thrust and the current are held over the step (zero-order hold,
+/// A vehicle integrated on (q, qdot), qddot from Model::forward_dynamics, by the settings'
+/// integrator: the exponential RK4 (default) or classical RK4 (spec §6 names RK4; the
+/// exponential one integrates the same equations, with the stiff damping exact and a smaller
+/// error against a tight reference, docs/closed-loop.md). The thrust and the current are held over the step (zero-order hold,
 /// as a sampled controller applies them). The current enters only through qdot_r inside the
 /// generated code (spec §3, paper eq. (29)). Holds its own Params (the controller holds its own,
 /// nominal ones), its time and state.
@@ -237,21 +243,24 @@ class Plant {
     AttitudeFrame frame = attitude_frame(state_.q);
     Vector6 rates = axis_damping_rates(frame.to_body(relative_rates(state_.qdot, v_c_w)));
     const double lambda = rates.maxCoeff();
-    const double wanted = std::ceil(settings_.step * lambda / bound_);
-    if (!(wanted <= settings_.max_substeps)) {
+    // Too stiff: h lambda > max_substeps, i.e. more than max_substeps substeps at |lambda h_sub|
+    // <= 1, whatever the integrator (the verdict does not move with the bound).
+    if (!(settings_.step * lambda <= settings_.max_substeps)) {
       const Vector6 nu = body_velocity(state_.q, state_.qdot);
       Eigen::Index axis = 0;
       nu.tail<3>().cwiseAbs().maxCoeff(&axis);
       constexpr const char* kRate[3] = {"roll rate p", "pitch rate q", "yaw rate r"};
       throw PlantDiverged(time(), state_,
                           fmt::format("the state is too stiff to integrate ({} = {:.4g} rad/s, "
-                                      "damping rate {:.4g} 1/s would need more than {} "
-                                      "substeps per step of the {} integrator)",
-                                      kRate[axis], nu(3 + axis), lambda, settings_.max_substeps,
-                                      to_string(settings_.integrator)),
+                                      "damping rate {:.4g} 1/s is over max_substeps / h = "
+                                      "{:.4g} 1/s)",
+                                      kRate[axis], nu(3 + axis), lambda,
+                                      settings_.max_substeps / settings_.step),
                           PlantDiverged::Kind::too_stiff);
     }
-    substeps_ = std::max(settings_.substeps, static_cast<int>(wanted));
+    const double wanted = std::ceil(settings_.step * lambda / bound_);
+    substeps_ = std::max(settings_.substeps,
+                         static_cast<int>(std::min<double>(wanted, settings_.max_substeps)));
     const double h = settings_.step / substeps_;
     if (settings_.integrator == Integrator::rk4) {
       for (int i = 0; i < substeps_; ++i) rk4(tau, v_c_w, h);
