@@ -88,8 +88,30 @@ INSTANTIATE_TEST_SUITE_P(
                     "  waypoints: []\n", "route.waypoints"},
         BadScenario{"route_one_point", "  waypoints:       # [x, y, z, V] (eq. 60), NED [m], speed [m/s]\n    - [0, 0, 0, 0.5]\n    - [8, 0, 1, 0.5]\n    - [8, 8, 1, 0.5]\n    - [0, 8, 2, 0.5]\n    - [0, 0, 2, 0.5]\n",
                     "  waypoints: [[0, 0, 0, 0.5]]\n", "route.waypoints"},
-        BadScenario{"wrong_type", "seed: 2019", "seed: many", "seed"}),
+        BadScenario{"wrong_type", "seed: 2019", "seed: many", "seed"},
+        BadScenario{"unknown_integrator", "step: 0.001\n", "step: 0.001\nplant_integrator: euler\n",
+                    "plant_integrator", 1}),
     [](const ::testing::TestParamInfo<BadScenario>& info) { return info.param.name; });
+
+// plant_integrator: the exponential RK4 by default; rk4 brings classical RK4 back, and the run's
+// JSON says which one ran. The two integrate the same equations: S1a agrees to 1e-4 m.
+TEST(ScenarioFile, PlantIntegratorIsReadAndReported) {
+  const std::string base = read_file(kScenarios / "S1a.yaml");
+  const remora::Scenario exponential = remora::parse_scenario(base, "S1a.yaml");
+  EXPECT_EQ(exponential.plant_integrator, remora::Integrator::exponential);
+  const std::string with_rk4 = replace_first(base, "step: 0.001", "plant_integrator: rk4\nstep: 0.001");
+  ASSERT_NE(with_rk4, base);
+  const remora::Scenario rk4 = remora::parse_scenario(with_rk4, "S1a.yaml");
+  EXPECT_EQ(rk4.plant_integrator, remora::Integrator::rk4);
+  const remora::RunResult a = remora::run_scenario(exponential, {});
+  const remora::RunResult b = remora::run_scenario(rk4, {});
+  ASSERT_TRUE(a.completed && b.completed);
+  EXPECT_LT((a.final_q - b.final_q).norm(), 1e-4);
+  EXPECT_NE(a.final_q, b.final_q) << "the integrators differ in the last digits";
+  EXPECT_NE(remora::summary_json(a, exponential).find("\"plant_integrator\": \"exponential\""),
+            std::string::npos);
+  EXPECT_NE(remora::summary_json(b, rk4).find("\"plant_integrator\": \"rk4\""), std::string::npos);
+}
 
 TEST(ScenarioFile, UnknownVehicleIsAnError) {
   auto s = remora::read_scenario_file((kScenarios / "S1a.yaml").string());

@@ -5,7 +5,7 @@ name: S1a
 description: surge 1 m/s, v = r = 0, constant depth; nominal plant, no current
 vehicle: micro_auv
 duration: 10      # s
-step: 0.001       # s, plant (RK4) and controller (spec §6: 1 kHz)
+step: 0.001       # s, plant and controller (spec §6: 1 kHz)
 sample_period: 0.01  # s, CSV rows
 seed: 2019
 controller:
