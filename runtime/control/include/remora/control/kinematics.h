@@ -21,13 +21,11 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 /// pi/2: |theta| must stay below it, where the Euler-angle rates are singular (spec §1).
 inline constexpr double kHalfPi = 1.57079632679489661923;
 
-/// A = R3(psi) R2(theta) R1(phi): world (NED) to body direction cosines, so v_b = A v_w
-/// (spec §1, paper eq. (2)). Angles [rad].
-[[nodiscard]] inline Eigen::Matrix3d rotation_world_to_body(double phi, double theta,
-                                                            double psi) noexcept {
-  const double cf = std::cos(phi), sf = std::sin(phi);
-  const double ct = std::cos(theta), st = std::sin(theta);
-  const double cp = std::cos(psi), sp = std::sin(psi);
+namespace detail {
+// The matrices below from the sines and cosines of the angles (c_/s_ of phi f, theta t, psi p),
+// so that the functions of the angles and attitude_frame share one formula each.
+inline Eigen::Matrix3d rotation_from(double cf, double sf, double ct, double st, double cp,
+                                     double sp) noexcept {
   Eigen::Matrix3d A;
   // R3(psi) * [R2(theta) R1(phi)], the bracket being
   // [[ct, st sf, -st cf], [0, cf, sf], [st, -ct sf, ct cf]].
@@ -36,28 +34,41 @@ inline constexpr double kHalfPi = 1.57079632679489661923;
       st, -ct * sf, ct * cf;
   return A;
 }
-
-/// W(theta, psi): Euler rates [phidot thetadot psidot] to body rates [p q r] (spec §1, paper
-/// eq. (4)): omega_b = W eta_dot. [rad] in; dimensionless out. det W = cos(theta).
-[[nodiscard]] inline Eigen::Matrix3d angular_rate_map(double theta, double psi) noexcept {
-  const double ct = std::cos(theta), st = std::sin(theta);
-  const double cp = std::cos(psi), sp = std::sin(psi);
+inline Eigen::Matrix3d rate_map_from(double ct, double st, double cp, double sp) noexcept {
   Eigen::Matrix3d W;
   W << ct * cp, sp, 0.0,  //
       -ct * sp, cp, 0.0,  //
       st, 0.0, 1.0;
   return W;
 }
+inline Eigen::Matrix3d rate_map_inverse_from(double ct, double st, double cp, double sp) noexcept {
+  const double sec = 1.0 / ct, tt = st * sec;
+  Eigen::Matrix3d W_inv;
+  W_inv << cp * sec, -sp * sec, 0.0,  //
+      sp, cp, 0.0,                    //
+      -tt * cp, tt * sp, 1.0;
+  return W_inv;
+}
+}  // namespace detail
+
+/// A = R3(psi) R2(theta) R1(phi): world (NED) to body direction cosines, so v_b = A v_w
+/// (spec §1, paper eq. (2)). Angles [rad].
+[[nodiscard]] inline Eigen::Matrix3d rotation_world_to_body(double phi, double theta,
+                                                            double psi) noexcept {
+  return detail::rotation_from(std::cos(phi), std::sin(phi), std::cos(theta), std::sin(theta),
+                               std::cos(psi), std::sin(psi));
+}
+
+/// W(theta, psi): Euler rates [phidot thetadot psidot] to body rates [p q r] (spec §1, paper
+/// eq. (4)): omega_b = W eta_dot. [rad] in; dimensionless out. det W = cos(theta).
+[[nodiscard]] inline Eigen::Matrix3d angular_rate_map(double theta, double psi) noexcept {
+  return detail::rate_map_from(std::cos(theta), std::sin(theta), std::cos(psi), std::sin(psi));
+}
 
 /// W^{-1}(theta, psi), analytic: body rates to Euler rates. Singular at theta = ±pi/2.
 [[nodiscard]] inline Eigen::Matrix3d angular_rate_map_inverse(double theta, double psi) noexcept {
-  const double ct = std::cos(theta), tt = std::tan(theta);
-  const double cp = std::cos(psi), sp = std::sin(psi);
-  Eigen::Matrix3d W_inv;
-  W_inv << cp / ct, -sp / ct, 0.0,  //
-      sp, cp, 0.0,                  //
-      -tt * cp, tt * sp, 1.0;
-  return W_inv;
+  return detail::rate_map_inverse_from(std::cos(theta), std::sin(theta), std::cos(psi),
+                                       std::sin(psi));
 }
 
 /// J(q) = blockdiag(A, W): nu = J qdot, nu = [u v w p q r] the body velocity (spec §1).
@@ -111,21 +122,14 @@ struct AttitudeFrame {
   const double cf = std::cos(q(3)), sf = std::sin(q(3));
   const double ct = std::cos(q(4)), st = std::sin(q(4));
   const double cp = std::cos(q(5)), sp = std::sin(q(5));
-  const double sec = 1.0 / ct, tt = st * sec;
   AttitudeFrame f;
   f.cos_theta = ct;
   f.sin_theta = st;
   f.cos_psi = cp;
   f.sin_psi = sp;
-  f.A << cp * ct, cp * st * sf + sp * cf, -cp * st * cf + sp * sf,  // as rotation_world_to_body
-      -sp * ct, -sp * st * sf + cp * cf, sp * st * cf + cp * sf,    //
-      st, -ct * sf, ct * cf;
-  f.W << ct * cp, sp, 0.0,  // as angular_rate_map
-      -ct * sp, cp, 0.0,    //
-      st, 0.0, 1.0;
-  f.W_inv << cp * sec, -sp * sec, 0.0,  // as angular_rate_map_inverse
-      sp, cp, 0.0,                      //
-      -tt * cp, tt * sp, 1.0;
+  f.A = detail::rotation_from(cf, sf, ct, st, cp, sp);
+  f.W = detail::rate_map_from(ct, st, cp, sp);
+  f.W_inv = detail::rate_map_inverse_from(ct, st, cp, sp);
   return f;
 }
 
@@ -153,11 +157,10 @@ struct AttitudeFrame {
   return f.A.transpose() * skew(f.W * euler_rates);
 }
 
-/// d/dt W^{-1}(theta, psi) = dW^{-1}/dtheta thetadot + dW^{-1}/dpsi psidot, analytic, from the
-/// sines and cosines of theta and psi (W^{-1} does not depend on phi). [1/s].
-[[nodiscard]] inline Eigen::Matrix3d angular_rate_map_inverse_derivative(
-    const AttitudeFrame& f, double theta_dot, double psi_dot) noexcept {
-  const double ct = f.cos_theta, st = f.sin_theta, cp = f.cos_psi, sp = f.sin_psi;
+namespace detail {
+inline Eigen::Matrix3d rate_map_inverse_derivative_from(double ct, double st, double cp,
+                                                        double sp, double theta_dot,
+                                                        double psi_dot) noexcept {
   const double sec = 1.0 / ct, tt = st * sec;
   const double sec2 = sec * sec;     // d tan(theta) / d theta
   const double st_sec2 = st * sec2;  // d sec(theta) / d theta = sin / cos^2
@@ -170,14 +173,22 @@ struct AttitudeFrame {
       -cp * sec2 * theta_dot + tt * sp * psi_dot, sp * sec2 * theta_dot + tt * cp * psi_dot, 0.0;
   return D;
 }
+}  // namespace detail
+
+/// d/dt W^{-1}(theta, psi) = dW^{-1}/dtheta thetadot + dW^{-1}/dpsi psidot, analytic, from the
+/// sines and cosines of theta and psi in a frame (W^{-1} does not depend on phi). [1/s].
+[[nodiscard]] inline Eigen::Matrix3d angular_rate_map_inverse_derivative(
+    const AttitudeFrame& f, double theta_dot, double psi_dot) noexcept {
+  return detail::rate_map_inverse_derivative_from(f.cos_theta, f.sin_theta, f.cos_psi, f.sin_psi,
+                                                  theta_dot, psi_dot);
+}
 
 /// The same at angles (theta, psi) [rad]. Singular at theta = ±pi/2.
 [[nodiscard]] inline Eigen::Matrix3d angular_rate_map_inverse_derivative(
     double theta, double psi, double theta_dot, double psi_dot) noexcept {
-  Vector6 q = Vector6::Zero();
-  q(4) = theta;
-  q(5) = psi;
-  return angular_rate_map_inverse_derivative(attitude_frame(q), theta_dot, psi_dot);
+  return detail::rate_map_inverse_derivative_from(std::cos(theta), std::sin(theta),
+                                                  std::cos(psi), std::sin(psi), theta_dot,
+                                                  psi_dot);
 }
 
 }  // namespace remora
