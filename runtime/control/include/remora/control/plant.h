@@ -240,9 +240,8 @@ class Plant {
   [[nodiscard]] const PlantState& step(const ThrustVector& tau, const Eigen::Vector3d& v_c_w) {
     // The frame and the damping rates at the step's start: they give the substeps, and the
     // exponential RK4's first substep starts from them.
-    AttitudeFrame frame = attitude_frame(state_.q);
-    Vector6 rates = axis_damping_rates(frame.to_body(relative_rates(state_.qdot, v_c_w)));
-    const double lambda = rates.maxCoeff();
+    SubstepStart start = substep_start(v_c_w);
+    const double lambda = start.rates.maxCoeff();
     // Too stiff: h lambda > max_substeps, i.e. more than max_substeps substeps at |lambda h_sub|
     // <= 1, whatever the integrator (the verdict does not move with the bound).
     if (!(settings_.step * lambda <= settings_.max_substeps)) {
@@ -266,11 +265,8 @@ class Plant {
       for (int i = 0; i < substeps_; ++i) rk4(tau, v_c_w, h);
     } else {
       for (int i = 0; i < substeps_; ++i) {
-        if (i > 0) {
-          frame = attitude_frame(state_.q);
-          rates = axis_damping_rates(frame.to_body(relative_rates(state_.qdot, v_c_w)));
-        }
-        exponential_rk4(tau, v_c_w, h, frame, rates);
+        if (i > 0) start = substep_start(v_c_w);
+        exponential_rk4(tau, v_c_w, h, start);
       }
     }
     ++step_count_;
@@ -318,6 +314,20 @@ class Plant {
     Vector6 qdot_r = qdot;
     qdot_r.head<3>() -= v_c_w;
     return qdot_r;
+  }
+
+  // At the current state: J(q0), the relative body velocity nu_r = J(q0)(qdot - [v_c_w; 0]) and
+  // its damping rates. The substep rule and the exponential RK4 start from them.
+  struct SubstepStart {
+    AttitudeFrame frame;
+    Vector6 nu_r, rates;
+  };
+  SubstepStart substep_start(const Eigen::Vector3d& v_c_w) const noexcept {
+    SubstepStart s;
+    s.frame = attitude_frame(state_.q);
+    s.nu_r = s.frame.to_body(relative_rates(state_.qdot, v_c_w));
+    s.rates = axis_damping_rates(s.nu_r);
+    return s;
   }
 
   // The per-axis damping rates lambda_i = (2 quadratic_i |nu_r,i| + linear_i) / inertia_i [1/s]
@@ -369,12 +379,14 @@ class Plant {
   //   u+ = e^x u + h [f1 N(u) + 2 f2 (N(a) + N(b)) + f3 N(c)],
   //   f1 = phi1 - 3 phi2 + 4 phi3, f2 = phi2 - 2 phi3, f3 = -phi2 + 4 phi3 at x.
   // At lambda = 0 (every q component) this is classical RK4. Four forward_dynamics calls.
-  // `frame` is J(q0), `rates` the damping rates at the step's start. An axis whose
+  // `start` holds J(q0), z(0) = nu_r and the damping rates there. An axis whose
   // lambda h is below kExactFrom keeps rate 0 (classical RK4 for it: its RK4 error, of order
   // (lambda h)^5 / 120 < 3e-9 relative per step, is below the rest's) and needs no phi functions.
   void exponential_rk4(const ThrustVector& tau, const Eigen::Vector3d& v_c_w, double h,
-                       const AttitudeFrame& frame, Vector6 lambda) {
+                       const SubstepStart& start) {
     constexpr double kExactFrom = 0.05;
+    const AttitudeFrame& frame = start.frame;
+    Vector6 lambda = start.rates;
     const Vector6 q0 = state_.q;
     const Vector6 v0 = state_.qdot;
     const auto to_rates = [&](const Vector6& z) {  // J0^-1 z + [v_c_w; 0]
@@ -382,7 +394,7 @@ class Plant {
       y.head<3>() += v_c_w;
       return y;
     };
-    const Vector6 z0 = frame.to_body(relative_rates(v0, v_c_w));
+    const Vector6& z0 = start.nu_r;
     // e^x, e^{x/2}, h/2 phi1(x/2), h f1, h f2, h f3 per component (x = -lambda h); at rate 0
     // 1, 1, h/2, h/6, h/6, h/6.
     Vector6 e = Vector6::Ones(), e_half = Vector6::Ones(), q_half = Vector6::Constant(0.5 * h);
