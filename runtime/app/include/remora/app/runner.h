@@ -369,7 +369,8 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
         }
       }
       const PlantState& x = plant.state();
-      const Eigen::Matrix3d A = rotation_world_to_body(x.q(3), x.q(4), x.q(5));
+      const AttitudeFrame frame = attitude_frame(x.q);  // A and W, one sincos per angle
+      const Eigen::Matrix3d& A = frame.A;
       Vector6 V_d = s.command_b.value_or(Vector6::Zero());
       int waypoint = -1;
       double cross_track = 0.0;
@@ -398,7 +399,7 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
       Vector6 allocation_error_q;
       allocation_error_q.template head<3>() = A.transpose() * wrench_error_b.template head<3>();
       allocation_error_q.template tail<3>() =
-          angular_rate_map(x.q(4), x.q(5)).transpose() * wrench_error_b.template tail<3>();
+          frame.W.transpose() * wrench_error_b.template tail<3>();
       const double allocation_error = allocation_error_q.norm();
       result.allocation_error_integral += h * allocation_error;
       if (allocation_error > result.allocation_error_max) {
