@@ -3,6 +3,7 @@
 // is measured (the README reports both).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <filesystem>
 #include <stdexcept>
@@ -182,6 +183,32 @@ TEST(Table3, UniformReadingRunsBothSignsBesideThePerParameterOne) {
   EXPECT_EQ(&results.get("S1a", remora::ControllerKind::asmc, remora::kPaperReadings[1]),
             &results.get("S1a", remora::ControllerKind::asmc));
   EXPECT_THROW(remora::run_paper(kScenarios, "", {}, -1), std::invalid_argument);
+}
+
+// The uniform reading's campaigns have their own count (--uniform-draws): its draws differ only
+// by the current. By default kDefaultPaperUniformDraws, or --draws when that is fewer.
+TEST(PaperCampaigns, TheUniformReadingHasItsOwnNumberOfDraws) {
+  const remora::PaperResults results = remora::run_paper(kScenarios, "", {}, 2, 1);
+  EXPECT_EQ(results.draws, 2);
+  EXPECT_EQ(results.uniform_draws, 1);
+  ASSERT_EQ(results.campaigns.size(), 6u) << "S1b, S2, S3 x per_parameter, uniform";
+  for (const remora::PaperCampaign& c : results.campaigns) {
+    const bool uniform = c.mode == remora::UncertaintyParams::Mode::uniform;
+    const long rows = static_cast<long>(
+        std::count(c.result.runs_csv.begin(), c.result.runs_csv.end(), '\n') - 1);
+    EXPECT_EQ(rows, uniform ? 1 * 2 * 3 : 2 * 3) << c.scenario << ": draws x signs x 3";
+  }
+  const std::string report = remora::paper_report(results);
+  EXPECT_NE(report.find("## Campaign: 2 draws per scenario in the per_parameter reading, 1 in "
+                        "the uniform one"),
+            std::string::npos);
+  // Unless told (-1), the uniform campaigns take the default, or --draws when that is fewer.
+  EXPECT_EQ(remora::paper_uniform_draws(256, -1), remora::kDefaultPaperUniformDraws);
+  EXPECT_EQ(remora::paper_uniform_draws(3, -1), 3);
+  EXPECT_EQ(remora::paper_uniform_draws(3, 100), 100);
+  EXPECT_EQ(remora::paper_uniform_draws(0, -1), 0);
+  EXPECT_THROW(remora::paper_uniform_draws(1, -2), std::invalid_argument);
+  EXPECT_THROW(remora::run_paper(kScenarios, "", {}, 1, -2), std::invalid_argument);
 }
 
 }  // namespace

@@ -488,6 +488,17 @@ TEST(PaperDraws, BadValuesAreRefusedWithExitTwoAndNoOutput) {
     EXPECT_NE(r.err.find("got '" + bad + "'"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out)) << "'" << bad << "': nothing written";
   }
+  for (const std::string bad : {"-1", "abc", "100000001"}) {
+    const fs::path out = scratch.path() / "out";
+    const auto r = run_command(std::string("'") + REMORA_EXE + "' paper --quiet --uniform-draws '" +
+                                   bad + "' --out '" + out.string() + "'",
+                               scratch.path());
+    EXPECT_EQ(r.status, 2) << "'" << bad << "': " << r.err;
+    EXPECT_NE(r.err.find("--uniform-draws: must be an integer in [0, 100000000]"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "'" << bad << "': nothing written";
+  }
 }
 
 TEST(PaperWithoutGnuplot, StillWritesTheDataAndSaysWhyFiguresAreMissing) {

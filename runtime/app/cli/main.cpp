@@ -138,27 +138,27 @@ int run_one(const std::string& file, const std::string& controller, const std::s
   return 0;
 }
 
-// --draws N: an integer in [0, kMaxPaperDraws], or an error naming the flag.
-long parse_draws(const std::string& text) {
+// --draws N, --uniform-draws N: an integer in [0, kMaxPaperDraws], or an error naming the flag.
+long parse_draws(const std::string& text, const char* flag = "--draws") {
   long value = 0;
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
   if (text.empty() || ec != std::errc() || ptr != end || value < 0 ||
       value > remora::kMaxPaperDraws)
     throw std::invalid_argument(fmt::format(
-        "--draws: must be an integer in [0, {}] (0: no campaign), got '{}'",
+        "{}: must be an integer in [0, {}] (0: no campaign), got '{}'", flag,
         remora::kMaxPaperDraws, text));
   return value;
 }
 
 int run_paper(const std::string& scenarios_dir, const std::string& out_dir, long draws,
-              bool quiet, bool figures_too, bool mat, const std::string& command) {
+              long uniform_draws, bool quiet, bool figures_too, bool mat, const std::string& command) {
   const remora::OutputFolderLock lock(out_dir);  // and the temporaries of a killed run go
   remora::Progress progress(quiet);
   std::function<void(const std::string&, double)> show;
   if (progress.enabled()) show = [&](const std::string& label, double f) { progress.update(label, f); };
   const remora::PaperResults results =
-      remora::run_paper(scenarios_dir, out_dir, show, draws);
+      remora::run_paper(scenarios_dir, out_dir, show, draws, uniform_draws);
   progress.clear();
   if (mat)
     for (const remora::PaperRun& run : results.runs) remora::write_run_mat_file(run.result);
@@ -254,9 +254,14 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
   paper->add_option("--out", paper_out, "output folder")->capture_default_str();
   std::string paper_draws = "256";
   paper->add_option("--draws", paper_draws,
-                    "campaign draws per perturbed scenario and reading (per_parameter, uniform "
-                    "with s = +1 and -1); 0: no campaign")
+                    "campaign draws per perturbed scenario in the per_parameter reading; "
+                    "0: no campaign")
       ->capture_default_str();
+  std::string paper_uniform_draws;
+  paper->add_option("--uniform-draws", paper_uniform_draws,
+                    "campaign draws per perturbed scenario in the uniform reading, each with "
+                    "s = +1 and -1 (only the current differs between them); default 32, or "
+                    "--draws if fewer; 0: none");
   paper->add_option("--scenarios", scenarios_dir, "folder of S1a.yaml, S1b.yaml, S2.yaml, S3.yaml")
       ->capture_default_str();
   paper->add_flag("--quiet", quiet, "no progress display");
@@ -353,7 +358,11 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
     }
     if (*campaign_figures) return draw_campaign_figures(figures_dir, quiet) ? 0 : 1;
     if (*paper)
-      return run_paper(scenarios_dir, paper_out, parse_draws(paper_draws), quiet, !no_figures, mat,
+      return run_paper(scenarios_dir, paper_out, parse_draws(paper_draws),
+                       paper_uniform_draws.empty()
+                           ? -1
+                           : parse_draws(paper_uniform_draws, "--uniform-draws"),
+                       quiet, !no_figures, mat,
                        reproduce_command(argc, argv));
   } catch (const std::exception& e) {
     std::cerr << "remora: error: " << e.what() << "\n";

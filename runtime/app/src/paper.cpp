@@ -57,14 +57,24 @@ const PaperRun& PaperResults::get(const std::string& scenario, ControllerKind co
   return *own;
 }
 
+long paper_uniform_draws(long draws, long uniform_draws) {
+  if (uniform_draws == -1) return std::min(draws, kDefaultPaperUniformDraws);
+  if (uniform_draws < 0 || uniform_draws > kMaxPaperDraws)
+    throw std::invalid_argument(fmt::format("--uniform-draws: must be an integer in [0, {}], got {}",
+                                            kMaxPaperDraws, uniform_draws));
+  return uniform_draws;
+}
+
 PaperResults run_paper(const std::string& dir, const std::string& out_dir,
                        const std::function<void(const std::string&, double)>& progress,
-                       long draws) {
+                       long draws, long uniform_draws) {
   if (draws < 0 || draws > kMaxPaperDraws)
     throw std::invalid_argument(
         fmt::format("--draws: must be an integer in [0, {}], got {}", kMaxPaperDraws, draws));
+  uniform_draws = paper_uniform_draws(draws, uniform_draws);
   PaperResults results;
   results.draws = draws;
+  results.uniform_draws = uniform_draws;
   std::vector<Scenario> bases;
   for (const char* name : kScenarios) {
     bases.push_back(read_scenario_file(dir + "/" + name + ".yaml"));
@@ -98,24 +108,25 @@ PaperResults run_paper(const std::string& dir, const std::string& out_dir,
       }
     }
   }
-  if (draws == 0) return results;
   // The campaigns: each on every core, written as one transaction per folder.
   std::mutex mutex;
   for (const Scenario& base : bases) {
     if (!base.uncertainty.enabled && !base.current.enabled) continue;  // S1a: nothing to draw
-    std::vector<UncertaintyParams::Mode> modes = {UncertaintyParams::Mode::per_parameter};
-    if (base.uncertainty.enabled) modes.push_back(UncertaintyParams::Mode::uniform);
-    for (UncertaintyParams::Mode mode : modes) {
+    std::vector<std::pair<UncertaintyParams::Mode, long>> modes;
+    if (draws > 0) modes.emplace_back(UncertaintyParams::Mode::per_parameter, draws);
+    if (base.uncertainty.enabled && uniform_draws > 0)
+      modes.emplace_back(UncertaintyParams::Mode::uniform, uniform_draws);
+    for (const auto& [mode, runs] : modes) {
       PaperCampaign campaign;
       campaign.scenario = base.name;
       campaign.file = fs::path(base.file).filename().string();
       campaign.mode = mode;
       CampaignOptions options;
       options.scenario_file = base.file;
-      options.runs = draws;
+      options.runs = runs;
       options.mode = mode;
       const std::string label =
-          fmt::format("campaign {} {}, {} draws", base.name, to_string(mode), draws);
+          fmt::format("campaign {} {}, {} draws", base.name, to_string(mode), runs);
       if (progress)
         options.progress = [&](long done, long total) {
           const std::lock_guard<std::mutex> lock(mutex);
@@ -283,21 +294,34 @@ std::string summary_reading(const std::string& mode) {
 }
 
 std::string campaign_section(const PaperResults& results) {
+  const std::string heading =
+      results.draws == results.uniform_draws
+          ? fmt::format("{} draws per scenario and reading", results.draws)
+          : fmt::format("{} draws per scenario in the per_parameter reading, {} in the uniform one",
+                        results.draws, results.uniform_draws);
+  const std::string command =
+      results.draws == results.uniform_draws
+          ? fmt::format("`remora campaign SCENARIO.yaml --runs {} --uncertainty MODE`",
+                        results.draws)
+          : fmt::format("`remora campaign SCENARIO.yaml --runs N --uncertainty MODE` (N = {} for "
+                        "per_parameter, {} for uniform)",
+                        results.draws, results.uniform_draws);
   std::string out = fmt::format(
-      "\n## Campaign: {} draws per scenario and reading\n\n"
+      "\n## Campaign: {}\n\n"
       "`remora campaign` (docs/campaign.md) run in-process: draw i of a scenario has its own "
       "±15 % parameter draw and its own current, derived from the scenario file's seed and i "
       "only, and the three controllers meet the same ones (paired). The per_parameter reading "
       "draws a sign per parameter; the uniform reading runs every draw with s = +1 and s = −1 "
-      "(one sign for all parameters, so only the current differs between its draws). Completion "
+      "(one sign for all parameters, so only the current differs between its draws, and fewer "
+      "draws serve: `--uniform-draws`). Completion "
       "with its Wilson 95 % interval; ∫‖σ‖ dt, ∫‖τ‖ dt and the plain kurtosis of ‖τ‖ (Table 3's "
       "indicators) as median [p5, p95] over the completed runs; the damping margin's sign "
       "against the outcome. Each campaign's rows and summary are in "
       "campaign/SCENARIO/MODE/ (runs.csv, summary.json, campaign.json), the same bytes as "
-      "`remora campaign SCENARIO.yaml --runs {} --uncertainty MODE` writes.\n\n"
+      "{} writes.\n\n"
       "| scenario | reading | controller | completed [95 % CI] | ∫‖σ‖ dt | ∫‖τ‖ dt [N s] | "
       "kurtosis of ‖τ‖ | margin's sign right |\n|---|---|---|---|---|---|---|---|\n",
-      results.draws, results.draws);
+      heading, command);
   std::string paired =
       "\nPaired differences over the draws all three controllers completed (mean and "
       "percentile-bootstrap 95 % interval of ASMC minus the other; negative: ASMC smaller):\n\n"
@@ -401,7 +425,7 @@ std::string paper_report(const PaperResults& results) {
   for (const PaperRun& r : results.uniform_runs)
     row(r, reading_label({r.scenario.uncertainty.mode, r.scenario.uncertainty.sign}));
 
-  if (results.draws > 0) out += campaign_section(results);
+  if (!results.campaigns.empty()) out += campaign_section(results);
   return out;
 }
 

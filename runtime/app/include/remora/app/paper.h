@@ -52,27 +52,37 @@ struct PaperResults {
   /// The scenarios with a parameter draw (S1b, S2, S3) x s = +1, -1 x asmc, smc, pd, at the
   /// files' seeds in the uniform reading; no files.
   std::vector<PaperRun> uniform_runs;
-  /// S1b, S2, S3 x per_parameter, uniform, when draws > 0.
+  /// S1b, S2, S3 x per_parameter (draws > 0), uniform (uniform_draws > 0).
   std::vector<PaperCampaign> campaigns;
-  long draws = 0;
+  long draws = 0;          // per_parameter: a parameter draw and a current each
+  long uniform_draws = 0;  // uniform: a current each, run with s = +1 and s = -1
   /// The run at the files' seed under `reading` (S1a, which has no draw: its only run).
   const PaperRun& get(const std::string& scenario, ControllerKind controller,
                       const Reading& reading = {}) const;
 };
 
-/// `remora paper --draws`: the largest number of draws per scenario and reading.
+/// `remora paper --draws`, `--uniform-draws`: the largest number of draws per campaign.
 inline constexpr long kMaxPaperDraws = 100000000;
+/// `remora paper`'s uniform campaigns, unless told: this many draws, or `draws` if fewer. Under
+/// `uniform` the parameters are fixed by the sign, so its draws differ only by the current.
+inline constexpr long kDefaultPaperUniformDraws = 32;
+/// The uniform campaigns' draws: `uniform_draws`, or for -1 kDefaultPaperUniformDraws or
+/// `draws` if fewer. Throws std::invalid_argument naming --uniform-draws outside [0,
+/// kMaxPaperDraws] (and not -1).
+long paper_uniform_draws(long draws, long uniform_draws);
 
 /// Runs every scenario file `<dir>/{S1a,S1b,S2,S3}.yaml` with each controller, writing CSV and
 /// JSON into out_dir (when not empty); the perturbed ones again in the uniform reading with
-/// s = +1 and s = -1 (no files); then, when draws > 0, a campaign of `draws` runs per perturbed
-/// scenario and reading (per_parameter, uniform), on every core, whose runs.csv, summary.json
+/// s = +1 and s = -1 (no files); then per perturbed scenario a campaign of `draws` runs in the
+/// per_parameter reading (none when 0) and one of `uniform_draws` in the uniform reading (each
+/// with both signs; none when 0; -1: kDefaultPaperUniformDraws or `draws` if fewer), on every
+/// core, whose runs.csv, summary.json
 /// and campaign.json go to out_dir/campaign/<scenario>/<mode>/ (when out_dir is not empty) as
 /// one output transaction per folder. `progress(label, fraction)` is called as runs advance
 /// (from one thread at a time).
 PaperResults run_paper(const std::string& scenarios_dir, const std::string& out_dir,
                        const std::function<void(const std::string&, double)>& progress = {},
-                       long draws = 0);
+                       long draws = 0, long uniform_draws = -1);
 
 /// The report: Table 3 and the observations under each reading, every run, and the campaign
 /// summary, as plain text (Markdown tables).
