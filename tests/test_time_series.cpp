@@ -1,5 +1,7 @@
-// The CSV time series' number format (docs/performance.md, "Output"): every finite double
-// written by TimeSeriesWriter reads back through strtod as the same double, bit for bit.
+// The CSV time series (docs/performance.md, "Output off the hot path"): every finite double
+// written by TimeSeriesWriter reads back through strtod as the same double, bit for bit, in the
+// order given, across the blocks its formatting thread takes; that thread's write errors reach
+// the caller; a writer dropped unfinished leaves nothing.
 #include "remora/app/time_series.h"
 
 #include <gtest/gtest.h>
@@ -12,6 +14,7 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -76,6 +79,48 @@ TEST(TimeSeriesWriter, EveryFiniteValueReadsBackBitForBit) {
     }
   }
   EXPECT_EQ(i, values.size());
+  std::filesystem::remove_all(dir);
+}
+
+// A write error on the formatting thread (a full disk: /dev/full) is thrown to the caller by a
+// later row(), not only at finish(), so a run stops instead of simulating on into the void.
+TEST(TimeSeriesWriter, AWriteErrorOfItsThreadReachesTheCaller) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const std::vector<std::string> columns(8, "x");
+  const std::vector<double> row(8, 1.0 / 3.0);  // 18 characters each: about 150 bytes a row
+  bool thrown_by_row = false;
+  std::string message;
+  try {
+    remora::TimeSeriesWriter writer("/dev/full-final-name-unused", columns, "/dev/full");
+    for (int r = 0; r < 200000 && !thrown_by_row; ++r) {  // up to 30 MB
+      try {
+        writer.row(row.data(), row.size());
+      } catch (const std::runtime_error& e) {
+        thrown_by_row = true;
+        message = e.what();
+      }
+    }
+    if (!thrown_by_row) writer.finish();
+  } catch (const std::runtime_error& e) {
+    message = e.what();
+  }
+  EXPECT_TRUE(thrown_by_row) << "the error came only at finish(), or never: " << message;
+  EXPECT_NE(message.find("cannot write /dev/full"), std::string::npos) << message;
+}
+
+// A writer destroyed without finish() (a run that threw) stops its thread and removes its
+// temporary: the folder is left as it was.
+TEST(TimeSeriesWriter, AnUnfinishedWriterLeavesNothing) {
+  std::mt19937_64 random(7);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("remora_test_time_series_" + std::to_string(random()));
+  std::filesystem::create_directories(dir);
+  {
+    remora::TimeSeriesWriter writer((dir / "values.csv").string(), {"a", "b"});
+    const double row[2] = {0.25, -1.5};
+    for (int r = 0; r < 50000; ++r) writer.row(row, 2);  // several blocks handed over
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
   std::filesystem::remove_all(dir);
 }
 

@@ -9,12 +9,16 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <condition_variable>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace remora {
 
@@ -212,6 +216,131 @@ void OutputTransaction::commit() {
 // ---------------------------------------------------------------------------------------------
 // TimeSeriesWriter
 
+// The formatting thread. It owns the text buffer and the cache of formatted values; the
+// producer (row()) and it share only `pending`, `has_pending`, `done` and `error`.
+struct TimeSeriesWriter::Formatter {
+  Formatter(std::FILE* file, std::string temporary, std::size_t columns, std::string header)
+      : file(file), temporary(std::move(temporary)), columns(columns), buffer(std::move(header)) {
+    buffer.reserve(kBufferBytes);
+    formatted.resize(256);
+    thread = std::thread([this] { loop(); });
+  }
+  ~Formatter() { stop(); }
+
+  // Waits until `pending` is free, then hands `block` over (and takes back an empty vector).
+  void hand_over(std::vector<double>& block) {
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      taken.wait(lock, [this] { return !has_pending || error != nullptr; });
+      if (error != nullptr) std::rethrow_exception(error);
+      pending.swap(block);
+      has_pending = true;
+    }
+    given.notify_one();
+    block.clear();
+  }
+
+  // Formats what was handed over, stops the thread and writes the rest; throws its error.
+  void finish() {
+    stop();
+    if (error != nullptr) std::rethrow_exception(error);
+    flush();
+  }
+
+  void stop() {
+    if (!thread.joinable()) return;
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      done = true;
+    }
+    given.notify_one();
+    thread.join();
+  }
+
+  void loop() {
+    std::vector<double> work;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        given.wait(lock, [this] { return has_pending || done; });
+        if (!has_pending) return;  // done, and every block written
+        work.swap(pending);
+        has_pending = false;
+      }
+      taken.notify_one();
+      try {
+        for (std::size_t k = 0; k + columns <= work.size(); k += columns) format_row(&work[k]);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        error = std::current_exception();
+        taken.notify_one();
+        return;
+      }
+      work.clear();
+    }
+  }
+
+  void format_row(const double* values) {
+    // The shortest decimal that reads back as the same double (fmt's "{}", Dragonbox): every
+    // value round-trips exactly through strtod. At most 24 characters
+    // ("-2.2250738585072014e-308"), so the row is written in place with room for 24 characters
+    // and a separator per value.
+    constexpr std::size_t kWidest = 24;
+    const std::size_t start = buffer.size();
+    buffer.resize(start + columns * (kWidest + 1));
+    char* p = &buffer[start];
+    for (std::size_t i = 0; i < columns; ++i) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &values[i], sizeof bits);
+      FormattedValue& f = formatted[(bits * 0x9E3779B97F4A7C15ull) >> 56];  // 256 entries
+      if (f.bits != bits) {
+        f.bits = bits;
+        f.size = static_cast<unsigned char>(
+            fmt::format_to(f.text, FMT_COMPILE("{}"), values[i]) - f.text);
+      }
+      std::memcpy(p, f.text, kWidest);  // a fixed size: copied inline
+      p += f.size;
+      *p++ = ',';
+    }
+    p[-1] = '\n';
+    buffer.resize(static_cast<std::size_t>(p - buffer.data()));
+    if (buffer.size() > kBufferBytes - 4096) flush();
+  }
+
+  void flush() {
+    if (!buffer.empty() && std::fwrite(buffer.data(), 1, buffer.size(), file) != buffer.size())
+      io_error("cannot write", temporary);
+    buffer.clear();
+  }
+
+  static constexpr std::size_t kBufferBytes = 1u << 18;  // written in chunks of 256 KiB
+  std::FILE* file;
+  std::string temporary;
+  std::size_t columns;
+  std::string buffer;
+  // The text of recently formatted values, by their bits (direct-mapped): a value seen again
+  // (a constant column, tau applied equal to tau commanded) is copied, not formatted again.
+  struct FormattedValue {
+    std::uint64_t bits = 0;  // every entry is valid: it starts as +0.0, written "0"
+    unsigned char size = 1;
+    char text[27] = {'0'};
+  };
+  std::vector<FormattedValue> formatted;
+
+  std::mutex mutex;
+  std::condition_variable given, taken;
+  std::vector<double> pending;
+  bool has_pending = false, done = false;
+  std::exception_ptr error;
+  std::thread thread;
+};
+
+namespace {
+// Rows are handed to the formatter in blocks of about this many values (32 KiB): small, so
+// that finish() waits for little.
+constexpr std::size_t kBlockValues = 4096;
+}  // namespace
+
 TimeSeriesWriter::TimeSeriesWriter(std::string path, const std::vector<std::string>& columns,
                                    std::string temporary)
     : path_(std::move(path)), temporary_(std::move(temporary)), columns_(columns.size()) {
@@ -224,15 +353,25 @@ TimeSeriesWriter::TimeSeriesWriter(std::string path, const std::vector<std::stri
     errno = error;
     io_error("cannot write", temporary_);
   }
-  buffer_.reserve(1 << 20);
-  formatted_.resize(256);
+  std::string header;
   for (std::size_t i = 0; i < columns.size(); ++i) {
-    buffer_ += columns[i];
-    buffer_ += i + 1 < columns.size() ? ',' : '\n';
+    header += columns[i];
+    header += i + 1 < columns.size() ? ',' : '\n';
+  }
+  const std::size_t rows_per_block =
+      std::max<std::size_t>(1, kBlockValues / std::max<std::size_t>(1, columns_));
+  block_.reserve(rows_per_block * columns_);
+  try {
+    formatter_ = std::make_unique<Formatter>(file_, temporary_, columns_, std::move(header));
+  } catch (...) {  // no thread: nothing written, nothing left
+    std::fclose(file_);
+    if (own_temporary_) ::unlink(temporary_.c_str());
+    throw;
   }
 }
 
 TimeSeriesWriter::~TimeSeriesWriter() {
+  formatter_.reset();  // joins the thread (after it formats what it was given)
   if (file_ != nullptr) {
     std::fclose(file_);
     if (own_temporary_) std::remove(temporary_.c_str());
@@ -243,40 +382,20 @@ void TimeSeriesWriter::row(const double* values, std::size_t count) {
   if (count != columns_)
     throw std::logic_error(fmt::format("time series {}: row of {} values for {} columns", path_,
                                        count, columns_));
-  // The shortest decimal that reads back as the same double (fmt's "{}", Dragonbox): every
-  // value round-trips exactly through strtod. At most 24 characters ("-2.2250738585072014e-308"),
-  // so the row is written in place with room for 24 characters and a separator per value.
-  constexpr std::size_t kWidest = 24;
   if (count == 0) return;  // no columns: no rows (as the header is empty)
-  const std::size_t start = buffer_.size();
-  buffer_.resize(start + count * (kWidest + 1));
-  char* p = &buffer_[start];
-  for (std::size_t i = 0; i < count; ++i) {
-    std::uint64_t bits;
-    std::memcpy(&bits, &values[i], sizeof bits);
-    FormattedValue& f = formatted_[(bits * 0x9E3779B97F4A7C15ull) >> 56];  // 256 entries
-    if (f.bits != bits) {
-      f.bits = bits;
-      f.size = static_cast<unsigned char>(fmt::format_to(f.text, FMT_COMPILE("{}"), values[i]) -
-                                          f.text);
-    }
-    std::memcpy(p, f.text, kWidest);  // a fixed size: copied inline
-    p += f.size;
-    *p++ = ',';
-  }
-  p[-1] = '\n';
-  buffer_.resize(static_cast<std::size_t>(p - buffer_.data()));
-  if (buffer_.size() > (1u << 20) - 4096) flush();
+  block_.insert(block_.end(), values, values + count);
+  if (block_.size() + count > block_.capacity()) hand_over();
 }
 
-void TimeSeriesWriter::flush() {
-  if (!buffer_.empty() && std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
-    io_error("cannot write", temporary_);
-  buffer_.clear();
+void TimeSeriesWriter::hand_over() {
+  const std::size_t capacity = block_.capacity();
+  formatter_->hand_over(block_);
+  block_.reserve(capacity);
 }
 
 void TimeSeriesWriter::finish() {
-  flush();
+  if (!block_.empty()) hand_over();
+  formatter_->finish();
   const bool closed = std::fclose(file_) == 0;
   file_ = nullptr;
   if (!closed) {

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -83,39 +84,38 @@ class OutputTransaction {
   bool committed_ = false;
 };
 
+/// A time-series CSV, written off the simulation's path: row() copies the values into a block,
+/// and a thread of the writer's own formats full blocks and writes them while the run goes on
+/// (at most two blocks wait; row() waits only when the formatting falls that far behind). The
+/// bytes are the same as formatting in place. A write error on that thread is thrown by the next
+/// row() or by finish().
 class TimeSeriesWriter {
  public:
   /// Opens `temporary` (or, when empty, a new temporary beside PATH) for writing and writes the
   /// header. Throws std::runtime_error naming the path.
   TimeSeriesWriter(std::string path, const std::vector<std::string>& columns,
                    std::string temporary = "");
-  ~TimeSeriesWriter();  // removes an own temporary file unless finish() was called
+  ~TimeSeriesWriter();  // stops the thread; removes an own temporary unless finish() was called
   TimeSeriesWriter(const TimeSeriesWriter&) = delete;
   TimeSeriesWriter& operator=(const TimeSeriesWriter&) = delete;
 
   /// Appends one row; `count` must equal the number of columns.
   void row(const double* values, std::size_t count);
-  /// Flushes and closes; renames an own temporary to PATH (a given one is an
-  /// OutputTransaction's, which renames it at commit).
+  /// Waits for the rows handed over, flushes and closes; renames an own temporary to PATH (a
+  /// given one is an OutputTransaction's, which renames it at commit).
   void finish();
   const std::string& path() const { return path_; }
   const std::string& temporary() const { return temporary_; }
 
  private:
-  void flush();
+  struct Formatter;  // the thread, its queue and its buffers (time_series.cpp)
+  void hand_over();  // the filled block to the formatter
   std::string path_, temporary_;
   bool own_temporary_ = true;
   std::size_t columns_;
   std::FILE* file_ = nullptr;
-  std::string buffer_;
-  // The text of recently formatted values, by their bits (direct-mapped): a value seen again
-  // (a constant column, tau applied equal to tau commanded) is copied, not formatted again.
-  struct FormattedValue {
-    std::uint64_t bits = 0;  // every entry is valid: it starts as +0.0, written "0"
-    unsigned char size = 1;
-    char text[27] = {'0'};
-  };
-  std::vector<FormattedValue> formatted_;
+  std::vector<double> block_;  // rows not yet handed over
+  std::unique_ptr<Formatter> formatter_;
 };
 
 /// Writes `text` to a new temporary beside PATH and renames it to PATH; the temporary is removed
