@@ -105,7 +105,22 @@ FunctionBody print_body(const ExpressionGraph& graph, const ModelSymbols& s,
     assignments.push_back(e.assignment);
   }
   const CsePlan plan = eliminate_common_subexpressions(graph, roots);
-  const PrintedBlock block = print_block(graph, plan, assignments, symbol_text_of(s, f));
+  // sin and cos of an Euler angle are read from the caller's `trig` (EulerTrig in model.hpp).
+  const Argument* trig = f.argument(ArgumentRole::trig);
+  bool uses_trig = false;
+  FunctionText trig_text;
+  if (trig != nullptr)
+    trig_text = [&s, trig, &uses_trig](const std::string& function, const std::string& symbol) {
+      if (function != "sin" && function != "cos") return std::string();
+      for (int i = 3; i < 6; ++i)
+        if (s.q[i].get_name() == symbol) {
+          uses_trig = true;
+          return fmt::format("{}.{}_{}", trig->name, function, symbol);
+        }
+      return std::string();
+    };
+  const PrintedBlock block =
+      print_block(graph, plan, assignments, symbol_text_of(s, f), trig_text);
 
   std::string out;
   auto line = [&out](std::size_t indent, const std::string& text) {
@@ -173,6 +188,7 @@ FunctionBody print_body(const ExpressionGraph& graph, const ModelSymbols& s,
       case ArgumentRole::current: used = uses_current; break;
       case ArgumentRole::thrusts: used = uses_tau; break;
       case ArgumentRole::accelerations: used = uses_qddot; break;
+      case ArgumentRole::trig: used = uses_trig; break;
       case ArgumentRole::output: used = true; break;
     }
     if (!used) line(2, fmt::format("static_cast<void>({});", a.name));
@@ -274,7 +290,8 @@ ModelBodies print_function_bodies(const ModelSymbols& symbols,
 
   ModelBodies bodies;
   for (std::size_t i = 0; i < functions.size(); ++i)
-    bodies.functions.push_back(print_body(lowering.graph, symbols, functions[i], entries[i]));
+    bodies.functions.push_back(
+        print_body(lowering.graph, symbols, with_euler_trig(functions[i]), entries[i]));
   print_prepare(lowering.graph, derived, &bodies);
   return bodies;
 }

@@ -29,8 +29,10 @@ struct ModelBodies {
   std::vector<std::string> derived_expressions;  // C++ text of c0, c1, ... in terms of p
 };
 
-/// The body of each function, every parameter-only subexpression hoisted into prepare. The
-/// outputs may name the intermediates of `bindings` (body_frame.h): each is computed once.
+/// The body of each function in its form with_euler_trig (function_spec.h: the sines and
+/// cosines of the angles read from `trig`), every parameter-only subexpression hoisted into
+/// prepare. The outputs may name the intermediates of `bindings` (body_frame.h): each is
+/// computed once.
 ModelBodies print_function_bodies(const ModelSymbols& symbols,
                                   const std::vector<FunctionSpec>& functions,
                                   const std::vector<Binding>& bindings, bool factor_sums);

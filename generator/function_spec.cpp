@@ -1,5 +1,6 @@
 #include "function_spec.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace remora::gen {
@@ -13,13 +14,14 @@ std::string type_name(ValueType type) {
     case ValueType::matrix6: return "Matrix6";
     case ValueType::thrust_vector: return "ThrustVector";
     case ValueType::input_matrix: return "InputMatrix";
+    case ValueType::euler_trig: return "EulerTrig";
   }
   throw std::logic_error("unknown value type");
 }
 
 bool is_vehicle_type(ValueType type) {
   return type == ValueType::params || type == ValueType::thrust_vector ||
-         type == ValueType::input_matrix;
+         type == ValueType::input_matrix || type == ValueType::euler_trig;
 }
 
 const OutputShape* FunctionSpec::returned_output() const {
@@ -42,6 +44,7 @@ const Argument kQdot{ValueType::vector6, "qdot", ArgumentRole::velocities};
 const Argument kCurrent{ValueType::vector3, "v_c_w", ArgumentRole::current};
 const Argument kTau{ValueType::thrust_vector, "tau", ArgumentRole::thrusts};
 const Argument kQddot{ValueType::vector6, "qddot", ArgumentRole::accelerations};
+const Argument kTrig{ValueType::euler_trig, "trig", ArgumentRole::trig};
 
 OutputShape mass_matrix_output(const GiNaC::matrix& M) {
   return {"M", ValueType::matrix6, 6, 6, /*symmetric=*/true, /*returned=*/false, M};
@@ -105,6 +108,14 @@ std::vector<FunctionSpec> model_functions(const DerivedModel& d) {
                        {kParams, kQ, kQdot, kCurrent}, {returned_scalar("T", d.energies.T)}));
   f.push_back(function("potential_energy", "V(q) = V_g + V_b [J], paper eqs. (12)–(14).",
                        {kParams, kQ}, {returned_scalar("V", d.energies.V)}));
+  return f;
+}
+
+FunctionSpec with_euler_trig(FunctionSpec f) {
+  const auto q = std::find_if(f.arguments.begin(), f.arguments.end(), [](const Argument& a) {
+    return a.role == ArgumentRole::coordinates;
+  });
+  if (q != f.arguments.end()) f.arguments.insert(q + 1, kTrig);
   return f;
 }
 

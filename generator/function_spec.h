@@ -15,7 +15,16 @@ namespace remora::gen {
 
 /// The value types of the generated interface, each templated on Scalar; the vehicle types are
 /// declared per vehicle (Params in params.hpp, ThrustVector and InputMatrix in model.hpp).
-enum class ValueType { scalar, params, vector3, vector6, matrix6, thrust_vector, input_matrix };
+enum class ValueType {
+  scalar,
+  params,
+  vector3,
+  vector6,
+  matrix6,
+  thrust_vector,
+  input_matrix,
+  euler_trig,  // sin and cos of q's Euler angles (EulerTrig in model.hpp)
+};
 
 /// "Params", "Vector6", ...; "Scalar" for ValueType::scalar.
 std::string type_name(ValueType type);
@@ -31,6 +40,7 @@ enum class ArgumentRole {
   current,      // v_c_w, the world-frame water current
   accelerations,  // qddot, the generalized accelerations (inverse dynamics' input)
   thrusts,      // tau, in kThrusterNames order
+  trig,         // sin and cos of phi, theta, psi, given by the caller (euler_trig(q))
   output,       // an output written through a pointer that may be null
 };
 
@@ -67,5 +77,9 @@ struct FunctionSpec {
 /// The functions of a vehicle's model, in emission order: mass_matrix, bias_vector,
 /// input_matrix, dynamics, forward_dynamics, kinetic_energy, potential_energy.
 std::vector<FunctionSpec> model_functions(const DerivedModel& model);
+
+/// The function with the sines and cosines of q's Euler angles as an argument (`trig`, right
+/// after q), which its body reads instead of computing them; unchanged when it takes no q.
+FunctionSpec with_euler_trig(FunctionSpec f);
 
 }  // namespace remora::gen

@@ -42,8 +42,8 @@ struct Text {
 class Printer {
  public:
   Printer(const ExpressionGraph& g, const CsePlan& plan, const SymbolText& symbol_text,
-          std::set<std::string>& used)
-      : g_(g), plan_(plan), symbol_text_(symbol_text), used_(used) {}
+          const FunctionText& function_text, std::set<std::string>& used)
+      : g_(g), plan_(plan), symbol_text_(symbol_text), function_text_(function_text), used_(used) {}
 
   // The expression of node `id`; a temporary is referenced by name unless `define` is set.
   Text print(int id, bool define = false) {
@@ -63,6 +63,11 @@ class Printer {
       case NodeKind::power:
         return print_power(n);
       case NodeKind::function: {
+        const Node& operand = g_.node(n.children.at(0));
+        if (function_text_ && operand.kind == NodeKind::symbol) {
+          std::string given = function_text_(n.name, operand.name);
+          if (!given.empty()) return {std::move(given), 1};
+        }
         Text arg = print(n.children.at(0));
         return {"std::" + n.name + "(" + arg.s + ")", arg.ops + 1};
       }
@@ -200,6 +205,7 @@ class Printer {
   const ExpressionGraph& g_;
   const CsePlan& plan_;
   const SymbolText& symbol_text_;
+  const FunctionText& function_text_;
   std::set<std::string>& used_;
 };
 
@@ -234,9 +240,10 @@ long tree_ops(const ExpressionGraph& g, int id, std::unordered_map<int, long>& m
 }  // namespace
 
 PrintedBlock print_block(const ExpressionGraph& graph, const CsePlan& plan,
-                         const std::vector<Assignment>& outputs, const SymbolText& symbol_text) {
+                         const std::vector<Assignment>& outputs, const SymbolText& symbol_text,
+                         const FunctionText& function_text) {
   PrintedBlock block;
-  Printer printer(graph, plan, symbol_text, block.used_symbols);
+  Printer printer(graph, plan, symbol_text, function_text, block.used_symbols);
   for (std::size_t k = 0; k < plan.temporaries.size(); ++k) {
     Text t = printer.print(plan.temporaries[k], /*define=*/true);
     block.temporaries.push_back(fmt::format("const Scalar _tmp{} = {};", k, t.s));

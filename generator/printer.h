@@ -31,8 +31,16 @@ struct PrintedBlock {
 /// Maps a symbol's name to the C++ text that reads it (e.g. "p_m" -> "p.m").
 using SymbolText = std::function<std::string(const std::string& symbol_name)>;
 
+/// The C++ text of a function of one symbol, f(symbol), when the caller has it already (e.g.
+/// "sin", "phi" -> "trig.sin_phi"); "" to print the call ("std::sin(phi)").
+using FunctionText =
+    std::function<std::string(const std::string& function, const std::string& symbol_name)>;
+
+/// `function_text` (optional) names the function values the code receives instead of computing
+/// them; each still counts as one operation (it is computed once, by the caller).
 PrintedBlock print_block(const ExpressionGraph& graph, const CsePlan& plan,
-                         const std::vector<Assignment>& outputs, const SymbolText& symbol_text);
+                         const std::vector<Assignment>& outputs, const SymbolText& symbol_text,
+                         const FunctionText& function_text = {});
 
 /// A double as a C++ literal that round-trips: "Scalar(0.123...)".
 std::string scalar_literal(double v);

@@ -118,13 +118,43 @@ std::vector<RenderedFile> render_model(const RenderInput& in) {
 
   mu::data functions{mu::data::type::list};
   for (std::size_t i = 0; i < specs.size(); ++i) {
-    const FunctionSpec& f = specs[i];
+    // The body is the form that reads `trig`; the form with q alone computes it and calls that.
+    const FunctionSpec& q_form = specs[i];
+    const FunctionSpec f = with_euler_trig(q_form);
     const FunctionBody& body = bodies[i];
     const std::string& v = vehicle.name;
-    std::string forward;
-    for (std::size_t k = 0; k < f.arguments.size(); ++k)
-      forward += (k == 0 ? "" : ", ") + f.arguments[k].name;
+    std::string forward, trig_forward;
+    for (std::size_t k = 0; k < f.arguments.size(); ++k) {
+      const Argument& a = f.arguments[k];
+      forward += (k == 0 ? "" : ", ") + a.name;
+      const Argument* q = f.argument(ArgumentRole::coordinates);
+      trig_forward +=
+          (k == 0 ? "" : ", ") + (a.role == ArgumentRole::trig ? "euler_trig(" + q->name + ")"
+                                                              : a.name);
+    }
+    std::string q_forward;
+    for (std::size_t k = 0; k < q_form.arguments.size(); ++k)
+      q_forward += (k == 0 ? "" : ", ") + q_form.arguments[k].name;
     mu::data fd;
+    const bool has_q_form = f.arguments.size() != q_form.arguments.size();
+    fd.set("has_q_form", has_q_form);
+    if (has_q_form) {
+      fd.set("q_definition",
+             break_call(0, signature(q_form, SignatureForm::definition, v) + " noexcept {"));
+      fd.set("q_body", break_call(2, "return " + f.name + "(" + trig_forward + ");"));
+      fd.set("q_instantiation", break_call(0, "template " +
+                                                  signature(q_form, SignatureForm::instantiation,
+                                                            v) +
+                                                  " noexcept;"));
+      fd.set("q_extern_instantiation",
+             break_call(0, "extern template " +
+                               signature(q_form, SignatureForm::instantiation, v) + " noexcept;"));
+      fd.set("q_model_member",
+             break_call(2, "static " + signature(q_form, SignatureForm::model_member, v) +
+                               " noexcept {"));
+      fd.set("q_model_forward", break_call(4, "return remora::" + v + "::" + f.name +
+                                                  "<double>(" + q_forward + ");"));
+    }
     fd.set("function", f.name);
     fd.set("doc_lines", lines_data(break_comment("/// ", one_line(f.doc), "/// ")));
     fd.set("definition", break_call(0, signature(f, SignatureForm::definition, v) + " noexcept {"));

@@ -603,6 +603,28 @@ TEST(SlidingModeController, S1aSurgeStepOnTheExactModel) {
     ASSERT_LT(trace.sigma_norm[k], gains.mu) << "left the sliding mode at t = " << trace.t[k];
 }
 
+// update() with a plant's frame (what the runner passes) is update() computing its own: the
+// same output, bit for bit, over a closed loop.
+TEST(SlidingModeController, UpdateWithThePlantsFrameIsTheSame) {
+  const micro_auv::Model::Params p{};
+  PlantState start;
+  start.q << 0.0, 0.0, 0.5, 0.05, -0.04, 0.3;
+  Plant<Micro> plant(p, PlantSettings{}, start);
+  SlidingModeController<Micro> own(p, SlidingModeGains::asmc(), start.q);
+  SlidingModeController<Micro> given(p, SlidingModeGains::asmc(), start.q);
+  Vector6 V_d = Vector6::Zero();
+  V_d << 0.5, 0.1, 0.0, 0.0, 0.0, 0.2;
+  for (int k = 0; k < 2000; ++k) {
+    const PlantState& x = plant.state();
+    const auto& a = own.update(x.q, x.qdot, V_d, kStep);
+    const auto& b = given.update(x.q, x.qdot, V_d, kStep, plant.frame());
+    ASSERT_EQ(a.tau, b.tau) << "step " << k;
+    ASSERT_EQ(a.sigma, b.sigma) << "step " << k;
+    ASSERT_EQ(a.K, b.K) << "step " << k;
+    (void)plant.step(a.tau, Eigen::Vector3d(0.1, 0.2, 0.0));
+  }
+}
+
 TEST(SlidingModeController, FixedGainsNeverChange) {
   Vector6 V_d = Vector6::Zero();
   V_d(0) = 1.0;

@@ -7,7 +7,8 @@
 //   generated M, H, S (dynamics) and qddot (forward_dynamics) == oracle's, to kOracleTolerance
 //   relative to the matrix norm plus kAbsoluteFloor; inverse_dynamics == the oracle's
 //   M qddot + H, and == its S tau at its own forward dynamics;
-// and the generated entry points agree with each other: mass_matrix / bias_vector / input_matrix
+// the forms that take EulerTrig read the attitude only from it (== the oracle at the trig's
+// angles); and the generated entry points agree with each other: mass_matrix / bias_vector / input_matrix
 // with dynamics' outputs (kSameCodeTolerance), with null output pointers accepted.
 #include <gtest/gtest.h>
 
@@ -129,6 +130,53 @@ TYPED_TEST(GeneratedVsNewtonEuler, InverseDynamicsAgreesWithTheOracle) {
   }
   worst.Report(kOracleTolerance);
   worst_trip.Report(kOracleTolerance);
+}
+
+// The forms that take the sines and cosines of the angles (EulerTrig, what the plant's first
+// stage and the controller pass) read the attitude only through them: given q's positions with
+// the trig of other angles, they equal the oracle at those other angles.
+TYPED_TEST(GeneratedVsNewtonEuler, TrigFormsReadTheAttitudeOnlyFromTheirTrig) {
+  using V = TypeParam;
+  using Model = typename V::Model;
+  const typename Model::PreparedParams p{typename V::Params{}};
+  const oracle::Vehicle vehicle = V::Oracle(p.params());
+  RandomStateGenerator rng;
+  WorstError worst("trig forms' error/(|oracle|+floor)");
+  for (int k = 0; k < kSamples / 4; ++k) {
+    const auto s = rng.template State<V::kNumThrusters>();
+    const auto other = rng.template State<V::kNumThrusters>();
+    Vector6 q_other = s.q;
+    q_other.template tail<3>() = other.q.template tail<3>();
+    const typename Model::EulerTrig trig = Model::euler_trig(q_other);
+    SCOPED_TRACE(::testing::Message() << V::kName << " sample " << k << ", q = "
+                                      << s.q.transpose() << ", angles of trig = "
+                                      << q_other.template tail<3>().transpose());
+    Matrix6 M;
+    Vector6 H, qddot, tau_gen, a;
+    for (int i = 0; i < 6; ++i) a(i) = rng.Uniform(-5.0, 5.0);
+    typename V::InputMatrix S;
+    Model::dynamics(p, s.q, trig, s.qdot, s.v_c_w, &M, &H, &S);
+    Model::forward_dynamics(p, s.q, trig, s.qdot, s.v_c_w, s.tau, &qddot);
+    Model::inverse_dynamics(p, s.q, trig, s.qdot, s.v_c_w, a, &tau_gen);
+    const oracle::Generalized o = oracle::generalized_dynamics(vehicle, q_other, s.qdot, s.v_c_w);
+    const Vector6 expected_qddot =
+        oracle::forward_dynamics(vehicle, q_other, s.qdot, s.v_c_w, Eigen::VectorXd(s.tau));
+    ComparisonStats st;
+    ASSERT_TRUE(CompareMatrices(M, o.M, kOracleTolerance, kAbsoluteFloor, &st)) << "M";
+    worst.Update(st.normalized_error, k);
+    ASSERT_TRUE(CompareMatrices(H, o.H, kOracleTolerance, kAbsoluteFloor, &st)) << "H";
+    worst.Update(st.normalized_error, k);
+    ASSERT_TRUE(CompareMatrices(S, o.S, kOracleTolerance, kAbsoluteFloor, &st)) << "S";
+    worst.Update(st.normalized_error, k);
+    ASSERT_TRUE(CompareMatrices(qddot, expected_qddot, kOracleTolerance, kAbsoluteFloor, &st))
+        << "qddot";
+    worst.Update(st.normalized_error, k);
+    ASSERT_TRUE(CompareMatrices(tau_gen, Vector6(o.M * a + o.H), kOracleTolerance,
+                                kAbsoluteFloor, &st))
+        << "M qddot + H";
+    worst.Update(st.normalized_error, k);
+  }
+  worst.Report(kOracleTolerance);
 }
 
 // mass_matrix, bias_vector and input_matrix are the same expressions as dynamics' M, H, S with a

@@ -297,10 +297,22 @@ TEST_P(GeneratedCode, EveryLineFitsInOneHundredColumns) {
 
 TEST_P(GeneratedCode, EachFunctionCommentsItsCostsOnce) {
   const std::string model = file("model.hpp");
-  const std::vector<FunctionText> functions = functions_of(model);
+  // The functions with a body: prepare and the eight model functions in their form that takes
+  // the angles' trig. The others (euler_trig, the eight forms with q alone) compute the trig and
+  // call: no cost comment of their own.
+  std::vector<FunctionText> functions, calls;
+  for (const FunctionText& f : functions_of(model))
+    (count_of(f.text, "// Total ops: ") > 0 ? functions : calls).push_back(f);
   ASSERT_EQ(functions.size(), count_of(model, "    FunctionCost{\""))
       << "one definition per kFunctionCosts entry";
   ASSERT_EQ(functions.size(), 9u);  // prepare and the eight model functions
+  ASSERT_EQ(calls.size(), 9u);      // euler_trig and the eight forms with q alone
+  for (const FunctionText& f : calls) {
+    EXPECT_EQ(count_of(f.text, "Intermediate terms"), 0u) << f.name << ":\n" << f.text;
+    const bool a_model_function = std::any_of(functions.begin(), functions.end(),
+                                              [&f](const FunctionText& g) { return g.name == f.name; });
+    EXPECT_TRUE(f.name == "euler_trig" || a_model_function) << f.name;
+  }
   for (const FunctionText& f : functions) {
     EXPECT_EQ(count_of(f.text, "// Intermediate terms ("), 1u) << f.name << ":\n" << f.text;
     EXPECT_EQ(count_of(f.text, "// Total ops: "), 1u) << f.name;
@@ -322,7 +334,9 @@ TEST_P(GeneratedCode, OutputPointersDefaultToNullptr) {
     if (model.compare(pos + 10, 10, "constexpr ") == 0) continue;
     heads.push_back(model.substr(pos + 1, model.find(" {\n", pos) - pos));
   }
-  ASSERT_EQ(heads.size(), 17u);  // prepare and eight templates, eight Model members
+  // prepare, euler_trig and eight templates in two forms (with the angles' trig, with q alone);
+  // Model's euler_trig and its eight members in two forms.
+  ASSERT_EQ(heads.size(), 35u);
   std::size_t outputs = 0;
   for (const std::string& head : heads)
     for (auto m = std::sregex_iterator(head.begin(), head.end(), pointer);
@@ -330,8 +344,8 @@ TEST_P(GeneratedCode, OutputPointersDefaultToNullptr) {
       ++outputs;
       EXPECT_TRUE((*m)[2].matched) << "output " << (*m)[1] << " has no default in:\n" << head;
     }
-  // M, H, S, M H S, tau_gen, qddot: in the templates and in Model.
-  EXPECT_EQ(outputs, 2u * 8u);
+  // M, H, S, M H S, tau_gen, qddot: in both forms, in the templates and in Model.
+  EXPECT_EQ(outputs, 2u * 2u * 8u);
   // An explicit instantiation may not repeat a default argument.
   EXPECT_EQ(count_of(file("model.cpp"), "nullptr"), 0u);
 }

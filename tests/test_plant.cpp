@@ -155,6 +155,36 @@ TEST(Plant, TimeIsStepCountTimesStep) {
   EXPECT_EQ(plant.state().q(0), 3.0);
 }
 
+// frame() is attitude_frame(state().q) after construction, every step (one substep or several)
+// and reset: the runner and the controller take it instead of computing their own.
+TEST(Plant, FrameIsTheAttitudeFrameOfTheState) {
+  PlantState start;
+  start.q << 0.1, -0.2, 0.3, 0.2, -0.3, 1.1;
+  start.qdot << 0.5, 0.1, 0.0, 0.3, -0.2, 2.0;  // a fast yaw: several substeps per step
+  MicroPlant plant{micro_auv::Model::Params{}, PlantSettings{}, start};
+  const auto expect_frame_of_state = [&plant](const char* when) {
+    const AttitudeFrame expected = attitude_frame(plant.state().q);
+    const AttitudeFrame& f = plant.frame();
+    EXPECT_EQ(f.A, expected.A) << when;
+    EXPECT_EQ(f.W, expected.W) << when;
+    EXPECT_EQ(f.W_inv, expected.W_inv) << when;
+    EXPECT_EQ(f.sin_phi, std::sin(plant.state().q(3))) << when;
+    EXPECT_EQ(f.cos_psi, std::cos(plant.state().q(5))) << when;
+  };
+  expect_frame_of_state("after construction");
+  Thrust tau = Thrust::Zero();
+  tau(0) = 2.0;
+  int most_substeps = 0;
+  for (int i = 0; i < 50; ++i) {
+    (void)plant.step(tau, Eigen::Vector3d(0.2, 0.1, 0.0));
+    most_substeps = std::max(most_substeps, plant.last_substeps());
+    expect_frame_of_state("after a step");
+  }
+  EXPECT_GT(most_substeps, 1) << "the test meant to cover steps of several substeps";
+  plant.reset(start);
+  expect_frame_of_state("after reset");
+}
+
 TEST(Plant, ThrowsAtThePitchSingularity) {
   MicroPlant plant{micro_auv::Model::Params{}};
   Thrust tau = Thrust::Zero();

@@ -17,28 +17,57 @@ namespace remora::micro_auv {
 
 template DerivedParams<double> prepare<double>(const Params<double>& p) noexcept;
 template void mass_matrix<double>(const PreparedParams<double>& prepared, const Vector6<double>& q,
+                                  const EulerTrig<double>& trig, Matrix6<double>* const M) noexcept;
+template void mass_matrix<double>(const PreparedParams<double>& prepared, const Vector6<double>& q,
                                   Matrix6<double>* const M) noexcept;
+template void bias_vector<double>(const PreparedParams<double>& prepared, const Vector6<double>& q,
+                                  const EulerTrig<double>& trig, const Vector6<double>& qdot,
+                                  const Vector3<double>& v_c_w, Vector6<double>* const H) noexcept;
 template void bias_vector<double>(const PreparedParams<double>& prepared, const Vector6<double>& q,
                                   const Vector6<double>& qdot, const Vector3<double>& v_c_w,
                                   Vector6<double>* const H) noexcept;
 template void input_matrix<double>(const PreparedParams<double>& prepared, const Vector6<double>& q,
+                                   const EulerTrig<double>& trig,
                                    InputMatrix<double>* const S) noexcept;
+template void input_matrix<double>(const PreparedParams<double>& prepared, const Vector6<double>& q,
+                                   InputMatrix<double>* const S) noexcept;
+template void dynamics<double>(const PreparedParams<double>& prepared, const Vector6<double>& q,
+                               const EulerTrig<double>& trig, const Vector6<double>& qdot,
+                               const Vector3<double>& v_c_w, Matrix6<double>* const M,
+                               Vector6<double>* const H, InputMatrix<double>* const S) noexcept;
 template void dynamics<double>(const PreparedParams<double>& prepared, const Vector6<double>& q,
                                const Vector6<double>& qdot, const Vector3<double>& v_c_w,
                                Matrix6<double>* const M, Vector6<double>* const H,
                                InputMatrix<double>* const S) noexcept;
 template void inverse_dynamics<double>(const PreparedParams<double>& prepared,
+                                       const Vector6<double>& q, const EulerTrig<double>& trig,
+                                       const Vector6<double>& qdot, const Vector3<double>& v_c_w,
+                                       const Vector6<double>& qddot,
+                                       Vector6<double>* const tau_gen) noexcept;
+template void inverse_dynamics<double>(const PreparedParams<double>& prepared,
                                        const Vector6<double>& q, const Vector6<double>& qdot,
                                        const Vector3<double>& v_c_w, const Vector6<double>& qddot,
                                        Vector6<double>* const tau_gen) noexcept;
+template void forward_dynamics<double>(const PreparedParams<double>& prepared,
+                                       const Vector6<double>& q, const EulerTrig<double>& trig,
+                                       const Vector6<double>& qdot, const Vector3<double>& v_c_w,
+                                       const ThrustVector<double>& tau,
+                                       Vector6<double>* const qddot) noexcept;
 template void forward_dynamics<double>(const PreparedParams<double>& prepared,
                                        const Vector6<double>& q, const Vector6<double>& qdot,
                                        const Vector3<double>& v_c_w,
                                        const ThrustVector<double>& tau,
                                        Vector6<double>* const qddot) noexcept;
 template double kinetic_energy<double>(const PreparedParams<double>& prepared,
+                                       const Vector6<double>& q, const EulerTrig<double>& trig,
+                                       const Vector6<double>& qdot,
+                                       const Vector3<double>& v_c_w) noexcept;
+template double kinetic_energy<double>(const PreparedParams<double>& prepared,
                                        const Vector6<double>& q, const Vector6<double>& qdot,
                                        const Vector3<double>& v_c_w) noexcept;
+template double potential_energy<double>(const PreparedParams<double>& prepared,
+                                         const Vector6<double>& q,
+                                         const EulerTrig<double>& trig) noexcept;
 template double potential_energy<double>(const PreparedParams<double>& prepared,
                                          const Vector6<double>& q) noexcept;
 

@@ -258,28 +258,40 @@ class PreparedParams {
   DerivedParams<Scalar> derived_;
 };
 
+/// sin and cos of q's Euler angles phi = q(3), theta = q(4), psi = q(5): what every function
+/// below reads of them. Each function has a form that takes them (`trig`, after q), for a
+/// caller that has them already, and one that computes them from q (euler_trig).
+template <typename Scalar>
+struct EulerTrig {
+  Scalar sin_phi, cos_phi, sin_theta, cos_theta, sin_psi, cos_psi;
+};
+
+template <typename Scalar>
+EulerTrig<Scalar> euler_trig(const Vector6<Scalar>& q) noexcept {
+  return {std::sin(q(3)), std::cos(q(3)), std::sin(q(4)),
+          std::cos(q(4)), std::sin(q(5)), std::cos(q(5))};
+}
+
 /// M(q) = d2T/dqdot2 [kg, kg m, kg m^2] (spec §2; full, not diagonal — erratum).
 // Total ops: 89 (before CSE: 327)
 template <typename Scalar>
 void mass_matrix(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
-                 Matrix6<Scalar>* const M = nullptr) noexcept {
+                 const EulerTrig<Scalar>& trig, Matrix6<Scalar>* const M = nullptr) noexcept {
+  static_cast<void>(q);
   const DerivedParams<Scalar>& d = prepared.derived();
-  const Scalar phi = q(3);
-  const Scalar theta = q(4);
-  const Scalar psi = q(5);
   // Intermediate terms (22)
-  const Scalar _tmp0 = std::sin(psi);
-  const Scalar _tmp1 = std::cos(theta);
+  const Scalar _tmp0 = trig.sin_psi;
+  const Scalar _tmp1 = trig.cos_theta;
   const Scalar _tmp2 = -_tmp0 * _tmp1;
   const Scalar _tmp3 = _tmp2 * _tmp2;
-  const Scalar _tmp4 = std::sin(theta);
+  const Scalar _tmp4 = trig.sin_theta;
   const Scalar _tmp5 = _tmp4 * _tmp4;
-  const Scalar _tmp6 = std::cos(psi);
+  const Scalar _tmp6 = trig.cos_psi;
   const Scalar _tmp7 = _tmp1 * _tmp6;
   const Scalar _tmp8 = _tmp7 * _tmp7;
-  const Scalar _tmp9 = std::sin(phi);
+  const Scalar _tmp9 = trig.sin_phi;
   const Scalar _tmp10 = _tmp0 * _tmp4;
-  const Scalar _tmp11 = std::cos(phi);
+  const Scalar _tmp11 = trig.cos_phi;
   const Scalar _tmp12 = _tmp6 * _tmp11 - _tmp9 * _tmp10;
   const Scalar _tmp13 = _tmp12 * d.c1;
   const Scalar _tmp14 = -_tmp1 * _tmp9;
@@ -332,18 +344,23 @@ void mass_matrix(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& 
   }
 }
 
+/// The same, with the sines and cosines of q's angles computed from q (euler_trig).
+template <typename Scalar>
+void mass_matrix(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
+                 Matrix6<Scalar>* const M = nullptr) noexcept {
+  return mass_matrix(prepared, q, euler_trig(q), M);
+}
+
 /// H(q, qdot_r): Coriolis/centripetal, damping at relative velocity, gravity and buoyancy [N, N m]
 /// (spec §2–3).
 // Total ops: 192 (before CSE: 3780)
 template <typename Scalar>
 void bias_vector(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
-                 const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
-                 Vector6<Scalar>* const H = nullptr) noexcept {
+                 const EulerTrig<Scalar>& trig, const Vector6<Scalar>& qdot,
+                 const Vector3<Scalar>& v_c_w, Vector6<Scalar>* const H = nullptr) noexcept {
+  static_cast<void>(q);
   const Params<Scalar>& p = prepared.params();
   const DerivedParams<Scalar>& d = prepared.derived();
-  const Scalar phi = q(3);
-  const Scalar theta = q(4);
-  const Scalar psi = q(5);
   const Scalar x_dot_r = qdot(0) - v_c_w(0);  // relative, eq. (28)
   const Scalar y_dot_r = qdot(1) - v_c_w(1);  // relative, eq. (28)
   const Scalar z_dot_r = qdot(2) - v_c_w(2);  // relative, eq. (28)
@@ -351,17 +368,17 @@ void bias_vector(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& 
   const Scalar theta_dot_r = qdot(4);
   const Scalar psi_dot_r = qdot(5);
   // Intermediate terms (33)
-  const Scalar _tmp0 = std::cos(theta);
-  const Scalar _tmp1 = std::cos(psi);
+  const Scalar _tmp0 = trig.cos_theta;
+  const Scalar _tmp1 = trig.cos_psi;
   const Scalar _tmp2 = _tmp0 * _tmp1;
-  const Scalar _tmp3 = std::sin(psi);
+  const Scalar _tmp3 = trig.sin_psi;
   const Scalar _tmp4 = _tmp0 * _tmp3;
   const Scalar _tmp5 = -_tmp4;
   const Scalar _tmp6 = _tmp1 * theta_dot_r + _tmp5 * phi_dot_r;
-  const Scalar _tmp7 = std::sin(theta);
-  const Scalar _tmp8 = std::cos(phi);
+  const Scalar _tmp7 = trig.sin_theta;
+  const Scalar _tmp8 = trig.cos_phi;
   const Scalar _tmp9 = _tmp0 * _tmp8;
-  const Scalar _tmp10 = std::sin(phi);
+  const Scalar _tmp10 = trig.sin_phi;
   const Scalar _tmp11 = -_tmp0 * _tmp10;
   const Scalar _tmp12 = _tmp7 * x_dot_r + _tmp9 * z_dot_r + _tmp11 * y_dot_r;
   const Scalar _tmp13 = _tmp3 * _tmp7;
@@ -411,27 +428,33 @@ void bias_vector(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& 
   }
 }
 
+/// The same, with the sines and cosines of q's angles computed from q (euler_trig).
+template <typename Scalar>
+void bias_vector(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
+                 const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
+                 Vector6<Scalar>* const H = nullptr) noexcept {
+  return bias_vector(prepared, q, euler_trig(q), qdot, v_c_w, H);
+}
+
 /// S(q) = J(q)^T B: generalized force per newton of thrust (spec §2).
 // Total ops: 168 (before CSE: 679)
 template <typename Scalar>
 void input_matrix(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
-                  InputMatrix<Scalar>* const S = nullptr) noexcept {
+                  const EulerTrig<Scalar>& trig, InputMatrix<Scalar>* const S = nullptr) noexcept {
+  static_cast<void>(q);
   const Params<Scalar>& p = prepared.params();
   const DerivedParams<Scalar>& d = prepared.derived();
-  const Scalar phi = q(3);
-  const Scalar theta = q(4);
-  const Scalar psi = q(5);
   // Intermediate terms (16)
-  const Scalar _tmp0 = std::sin(theta);
-  const Scalar _tmp1 = std::cos(theta);
-  const Scalar _tmp2 = std::cos(psi);
+  const Scalar _tmp0 = trig.sin_theta;
+  const Scalar _tmp1 = trig.cos_theta;
+  const Scalar _tmp2 = trig.cos_psi;
   const Scalar _tmp3 = _tmp1 * _tmp2;
-  const Scalar _tmp4 = std::sin(psi);
+  const Scalar _tmp4 = trig.sin_psi;
   const Scalar _tmp5 = -_tmp1 * _tmp4;
-  const Scalar _tmp6 = std::sin(phi);
+  const Scalar _tmp6 = trig.sin_phi;
   const Scalar _tmp7 = -_tmp1 * _tmp6;
   const Scalar _tmp8 = _tmp0 * _tmp4;
-  const Scalar _tmp9 = std::cos(phi);
+  const Scalar _tmp9 = trig.cos_phi;
   const Scalar _tmp10 = _tmp2 * _tmp9 - _tmp6 * _tmp8;
   const Scalar _tmp11 = _tmp0 * _tmp2;
   const Scalar _tmp12 = _tmp4 * _tmp9 + _tmp6 * _tmp11;
@@ -479,18 +502,23 @@ void input_matrix(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>&
   }
 }
 
+/// The same, with the sines and cosines of q's angles computed from q (euler_trig).
+template <typename Scalar>
+void input_matrix(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
+                  InputMatrix<Scalar>* const S = nullptr) noexcept {
+  return input_matrix(prepared, q, euler_trig(q), S);
+}
+
 /// M, H and S together, sharing their temporaries.
 // Total ops: 397 (before CSE: 4786)
 template <typename Scalar>
 void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
-              const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
-              Matrix6<Scalar>* const M = nullptr, Vector6<Scalar>* const H = nullptr,
-              InputMatrix<Scalar>* const S = nullptr) noexcept {
+              const EulerTrig<Scalar>& trig, const Vector6<Scalar>& qdot,
+              const Vector3<Scalar>& v_c_w, Matrix6<Scalar>* const M = nullptr,
+              Vector6<Scalar>* const H = nullptr, InputMatrix<Scalar>* const S = nullptr) noexcept {
+  static_cast<void>(q);
   const Params<Scalar>& p = prepared.params();
   const DerivedParams<Scalar>& d = prepared.derived();
-  const Scalar phi = q(3);
-  const Scalar theta = q(4);
-  const Scalar psi = q(5);
   const Scalar x_dot_r = qdot(0) - v_c_w(0);  // relative, eq. (28)
   const Scalar y_dot_r = qdot(1) - v_c_w(1);  // relative, eq. (28)
   const Scalar z_dot_r = qdot(2) - v_c_w(2);  // relative, eq. (28)
@@ -498,19 +526,19 @@ void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
   const Scalar theta_dot_r = qdot(4);
   const Scalar psi_dot_r = qdot(5);
   // Intermediate terms (39)
-  const Scalar _tmp0 = std::sin(psi);
-  const Scalar _tmp1 = std::cos(theta);
+  const Scalar _tmp0 = trig.sin_psi;
+  const Scalar _tmp1 = trig.cos_theta;
   const Scalar _tmp2 = _tmp0 * _tmp1;
   const Scalar _tmp3 = -_tmp2;
   const Scalar _tmp4 = _tmp3 * _tmp3;
-  const Scalar _tmp5 = std::sin(theta);
+  const Scalar _tmp5 = trig.sin_theta;
   const Scalar _tmp6 = _tmp5 * _tmp5;
-  const Scalar _tmp7 = std::cos(psi);
+  const Scalar _tmp7 = trig.cos_psi;
   const Scalar _tmp8 = _tmp1 * _tmp7;
   const Scalar _tmp9 = _tmp8 * _tmp8;
-  const Scalar _tmp10 = std::sin(phi);
+  const Scalar _tmp10 = trig.sin_phi;
   const Scalar _tmp11 = _tmp0 * _tmp5;
-  const Scalar _tmp12 = std::cos(phi);
+  const Scalar _tmp12 = trig.cos_phi;
   const Scalar _tmp13 = _tmp7 * _tmp12 - _tmp10 * _tmp11;
   const Scalar _tmp14 = _tmp13 * d.c1;
   const Scalar _tmp15 = -_tmp1 * _tmp10;
@@ -643,19 +671,26 @@ void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
   }
 }
 
+/// The same, with the sines and cosines of q's angles computed from q (euler_trig).
+template <typename Scalar>
+void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
+              const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
+              Matrix6<Scalar>* const M = nullptr, Vector6<Scalar>* const H = nullptr,
+              InputMatrix<Scalar>* const S = nullptr) noexcept {
+  return dynamics(prepared, q, euler_trig(q), qdot, v_c_w, M, H, S);
+}
+
 /// tau_gen = M(q) qddot + H(q, qdot_r) [N, N m]: the generalized force that gives the accelerations
 /// qddot (no S; what eq. (43) needs).
 // Total ops: 221 (before CSE: 4041)
 template <typename Scalar>
 void inverse_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
-                      const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
-                      const Vector6<Scalar>& qddot,
+                      const EulerTrig<Scalar>& trig, const Vector6<Scalar>& qdot,
+                      const Vector3<Scalar>& v_c_w, const Vector6<Scalar>& qddot,
                       Vector6<Scalar>* const tau_gen = nullptr) noexcept {
+  static_cast<void>(q);
   const Params<Scalar>& p = prepared.params();
   const DerivedParams<Scalar>& d = prepared.derived();
-  const Scalar phi = q(3);
-  const Scalar theta = q(4);
-  const Scalar psi = q(5);
   const Scalar x_dot_r = qdot(0) - v_c_w(0);  // relative, eq. (28)
   const Scalar y_dot_r = qdot(1) - v_c_w(1);  // relative, eq. (28)
   const Scalar z_dot_r = qdot(2) - v_c_w(2);  // relative, eq. (28)
@@ -663,15 +698,15 @@ void inverse_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   const Scalar theta_dot_r = qdot(4);
   const Scalar psi_dot_r = qdot(5);
   // Intermediate terms (33)
-  const Scalar _tmp0 = std::cos(theta);
-  const Scalar _tmp1 = std::cos(phi);
+  const Scalar _tmp0 = trig.cos_theta;
+  const Scalar _tmp1 = trig.cos_phi;
   const Scalar _tmp2 = _tmp0 * _tmp1;
-  const Scalar _tmp3 = std::sin(phi);
+  const Scalar _tmp3 = trig.sin_phi;
   const Scalar _tmp4 = -_tmp0 * _tmp3;
-  const Scalar _tmp5 = std::sin(theta);
-  const Scalar _tmp6 = std::sin(psi);
+  const Scalar _tmp5 = trig.sin_theta;
+  const Scalar _tmp6 = trig.sin_psi;
   const Scalar _tmp7 = _tmp5 * _tmp6;
-  const Scalar _tmp8 = std::cos(psi);
+  const Scalar _tmp8 = trig.cos_psi;
   const Scalar _tmp9 = _tmp1 * _tmp8 - _tmp3 * _tmp7;
   const Scalar _tmp10 = _tmp1 * _tmp7 + _tmp3 * _tmp8;
   const Scalar _tmp11 = _tmp0 * _tmp6;
@@ -724,19 +759,26 @@ void inverse_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   }
 }
 
+/// The same, with the sines and cosines of q's angles computed from q (euler_trig).
+template <typename Scalar>
+void inverse_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
+                      const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
+                      const Vector6<Scalar>& qddot,
+                      Vector6<Scalar>* const tau_gen = nullptr) noexcept {
+  return inverse_dynamics(prepared, q, euler_trig(q), qdot, v_c_w, qddot, tau_gen);
+}
+
 /// qddot = M^{-1} (S tau - H) [m/s^2, rad/s^2], through M^{-1} = J^{-1} M_b^{-1} J^{-T} (checked by
 /// the generator; singular at theta = ±pi/2).
 // Total ops: 292 (before CSE: 5090)
 template <typename Scalar>
 void forward_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
-                      const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
-                      const ThrustVector<Scalar>& tau,
+                      const EulerTrig<Scalar>& trig, const Vector6<Scalar>& qdot,
+                      const Vector3<Scalar>& v_c_w, const ThrustVector<Scalar>& tau,
                       Vector6<Scalar>* const qddot = nullptr) noexcept {
+  static_cast<void>(q);
   const Params<Scalar>& p = prepared.params();
   const DerivedParams<Scalar>& d = prepared.derived();
-  const Scalar phi = q(3);
-  const Scalar theta = q(4);
-  const Scalar psi = q(5);
   const Scalar x_dot_r = qdot(0) - v_c_w(0);  // relative, eq. (28)
   const Scalar y_dot_r = qdot(1) - v_c_w(1);  // relative, eq. (28)
   const Scalar z_dot_r = qdot(2) - v_c_w(2);  // relative, eq. (28)
@@ -744,13 +786,13 @@ void forward_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   const Scalar theta_dot_r = qdot(4);
   const Scalar psi_dot_r = qdot(5);
   // Intermediate terms (40)
-  const Scalar _tmp0 = std::cos(theta);
-  const Scalar _tmp1 = std::cos(psi);
+  const Scalar _tmp0 = trig.cos_theta;
+  const Scalar _tmp1 = trig.cos_psi;
   const Scalar _tmp2 = _tmp0 * _tmp1;
-  const Scalar _tmp3 = std::sin(psi);
-  const Scalar _tmp4 = std::cos(phi);
-  const Scalar _tmp5 = std::sin(phi);
-  const Scalar _tmp6 = std::sin(theta);
+  const Scalar _tmp3 = trig.sin_psi;
+  const Scalar _tmp4 = trig.cos_phi;
+  const Scalar _tmp5 = trig.sin_phi;
+  const Scalar _tmp6 = trig.sin_theta;
   const Scalar _tmp7 = _tmp1 * _tmp6;
   const Scalar _tmp8 = _tmp3 * _tmp4 + _tmp5 * _tmp7;
   const Scalar _tmp9 = _tmp3 * _tmp5 - _tmp4 * _tmp7;
@@ -822,15 +864,23 @@ void forward_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   }
 }
 
+/// The same, with the sines and cosines of q's angles computed from q (euler_trig).
+template <typename Scalar>
+void forward_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
+                      const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w,
+                      const ThrustVector<Scalar>& tau,
+                      Vector6<Scalar>* const qddot = nullptr) noexcept {
+  return forward_dynamics(prepared, q, euler_trig(q), qdot, v_c_w, tau, qddot);
+}
+
 /// T(q, qdot_r) [J], paper eq. (11), at relative velocity.
 // Total ops: 70 (before CSE: 124)
 template <typename Scalar>
 Scalar kinetic_energy(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
-                      const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w) noexcept {
+                      const EulerTrig<Scalar>& trig, const Vector6<Scalar>& qdot,
+                      const Vector3<Scalar>& v_c_w) noexcept {
+  static_cast<void>(q);
   const DerivedParams<Scalar>& d = prepared.derived();
-  const Scalar phi = q(3);
-  const Scalar theta = q(4);
-  const Scalar psi = q(5);
   const Scalar x_dot_r = qdot(0) - v_c_w(0);  // relative, eq. (28)
   const Scalar y_dot_r = qdot(1) - v_c_w(1);  // relative, eq. (28)
   const Scalar z_dot_r = qdot(2) - v_c_w(2);  // relative, eq. (28)
@@ -838,17 +888,17 @@ Scalar kinetic_energy(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   const Scalar theta_dot_r = qdot(4);
   const Scalar psi_dot_r = qdot(5);
   // Intermediate terms (16)
-  const Scalar _tmp0 = std::sin(theta);
+  const Scalar _tmp0 = trig.sin_theta;
   const Scalar _tmp1 = _tmp0 * phi_dot_r + psi_dot_r;
-  const Scalar _tmp2 = std::sin(psi);
-  const Scalar _tmp3 = std::cos(theta);
-  const Scalar _tmp4 = std::cos(psi);
+  const Scalar _tmp2 = trig.sin_psi;
+  const Scalar _tmp3 = trig.cos_theta;
+  const Scalar _tmp4 = trig.cos_psi;
   const Scalar _tmp5 = _tmp3 * _tmp4;
   const Scalar _tmp6 = _tmp2 * theta_dot_r + _tmp5 * phi_dot_r;
   const Scalar _tmp7 = _tmp2 * _tmp3;
   const Scalar _tmp8 = _tmp7 * phi_dot_r - _tmp4 * theta_dot_r;
-  const Scalar _tmp9 = std::sin(phi);
-  const Scalar _tmp10 = std::cos(phi);
+  const Scalar _tmp9 = trig.sin_phi;
+  const Scalar _tmp10 = trig.cos_phi;
   const Scalar _tmp11 = (_tmp10 * z_dot_r - _tmp9 * y_dot_r) * _tmp3 + _tmp0 * x_dot_r;
   const Scalar _tmp12 = _tmp0 * _tmp2;
   const Scalar _tmp13 = (_tmp4 * _tmp9 + _tmp10 * _tmp12) * z_dot_r
@@ -862,60 +912,108 @@ Scalar kinetic_energy(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   return T;
 }
 
+/// The same, with the sines and cosines of q's angles computed from q (euler_trig).
+template <typename Scalar>
+Scalar kinetic_energy(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
+                      const Vector6<Scalar>& qdot, const Vector3<Scalar>& v_c_w) noexcept {
+  return kinetic_energy(prepared, q, euler_trig(q), qdot, v_c_w);
+}
+
 /// V(q) = V_g + V_b [J], paper eqs. (12)–(14).
 // Total ops: 26 (before CSE: 40)
 template <typename Scalar>
-Scalar potential_energy(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q) noexcept {
+Scalar potential_energy(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
+                        const EulerTrig<Scalar>& trig) noexcept {
   const Params<Scalar>& p = prepared.params();
   const DerivedParams<Scalar>& d = prepared.derived();
   const Scalar z = q(2);
-  const Scalar phi = q(3);
-  const Scalar theta = q(4);
-  const Scalar psi = q(5);
   // Intermediate terms (6)
-  const Scalar _tmp0 = std::sin(psi);
-  const Scalar _tmp1 = std::sin(phi);
-  const Scalar _tmp2 = std::cos(phi);
-  const Scalar _tmp3 = std::sin(theta);
-  const Scalar _tmp4 = std::cos(psi);
-  const Scalar _tmp5 = std::cos(theta);
+  const Scalar _tmp0 = trig.sin_psi;
+  const Scalar _tmp1 = trig.sin_phi;
+  const Scalar _tmp2 = trig.cos_phi;
+  const Scalar _tmp3 = trig.sin_theta;
+  const Scalar _tmp4 = trig.cos_psi;
+  const Scalar _tmp5 = trig.cos_theta;
   const Scalar V = ((-(_tmp0 * _tmp1 - _tmp2 * _tmp3 * _tmp4) * p.r_B_x
                      - (_tmp0 * _tmp3 * _tmp2 + _tmp1 * _tmp4) * p.r_B_y - _tmp2 * _tmp5 * p.r_B_z
                      - z) * d.c51 - p.m * z) * p.g;
   return V;
 }
 
+/// The same, with the sines and cosines of q's angles computed from q (euler_trig).
+template <typename Scalar>
+Scalar potential_energy(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q) noexcept {
+  return potential_energy(prepared, q, euler_trig(q));
+}
+
 #ifndef REMORA_MICRO_AUV_NO_EXTERN_TEMPLATES
 // Compiled for double in the vehicle's library (model.cpp).
 extern template DerivedParams<double> prepare<double>(const Params<double>& p) noexcept;
 extern template void mass_matrix<double>(const PreparedParams<double>& prepared,
+                                         const Vector6<double>& q, const EulerTrig<double>& trig,
+                                         Matrix6<double>* const M) noexcept;
+extern template void mass_matrix<double>(const PreparedParams<double>& prepared,
                                          const Vector6<double>& q,
                                          Matrix6<double>* const M) noexcept;
+extern template void bias_vector<double>(const PreparedParams<double>& prepared,
+                                         const Vector6<double>& q, const EulerTrig<double>& trig,
+                                         const Vector6<double>& qdot, const Vector3<double>& v_c_w,
+                                         Vector6<double>* const H) noexcept;
 extern template void bias_vector<double>(const PreparedParams<double>& prepared,
                                          const Vector6<double>& q, const Vector6<double>& qdot,
                                          const Vector3<double>& v_c_w,
                                          Vector6<double>* const H) noexcept;
 extern template void input_matrix<double>(const PreparedParams<double>& prepared,
+                                          const Vector6<double>& q, const EulerTrig<double>& trig,
+                                          InputMatrix<double>* const S) noexcept;
+extern template void input_matrix<double>(const PreparedParams<double>& prepared,
                                           const Vector6<double>& q,
                                           InputMatrix<double>* const S) noexcept;
+extern template void dynamics<double>(const PreparedParams<double>& prepared,
+                                      const Vector6<double>& q, const EulerTrig<double>& trig,
+                                      const Vector6<double>& qdot, const Vector3<double>& v_c_w,
+                                      Matrix6<double>* const M, Vector6<double>* const H,
+                                      InputMatrix<double>* const S) noexcept;
 extern template void dynamics<double>(const PreparedParams<double>& prepared,
                                       const Vector6<double>& q, const Vector6<double>& qdot,
                                       const Vector3<double>& v_c_w, Matrix6<double>* const M,
                                       Vector6<double>* const H,
                                       InputMatrix<double>* const S) noexcept;
 extern template void inverse_dynamics<double>(const PreparedParams<double>& prepared,
+                                              const Vector6<double>& q,
+                                              const EulerTrig<double>& trig,
+                                              const Vector6<double>& qdot,
+                                              const Vector3<double>& v_c_w,
+                                              const Vector6<double>& qddot,
+                                              Vector6<double>* const tau_gen) noexcept;
+extern template void inverse_dynamics<double>(const PreparedParams<double>& prepared,
                                               const Vector6<double>& q, const Vector6<double>& qdot,
                                               const Vector3<double>& v_c_w,
                                               const Vector6<double>& qddot,
                                               Vector6<double>* const tau_gen) noexcept;
+extern template void forward_dynamics<double>(const PreparedParams<double>& prepared,
+                                              const Vector6<double>& q,
+                                              const EulerTrig<double>& trig,
+                                              const Vector6<double>& qdot,
+                                              const Vector3<double>& v_c_w,
+                                              const ThrustVector<double>& tau,
+                                              Vector6<double>* const qddot) noexcept;
 extern template void forward_dynamics<double>(const PreparedParams<double>& prepared,
                                               const Vector6<double>& q, const Vector6<double>& qdot,
                                               const Vector3<double>& v_c_w,
                                               const ThrustVector<double>& tau,
                                               Vector6<double>* const qddot) noexcept;
 extern template double kinetic_energy<double>(const PreparedParams<double>& prepared,
+                                              const Vector6<double>& q,
+                                              const EulerTrig<double>& trig,
+                                              const Vector6<double>& qdot,
+                                              const Vector3<double>& v_c_w) noexcept;
+extern template double kinetic_energy<double>(const PreparedParams<double>& prepared,
                                               const Vector6<double>& q, const Vector6<double>& qdot,
                                               const Vector3<double>& v_c_w) noexcept;
+extern template double potential_energy<double>(const PreparedParams<double>& prepared,
+                                                const Vector6<double>& q,
+                                                const EulerTrig<double>& trig) noexcept;
 extern template double potential_energy<double>(const PreparedParams<double>& prepared,
                                                 const Vector6<double>& q) noexcept;
 #endif
@@ -938,9 +1036,26 @@ struct Model {
   using PreparedParams = remora::micro_auv::PreparedParams<double>;
   using ThrustVector = remora::micro_auv::ThrustVector<double>;
   using InputMatrix = remora::micro_auv::InputMatrix<double>;
+  using EulerTrig = remora::micro_auv::EulerTrig<double>;
+  static EulerTrig euler_trig(const Vector6<double>& q) noexcept {
+    return remora::micro_auv::euler_trig<double>(q);
+  }
+  static void mass_matrix(const remora::micro_auv::PreparedParams<double>& prepared,
+                          const Vector6<double>& q,
+                          const remora::micro_auv::EulerTrig<double>& trig,
+                          Matrix6<double>* const M = nullptr) noexcept {
+    return remora::micro_auv::mass_matrix<double>(prepared, q, trig, M);
+  }
   static void mass_matrix(const remora::micro_auv::PreparedParams<double>& prepared,
                           const Vector6<double>& q, Matrix6<double>* const M = nullptr) noexcept {
     return remora::micro_auv::mass_matrix<double>(prepared, q, M);
+  }
+  static void bias_vector(const remora::micro_auv::PreparedParams<double>& prepared,
+                          const Vector6<double>& q,
+                          const remora::micro_auv::EulerTrig<double>& trig,
+                          const Vector6<double>& qdot, const Vector3<double>& v_c_w,
+                          Vector6<double>* const H = nullptr) noexcept {
+    return remora::micro_auv::bias_vector<double>(prepared, q, trig, qdot, v_c_w, H);
   }
   static void bias_vector(const remora::micro_auv::PreparedParams<double>& prepared,
                           const Vector6<double>& q, const Vector6<double>& qdot,
@@ -950,8 +1065,21 @@ struct Model {
   }
   static void input_matrix(const remora::micro_auv::PreparedParams<double>& prepared,
                            const Vector6<double>& q,
+                           const remora::micro_auv::EulerTrig<double>& trig,
+                           remora::micro_auv::InputMatrix<double>* const S = nullptr) noexcept {
+    return remora::micro_auv::input_matrix<double>(prepared, q, trig, S);
+  }
+  static void input_matrix(const remora::micro_auv::PreparedParams<double>& prepared,
+                           const Vector6<double>& q,
                            remora::micro_auv::InputMatrix<double>* const S = nullptr) noexcept {
     return remora::micro_auv::input_matrix<double>(prepared, q, S);
+  }
+  static void dynamics(const remora::micro_auv::PreparedParams<double>& prepared,
+                       const Vector6<double>& q, const remora::micro_auv::EulerTrig<double>& trig,
+                       const Vector6<double>& qdot, const Vector3<double>& v_c_w,
+                       Matrix6<double>* const M = nullptr, Vector6<double>* const H = nullptr,
+                       remora::micro_auv::InputMatrix<double>* const S = nullptr) noexcept {
+    return remora::micro_auv::dynamics<double>(prepared, q, trig, qdot, v_c_w, M, H, S);
   }
   static void dynamics(const remora::micro_auv::PreparedParams<double>& prepared,
                        const Vector6<double>& q, const Vector6<double>& qdot,
@@ -961,10 +1089,27 @@ struct Model {
     return remora::micro_auv::dynamics<double>(prepared, q, qdot, v_c_w, M, H, S);
   }
   static void inverse_dynamics(const remora::micro_auv::PreparedParams<double>& prepared,
+                               const Vector6<double>& q,
+                               const remora::micro_auv::EulerTrig<double>& trig,
+                               const Vector6<double>& qdot, const Vector3<double>& v_c_w,
+                               const Vector6<double>& qddot,
+                               Vector6<double>* const tau_gen = nullptr) noexcept {
+    return remora::micro_auv::inverse_dynamics<double>(prepared, q, trig, qdot, v_c_w, qddot,
+                                                       tau_gen);
+  }
+  static void inverse_dynamics(const remora::micro_auv::PreparedParams<double>& prepared,
                                const Vector6<double>& q, const Vector6<double>& qdot,
                                const Vector3<double>& v_c_w, const Vector6<double>& qddot,
                                Vector6<double>* const tau_gen = nullptr) noexcept {
     return remora::micro_auv::inverse_dynamics<double>(prepared, q, qdot, v_c_w, qddot, tau_gen);
+  }
+  static void forward_dynamics(const remora::micro_auv::PreparedParams<double>& prepared,
+                               const Vector6<double>& q,
+                               const remora::micro_auv::EulerTrig<double>& trig,
+                               const Vector6<double>& qdot, const Vector3<double>& v_c_w,
+                               const remora::micro_auv::ThrustVector<double>& tau,
+                               Vector6<double>* const qddot = nullptr) noexcept {
+    return remora::micro_auv::forward_dynamics<double>(prepared, q, trig, qdot, v_c_w, tau, qddot);
   }
   static void forward_dynamics(const remora::micro_auv::PreparedParams<double>& prepared,
                                const Vector6<double>& q, const Vector6<double>& qdot,
@@ -974,9 +1119,20 @@ struct Model {
     return remora::micro_auv::forward_dynamics<double>(prepared, q, qdot, v_c_w, tau, qddot);
   }
   static double kinetic_energy(const remora::micro_auv::PreparedParams<double>& prepared,
+                               const Vector6<double>& q,
+                               const remora::micro_auv::EulerTrig<double>& trig,
+                               const Vector6<double>& qdot, const Vector3<double>& v_c_w) noexcept {
+    return remora::micro_auv::kinetic_energy<double>(prepared, q, trig, qdot, v_c_w);
+  }
+  static double kinetic_energy(const remora::micro_auv::PreparedParams<double>& prepared,
                                const Vector6<double>& q, const Vector6<double>& qdot,
                                const Vector3<double>& v_c_w) noexcept {
     return remora::micro_auv::kinetic_energy<double>(prepared, q, qdot, v_c_w);
+  }
+  static double potential_energy(const remora::micro_auv::PreparedParams<double>& prepared,
+                                 const Vector6<double>& q,
+                                 const remora::micro_auv::EulerTrig<double>& trig) noexcept {
+    return remora::micro_auv::potential_energy<double>(prepared, q, trig);
   }
   static double potential_energy(const remora::micro_auv::PreparedParams<double>& prepared,
                                  const Vector6<double>& q) noexcept {

@@ -82,7 +82,7 @@ void closed_loop_step(benchmark::State& st,
   const Eigen::Vector3d v_c(0.3, 0.3, 0);
   for (auto _ : st) {
     const auto& x = plant.state();
-    const auto& u = controller.update(x.q, x.qdot, V_d, 1e-3);
+    const auto& u = controller.update(x.q, x.qdot, V_d, 1e-3, plant.frame());  // as the runner
     benchmark::DoNotOptimize(plant.step(u.tau, v_c));
     if (plant.time() > 5.0) {  // keep the state in a realistic range
       st.PauseTiming();

@@ -369,7 +369,7 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
         }
       }
       const PlantState& x = plant.state();
-      const AttitudeFrame frame = attitude_frame(x.q);  // A and W, one sincos per angle
+      const AttitudeFrame& frame = plant.frame();  // A and W at x.q, computed by the plant
       const Eigen::Matrix3d& A = frame.A;
       Vector6 V_d = s.command_b.value_or(Vector6::Zero());
       int waypoint = -1;
@@ -380,7 +380,7 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
         waypoint = cmd.active_waypoint;
         cross_track = guidance->cross_track_error(x.q.template head<3>());
       }
-      const ControllerOutput<Model>& u = controller.update(x.q, x.qdot, V_d, h);
+      const ControllerOutput<Model>& u = controller.update(x.q, x.qdot, V_d, h, frame);
       if (k > 0) {  // eq. (45): Δ = σ̇ − u_a over the previous step
         const double delta =
             ((u.sigma - previous_sigma) / h - previous_u_a).cwiseAbs().maxCoeff();

@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "remora/control/kinematics.h"
+#include "remora/control/model_trig.h"
 
 namespace remora {
 
@@ -298,8 +299,16 @@ class SlidingModeController {
   /// construction and reset()).
   [[nodiscard]] const ControllerOutput<Model>& update(const Vector6& q, const Vector6& qdot,
                                                       const Vector6& V_d, double dt) {
+    return update(q, qdot, V_d, dt, attitude_frame(q));  // one sincos per angle for the step
+  }
+
+  /// The same, with frame = attitude_frame(q) from a caller that has it already (a plant's
+  /// Plant::frame() at the q it measures): A, W, W^-1 and the sines and cosines the step reads.
+  /// Not checked against q.
+  [[nodiscard]] const ControllerOutput<Model>& update(const Vector6& q, const Vector6& qdot,
+                                                      const Vector6& V_d, double dt,
+                                                      const AttitudeFrame& frame) {
     check_input(q, qdot, V_d, dt);
-    const AttitudeFrame frame = attitude_frame(q);  // one sincos per angle for the whole step
     const Eigen::Matrix3d& A = frame.A;
     const Eigen::Matrix3d& W_inv = frame.W_inv;
     const Eigen::Vector3d euler_rates = qdot.tail<3>();
@@ -326,7 +335,11 @@ class SlidingModeController {
     // current, a = qddot_d - lambda e_dot + u_a; the generated inverse dynamics, without S.
     const Vector6 a = out.qddot_d - gains_.lambda * e_dot + out.u_a;
     Vector6 Q;
-    Model::inverse_dynamics(params_, q, qdot, Eigen::Vector3d::Zero(), a, &Q);
+    if constexpr (takes_euler_trig<Model>::value)
+      Model::inverse_dynamics(params_, q, euler_trig_of<Model>(frame), qdot,
+                              Eigen::Vector3d::Zero(), a, &Q);
+    else
+      Model::inverse_dynamics(params_, q, qdot, Eigen::Vector3d::Zero(), a, &Q);
     // S^+ Q = B^+ J^{-T} Q, J^{-T} = blockdiag(A, W^{-T}).
     Vector6 wrench_b;
     wrench_b.head<3>() = A * Q.head<3>();

@@ -101,7 +101,7 @@ inline Eigen::Matrix3d rate_map_inverse_from(double ct, double st, double cp, do
 /// blockdiag(A^T, W^{-1}). Singular (W^{-1}) at theta = ±pi/2.
 struct AttitudeFrame {
   Eigen::Matrix3d A, W, W_inv;
-  double cos_theta, sin_theta, cos_psi, sin_psi;
+  double cos_phi, sin_phi, cos_theta, sin_theta, cos_psi, sin_psi;
   /// J x: [A x_lin; W x_ang].
   [[nodiscard]] Vector6 to_body(const Vector6& x) const noexcept {
     Vector6 y;
@@ -123,6 +123,8 @@ struct AttitudeFrame {
   const double ct = std::cos(q(4)), st = std::sin(q(4));
   const double cp = std::cos(q(5)), sp = std::sin(q(5));
   AttitudeFrame f;
+  f.cos_phi = cf;
+  f.sin_phi = sf;
   f.cos_theta = ct;
   f.sin_theta = st;
   f.cos_psi = cp;

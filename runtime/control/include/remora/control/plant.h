@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "remora/control/kinematics.h"
+#include "remora/control/model_trig.h"
 
 namespace remora {
 
@@ -225,6 +226,7 @@ class Plant {
           settings_.pitch_margin));
     }
     state_ = state;
+    frame_ = attitude_frame(state_.q);
     step_count_ = 0;
     substep_count_ = 0;
   }
@@ -240,7 +242,7 @@ class Plant {
   [[nodiscard]] const PlantState& step(const ThrustVector& tau, const Eigen::Vector3d& v_c_w) {
     // The frame and the damping rates at the step's start: they give the substeps, and the
     // exponential RK4's first substep starts from them.
-    SubstepStart start = substep_start(v_c_w);
+    SubstepStart start = substep_start(v_c_w, frame_);
     const double lambda = start.rates.maxCoeff();
     // Too stiff: h lambda > max_substeps, i.e. more than max_substeps substeps at |lambda h_sub|
     // <= 1, whatever the integrator (the verdict does not move with the bound).
@@ -265,12 +267,13 @@ class Plant {
       for (int i = 0; i < substeps_; ++i) rk4(tau, v_c_w, h);
     } else {
       for (int i = 0; i < substeps_; ++i) {
-        if (i > 0) start = substep_start(v_c_w);
+        if (i > 0) start = substep_start(v_c_w, attitude_frame(state_.q));
         exponential_rk4(tau, v_c_w, h, start);
       }
     }
     ++step_count_;
     substep_count_ += substeps_;
+    frame_ = attitude_frame(state_.q);  // the next step's start, the next controller update's
 
     if (!(state_.q.allFinite() && state_.qdot.allFinite())) {
       std::string cause = "the state is not finite";
@@ -290,6 +293,9 @@ class Plant {
   }
 
   const PlantState& state() const noexcept { return state_; }
+  /// attitude_frame(state().q): A, W, W^-1 and the sines and cosines of the current attitude,
+  /// computed once per step (the next step starts from it; a controller can take it).
+  const AttitudeFrame& frame() const noexcept { return frame_; }
   /// [s] number of steps since reset() times h (no accumulated round-off).
   double time() const noexcept { return static_cast<double>(step_count_) * settings_.step; }
   std::int64_t step_count() const noexcept { return step_count_; }
@@ -322,9 +328,10 @@ class Plant {
     AttitudeFrame frame;
     Vector6 nu_r, rates;
   };
-  SubstepStart substep_start(const Eigen::Vector3d& v_c_w) const noexcept {
+  SubstepStart substep_start(const Eigen::Vector3d& v_c_w,
+                             const AttitudeFrame& frame) const noexcept {
     SubstepStart s;
-    s.frame = attitude_frame(state_.q);
+    s.frame = frame;  // attitude_frame(state_.q)
     s.nu_r = s.frame.to_body(relative_rates(state_.qdot, v_c_w));
     s.rates = axis_damping_rates(s.nu_r);
     return s;
@@ -413,13 +420,24 @@ class Plant {
       f2(i) = h * (full.phi2 - 2.0 * full.phi3);
       f3(i) = h * (4.0 * full.phi3 - full.phi2);
     }
-    // N_z at a stage: J0 qddot + Lambda z.
-    const auto remainder = [&](const Vector6& q, const Vector6& qdot, const Vector6& z) {
+    // N_z at a stage: J0 qddot + Lambda z. The first stage is at q0, whose sines and cosines
+    // the frame holds.
+    const auto remainder = [&](const Vector6& q, const Vector6& qdot, const Vector6& z,
+                               bool at_q0 = false) {
       Vector6 qddot;
-      Model::forward_dynamics(prepared_, q, qdot, v_c_w, tau, &qddot);
+      if constexpr (takes_euler_trig<Model>::value) {
+        if (at_q0)
+          Model::forward_dynamics(prepared_, q, euler_trig_of<Model>(frame), qdot, v_c_w, tau,
+                                  &qddot);
+        else
+          Model::forward_dynamics(prepared_, q, qdot, v_c_w, tau, &qddot);
+      } else {
+        static_cast<void>(at_q0);
+        Model::forward_dynamics(prepared_, q, qdot, v_c_w, tau, &qddot);
+      }
       return Vector6(frame.to_body(qddot) + lambda.cwiseProduct(z));
     };
-    const Vector6 n_u = remainder(q0, v0, z0);
+    const Vector6 n_u = remainder(q0, v0, z0, /*at_q0=*/true);
     const Vector6 q_a = q0 + 0.5 * h * v0;
     const Vector6 z_a = e_half.cwiseProduct(z0) + q_half.cwiseProduct(n_u);
     const Vector6 v_a = to_rates(z_a);
@@ -442,6 +460,7 @@ class Plant {
   typename Model::PreparedParams prepared_;  // params_ and what derives from them alone
   PlantSettings settings_;
   PlantState state_;
+  AttitudeFrame frame_;  // attitude_frame(state_.q)
   std::int64_t step_count_ = 0;
   std::int64_t substep_count_ = 0;
   int substeps_ = 1;
