@@ -15,6 +15,7 @@
     if (!(x)) throw std::runtime_error(#x);   \
   } while (false)
 
+#include <limits>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -71,9 +72,11 @@ TYPED_TEST(NoAllocation, GeneratedFunctionsDoNotAllocate) {
   RandomStateGenerator rng;  // draws outside the guard
   for (int k = 0; k < 20; ++k) {
     const auto s = rng.template State<V::kNumThrusters>();
-    Matrix6 M;
-    Vector6 H, qddot;
-    typename V::InputMatrix S;
+    // NaN until written: the finiteness check below also shows that every output was written.
+    constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+    Matrix6 M = Matrix6::Constant(kUnset);
+    Vector6 H = Vector6::Constant(kUnset), qddot = Vector6::Constant(kUnset);
+    typename V::InputMatrix S = V::InputMatrix::Constant(kUnset);
     const typename V::ThrustVector tau = s.tau;
     double energy = 0.0;
 
