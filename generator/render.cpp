@@ -98,6 +98,20 @@ std::string break_call(std::size_t indent, const std::string& text) {
   return break_code_line(text, layout);
 }
 
+// "a, b, c": a function's arguments as a call passes them on; with trig_from_q, its `trig` as
+// euler_trig(q).
+std::string call_arguments(const FunctionSpec& f, bool trig_from_q) {
+  std::string text;
+  for (const Argument& a : f.arguments) {
+    if (!text.empty()) text += ", ";
+    if (trig_from_q && a.role == ArgumentRole::trig)
+      text += "euler_trig(" + f.argument(ArgumentRole::coordinates)->name + ")";
+    else
+      text += a.name;
+  }
+  return text;
+}
+
 }  // namespace
 
 std::string signature(const FunctionSpec& f, SignatureForm form, const std::string& vehicle) {
@@ -123,51 +137,35 @@ std::vector<RenderedFile> render_model(const RenderInput& in) {
     const FunctionSpec f = with_euler_trig(q_form);
     const FunctionBody& body = bodies[i];
     const std::string& v = vehicle.name;
-    std::string forward, trig_forward;
-    for (std::size_t k = 0; k < f.arguments.size(); ++k) {
-      const Argument& a = f.arguments[k];
-      forward += (k == 0 ? "" : ", ") + a.name;
-      const Argument* q = f.argument(ArgumentRole::coordinates);
-      trig_forward +=
-          (k == 0 ? "" : ", ") + (a.role == ArgumentRole::trig ? "euler_trig(" + q->name + ")"
-                                                              : a.name);
-    }
-    std::string q_forward;
-    for (std::size_t k = 0; k < q_form.arguments.size(); ++k)
-      q_forward += (k == 0 ? "" : ", ") + q_form.arguments[k].name;
+    // One form's texts, under `prefix`: its definition's head, its explicit instantiations, and
+    // the Model member that forwards to it.
+    const auto set_form = [&](mu::data& fd, const std::string& prefix, const FunctionSpec& form) {
+      fd.set(prefix + "definition",
+             break_call(0, signature(form, SignatureForm::definition, v) + " noexcept {"));
+      fd.set(prefix + "instantiation",
+             break_call(0, "template " + signature(form, SignatureForm::instantiation, v) +
+                               " noexcept;"));
+      fd.set(prefix + "extern_instantiation",
+             break_call(0, "extern template " + signature(form, SignatureForm::instantiation, v) +
+                               " noexcept;"));
+      fd.set(prefix + "model_member",
+             break_call(2, "static " + signature(form, SignatureForm::model_member, v) +
+                               " noexcept {"));
+      fd.set(prefix + "model_forward",
+             break_call(4, "return remora::" + v + "::" + f.name + "<double>(" +
+                               call_arguments(form, /*trig_from_q=*/false) + ");"));
+    };
     mu::data fd;
     const bool has_q_form = f.arguments.size() != q_form.arguments.size();
     fd.set("has_q_form", has_q_form);
     if (has_q_form) {
-      fd.set("q_definition",
-             break_call(0, signature(q_form, SignatureForm::definition, v) + " noexcept {"));
-      fd.set("q_body", break_call(2, "return " + f.name + "(" + trig_forward + ");"));
-      fd.set("q_instantiation", break_call(0, "template " +
-                                                  signature(q_form, SignatureForm::instantiation,
-                                                            v) +
-                                                  " noexcept;"));
-      fd.set("q_extern_instantiation",
-             break_call(0, "extern template " +
-                               signature(q_form, SignatureForm::instantiation, v) + " noexcept;"));
-      fd.set("q_model_member",
-             break_call(2, "static " + signature(q_form, SignatureForm::model_member, v) +
-                               " noexcept {"));
-      fd.set("q_model_forward", break_call(4, "return remora::" + v + "::" + f.name +
-                                                  "<double>(" + q_forward + ");"));
+      set_form(fd, "q_", q_form);
+      fd.set("q_body", break_call(2, "return " + f.name + "(" +
+                                         call_arguments(f, /*trig_from_q=*/true) + ");"));
     }
+    set_form(fd, "", f);
     fd.set("function", f.name);
     fd.set("doc_lines", lines_data(break_comment("/// ", one_line(f.doc), "/// ")));
-    fd.set("definition", break_call(0, signature(f, SignatureForm::definition, v) + " noexcept {"));
-    fd.set("instantiation", break_call(0, "template " +
-                                              signature(f, SignatureForm::instantiation, v) +
-                                              " noexcept;"));
-    fd.set("extern_instantiation",
-           break_call(0, "extern template " + signature(f, SignatureForm::instantiation, v) +
-                             " noexcept;"));
-    fd.set("model_member", break_call(2, "static " + signature(f, SignatureForm::model_member, v) +
-                                             " noexcept {"));
-    fd.set("model_forward", break_call(4, "return remora::" + v + "::" + f.name + "<double>(" +
-                                              forward + ");"));
     fd.set("body", body.text);
     fd.set("ops_before", std::to_string(body.ops_before_cse));
     fd.set("ops_after", std::to_string(body.ops_after_cse));

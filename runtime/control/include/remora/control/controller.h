@@ -335,11 +335,7 @@ class SlidingModeController {
     // current, a = qddot_d - lambda e_dot + u_a; the generated inverse dynamics, without S.
     const Vector6 a = out.qddot_d - gains_.lambda * e_dot + out.u_a;
     Vector6 Q;
-    if constexpr (takes_euler_trig<Model>::value)
-      Model::inverse_dynamics(params_, q, euler_trig_of<Model>(frame), qdot,
-                              Eigen::Vector3d::Zero(), a, &Q);
-    else
-      Model::inverse_dynamics(params_, q, qdot, Eigen::Vector3d::Zero(), a, &Q);
+    inverse_dynamics_in_frame<Model>(params_, q, frame, qdot, Eigen::Vector3d::Zero(), a, &Q);
     // S^+ Q = B^+ J^{-T} Q, J^{-T} = blockdiag(A, W^{-T}).
     Vector6 wrench_b;
     wrench_b.head<3>() = A * Q.head<3>();

@@ -423,21 +423,15 @@ class Plant {
     // N_z at a stage: J0 qddot + Lambda z. The first stage is at q0, whose sines and cosines
     // the frame holds.
     const auto remainder = [&](const Vector6& q, const Vector6& qdot, const Vector6& z,
-                               bool at_q0 = false) {
+                               const AttitudeFrame* frame_of_q = nullptr) {
       Vector6 qddot;
-      if constexpr (takes_euler_trig<Model>::value) {
-        if (at_q0)
-          Model::forward_dynamics(prepared_, q, euler_trig_of<Model>(frame), qdot, v_c_w, tau,
-                                  &qddot);
-        else
-          Model::forward_dynamics(prepared_, q, qdot, v_c_w, tau, &qddot);
-      } else {
-        static_cast<void>(at_q0);
+      if (frame_of_q != nullptr)
+        forward_dynamics_in_frame<Model>(prepared_, q, *frame_of_q, qdot, v_c_w, tau, &qddot);
+      else
         Model::forward_dynamics(prepared_, q, qdot, v_c_w, tau, &qddot);
-      }
       return Vector6(frame.to_body(qddot) + lambda.cwiseProduct(z));
     };
-    const Vector6 n_u = remainder(q0, v0, z0, /*at_q0=*/true);
+    const Vector6 n_u = remainder(q0, v0, z0, &frame);
     const Vector6 q_a = q0 + 0.5 * h * v0;
     const Vector6 z_a = e_half.cwiseProduct(z0) + q_half.cwiseProduct(n_u);
     const Vector6 v_a = to_rates(z_a);
