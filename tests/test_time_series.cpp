@@ -1,10 +1,14 @@
 // The CSV time series (docs/performance.md, "Output off the hot path"): every finite double
 // written by TimeSeriesWriter reads back through strtod as the same double, bit for bit, in the
 // order given, across the blocks its formatting thread takes; that thread's write errors reach
-// the caller; a writer dropped unfinished leaves nothing.
+// the caller; a writer dropped unfinished leaves nothing. The writer's number text
+// (write_shortest_decimal) is fmt's "{}" text, byte for byte.
 #include "remora/app/time_series.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#include <array>
 
 #include <cmath>
 #include <cstdint>
@@ -17,6 +21,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "remora/app/shortest_decimal.h"
 
 namespace {
 
@@ -80,6 +86,55 @@ TEST(TimeSeriesWriter, EveryFiniteValueReadsBackBitForBit) {
   }
   EXPECT_EQ(i, values.size());
   std::filesystem::remove_all(dir);
+}
+
+// write_shortest_decimal against fmt::format("{}"), the layout the CSV had before it and the
+// text users know: random bit patterns (every exponent, infinities, NaNs), values of the kind a
+// run writes, powers of ten with their neighbours, and the switch between fixed and exponent
+// notation (first digit at 10^-5 / 10^-4 and 10^15 / 10^16). It writes nothing past its room.
+TEST(ShortestDecimal, IsFmtsTextByteForByte) {
+  std::vector<double> values = {0.0, -0.0, 1e-5, 1e-4, 9.9999999999999991e-5, 1e15, 1e16,
+                                9999999999999998.0, 1.5e16, 123456789012345680.0,
+                                std::numeric_limits<double>::max(),
+                                std::numeric_limits<double>::min(),
+                                std::numeric_limits<double>::denorm_min(),
+                                std::numeric_limits<double>::infinity(),
+                                -std::numeric_limits<double>::infinity(),
+                                std::numeric_limits<double>::quiet_NaN()};
+  for (int p = -324; p <= 308; ++p) {
+    const double x = std::pow(10.0, p);
+    for (const double y : {x, std::nextafter(x, 0.0), std::nextafter(x, HUGE_VAL), 3 * x,
+                           0.5 * x, -7.25 * x})
+      values.push_back(y);
+  }
+  std::mt19937_64 random(17);
+  std::uniform_real_distribution<double> run_like(-1000.0, 1000.0);
+  for (int k = 0; k < 200000; ++k) {
+    double x;
+    const std::uint64_t b = random();
+    std::memcpy(&x, &b, sizeof x);
+    values.push_back(x);
+    const double y = run_like(random);
+    values.push_back(y);
+    values.push_back(std::round(y * 100) / 100);  // sample times, rounded values
+    values.push_back(std::round(y));
+    values.push_back(y * 1e-7);
+  }
+  int differences = 0;
+  for (const double x : values) {
+    std::array<char, remora::kShortestDecimalRoom + 16> text;
+    text.fill('#');
+    const char* end = remora::write_shortest_decimal(x, text.data());
+    const auto size = static_cast<std::size_t>(end - text.data());
+    ASSERT_LE(size, static_cast<std::size_t>(remora::kShortestDecimalWidest)) << fmt::format("{}", x);
+    for (std::size_t i = remora::kShortestDecimalRoom; i < text.size(); ++i)
+      ASSERT_EQ(text[i], '#') << "wrote past its room for " << fmt::format("{}", x);
+    const std::string expected = fmt::format("{}", x);
+    if (std::string(text.data(), size) != expected && ++differences <= 10)
+      ADD_FAILURE() << "bits " << std::hex << bits_of(x) << ": '" << std::string(text.data(), size)
+                    << "', fmt '" << expected << "'";
+  }
+  EXPECT_EQ(differences, 0) << "of " << values.size();
 }
 
 // A write error on the formatting thread (a full disk: /dev/full) is thrown to the caller by a

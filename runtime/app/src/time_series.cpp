@@ -1,7 +1,6 @@
 #include "remora/app/time_series.h"
 
 #include <fcntl.h>
-#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <sys/file.h>
 #include <sys/stat.h>
@@ -19,6 +18,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+
+#include "remora/app/shortest_decimal.h"
 
 namespace remora {
 
@@ -281,11 +282,11 @@ struct TimeSeriesWriter::Formatter {
   }
 
   void format_row(const double* values) {
-    // The shortest decimal that reads back as the same double (fmt's "{}", Dragonbox): every
-    // value round-trips exactly through strtod. At most 24 characters
+    // The shortest decimal that reads back as the same double (fmt's "{}" text, Dragonbox):
+    // every value round-trips exactly through strtod. At most 24 characters
     // ("-2.2250738585072014e-308"), so the row is written in place with room for 24 characters
     // and a separator per value.
-    constexpr std::size_t kWidest = 24;
+    constexpr std::size_t kWidest = kShortestDecimalWidest;
     const std::size_t start = buffer.size();
     buffer.resize(start + columns * (kWidest + 1));
     char* p = &buffer[start];
@@ -295,8 +296,7 @@ struct TimeSeriesWriter::Formatter {
       FormattedValue& f = formatted[(bits * 0x9E3779B97F4A7C15ull) >> 56];  // 256 entries
       if (f.bits != bits) {
         f.bits = bits;
-        f.size = static_cast<unsigned char>(
-            fmt::format_to(f.text, FMT_COMPILE("{}"), values[i]) - f.text);
+        f.size = static_cast<unsigned char>(write_shortest_decimal(values[i], f.text) - f.text);
       }
       std::memcpy(p, f.text, kWidest);  // a fixed size: copied inline
       p += f.size;
@@ -323,7 +323,7 @@ struct TimeSeriesWriter::Formatter {
   struct FormattedValue {
     std::uint64_t bits = 0;  // every entry is valid: it starts as +0.0, written "0"
     unsigned char size = 1;
-    char text[27] = {'0'};
+    char text[kShortestDecimalRoom] = {'0'};
   };
   std::vector<FormattedValue> formatted;
 
