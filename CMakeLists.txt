@@ -30,8 +30,8 @@ if(REMORA_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "REMORA_FUZZ=ON needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  # Coverage instrumentation for libFuzzer everywhere; the fuzz targets link -fsanitize=fuzzer.
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  # Coverage instrumentation for libFuzzer only where the fuzzed readers are (below, after their
+  # targets exist); the fuzz targets link -fsanitize=fuzzer.
 endif()
 
 # Warnings for every Remora target (not for imported ones).
@@ -71,6 +71,15 @@ if(REMORA_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(REMORA_FUZZ)
+  # libFuzzer's coverage (comparisons, edges) in the three readers' code: the vehicle-file
+  # library, the scenario reader and the dynamics line reader. Not in the model, the plant or the
+  # controllers: straight-line arithmetic that guides no fuzzing there, and that the coverage
+  # hooks made 1.7x slower for the whole sanitizer suite, which runs in the same build.
+  target_compile_options(remora_vehicle_file PRIVATE -fsanitize=fuzzer-no-link)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/runtime/app/src/scenario.cpp
+                              ${PROJECT_SOURCE_DIR}/runtime/app/src/dynamics_command.cpp
+                              TARGET_DIRECTORY remora_app
+                              PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
   add_subdirectory(tests/fuzz)
 endif()
 

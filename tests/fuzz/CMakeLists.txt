@@ -5,6 +5,7 @@
 foreach(target vehicle_file scenario_file dynamics_lines)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE remora_app micro_auv remora_warnings)
+  target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   set_target_properties(fuzz_${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                                                   ${PROJECT_BINARY_DIR}/fuzz)
