@@ -402,13 +402,7 @@ std::uint64_t derived_seed(std::uint64_t seed, std::uint64_t stream) {
 
 Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
   const Reader r(file);
-  const yaml::Documents documents = [&] {
-    try {
-      return yaml::load_documents(yaml_text);
-    } catch (const YAML::Exception& e) {
-      r.fail(e.mark.line >= 0 ? e.mark.line + 1 : 1, "", "YAML syntax error: " + e.msg);
-    }
-  }();
+  const yaml::Documents documents = r.documents(yaml_text);
   if (documents.count > 1)
     r.fail(documents.second_line, "",
            "expected one YAML document, got " + yaml::documents_found(documents) +

@@ -299,14 +299,7 @@ VehicleDescription read_document(const Reader& r, const Field& root) {
 
 VehicleDescription parse_vehicle(const std::string& yaml_text, const std::string& file) {
   const Reader reader(file);
-  const yaml::Documents documents = [&] {
-    try {
-      return yaml::load_documents(yaml_text);
-    } catch (const YAML::Exception& e) {
-      throw VehicleFileError(file, e.mark.line >= 0 ? e.mark.line + 1 : 1, "",
-                             "YAML syntax error: " + e.msg);
-    }
-  }();
+  const yaml::Documents documents = reader.documents(yaml_text);
   if (documents.count == 0) reader.fail(1, "", "the file is empty");
   if (documents.count > 1)
     reader.fail(documents.second_line, "",

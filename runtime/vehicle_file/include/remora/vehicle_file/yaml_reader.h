@@ -204,6 +204,16 @@ class YamlReader {
     fail(field.line, field.path, message);
   }
 
+  // The documents of `text` (load_documents); a YAML syntax error is this reader's error, at the
+  // line where the parser stopped.
+  Documents documents(const std::string& text) const {
+    try {
+      return load_documents(text);
+    } catch (const YAML::Exception& e) {
+      fail(e.mark.line >= 0 ? e.mark.line + 1 : 1, "", "YAML syntax error: " + e.msg);
+    }
+  }
+
   void require_map(const Field& field) const {
     if (!field.node.IsMap()) fail(field, "expected a map, got " + describe(field.node));
   }
