@@ -11,8 +11,12 @@ foreach(var REMORA WORK OUTPUT)
 endforeach()
 file(REMOVE_RECURSE "${WORK}")
 # The campaign part uses 8 draws per scenario and reading (remora paper's default is 256), so
-# that the test stays fast; the page says so.
+# that the test stays fast; the page says so. -DDRAWS=N writes the same page with N draws (the
+# sanitizer build's check, tests/check_reproduction.cmake).
 set(draws 8)
+if(DEFINED DRAWS)
+  set(draws ${DRAWS})
+endif()
 execute_process(COMMAND "${REMORA}" paper --out "${WORK}" --quiet --no-figures --draws ${draws}
                 RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE errors)
 if(NOT status EQUAL 0 OR NOT EXISTS "${WORK}/paper.md")

@@ -13,7 +13,7 @@ function(remora_add_test name)
 endfunction()
 
 # The hand-written Newton–Euler oracle: Eigen only, includes no generated header.
-add_library(remora_oracle STATIC oracle/newton_euler.cpp)
+add_library(remora_oracle STATIC oracle/newton_euler.cpp oracle/pseudo_inverse.cpp)
 target_include_directories(remora_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(remora_oracle PUBLIC Eigen3::Eigen PRIVATE remora_warnings)
 
@@ -100,7 +100,8 @@ add_test(NAME boundary_control_does_not_link_the_application
 remora_add_test(test_guidance SOURCES test_guidance.cpp LIBS remora_control)
 remora_add_test(test_current SOURCES test_current.cpp LIBS remora_control)
 remora_add_test(test_metrics SOURCES test_metrics.cpp LIBS remora_control)
-remora_add_test(test_controller SOURCES test_controller.cpp LIBS remora_control micro_auv tilted_auv)
+remora_add_test(test_controller SOURCES test_controller.cpp LIBS remora_control micro_auv tilted_auv
+                remora_oracle)
 remora_add_test(test_plant SOURCES test_plant.cpp LIBS remora_control micro_auv tilted_auv)
 remora_add_test(test_uncertainty SOURCES test_uncertainty.cpp LIBS remora_control micro_auv tilted_auv)
 
@@ -133,11 +134,20 @@ set_target_properties(remora_bench_campaign PROPERTIES RUNTIME_OUTPUT_DIRECTORY 
 endif()
 
 # --- docs/reproduction.md is what remora paper computes now (refresh: --target reproduction) ---
+# Under the sanitizers the same run with 2 campaign draws instead of 8, every section before the
+# campaign's compared (tests/check_reproduction.cmake): the same code paths at a quarter of the
+# campaign's cost, where it was the sanitizer suite's longest test.
+set(_reproduction_draws)
+if(REMORA_SANITIZE)
+  set(_reproduction_draws -DDRAWS=2)
+endif()
 add_test(NAME reproduction_is_up_to_date
          COMMAND ${CMAKE_COMMAND} -DREMORA=$<TARGET_FILE:remora>
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/reproduction_check
-                 -DCOMMITTED=${PROJECT_SOURCE_DIR}/docs/reproduction.md
+                 -DCOMMITTED=${PROJECT_SOURCE_DIR}/docs/reproduction.md ${_reproduction_draws}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reproduction.cmake)
+# The suite's longest test: ctest starts it first (COST), not at the end beside an idle core.
+set_tests_properties(reproduction_is_up_to_date PROPERTIES COST 10000)
 
 # --- campaigns ---
 remora_add_test(test_campaign SOURCES test_campaign.cpp
@@ -176,7 +186,7 @@ add_dependencies(test_campaign_figures remora)
 # The second real vehicle (generator/vehicles/bluerov2_heavy.yaml, built at the top level with the
 # seed): its minimum-norm allocation, and S2/S3 in closed loop. Its generated model runs through
 # the oracle tests above with the other vehicles.
-remora_add_test(test_bluerov2 SOURCES test_bluerov2.cpp LIBS remora_app bluerov2_heavy)
+remora_add_test(test_bluerov2 SOURCES test_bluerov2.cpp LIBS remora_app bluerov2_heavy remora_oracle)
 
 # --- thrusters: limits and failure ---
 remora_add_test(test_thrusters SOURCES test_thrusters.cpp LIBS remora_app micro_auv tilted_auv bluerov2_heavy)

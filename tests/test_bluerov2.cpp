@@ -12,7 +12,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -26,6 +25,7 @@
 
 #include <unistd.h>
 
+#include "oracle/pseudo_inverse.h"
 #include "bluerov2_heavy/model.hpp"
 #include "remora/control/controller.h"
 #include "remora/app/runner.h"
@@ -44,15 +44,7 @@ const std::string kScenarios = std::string(REMORA_SOURCE_DIR) + "/runtime/app/sc
 constexpr double kPseudoInverseTolerance = 1e-10;
 constexpr double kPi = 3.14159265358979323846;
 
-RovPinv svd_pseudo_inverse(const Rov::InputMatrix& S) {
-  const Eigen::JacobiSVD<Rov::InputMatrix> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const auto& s = svd.singularValues();
-  RovPinv Sigma_plus = RovPinv::Zero();
-  for (Eigen::Index i = 0; i < s.size(); ++i) {
-    if (s(i) > 1e-12 * s(0)) Sigma_plus(i, i) = 1.0 / s(i);
-  }
-  return svd.matrixV() * Sigma_plus * svd.matrixU().transpose();
-}
+RovPinv svd_pseudo_inverse(const Rov::InputMatrix& S) { return oracle::svd_pseudo_inverse(S); }
 
 Vector6 random_pose(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> position(-5.0, 5.0), angle(-kPi, kPi), pitch(-1.2, 1.2);

@@ -17,7 +17,6 @@
 #include <vector>
 
 #include <Eigen/LU>
-#include <Eigen/SVD>
 #include <gtest/gtest.h>
 
 #include "remora/control/kinematics.h"
@@ -25,6 +24,7 @@
 #include "remora/control/plant.h"
 #include "tilted_auv/model.hpp"
 
+#include "oracle/pseudo_inverse.h"
 #include "allocation_counter.h"  // replaces operator new: one per test program
 
 namespace remora {
@@ -44,17 +44,11 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxAbsTheta = 1.2;  // the brief's random attitudes: |theta| < 1.2
 constexpr double kStep = 1e-3;        // spec §6: 1 kHz
 
-/// The Moore–Penrose pseudo-inverse from a full SVD, V Sigma^+ U^T, for any 6 x m matrix.
+/// The Moore–Penrose pseudo-inverse from a full SVD, V Sigma^+ U^T, for any 6 x m matrix
+/// (oracle/pseudo_inverse.h).
 template <int Cols>
 Eigen::Matrix<double, Cols, 6> svd_pseudo_inverse(const Eigen::Matrix<double, 6, Cols>& S) {
-  Eigen::JacobiSVD<Eigen::Matrix<double, 6, Cols>> svd(S, Eigen::ComputeFullU |
-                                                              Eigen::ComputeFullV);
-  const auto& s = svd.singularValues();
-  Eigen::Matrix<double, Cols, 6> Sigma_plus = Eigen::Matrix<double, Cols, 6>::Zero();
-  for (Eigen::Index i = 0; i < s.size(); ++i) {
-    if (s(i) > 1e-12 * s(0)) Sigma_plus(i, i) = 1.0 / s(i);
-  }
-  return svd.matrixV() * Sigma_plus * svd.matrixU().transpose();
+  return oracle::svd_pseudo_inverse(S);
 }
 
 Vector6 random_pose(std::mt19937_64& rng) {

@@ -14,9 +14,9 @@
 
 #include <Eigen/LU>
 #include <Eigen/QR>
-#include <Eigen/SVD>
 #include <cmath>
 
+#include "oracle/pseudo_inverse.h"
 #include "test_support.h"
 
 namespace remora::test {
@@ -200,8 +200,7 @@ void CheckRankSix(const Vector6& q) {
   const typename V::Params p{};
   typename V::InputMatrix S;
   V::Model::input_matrix(p, q, &S);
-  const Eigen::JacobiSVD<typename V::InputMatrix> svd(S);
-  const auto& sv = svd.singularValues();
+  const Eigen::VectorXd sv = oracle::singular_values(S);
   std::cout << "[ measured ] " << V::kName << ": singular values of S(" << q.transpose()
             << ") = " << sv.transpose() << ", ratio " << sv(5) / sv(0) << std::endl;
   ASSERT_EQ(sv.size(), 6);

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <Eigen/QR>
 
 #include <set>
 #include <stdexcept>
@@ -13,6 +12,7 @@
 
 #include <vector>
 
+#include "remora/control/allocation.h"
 #include "remora/control/kinematics.h"
 #include "remora/control/thrusters.h"
 #include "remora/vehicle_file/vehicle_file.h"
@@ -76,13 +76,12 @@ void check_thrusters_span_six_axes(const VehicleDescription& vehicle,
   if (!B.allFinite())
     throw VehicleFileError(vehicle.file, vehicle.thrusters_line, "thrusters",
                            "the allocation matrix B = S(q = 0) is not finite");
-  Eigen::CompleteOrthogonalDecomposition<typename Model::InputMatrix> cod(B);
-  cod.setThreshold(1e-10);  // SlidingModeController::kRankThreshold
-  if (cod.rank() < 6)
+  const Eigen::Index rank = allocation_inverse(B, 1e-10).rank;  // SlidingModeController's threshold
+  if (rank < 6)
     throw VehicleFileError(
         vehicle.file, vehicle.thrusters_line, "thrusters",
         "the thrusters cannot produce all six body wrench axes (the allocation matrix B = S(0) "
-        "has rank " + std::to_string(cod.rank()) + " < 6)");
+        "has rank " + std::to_string(rank) + " < 6)");
 }
 
 /// Reads the vehicle file at `path` for Model and checks it (params_from_vehicle,

@@ -14,10 +14,9 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/QR>
-#include <Eigen/SVD>
 #include <fmt/format.h>
 
+#include "remora/control/allocation.h"
 #include "remora/control/kinematics.h"
 #include "remora/control/model_trig.h"
 
@@ -212,11 +211,9 @@ class SlidingModeController {
     if (!B_.allFinite()) {
       throw std::invalid_argument("controller: the allocation matrix B = S(q = 0) is not finite");
     }
-    Eigen::CompleteOrthogonalDecomposition<InputMatrix> cod(B_);
-    cod.setThreshold(kRankThreshold);
-    const Eigen::Index rank = cod.rank();
-    if (rank < 6) throw std::invalid_argument(rank_message(B_, rank));
-    B_pinv_ = cod.pseudoInverse();
+    const AllocationInverse<kNumThrusters> allocation = allocation_inverse(B_, kRankThreshold);
+    if (allocation.rank < 6) throw std::invalid_argument(rank_message(B_, allocation.rank));
+    B_pinv_ = allocation.pseudo_inverse;
     B_active_ = B_;
     reset(q0);
   }
@@ -253,10 +250,10 @@ class SlidingModeController {
     B_active_ = B_;
     for (int j = 0; j < kNumThrusters; ++j)
       if (failed_[static_cast<std::size_t>(j)]) B_active_.col(j).setZero();
-    Eigen::CompleteOrthogonalDecomposition<InputMatrix> cod(B_active_);
-    cod.setThreshold(kRankThreshold);
-    const auto rank = static_cast<int>(cod.rank());
-    B_pinv_ = cod.pseudoInverse();
+    const AllocationInverse<kNumThrusters> allocation =
+        allocation_inverse(B_active_, kRankThreshold);
+    const auto rank = static_cast<int>(allocation.rank);
+    B_pinv_ = allocation.pseudo_inverse;
     status_ = AllocationStatus{};
     status_.rank = rank;
     if (rank < 6) {
@@ -384,8 +381,7 @@ class SlidingModeController {
 
   // The wrench directions in the null space of B^T: e_i with a projection on it > 0.1.
   static std::vector<LostAxis> lost_axes(const InputMatrix& B, Eigen::Index rank) {
-    Eigen::JacobiSVD<InputMatrix> svd(B, Eigen::ComputeFullU);
-    const auto& U = svd.matrixU();  // 6x6; columns rank.. span the null space of B^T
+    const Matrix6 U = allocation_left_singular_vectors(B);  // columns rank.. span null(B^T)
     std::vector<LostAxis> lost;
     for (int i = 0; i < 6; ++i) {
       const double projection = U.row(i).tail(6 - rank).norm();

@@ -26,8 +26,8 @@
 #include <string_view>
 
 #include <Eigen/Core>
-#include <Eigen/QR>
 
+#include "remora/control/allocation.h"
 #include "remora/control/kinematics.h"
 
 namespace remora {
@@ -85,7 +85,7 @@ template <class Model>
   Model::input_matrix(controller_params, q0, &B_c);  // S(0) = B: J(0) = I
   Model::input_matrix(plant, q0, &B_p);
   const Eigen::Matrix<double, Model::num_thrusters, 6> B_c_pinv =
-      B_c.completeOrthogonalDecomposition().pseudoInverse();
+      allocation_inverse(B_c).pseudo_inverse;
   const Matrix6 G = B_p * B_c_pinv;
   const Vector6 D_c = quadratic_damping(controller_params);
   const Vector6 D_p = quadratic_damping(plant);

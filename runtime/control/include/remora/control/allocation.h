@@ -1,0 +1,63 @@
+// The thruster allocation's decompositions: the pseudo-inverse B⁺ of the 6×n body input matrix
+// B = S(0) (docs/closed-loop.md, the controller's allocation τ = B⁺ w) with its numerical rank,
+// and the left singular vectors of B that name the wrench axes a rank-deficient B cannot produce.
+//
+// Eigen's decompositions of a fixed-size 6×n matrix are heavy templates. They are instantiated
+// once, in allocation.cpp, for the usual thruster counts (6 to 8, below); every other
+// translation unit that builds a controller or a damping margin calls those copies instead of
+// instantiating the decompositions again. Other counts instantiate from the definitions below,
+// with the same fixed-size code (so the results are the same bits either way).
+//
+// Runtime code: Eigen only.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/QR>
+
+namespace remora {
+
+/// B⁺ (n×6) and the numerical rank of B (6×n), from Eigen's complete orthogonal decomposition.
+template <int N>
+struct AllocationInverse {
+  Eigen::Index rank = 0;
+  Eigen::Matrix<double, N, 6> pseudo_inverse;
+};
+
+/// The complete orthogonal decomposition of B with pivots below `rank_threshold` (a fraction of
+/// the largest, Eigen's setThreshold) counted as lost rank: the rank and B⁺.
+template <int N>
+AllocationInverse<N> allocation_inverse(const Eigen::Matrix<double, 6, N>& B,
+                                        double rank_threshold) {
+  Eigen::CompleteOrthogonalDecomposition<Eigen::Matrix<double, 6, N>> cod(B);
+  cod.setThreshold(rank_threshold);
+  return AllocationInverse<N>{cod.rank(), cod.pseudoInverse()};
+}
+
+/// The same at Eigen's default threshold (B.completeOrthogonalDecomposition()).
+template <int N>
+AllocationInverse<N> allocation_inverse(const Eigen::Matrix<double, 6, N>& B) {
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::Matrix<double, 6, N>> cod(B);
+  return AllocationInverse<N>{cod.rank(), cod.pseudoInverse()};
+}
+
+/// U (6×6) of the singular value decomposition B = U Σ Vᵀ (Eigen's JacobiSVD, full U): its
+/// columns rank.. span the null space of Bᵀ, the wrench directions B cannot produce. For error
+/// messages and reconfiguration only: dynamic-size (one copy for every thruster count), it
+/// allocates.
+Eigen::Matrix<double, 6, 6> allocation_left_singular_vectors(const Eigen::MatrixXd& B);
+
+// The counts instantiated in allocation.cpp (6 to 8 thrusters: the built-in and test vehicles'),
+// declared here so that no other translation unit instantiates them.
+#define REMORA_ALLOCATION_INSTANTIATION(KIND, N)                                                \
+  KIND template AllocationInverse<N> allocation_inverse<N>(const Eigen::Matrix<double, 6, N>&, \
+                                                           double);                             \
+  KIND template AllocationInverse<N> allocation_inverse<N>(const Eigen::Matrix<double, 6, N>&);
+#define REMORA_ALLOCATION_INSTANTIATIONS(KIND) \
+  REMORA_ALLOCATION_INSTANTIATION(KIND, 6)     \
+  REMORA_ALLOCATION_INSTANTIATION(KIND, 7)     \
+  REMORA_ALLOCATION_INSTANTIATION(KIND, 8)
+#ifndef REMORA_ALLOCATION_INSTANTIATING
+REMORA_ALLOCATION_INSTANTIATIONS(extern)
+#endif
+
+}  // namespace remora
