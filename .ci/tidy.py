@@ -6,9 +6,12 @@ Usage: tidy.py BUILD_DIR SOURCE_ROOT CLANG_TIDY JOBS CACHE_DIR LOG
 Checks every file of BUILD_DIR/compile_commands.json under SOURCE_ROOT/{generator,runtime,tests}
 with CLANG_TIDY (the configuration is the .clang-tidy files of the source tree), JOBS at a time,
 largest first. A file is skipped when CACHE_DIR holds a clean result for its key: the SHA-256 of
-the clang-tidy version, every .clang-tidy file, the file's compile command and its preprocessed
-text with comments (`-E -C`: every header it includes, and its NOLINT comments). A file with a
-finding is never cached. Prints one line per finding file and a summary; exits 1 on any finding.
+the clang-tidy version, every .clang-tidy file, the file's compile command and the text of every
+file its preprocessing reads (the source and every header it includes, with their comments and
+so their NOLINTs). Which files those are comes from the build's own dependency record (Ninja's
+`ninja -t deps`, written by the compiler as it built the file); without one (another generator,
+an unbuilt file) the key hashes the preprocessed text (`-E -C`) instead. A file with a finding is
+never cached. Prints one line per finding and a summary; exits 1 on any finding.
 """
 import concurrent.futures
 import hashlib
@@ -39,6 +42,33 @@ def preprocess_command(entry):
     return out + ["-E", "-C", "-o", "-"]
 
 
+def object_of(entry):
+    """The object file an entry's command writes (its -o argument)."""
+    args = entry["arguments"] if "arguments" in entry else shlex.split(entry["command"])
+    return args[args.index("-o") + 1] if "-o" in args else None
+
+
+def ninja_deps(build):
+    """{object: [every file its compilation read]} from `ninja -t deps`; {} without Ninja."""
+    try:
+        text = subprocess.run(["ninja", "-C", build, "-t", "deps"], capture_output=True,
+                              text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return {}
+    deps, current = {}, None
+    for line in text.splitlines():
+        if not line.strip():
+            current = None
+        elif not line.startswith(" "):
+            target, _, status = line.partition(": #deps")
+            current = [] if status.rstrip().endswith("(VALID)") else None
+            if current is not None:
+                deps[target] = current
+        elif current is not None:
+            current.append(line.strip())
+    return deps
+
+
 def main():
     build, root, tidy, jobs, cache, log = sys.argv[1:7]
     jobs = int(jobs)
@@ -54,13 +84,36 @@ def main():
         p for d in ("generator", "runtime", "tests") for p in (root / d).glob("**/.clang-tidy"))
     config = "".join(str(p) + p.read_text() for p in configs if p.exists())
 
+    deps = ninja_deps(build)
+    contents = {}  # path: SHA-256 of the file's text, read once for every translation unit
+
+    def digest(path):
+        if path not in contents:
+            contents[path] = hashlib.sha256(pathlib.Path(path).read_bytes()).digest()
+        return contents[path]
+
+    def inputs(entry):
+        """The digests of what the entry's preprocessing reads and their size, or None."""
+        files = deps.get(object_of(entry) or "")
+        if not files:
+            return None
+        try:
+            paths = [str(pathlib.Path(build, f)) for f in files]
+            return b"".join(path.encode() + digest(path) for path in paths), sum(
+                os.path.getsize(path) for path in paths)
+        except OSError:  # a file the record names is gone: preprocess instead
+            return None
+
     def key(entry):
-        pre = subprocess.run(preprocess_command(entry), cwd=entry["directory"],
-                             capture_output=True, check=True).stdout
+        known = inputs(entry)
+        if known is None:
+            text = subprocess.run(preprocess_command(entry), cwd=entry["directory"],
+                                  capture_output=True, check=True).stdout
+            known = text, len(text)
         h = hashlib.sha256()
-        for part in (version.encode(), config.encode(), json.dumps(entry).encode(), pre):
+        for part in (version.encode(), config.encode(), json.dumps(entry).encode(), known[0]):
             h.update(hashlib.sha256(part).digest())
-        return h.hexdigest(), len(pre)
+        return h.hexdigest(), known[1]
 
     start = time.monotonic()
     with concurrent.futures.ThreadPoolExecutor(jobs) as pool:
@@ -72,16 +125,17 @@ def main():
     def check(item):
         entry, k, _ = item
         path = str(pathlib.Path(entry["directory"], entry["file"]).resolve())
+        began = time.monotonic()
         r = subprocess.run([tidy, "-p", build, "--quiet", path], capture_output=True, text=True)
         clean = r.returncode == 0
         if clean:
             (cache / k).touch()
-        return path, clean, r.stdout + r.stderr
+        return path, clean, r.stdout + r.stderr, time.monotonic() - began
 
     findings = []
     with open(log, "w") as out, concurrent.futures.ThreadPoolExecutor(jobs) as pool:
-        for path, clean, text in pool.map(check, todo):
-            out.write(f"== {path}: {'clean' if clean else 'FINDINGS'}\n{text}\n")
+        for path, clean, text, seconds in pool.map(check, todo):
+            out.write(f"== {path}: {'clean' if clean else 'FINDINGS'} in {seconds:.1f} s\n{text}\n")
             if not clean:
                 findings.append(path)
                 print(f"tidy: {path}:", file=sys.stderr)

@@ -48,16 +48,14 @@ Eigen::Matrix<double, 6, 6> allocation_left_singular_vectors(const Eigen::Matrix
 
 // The counts instantiated in allocation.cpp (6 to 8 thrusters: the built-in and test vehicles'),
 // declared here so that no other translation unit instantiates them.
-#define REMORA_ALLOCATION_INSTANTIATION(KIND, N)                                                \
-  KIND template AllocationInverse<N> allocation_inverse<N>(const Eigen::Matrix<double, 6, N>&, \
-                                                           double);                             \
-  KIND template AllocationInverse<N> allocation_inverse<N>(const Eigen::Matrix<double, 6, N>&);
-#define REMORA_ALLOCATION_INSTANTIATIONS(KIND) \
-  REMORA_ALLOCATION_INSTANTIATION(KIND, 6)     \
-  REMORA_ALLOCATION_INSTANTIATION(KIND, 7)     \
-  REMORA_ALLOCATION_INSTANTIATION(KIND, 8)
-#ifndef REMORA_ALLOCATION_INSTANTIATING
-REMORA_ALLOCATION_INSTANTIATIONS(extern)
-#endif
+extern template AllocationInverse<6> allocation_inverse<6>(const Eigen::Matrix<double, 6, 6>&,
+                                                           double);
+extern template AllocationInverse<6> allocation_inverse<6>(const Eigen::Matrix<double, 6, 6>&);
+extern template AllocationInverse<7> allocation_inverse<7>(const Eigen::Matrix<double, 6, 7>&,
+                                                           double);
+extern template AllocationInverse<7> allocation_inverse<7>(const Eigen::Matrix<double, 6, 7>&);
+extern template AllocationInverse<8> allocation_inverse<8>(const Eigen::Matrix<double, 6, 8>&,
+                                                           double);
+extern template AllocationInverse<8> allocation_inverse<8>(const Eigen::Matrix<double, 6, 8>&);
 
 }  // namespace remora
