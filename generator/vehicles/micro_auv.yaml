@@ -1,6 +1,6 @@
 # Remora vehicle description — the seed micro-AUV of
 # "Design of an Adaptive Sliding Mode Control for a Micro-AUV Subject to Water Currents and
-# Parametric Uncertainties" (2019), Table 1; engineering reading in shared/spec/MODEL.md §8.
+# Parametric Uncertainties" (2019), Table 1; how Remora reads it: docs/model.md.
 # Frames: body x forward, y right, z down, origin at the centre of mass (spec §1).
 # Every value is a runtime parameter of the generated model (Params); this file gives defaults.
 schema: remora-vehicle/1
