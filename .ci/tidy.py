@@ -25,11 +25,20 @@ import sys
 import time
 
 
+def arguments(entry):
+    """The entry's compile command as a list of arguments."""
+    return entry["arguments"] if "arguments" in entry else shlex.split(entry["command"])
+
+
+def source_of(entry):
+    """The entry's source file, as an absolute path."""
+    return str(pathlib.Path(entry["directory"], entry["file"]).resolve())
+
+
 def preprocess_command(entry):
     """The entry's compile command with -E -C in place of -c and the output to stdout."""
-    args = entry["arguments"] if "arguments" in entry else shlex.split(entry["command"])
     out, skip = [], False
-    for a in args:
+    for a in arguments(entry):
         if skip:
             skip = False
             continue
@@ -44,7 +53,7 @@ def preprocess_command(entry):
 
 def object_of(entry):
     """The object file an entry's command writes (its -o argument)."""
-    args = entry["arguments"] if "arguments" in entry else shlex.split(entry["command"])
+    args = arguments(entry)
     return args[args.index("-o") + 1] if "-o" in args else None
 
 
@@ -77,7 +86,7 @@ def main():
     cache.mkdir(parents=True, exist_ok=True)
     own = re.compile("^" + re.escape(str(root)) + "/(generator|runtime|tests)/")
     entries = [e for e in json.load(open(pathlib.Path(build) / "compile_commands.json"))
-               if own.match(str(pathlib.Path(e["directory"], e["file"]).resolve()))]
+               if own.match(source_of(e))]
     version = subprocess.run([tidy, "--version"], capture_output=True, text=True,
                              check=True).stdout
     configs = [root / ".clang-tidy"] + sorted(
@@ -124,7 +133,7 @@ def main():
 
     def check(item):
         entry, k, _ = item
-        path = str(pathlib.Path(entry["directory"], entry["file"]).resolve())
+        path = source_of(entry)
         began = time.monotonic()
         r = subprocess.run([tidy, "-p", build, "--quiet", path], capture_output=True, text=True)
         clean = r.returncode == 0

@@ -76,7 +76,7 @@ void check_thrusters_span_six_axes(const VehicleDescription& vehicle,
   if (!B.allFinite())
     throw VehicleFileError(vehicle.file, vehicle.thrusters_line, "thrusters",
                            "the allocation matrix B = S(q = 0) is not finite");
-  const Eigen::Index rank = allocation_inverse(B, 1e-10).rank;  // SlidingModeController's threshold
+  const Eigen::Index rank = allocation_inverse(B, kAllocationRankThreshold).rank;
   if (rank < 6)
     throw VehicleFileError(
         vehicle.file, vehicle.thrusters_line, "thrusters",

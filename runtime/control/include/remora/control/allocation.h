@@ -16,6 +16,10 @@
 
 namespace remora {
 
+/// Rank threshold of the allocation's decomposition: pivots (about the singular values) below
+/// this fraction of the largest count as lost rank. The controller's, and the vehicle check's.
+inline constexpr double kAllocationRankThreshold = 1e-10;
+
 /// B⁺ (n×6) and the numerical rank of B (6×n), from Eigen's complete orthogonal decomposition.
 template <int N>
 struct AllocationInverse {

@@ -198,7 +198,7 @@ class SlidingModeController {
 
   /// Rank threshold of the decomposition of B: pivots (about the singular values) below this
   /// fraction of the largest count as lost rank.
-  static constexpr double kRankThreshold = 1e-10;
+  static constexpr double kRankThreshold = kAllocationRankThreshold;
 
   /// nominal: the controller's model; q0 [m, rad]: the initial pose, x_d(0) = q0.
   /// Throws std::invalid_argument for invalid gains (see validate), a non-finite q0, or an
