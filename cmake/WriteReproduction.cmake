@@ -30,10 +30,11 @@ string(CONFIGURE [=[
 # Reproduction of the paper: what `remora paper` measures
 
 Every number below was computed by `./build/runtime/remora paper --draws @draws@` on the built-in
-micro-AUV (runtime/app/scenarios/S1a, S1b, S2, S3 at the files' seed under both readings of the
-±15 %, then a campaign of @draws@ draws per perturbed scenario and reading). This page uses
-@draws@ draws so that the test that checks it stays fast; `remora paper` runs 256 by default
-(`--draws N`), with narrower intervals. Run it again to see the same tables, with the figures,
+micro-AUV (runtime/app/scenarios/S1a, S1b, S2, S3 at the files' seed in the files' reading of the
+±15 % and in the others, then a campaign of @draws@ draws per perturbed scenario in the
+per_parameter reading and as many in the uniform one). This page uses @draws@ draws so that the
+test that checks it stays fast; `remora paper` runs 256 per_parameter and 32 uniform draws by
+default (`--draws N`, `--uniform-draws N`), with narrower intervals. Run it again to see the same tables, with the figures,
 `report.html` and the campaign files in `campaign/`; the interpretation is in
 [closed-loop.md](closed-loop.md) and [campaign.md](campaign.md).
 

@@ -226,6 +226,8 @@ std::vector<RenderedFile> render_model(const RenderInput& in) {
     mu::data data;
     data.set("banner", banner(name + ".mustache"));
     data.set("name", vehicle.name);
+    data.set("vehicle_sha256", in.vehicle_sha256);
+    data.set("version", in.version);
     data.set("upper_name", upper);
     data.set("num_params", std::to_string(s.table.size()));
     data.set("num_thrusters", std::to_string(vehicle.thrusters.size()));

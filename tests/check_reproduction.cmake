@@ -2,8 +2,9 @@
 #   -DREMORA=<remora>  -DWORK=<scratch folder>  -DCOMMITTED=<docs/reproduction.md>
 #   [-DDRAWS=N]  fewer campaign draws than the page's 8 (the sanitizer build, where the whole
 #                page's run is the suite's longest test): the same `remora paper` code paths run,
-#                and every section before the campaign's (the runs at the scenario files' seeds,
-#                which do not depend on the draws) must equal the committed page's
+#                and the sections of the runs at the scenario files' seeds (Table 3, the
+#                observations, every run), which do not depend on the draws, must equal the
+#                committed page's
 cmake_minimum_required(VERSION 3.25)
 set(fresh "${WORK}/reproduction.md")
 set(draws_option)
@@ -23,15 +24,22 @@ endif()
 file(READ "${COMMITTED}" committed)
 file(READ "${fresh}" now)
 if(DEFINED DRAWS)
-  # From the first section to the campaign's heading, which names the draws.
+  # The sections at the files' seeds: from Table 3's heading to the campaign's, which names the
+  # draws, and the every-run table after it. The summary first and the campaign section depend
+  # on the draws.
   foreach(page committed now)
-    string(FIND "${${page}}" "\n## " first)
+    string(FIND "${${page}}" "\n## Table 3 — " first)
     string(FIND "${${page}}" "\n## Campaign: " campaign)
-    if(first EQUAL -1 OR campaign EQUAL -1 OR campaign LESS first)
-      message(FATAL_ERROR "the ${page} page has no section before a '## Campaign: ' one")
+    string(FIND "${${page}}" "\n## Every run " runs)
+    if(first EQUAL -1 OR campaign EQUAL -1 OR runs EQUAL -1 OR campaign LESS first OR
+       runs LESS campaign)
+      message(FATAL_ERROR "the ${page} page has not the sections '## Table 3 — ', "
+                          "'## Campaign: ', '## Every run ' in that order")
     endif()
     math(EXPR length "${campaign} - ${first}")
-    string(SUBSTRING "${${page}}" ${first} ${length} ${page})
+    string(SUBSTRING "${${page}}" ${first} ${length} seed_sections)
+    string(SUBSTRING "${${page}}" ${runs} -1 every_run)
+    set(${page} "${seed_sections}${every_run}")
   endforeach()
   if(NOT committed STREQUAL now)
     file(WRITE "${WORK}/committed_seed_sections.md" "${committed}")

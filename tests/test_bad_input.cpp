@@ -268,9 +268,10 @@ TEST(ScenarioFile, MissingScenarioFileIsAnErrorNamingIt) {
                                         quoted(dir.path() / "out")),
                              dir.path());
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("no_such.yaml:0: cannot open the file: No such file or directory"),
+  EXPECT_NE(r.err.find("no_such.yaml: cannot open the file: No such file or directory"),
             std::string::npos)
       << r.err;
+  EXPECT_EQ(r.err.find(":0"), std::string::npos) << "no line for a file that cannot be opened";
   EXPECT_FALSE(fs::exists(dir.path() / "out"));
 }
 

@@ -184,7 +184,9 @@ TEST(Campaign, KilledCampaignLeavesWholeRowsAndResumeCompletesIt) {
 TEST(Campaign, DivergentRunsAreRowsWithTheirCause) {
   // The paper's law under the per-parameter reading: the draws that lower N_rr diverge.
   ScratchDir dir("campaign-diverge");
-  const auto r = run_command(campaign("S1b", "--runs 16 --controllers asmc", dir.path() / "c"),
+  const auto r = run_command(campaign("S1b", "--runs 16 --controllers asmc --uncertainty "
+                                             "per_parameter",
+                                      dir.path() / "c"),
                              dir.path());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto lines = lines_of(read_file(dir.path() / "c/runs.csv"));

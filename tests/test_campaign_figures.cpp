@@ -116,13 +116,15 @@ std::set<std::string> files_in(const fs::path& dir) {
   return names;
 }
 
-// One small campaign (S1b, 6 runs, the three controllers) drawn with --plot, for every test.
+// One small campaign (S1b, 6 runs, the three controllers, per_parameter: some diverge) drawn
+// with --plot, for every test.
 class CampaignFigures : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     scratch_ = new ScratchDir("campaign-figures");
     dir_ = scratch_->path() / "c";
-    const auto r = run_command(campaign("--runs 6 --jobs 2 --plot", dir_), scratch_->path());
+    const auto r = run_command(
+        campaign("--runs 6 --jobs 2 --plot --uncertainty per_parameter", dir_), scratch_->path());
     status_ = r.status;
     err_ = r.err;
   }

@@ -18,12 +18,39 @@ namespace {
 
 const std::string kScenarios = std::string(REMORA_SOURCE_DIR) + "/runtime/app/scenarios/";
 
+// A scenario file at `seed` in the per_parameter reading of the ±15 % (each parameter its own
+// sign, drawn from the seed), which the tests below are about; the files' own is uniform, s = +1.
 remora::Scenario scenario(const std::string& name, std::uint64_t seed,
                           remora::ControllerKind kind = remora::ControllerKind::asmc) {
   remora::Scenario s = remora::read_scenario_file(kScenarios + name + ".yaml");
   s.controller = kind;
+  s.uncertainty.mode = remora::UncertaintyParams::Mode::per_parameter;
+  s.uncertainty.sign = 0;
   s.set_seed(seed);
   return s;
+}
+
+// The scenario files reproduce the paper by default: S1b, S2 and S3 read the ±15 % as one sign
+// for every parameter, +15 %, and the paper's law completes them with every controller, as in
+// its figures (docs/closed-loop.md, "Two readings of the ±15 %").
+TEST(ClosedLoop, TheScenarioFilesAsShippedCompleteWithEveryController) {
+  for (const char* name : {"S1b", "S2", "S3"}) {
+    const remora::Scenario file = remora::read_scenario_file(kScenarios + name + ".yaml");
+    EXPECT_EQ(file.uncertainty.mode, remora::UncertaintyParams::Mode::uniform) << name;
+    EXPECT_EQ(file.uncertainty.sign, 1) << name;
+    for (remora::ControllerKind kind : remora::kControllerKinds) {
+      remora::Scenario s = file;
+      s.controller = kind;
+      const auto r = remora::run_scenario(s, {});
+      EXPECT_TRUE(r.completed) << name << " " << remora::to_string(kind) << ": " << r.failure;
+      EXPECT_EQ(r.end_time, s.duration) << name;
+      EXPECT_EQ(r.uniform_sign, 1) << name;
+      for (const auto& d : r.draw)
+        if (d.factor != 1.0) {
+          EXPECT_EQ(d.factor, 1.15) << name << " " << d.name;
+        }
+    }
+  }
 }
 
 double factor_of(const remora::RunResult& r, const std::string& name) {
@@ -62,6 +89,10 @@ TEST(ClosedLoop, S3FollowsTheRouteWithBoundedCrossTrackError) {
   std::cout << "[ measured ] S3 max cross-track " << r.indicators.max_cross_track_error
             << " m, distance to last waypoint " << r.distance_to_last_waypoint << " m\n";
   EXPECT_LT(r.indicators.max_cross_track_error, 1.5);
+  // The distance to the active segment's line reads about R = 1 m after each switch; the route
+  // itself stays nearer.
+  EXPECT_GT(r.indicators.max_active_line_distance, 0.9);
+  EXPECT_LT(r.indicators.max_cross_track_error, r.indicators.max_active_line_distance);
   // The default route is 32.1 m long; at 0.5 m/s it takes about 62 s, longer than the 60 s of
   // S3, so the vehicle is on the last segment, not past it, when the run ends.
   EXPECT_LT(r.distance_to_last_waypoint, 3.0);
@@ -145,42 +176,46 @@ TEST(Table3, EveryDivergenceOfS1bComesWithALoweredYawDamping) {
         << remora::to_string(r.controller) << " seed " << r.seed << ": " << r.result.failure;
 }
 
-// `remora paper` runs each perturbed scenario at the files' seed in the per_parameter reading
-// and in the uniform one with s = +1 and s = -1: one sign for every parameter, another plant,
+// `remora paper` runs each perturbed scenario at the files' seed in the files' reading (uniform,
+// s = +1) and again in the other readings, per_parameter and uniform with s = -1: other plants,
 // other numbers.
-TEST(Table3, UniformReadingRunsBothSignsBesideThePerParameterOne) {
+TEST(Table3, EveryReadingRunsBesideTheFilesOne) {
   const remora::PaperResults results = remora::run_paper(kScenarios, "", {}, 0);
   EXPECT_TRUE(results.campaigns.empty()) << "draws 0: no campaign";
-  EXPECT_EQ(results.uniform_runs.size(), 3u * 2u * 3u) << "S1b, S2, S3 x s = +1, -1 x 3";
+  EXPECT_EQ(results.runs.size(), 4u * 3u) << "S1a, S1b, S2, S3 x 3";
+  EXPECT_EQ(results.other_runs.size(), 3u * 2u * 3u) << "S1b, S2, S3 x 2 other readings x 3";
+  const std::vector<remora::Reading> readings = results.readings();
+  ASSERT_EQ(readings.size(), 3u);
+  EXPECT_TRUE(remora::same_reading(readings[0], {remora::UncertaintyParams::Mode::uniform, 1}))
+      << "the files' reading first";
   for (const char* name : {"S1b", "S2", "S3"})
     for (remora::ControllerKind kind : remora::kControllerKinds) {
-      const remora::RunResult& own = results.get(name, kind).result;
-      int low = 0, high = 0;
-      for (const auto& d : own.draw) {
-        low += d.factor == 0.85;
-        high += d.factor == 1.15;
-      }
-      EXPECT_GT(low, 0) << name << ": per_parameter draws both signs";
-      EXPECT_GT(high, 0) << name;
-      std::array<double, 2> sigma{};
-      for (std::size_t i = 0; i < 2; ++i) {
-        const remora::Reading reading = remora::kPaperReadings[i + 1];
-        const remora::PaperRun& run = results.get(name, kind, reading);
-        EXPECT_EQ(run.scenario.uncertainty.mode, remora::UncertaintyParams::Mode::uniform);
-        EXPECT_EQ(run.result.uniform_sign, reading.sign) << name;
-        const double expected = reading.sign > 0 ? 1.15 : 0.85;
-        for (const auto& d : run.result.draw)
-          if (d.factor != 1.0) {
-            EXPECT_EQ(d.factor, expected) << name << " " << d.name;
-          }
+      const remora::PaperRun& own = results.get(name, kind);
+      EXPECT_EQ(&own, &results.get(name, kind, readings[0]));
+      ASSERT_TRUE(own.result.completed) << name << " " << own.result.failure;
+      std::array<double, 3> sigma{};
+      for (std::size_t i = 0; i < 3; ++i) {
+        const remora::PaperRun& run = results.get(name, kind, readings[i]);
+        EXPECT_TRUE(remora::same_reading(remora::reading_of(run), readings[i])) << name;
+        int low = 0, high = 0;
+        for (const auto& d : run.result.draw) {
+          low += d.factor == 0.85;
+          high += d.factor == 1.15;
+        }
+        if (readings[i].mode == remora::UncertaintyParams::Mode::per_parameter) {
+          EXPECT_GT(low, 0) << name << ": per_parameter draws both signs";
+          EXPECT_GT(high, 0) << name;
+          continue;  // it diverges at the files' seed (ClosedLoop tests)
+        }
+        EXPECT_EQ(run.result.uniform_sign, readings[i].sign) << name;
+        EXPECT_EQ(readings[i].sign > 0 ? low : high, 0) << name << ": one sign for all";
         ASSERT_TRUE(run.result.completed) << name << " " << run.result.failure;
         sigma[i] = run.result.indicators.sigma_norm_integral;
-        EXPECT_NE(sigma[i], own.indicators.sigma_norm_integral) << name;
       }
-      EXPECT_NE(sigma[0], sigma[1]) << name << ": s = +1 and s = -1 are other plants";
+      EXPECT_NE(sigma[0], sigma[2]) << name << ": s = +1 and s = -1 are other plants";
     }
   // S1a has no draw: its one run stands for every reading.
-  EXPECT_EQ(&results.get("S1a", remora::ControllerKind::asmc, remora::kPaperReadings[1]),
+  EXPECT_EQ(&results.get("S1a", remora::ControllerKind::asmc, remora::kPaperReadings[0]),
             &results.get("S1a", remora::ControllerKind::asmc));
   EXPECT_THROW(remora::run_paper(kScenarios, "", {}, -1), std::invalid_argument);
 }

@@ -162,6 +162,17 @@ TEST_F(PaperFigures, EveryFigureIsAValidSvgAndPngOfPlausibleSize) {
     for (const auto& c : kControllers)
       for (const auto& f : kRunFigures) stems.push_back(s + "_" + c + "_" + f);
   ASSERT_EQ(stems.size(), 77u);
+  stems.push_back("S1b_asmc_per_parameter_velocity_angular");  // the per_parameter finding
+  // Each campaign's figures in its folder: completion, three box plots, a margin scatter per
+  // controller.
+  for (const char* scenario : {"S1b", "S2", "S3"})
+    for (const char* mode : {"per_parameter", "uniform"})
+      for (const char* f :
+           {"campaign_completion", "campaign_box_int_sigma_norm_dt", "campaign_box_int_tau_norm_dt",
+            "campaign_box_kurtosis_tau_norm_plain", "campaign_margin_asmc", "campaign_margin_smc",
+            "campaign_margin_pd"})
+        stems.push_back(std::string("campaign/") + scenario + "/" + mode + "/" + f);
+  ASSERT_EQ(stems.size(), 78u + 6u * 7u);
   for (const std::string& stem : stems) {
     const fs::path svg = out_ / (stem + ".svg"), png = out_ / (stem + ".png");
     ASSERT_TRUE(fs::exists(svg)) << svg;
@@ -171,7 +182,7 @@ TEST_F(PaperFigures, EveryFigureIsAValidSvgAndPngOfPlausibleSize) {
     EXPECT_GT(fs::file_size(png), kMinPngBytes) << png;
     EXPECT_GT(fs::file_size(svg), kMinSvgBytes) << svg;
   }
-  EXPECT_NE(out_text_.find("drew 77 figures"), std::string::npos) << out_text_;
+  EXPECT_NE(out_text_.find("drew 120 figures"), std::string::npos) << out_text_;
   for (const auto& entry : fs::directory_iterator(out_))
     EXPECT_TRUE(entry.path().filename().string()[0] != '.' || entry.path().filename() == ".inputs")
         << "a temporary file was left behind: " << entry.path();
@@ -254,9 +265,10 @@ TEST_F(PaperFigures, ReportReferencesOnlyFilesInItsFolder) {
   for (auto it = std::sregex_iterator(html.begin(), html.end(), ref); it != std::sregex_iterator();
        ++it)
     refs.insert((*it)[2].str());
-  EXPECT_GT(refs.size(), 150u) << "77 figures (PNG and SVG), the data, paper.md";
+  EXPECT_GT(refs.size(), 150u) << "120 figures (PNG and SVG), the data, paper.md";
   for (const std::string& r : refs) {
-    EXPECT_EQ(r.find('/'), std::string::npos) << "not a file in DIR: " << r;
+    EXPECT_NE(r.front(), '/') << "not a relative path: " << r;
+    EXPECT_EQ(r.find(".."), std::string::npos) << "not inside DIR: " << r;
     EXPECT_EQ(r.find(':'), std::string::npos) << "not a relative file name: " << r;
     EXPECT_TRUE(fs::exists(out_ / r)) << r;
   }
@@ -272,7 +284,7 @@ TEST_F(PaperFigures, ReportReferencesOnlyFilesInItsFolder) {
 
 TEST_F(PaperFigures, ReportHoldsTable3ForTheThreeControllersAndTheCommand) {
   const std::string html = read_file(out_ / "report.html");
-  const auto table3 = html.find("Table 3");
+  const auto table3 = html.find("Table 3 — S3");
   ASSERT_NE(table3, std::string::npos);
   const auto table = html.find("<table>", table3);
   const auto header_end = html.find("</thead>", table);
@@ -288,9 +300,22 @@ TEST_F(PaperFigures, ReportHoldsTable3ForTheThreeControllersAndTheCommand) {
   EXPECT_NE(html.find("Seeds and the parameter draw"), std::string::npos);
   EXPECT_NE(html.find("N_rr"), std::string::npos) << "the parameter draw";
   const std::string md = read_file(out_ / "report.md");
-  EXPECT_NE(md.find("| indicator (S3) | reading | ASMC | SMC | CTC-PD | paper ASMC | paper SMC | "
-                    "paper CTC-PD |"),
-            std::string::npos);
+  const std::string t3_header =
+      "| indicator | reading | ASMC | SMC | CTC-PD | paper ASMC | paper SMC | paper CTC-PD |";
+  const auto first = md.find(t3_header);
+  ASSERT_NE(first, std::string::npos);
+  EXPECT_EQ(md.find(t3_header, first + 1), std::string::npos) << "Table 3 once";
+  // The order a reader asks: the claims checked, the paper's figures, the per_parameter
+  // finding, Table 3, the campaigns; every run at the end.
+  std::vector<std::size_t> at;
+  for (const char* heading :
+       {"## The paper's claims, checked", "## Figures 5–15: the paper's experiment",
+        "## The per_parameter reading: the paper's law diverges", "## Table 3 — S3",
+        "## Campaign: ", "### Campaign box plots", "## Every run at the scenario files' seeds"}) {
+    at.push_back(md.find(heading));
+    EXPECT_NE(at.back(), std::string::npos) << heading;
+  }
+  EXPECT_TRUE(std::is_sorted(at.begin(), at.end())) << "the report's sections in order";
   for (const char* reading : {"| per_parameter |", "| uniform, s = +1 |", "| uniform, s = −1 |"})
     EXPECT_NE(md.find("| ∫‖σ‖ dt " + std::string(reading)), std::string::npos) << reading;
   for (const char* folder : {"`campaign/S1b/per_parameter/`", "`campaign/S3/uniform/`"})
@@ -361,7 +386,7 @@ TEST_F(PaperFigures, Table3ShowsTheUniformReadingBesideThePerParameterOne) {
     for (const std::string& c : cells) EXPECT_NO_THROW(std::stod(c)) << reading << ": " << c;
   }
   // The section-5 observations: one column per reading.
-  ASSERT_NE(md.find("| scenario | the paper | per_parameter | uniform, s = +1 | uniform, s = −1 |"),
+  ASSERT_NE(md.find("| scenario | the paper | uniform, s = +1 | per_parameter | uniform, s = −1 |"),
             std::string::npos);
   for (const char* scenario : {"S1a", "S1b", "S2"}) {
     const auto rows = md_rows(md, {scenario});
@@ -387,7 +412,16 @@ TEST_F(PaperFigures, CampaignHonoursDrawsAndWritesEachFolderWhole) {
       const fs::path dir = out_ / "campaign" / scenario / mode;
       std::set<std::string> files;
       for (const auto& e : fs::directory_iterator(dir)) files.insert(e.path().filename().string());
-      EXPECT_EQ(files, (std::set<std::string>{"campaign.json", "runs.csv", "summary.json"})) << dir;
+      for (const char* f : {"campaign.json", "runs.csv", "summary.json", "campaign_completion.dat",
+                            "campaign_completion.svg", "campaign_completion.png"})
+        EXPECT_EQ(files.count(f), 1u) << dir << ": " << f;
+      for (const std::string& f : files) {
+        EXPECT_NE(f.front(), '.') << dir << ": a temporary left: " << f;
+        const std::string ext = fs::path(f).extension().string();
+        EXPECT_TRUE(ext == ".json" || ext == ".csv" || ext == ".dat" || ext == ".svg" ||
+                    ext == ".png")
+            << dir << ": " << f;
+      }
       const auto id = nlohmann::json::parse(read_file(dir / "campaign.json"));
       EXPECT_EQ(id.at("runs").get<long>(), kDraws) << dir;
       EXPECT_EQ(id.at("mode").get<std::string>(), mode) << dir;
@@ -405,7 +439,7 @@ TEST_F(PaperFigures, CampaignNumbersShownAreWhatSummaryJsonHolds) {
   const std::string paper = read_file(out_ / "paper.md");
   const auto section = paper.find("## Campaign");
   ASSERT_NE(section, std::string::npos);
-  const std::string md = paper.substr(section);
+  const std::string md = paper.substr(section, paper.find("## Every run", section) - section);
   const std::map<std::string, std::string> reading = {
       {"per_parameter", "per_parameter"}, {"uniform+", "uniform, s = +1"},
       {"uniform-", "uniform, s = −1"}};

@@ -255,6 +255,39 @@ TEST(LosGuidance, CrossTrackError) {
   EXPECT_NEAR(guidance.cross_track_error(Eigen::Vector3d(10.5, 9.5, 0.0)), 0.5, kTol);  // last
 }
 
+// The cross-track error is the distance to the route itself: the polyline of the waypoints,
+// each point's nearest segment clamped to its ends, whatever segment is active. Hand-made
+// points on an L-shaped route (0,0,0) -> (10,0,0) -> (10,10,0) and a zero-length segment.
+TEST(LosGuidance, DistanceToTheRouteIsToTheNearestSegmentNotToTheActiveLine) {
+  LosGuidance guidance({1.0, 1.0}, {wp(0, 0, 0, 1.0), wp(10, 0, 0, 1.0), wp(10, 10, 0, 1.0)});
+  const Eigen::Vector3d beside_first(3.0, 4.0, 0.0);
+  EXPECT_NEAR(guidance.distance_to_route(beside_first), 4.0, kTol);
+  // Beyond the first segment's end, on its line: 10 m from the route, 0 from the active line.
+  const Eigen::Vector3d on_extension(20.0, 0.0, 0.0);
+  EXPECT_NEAR(guidance.cross_track_error(on_extension), 0.0, kTol);
+  EXPECT_NEAR(guidance.distance_to_route(on_extension), 10.0, kTol);
+  // Behind the start: the distance to the first waypoint (clamped), 3-4-5.
+  EXPECT_NEAR(guidance.distance_to_route(Eigen::Vector3d(-3.0, -4.0, 0.0)), 5.0, kTol);
+  // Out of plane beside the second segment: nearest is segment 2, not the active segment 1.
+  const Eigen::Vector3d beside_second(11.0, 6.0, 2.0);
+  EXPECT_NEAR(guidance.distance_to_route(beside_second), std::sqrt(1.0 + 4.0), kTol);
+  EXPECT_NEAR(guidance.cross_track_error(beside_second), std::sqrt(36.0 + 4.0), kTol);
+  // Just after the switch at R = 1 from the corner: the new line is R away, the route is not.
+  const Eigen::Vector3d at_switch(9.0, 0.0, 0.0);
+  (void)guidance.update(at_switch, Eigen::Matrix3d::Identity());
+  ASSERT_EQ(guidance.active_segment(), 1u);
+  EXPECT_NEAR(guidance.cross_track_error(at_switch), 1.0, kTol);
+  EXPECT_NEAR(guidance.distance_to_route(at_switch), 0.0, kTol);
+  // Inside the corner, nearer the second segment than the first.
+  EXPECT_NEAR(guidance.distance_to_route(Eigen::Vector3d(9.0, 3.0, 0.0)), 1.0, kTol);
+  // A NaN position gives NaN (the indicator keeps it), not the distance to some segment.
+  EXPECT_TRUE(std::isnan(guidance.distance_to_route(
+      Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0))));
+
+  LosGuidance point({1.0, 1.0}, {wp(3, 3, 3, 1.0), wp(3, 3, 3, 1.0)});
+  EXPECT_DOUBLE_EQ(point.distance_to_route(Eigen::Vector3d(3.0, 7.0, 3.0)), 4.0);
+}
+
 TEST(LosGuidance, InvalidRoutesThrowWithIndex) {
   const LosGuidanceParams params;
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -164,6 +164,23 @@ TEST(Indicators, NaNCrossTrackErrorIsNotHidden) {
   EXPECT_TRUE(std::isnan(indicators.summary().max_cross_track_error));
 }
 
+// The cross-track error (to the route) and the distance to the active segment's line are two
+// maxima, each of its own samples; the five-argument add() gives both the same sample.
+TEST(Indicators, CrossTrackErrorAndActiveLineDistanceAreSeparateMaxima) {
+  Indicators indicators(1);
+  indicators.add(0.0, 0.1, vec({1.0}), Vector6d::Zero(), 0.2, 0.9);
+  indicators.add(0.1, 0.1, vec({1.0}), Vector6d::Zero(), 0.3, 0.1);
+  EXPECT_EQ(indicators.summary().max_cross_track_error, 0.3);
+  EXPECT_EQ(indicators.summary().max_active_line_distance, 0.9);
+  indicators.add(0.2, 0.1, vec({1.0}), Vector6d::Zero(), 1.5);
+  EXPECT_EQ(indicators.summary().max_cross_track_error, 1.5);
+  EXPECT_EQ(indicators.summary().max_active_line_distance, 1.5);
+  indicators.add(0.3, 0.1, vec({1.0}), Vector6d::Zero(), 0.0,
+                 std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(indicators.summary().max_cross_track_error, 1.5);
+  EXPECT_TRUE(std::isnan(indicators.summary().max_active_line_distance));
+}
+
 TEST(Indicators, Validation) {
   try {
     Indicators bad(0);

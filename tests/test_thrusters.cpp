@@ -51,8 +51,12 @@ const std::string kScenarios = std::string(REMORA_SOURCE_DIR) + "/runtime/app/sc
 constexpr double kStep = 1e-3;  // spec §6: 1 kHz
 
 /// A shipped scenario at another seed (both derived streams follow, as `remora run --seed`).
+// A scenario file at `seed` in the per_parameter reading (each parameter its own sign, from the
+// seed), whose draws the tests below describe; the files' own reading is uniform, s = +1.
 Scenario scenario(const std::string& name, std::uint64_t seed) {
   Scenario s = read_scenario_file(kScenarios + name + ".yaml");
+  s.uncertainty.mode = UncertaintyParams::Mode::per_parameter;
+  s.uncertainty.sign = 0;
   s.set_seed(seed);
   return s;
 }

@@ -523,7 +523,7 @@ TEST(VehicleFileError, UnreadableFile) {
     EXPECT_EQ(e.line(), 0);
     EXPECT_EQ(e.field(), "");
     const std::string what = e.what();
-    EXPECT_EQ(what.rfind(path + ":0: cannot open the file", 0), 0u) << what;
+    EXPECT_EQ(what.rfind(path + ": cannot open the file", 0), 0u) << what;
   }
 }
 

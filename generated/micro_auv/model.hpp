@@ -1021,6 +1021,10 @@ extern template double potential_energy<double>(const PreparedParams<double>& pr
 /// The model as one type, for code templated on a vehicle (plant, controller); in double.
 struct Model {
   static constexpr std::string_view name = "micro_auv";
+  /// The banner's provenance: the SHA-256 of the vehicle file and the generator's version.
+  static constexpr std::string_view vehicle_sha256 =
+      "71361fded02d90ca4d1d3d6d013104ebfe5b60c472b280db2881d60b2675cc61";
+  static constexpr std::string_view generator_version = "0.1.0";
   static constexpr int num_thrusters = kNumThrusters;
   static constexpr int num_params = kNumParams;
   static constexpr const auto& thruster_names = kThrusterNames;  // in tau order

@@ -167,6 +167,12 @@ remora::Scenario load_scenario(const std::string& source, bool is_file,
   }
   if (!root.IsMap()) return remora::parse_scenario(source, label);  // its own message
   merge(root, overrides);
+  // An override of the reading replaces it whole, as `remora run --uncertainty` does: a new
+  // mode other than uniform drops the file's sign unless the override gives one.
+  const YAML::Node u = overrides["uncertainty"];
+  if (u && u.IsMap() && u["mode"] && !u["sign"] && root["uncertainty"].IsMap() &&
+      u["mode"].as<std::string>() != "uniform")
+    root["uncertainty"].remove("sign");
   YAML::Emitter out;
   out << root;
   // Line numbers are of the merged document, so the message names it as such.

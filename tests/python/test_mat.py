@@ -39,7 +39,9 @@ def test_paper_writes_a_mat_file_per_run(tmp_path, remora_exe):
                    "--no-figures", "--mat")
     assert done.returncode == 0, done.stderr
     csvs = sorted(p.stem for p in tmp_path.glob("*.csv"))
-    assert len(csvs) == 12  # S1a, S1b, S2, S3 x ASMC, SMC, CTC-PD
+    # S1a, S1b, S2, S3 x ASMC, SMC, CTC-PD in the files' reading; S1b, S2, S3 x 3 per_parameter
+    assert len(csvs) == 12 + 9
+    assert sum(stem.endswith("_per_parameter") for stem in csvs) == 9
     assert sorted(p.stem for p in tmp_path.glob("*.mat")) == csvs
     for stem in csvs:
         run = scipy.io.loadmat(tmp_path / f"{stem}.mat", squeeze_me=True,

@@ -1,5 +1,7 @@
-# The report of a `remora paper` run in a real browser (headless Chromium): every figure loads
-# (no broken image), no console error, no failed request; a screenshot is saved.
+# The report of a `remora paper` run in a real browser (headless Chromium): it opens with the
+# summary of the paper's claims, shows the paper's figures from runs that completed, the
+# per_parameter finding and the campaign figures; every figure loads (no broken image), no
+# console error, no failed request; a screenshot is saved.
 #
 # The report is served by an HTTP server inside this test process (127.0.0.1, a free port), which
 # adds one observer script at the top of report.html: it records console.error calls, script
@@ -36,9 +38,19 @@ OBSERVER = b"""<script>
     await Promise.all(images.map((img) => img.decode().catch(() => null)));
     const broken = images.filter((img) => !(img.complete && img.naturalWidth > 0))
                          .map((img) => img.getAttribute("src"));
+    const sources = (selector) =>
+        [...document.querySelectorAll(selector)].map((img) => img.getAttribute("src"));
+    const summary = document.querySelector("#summary table");
+    const first = document.querySelector("h2");
     await fetch("/__result", {method: "POST", body: JSON.stringify({
       title: document.title, images: images.length,
-      sources: images.map((img) => img.getAttribute("src")), broken, errors})});
+      sources: images.map((img) => img.getAttribute("src")), broken, errors,
+      first_heading: first ? first.textContent : "",
+      summary_rows: summary ? summary.querySelectorAll("tbody tr").length : 0,
+      summary_text: summary ? summary.textContent : "",
+      paper_figures: sources("#paper-figures img"),
+      finding_figures: sources("#per-parameter img"),
+      campaign_figures: sources("#campaigns img")})});
   });
 })();
 </script>
@@ -166,6 +178,33 @@ def test_report_figures_load_in_chromium(tmp_path, remora_exe):
 
     page = results["page"]
     assert page["images"] >= 20, page  # the figures of S1a..S3 for three controllers
+    # The first screen: the summary of the paper's claims, one row per claim, with verdicts.
+    assert page["first_heading"] == "The paper's claims, checked", page["first_heading"]
+    assert page["summary_rows"] >= 8, page["summary_text"]
+    for claim in ("S1a: K₁₁'s peak", "S1b: deviation from S1a", "S2: settling",
+                  "S3: tracking", "Table 3: ∫‖σ‖ dt"):
+        assert claim in page["summary_text"], claim
+    assert any(v in page["summary_text"] for v in ("holds", "refuted", "depends on the reading"))
+    # The paper's figures, each from runs that completed: the run's JSON says so (a comparison
+    # figure, S3_tau_norm say, needs every run of its scenario to have completed).
+    def completed(scenario, controller):
+        with open(out / f"{scenario}_{controller}.json", encoding="utf-8") as f:
+            return json.load(f)["completed"]
+    from_completed = []
+    for src in page["paper_figures"]:
+        stem = src[:-len(".png")]
+        parts = stem.split("_")
+        scenario = "S1b" if parts[0] == "S1" else parts[0]
+        controllers = [parts[1]] if parts[1] in ("asmc", "smc", "pd") else ["asmc", "smc", "pd"]
+        if all(completed(scenario, c) for c in controllers):
+            from_completed.append(src)
+    assert len(from_completed) >= 11, page["paper_figures"]
+    assert len(from_completed) == len(page["paper_figures"]), page["paper_figures"]
+    # The per_parameter finding: the divergence at the files' seed and the campaigns' figures.
+    assert "S1b_asmc_per_parameter_velocity_angular.png" in page["finding_figures"]
+    assert any(s.endswith("/campaign_completion.png") for s in page["finding_figures"])
+    assert any("/campaign_margin_" in s for s in page["finding_figures"])
+    assert any("/campaign_box_" in s for s in page["campaign_figures"])
     html = (out / "report.html").read_text(encoding="utf-8")
     referenced = {tag.split('"')[1] for tag in html.split("<img ")[1:]}
     assert set(page["sources"]) == referenced

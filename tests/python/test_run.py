@@ -39,6 +39,23 @@ def test_run_equals_the_cli(tmp_path, remora_exe, scenarios_dir):
     assert summary["seed"] == 5 and summary["controller"] == "smc"
 
 
+def test_a_reading_override_equals_the_cli_flag(tmp_path, remora_exe):
+    # The built-in S1b by name, its reading replaced as `remora run --uncertainty` does: the
+    # file's sign goes with its mode.
+    done = run_cli(remora_exe, "run", "S1b", "--uncertainty", "per_parameter", "--seed", "1",
+                   "--quiet", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    assert "scenario S1b: the built-in" in done.stdout
+    with open(tmp_path / "S1b_asmc.json", encoding="utf-8") as f:
+        cli_summary = json.load(f)
+    assert cli_summary["parameter_draw"]["mode"] == "per_parameter"
+    series, summary = remora.run("S1b", seed=1, uncertainty={"mode": "per_parameter"})
+    assert summary["scenario_file"] == cli_summary["scenario_file"] + " (with overrides)"
+    assert {k: v for k, v in comparable(summary).items() if k != "scenario_file"} == \
+        {k: v for k, v in comparable(cli_summary).items() if k != "scenario_file"}
+    np.testing.assert_array_equal(series["t"], read_csv(tmp_path / "S1b_asmc.csv")["t"])
+
+
 def test_run_a_dict_and_overrides(tmp_path, remora_exe, scenarios_dir):
     # The same short scenario as a dict, and as a file on the CLI.
     scenario = {
@@ -109,3 +126,39 @@ def test_campaign_equals_the_cli(tmp_path, remora_exe, scenarios_dir):
         remora.campaign(scenario, runs=0)
     with pytest.raises(ValueError, match="uncertainty"):
         remora.campaign(scenario, runs=1, uncertainty="sometimes")
+
+
+def test_version_names_each_model_and_the_hash_of_its_vehicle_file(remora_exe):
+    import hashlib
+    from conftest import SOURCE
+    done = run_cli(remora_exe, "--version")
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0].startswith("remora ") and len(lines[0].split()) == 2, lines
+    for vehicle in ("micro_auv", "bluerov2_heavy"):
+        with open(os.path.join(SOURCE, "generator", "vehicles", vehicle + ".yaml"), "rb") as f:
+            digest = hashlib.sha256(f.read()).hexdigest()
+        assert any(l.startswith(vehicle + ": ") and l.endswith(" sha256 " + digest)
+                   for l in lines), (vehicle, lines)
+
+
+def test_built_in_scenario_names_and_a_missing_file(tmp_path, remora_exe):
+    # `remora run S3.yaml` from a folder without such a file: the built-in S3, said so.
+    done = run_cli(remora_exe, "run", "S1a.yaml", "--quiet", "--out", str(tmp_path / "a"))
+    assert done.returncode == 0, done.stderr
+    assert "scenario S1a.yaml: the built-in " in done.stdout
+    assert (tmp_path / "a" / "S1a_asmc.json").is_file()
+    # An unknown name lists the built-in ones; a missing path is named without a line.
+    done = run_cli(remora_exe, "run", "S9", "--out", str(tmp_path / "b"))
+    assert done.returncode == 2
+    assert "S9: no such file, and no built-in scenario of that name (built in: S1a, S1b, S2, " \
+        "S3" in done.stderr, done.stderr
+    missing = str(tmp_path / "no_such.yaml")
+    done = run_cli(remora_exe, "campaign", missing, "--runs", "1", "--out", str(tmp_path / "c"))
+    assert done.returncode == 2
+    assert f"{missing}: cannot open the file" in done.stderr, done.stderr
+    assert ":0" not in done.stderr
+    # --sign needs the uniform reading.
+    done = run_cli(remora_exe, "run", "S1b", "--uncertainty", "per_parameter", "--sign", "1",
+                   "--out", str(tmp_path / "d"))
+    assert done.returncode == 2 and "--sign applies only to the uniform reading" in done.stderr

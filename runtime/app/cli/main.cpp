@@ -3,7 +3,9 @@
 //                                                    evaluation
 //   remora dynamics [--model NAME] [--vehicle FILE]  evaluate M, H, S, qddot on JSON lines from
 //                                                    standard input
-//   remora run SCENARIO.yaml     one scenario: CSV time series and JSON summary
+//   remora run SCENARIO          one scenario (a file or a built-in name): CSV time series and
+//                                JSON summary
+//   remora --version             the version and the built-in models' provenance
 //   remora paper                 the paper's scenarios for the three controllers, Table 3 under
 //                                both readings of the ±15 %, and a campaign summary
 //   remora campaign SCENARIO.yaml  a Monte-Carlo campaign; campaign-merge combines its shards;
@@ -86,11 +88,49 @@ std::uint64_t parse_seed(const std::string& text) {
   return value;
 }
 
-int run_one(const std::string& file, const std::string& controller, const std::string& seed,
-            const std::string& out_dir, bool plot, bool quiet, bool mat) {
+// "per_parameter", "uniform", "uniform_range": --uncertainty (checked by CLI11 already).
+remora::UncertaintyParams::Mode parse_mode(const std::string& text) {
+  if (text == "uniform") return remora::UncertaintyParams::Mode::uniform;
+  if (text == "uniform_range") return remora::UncertaintyParams::Mode::uniform_range;
+  return remora::UncertaintyParams::Mode::per_parameter;
+}
+
+// The scenario a command line names: a file, or a built-in scenario by name (said on stdout).
+std::string scenario_argument(const std::string& given, const std::string& scenarios_dir) {
+  bool built_in = false;
+  const std::string path = remora::find_scenario_file(given, scenarios_dir, &built_in);
+  if (built_in) fmt::print("scenario {}: the built-in {}\n", given, path);
+  return path;
+}
+
+// What `remora run` changes of the scenario file: --controller, --seed, --uncertainty, --sign.
+struct RunOverrides {
+  std::string controller, seed, mode, sign;
+};
+
+void apply(const RunOverrides& o, remora::Scenario& s) {
+  if (!o.controller.empty()) s.controller = remora::controller_kind_from_string(o.controller);
+  if (!o.mode.empty()) {
+    s.uncertainty.mode = parse_mode(o.mode);
+    if (s.uncertainty.mode != remora::UncertaintyParams::Mode::uniform) s.uncertainty.sign = 0;
+  }
+  if (!o.sign.empty()) {
+    if (o.sign != "1" && o.sign != "+1" && o.sign != "-1")
+      throw std::invalid_argument("--sign: must be 1 or -1, got '" + o.sign + "'");
+    if (s.uncertainty.mode != remora::UncertaintyParams::Mode::uniform)
+      throw std::invalid_argument(fmt::format(
+          "--sign applies only to the uniform reading; the scenario's is {} (add --uncertainty "
+          "uniform)",
+          remora::to_string(s.uncertainty.mode)));
+    s.uncertainty.sign = o.sign == "-1" ? -1 : 1;
+  }
+  if (!o.seed.empty()) s.set_seed(parse_seed(o.seed));
+}
+
+int run_one(const std::string& file, const RunOverrides& overrides, const std::string& out_dir,
+            bool plot, bool quiet, bool mat) {
   remora::Scenario s = remora::read_scenario_file(file);
-  if (!controller.empty()) s.controller = remora::controller_kind_from_string(controller);
-  if (!seed.empty()) s.set_seed(parse_seed(seed));
+  apply(overrides, s);
   // The folder is this process's until it exits; the run's files are one transaction: CSV,
   // figures and waypoints first, the JSON summary last.
   const remora::OutputFolderLock lock(out_dir);
@@ -160,8 +200,10 @@ int run_paper(const std::string& scenarios_dir, const std::string& out_dir, long
   const remora::PaperResults results =
       remora::run_paper(scenarios_dir, out_dir, show, draws, uniform_draws);
   progress.clear();
-  if (mat)
-    for (const remora::PaperRun& run : results.runs) remora::write_run_mat_file(run.result);
+  if (mat)  // beside each CSV written: the files' reading, and per_parameter's
+    for (const auto* list : {&results.runs, &results.other_runs})
+      for (const remora::PaperRun& run : *list)
+        if (!run.result.csv_path.empty()) remora::write_run_mat_file(run.result);
   const std::string report = remora::paper_report(results);
   remora::write_file_atomically(out_dir + "/paper.md", report);
   std::cout << report << "\nCSV, JSON and this report (paper.md) are in " << out_dir << "\n";
@@ -233,13 +275,24 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
     command->add_option("--vehicle", vehicle_file,
                         "evaluate with this vehicle file's values (same structure as the model)");
   }
-  std::string scenario_file, controller, out_dir = "out";
-  std::string seed;
+  app.set_version_flag("--version", [] { return remora::version_report(); },
+                       "print the version and the built-in generated models' provenance");
+  std::string scenario_file, out_dir = "out";
+  RunOverrides run_overrides;
   CLI::App* run = app.add_subcommand("run", "run one scenario: CSV time series and JSON summary");
-  run->add_option("scenario", scenario_file, "scenario file (YAML)")->required();
-  run->add_option("--controller", controller, "override the scenario's controller")
+  run->add_option("scenario", scenario_file,
+                  "scenario file (YAML), or a built-in scenario's name (S1a, S1b, S2, S3, ...)")
+      ->required();
+  run->add_option("--controller", run_overrides.controller, "override the scenario's controller")
       ->check(CLI::IsMember({"asmc", "smc", "pd"}));
-  run->add_option("--seed", seed, "override the scenario's seed (an integer in [0, 2^64 - 1])");
+  run->add_option("--seed", run_overrides.seed,
+                  "override the scenario's seed (an integer in [0, 2^64 - 1])");
+  run->add_option("--uncertainty", run_overrides.mode,
+                  "override the scenario's reading of the ±15 %: per_parameter, uniform or "
+                  "uniform_range")
+      ->check(CLI::IsMember({"per_parameter", "uniform", "uniform_range"}));
+  run->add_option("--sign", run_overrides.sign,
+                  "the uniform reading's one sign for every parameter: 1 or -1");
   run->add_option("--out", out_dir, "output folder")->capture_default_str();
   bool plot = false, quiet = false, mat = false;
   run->add_flag("--plot", plot, "also draw the run's figures (SVG and PNG, with gnuplot)");
@@ -275,7 +328,8 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
   CLI::App* campaign = app.add_subcommand(
       "campaign", "a Monte-Carlo campaign: N parameter draws and currents for each controller, "
                   "on all cores; runs.csv, summary.json");
-  campaign->add_option("scenario", campaign_options.scenario_file, "scenario file (YAML)")
+  campaign->add_option("scenario", campaign_options.scenario_file,
+                       "scenario file (YAML), or a built-in scenario's name")
       ->required();
   campaign->add_option("--runs", campaign_options.runs, "number of runs (draws)")
       ->capture_default_str()
@@ -327,19 +381,17 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
       const auto& vehicle = remora::built_in_vehicle(model_name);
       return vehicle.evaluate_dynamics(vehicle_file, std::cin, std::cout, std::cerr) == 0 ? 0 : 1;
     }
-    if (*run) return run_one(scenario_file, controller, seed, out_dir, plot, quiet, mat);
+    if (*run)
+      return run_one(scenario_argument(scenario_file, scenarios_dir), run_overrides, out_dir, plot,
+                     quiet, mat);
     if (*campaign) {
       campaign_options.controllers.clear();
       std::stringstream list(campaign_controllers);
       for (std::string name; std::getline(list, name, ',');)
         campaign_options.controllers.push_back(remora::controller_kind_from_string(name));
-      if (!campaign_mode.empty()) {
-        remora::UncertaintyParams::Mode mode = remora::UncertaintyParams::Mode::per_parameter;
-        if (campaign_mode == "uniform") mode = remora::UncertaintyParams::Mode::uniform;
-        if (campaign_mode == "uniform_range")
-          mode = remora::UncertaintyParams::Mode::uniform_range;
-        campaign_options.mode = mode;
-      }
+      campaign_options.scenario_file =
+          scenario_argument(campaign_options.scenario_file, scenarios_dir);
+      if (!campaign_mode.empty()) campaign_options.mode = parse_mode(campaign_mode);
       if (*campaign_seed_option) campaign_options.seed = campaign_seed;
       int k = 0, n = 0;
       char rest = 0;

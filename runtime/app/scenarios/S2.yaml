@@ -22,6 +22,12 @@ current:
 uncertainty:
   enabled: true
   relative: 0.15
-  draw: sign
+  # The paper's reading of "increased or decreased arbitrarily by 15 %": one sign for
+  # every parameter (uniform), here +15 %, under which the paper's law completes as in
+  # its figures (it shows no divergence). Each parameter its own sign (per_parameter)
+  # diverges in most draws: `remora run S2.yaml --uncertainty per_parameter`
+  # (docs/closed-loop.md, "Two readings of the ±15 %").
+  mode: uniform
+  sign: 1
 command:
   velocity: [0, 0, 0, 0, 0, 0]

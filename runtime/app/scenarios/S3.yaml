@@ -22,7 +22,13 @@ current:
 uncertainty:
   enabled: true
   relative: 0.15
-  draw: sign
+  # The paper's reading of "increased or decreased arbitrarily by 15 %": one sign for
+  # every parameter (uniform), here +15 %, under which the paper's law completes as in
+  # its figures (it shows no divergence). Each parameter its own sign (per_parameter)
+  # diverges in most draws: `remora run S3.yaml --uncertainty per_parameter`
+  # (docs/closed-loop.md, "Two readings of the ±15 %").
+  mode: uniform
+  sign: 1
 route:
   radius: 1        # m, LOS sphere (Table 1: R)
   yaw_gain: 1      # 1/s, K_psi (not given in the paper; spec §5 default)

@@ -40,7 +40,7 @@ struct IndicatorColumn {
   const char* name;
   double (*get)(const RunResult&);
 };
-const std::array<IndicatorColumn, 14> kIndicatorColumns = {{
+const std::array<IndicatorColumn, 18> kIndicatorColumns = {{
     {"int_tau_norm_dt", [](const RunResult& r) { return r.indicators.tau_norm_integral; }},
     {"int_tau_norm_squared_dt",
      [](const RunResult& r) { return r.indicators.tau_norm_squared_integral; }},
@@ -60,6 +60,10 @@ const std::array<IndicatorColumn, 14> kIndicatorColumns = {{
     {"K11_peak", [](const RunResult& r) { return r.K11_peak; }},
     {"K11_peak_time", [](const RunResult& r) { return r.K11_peak_time; }},
     {"delta_max_time", [](const RunResult& r) { return r.delta_max_time; }},
+    {"sigma_settle_time", [](const RunResult& r) { return r.sigma_settle_time; }},
+    {"final_x", [](const RunResult& r) { return r.final_q(0); }},
+    {"final_y", [](const RunResult& r) { return r.final_q(1); }},
+    {"final_z", [](const RunResult& r) { return r.final_q(2); }},
 }};
 
 // The indicators summarised per controller and mode, and those compared pairwise.
@@ -148,6 +152,7 @@ struct Campaign {
   Scenario scenario;
   std::uint64_t seed = 0;
   UncertaintyParams::Mode mode = UncertaintyParams::Mode::per_parameter;
+  std::vector<int> signs;  // uniform: the scenario's sign, or +1 and -1; else {0}
   std::vector<ControllerKind> controllers;
   std::vector<std::string> columns;
   json identity;  // campaign.json without the shard
@@ -210,8 +215,19 @@ Campaign prepare(const CampaignOptions& o) {
   Campaign c;
   c.scenario = read_scenario_file(o.scenario_file);  // bad input: FILE:LINE errors
   const std::string text = read_text_file(o.scenario_file);
-  if (o.mode) c.scenario.uncertainty.mode = *o.mode;
+  // --uncertainty replaces the file's reading, sign included: told uniform, both signs run; the
+  // file's own uniform reading with a sign runs that sign only.
+  if (o.mode) {
+    c.scenario.uncertainty.mode = *o.mode;
+    c.scenario.uncertainty.sign = 0;
+  }
   c.mode = c.scenario.uncertainty.mode;
+  if (c.mode != UncertaintyParams::Mode::uniform)
+    c.signs = {0};
+  else if (c.scenario.uncertainty.sign != 0)
+    c.signs = {c.scenario.uncertainty.sign};
+  else
+    c.signs = {1, -1};
   c.seed = o.seed.value_or(c.scenario.seed);
   for (ControllerKind k : kControllerKinds)  // the paper's order, each once
     if (std::find(o.controllers.begin(), o.controllers.end(), k) != o.controllers.end())
@@ -227,6 +243,7 @@ Campaign prepare(const CampaignOptions& o) {
                 {"seed", c.seed},
                 {"runs", o.runs},
                 {"mode", to_string(c.mode)},
+                {"signs", c.signs},
                 {"controllers", controllers},
                 {"remora", REMORA_VERSION}};
   return c;
@@ -234,10 +251,8 @@ Campaign prepare(const CampaignOptions& o) {
 
 std::vector<Task> tasks_of(const Campaign& c, long runs, int shard, int shards) {
   std::vector<Task> tasks;
-  const std::vector<int> signs =
-      c.mode == UncertaintyParams::Mode::uniform ? std::vector<int>{1, -1} : std::vector<int>{0};
   for (long i = shard - 1; i < runs; i += shards) {
-    for (int sign : signs)
+    for (int sign : c.signs)
       for (ControllerKind k : c.controllers) tasks.push_back({i, sign, k});
   }
   return tasks;
@@ -464,9 +479,11 @@ CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::
       throw std::invalid_argument(fmt::format("campaign-merge: shard {}/{} is missing", k, shards));
   // Every task of the campaign, once.
   const long runs = identity.at("runs").get<long>();
-  const bool uniform = identity.at("mode").get<std::string>() == "uniform";
-  const std::size_t expected = static_cast<std::size_t>(runs) * (uniform ? 2 : 1) *
-                               identity.at("controllers").size();
+  const std::size_t signs =
+      identity.contains("signs") ? identity.at("signs").size()
+                                 : (identity.at("mode").get<std::string>() == "uniform" ? 2 : 1);
+  const std::size_t expected =
+      static_cast<std::size_t>(runs) * signs * identity.at("controllers").size();
   if (rows.size() != expected)
     throw std::invalid_argument(fmt::format(
         "campaign-merge: {} rows, the campaign has {}: a shard is incomplete (resume it)",

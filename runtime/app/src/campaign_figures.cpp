@@ -124,7 +124,11 @@ std::string CampaignRow::mode_label() const {
 
 std::vector<CampaignRow> read_campaign_rows(const std::string& path) {
   if (!fs::is_regular_file(path)) fail(path, "no such file (not a campaign folder?)");
-  std::istringstream in(read_text_file(path));
+  return parse_campaign_rows(read_text_file(path), path);
+}
+
+std::vector<CampaignRow> parse_campaign_rows(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line) || line.empty()) fail(path + ":1", "empty: no header row");
   const std::vector<std::string> header = split_csv(line);
@@ -172,6 +176,8 @@ std::vector<CampaignRow> read_campaign_rows(const std::string& path) {
     for (std::size_t i = 0; i < kCampaignBoxIndicators.size(); ++i)
       if (!parse_double(field(kCampaignBoxIndicators[i]), r.indicators[i]))
         bad(kCampaignBoxIndicators[i], "a number");
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (double v = 0.0; parse_double(f[i], v)) r.numbers.emplace(header[i], v);
     rows.push_back(std::move(r));
   }
   if (rows.empty()) fail(path, "no rows: the campaign has not run");

@@ -1,5 +1,7 @@
 #include "remora/app/figures.h"
 
+#include "remora/app/campaign_figures.h"
+
 #include <fmt/format.h>
 #include <fcntl.h>
 #include <spawn.h>
@@ -566,7 +568,45 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
     add_runs(sigma, runs);
     jobs.push_back(std::move(sigma));
   }
-  return run_jobs_with_gnuplot(jobs, out_dir, plots_dir, progress, std::move(data_files));
+  // The per_parameter finding: S1b with ASMC at the files' seed, each parameter its own sign.
+  for (const PaperRun& r : results.other_runs)
+    if (r.scenario.name == "S1b" && r.scenario.controller == ControllerKind::asmc &&
+        r.scenario.uncertainty.mode == UncertaintyParams::Mode::per_parameter)
+      for (Job& job : run_jobs(r.result, r.scenario, false))
+        if (job.figure.stem == "S1b_asmc_velocity_angular") {
+          job.figure.stem = "S1b_asmc_per_parameter_velocity_angular";
+          for (auto& [name, value] : job.strings)
+            if (name == "figtitle") value = "per_parameter reading · " + value;
+          job.figure.section = kPerParameterFindingSection;
+          job.figure.caption = fmt::format(
+              "S1b with ASMC at the files' seed {} in the per_parameter reading: body angular "
+              "velocities; {}.",
+              r.result.seed,
+              r.result.completed ? std::string("the run completes")
+                                 : fmt::format("the yaw rate runs away and the run stops at "
+                                               "t = {:.3g} s", r.result.end_time));
+          jobs.push_back(std::move(job));
+        }
+  FigureReport report =
+      run_jobs_with_gnuplot(jobs, out_dir, plots_dir, progress, std::move(data_files));
+  // The campaigns' own figures (`remora campaign --plot`), in their folders.
+  for (const PaperCampaign& c : results.campaigns) {
+    if (c.dir.empty()) continue;
+    const FigureReport drawn = make_campaign_figures(c.dir, plots_dir, progress);
+    const std::string prefix = fs::path(c.dir).lexically_relative(out_dir).generic_string() + "/";
+    for (Figure f : drawn.figures) {
+      f.stem = prefix + f.stem;
+      f.section = fmt::format("Campaign of {}, {} reading ({} draws)", c.scenario,
+                              to_string(c.mode),
+                              c.mode == UncertaintyParams::Mode::uniform ? results.uniform_draws
+                                                                         : results.draws);
+      report.figures.push_back(std::move(f));
+    }
+    report.files.insert(report.files.end(), drawn.files.begin(), drawn.files.end());
+    report.made = report.made && drawn.made;
+    if (report.skipped_reason.empty()) report.skipped_reason = drawn.skipped_reason;
+  }
+  return report;
 }
 
 FigureReport make_run_figures(const RunResult& result, const Scenario& scenario,

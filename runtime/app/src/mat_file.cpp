@@ -1,11 +1,13 @@
 #include "remora/app/mat_file.h"
 
+#include <filesystem>
 #include <matio.h>
 #include <nlohmann/json.hpp>
 
 #include <cctype>
 #include <cerrno>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -187,8 +189,10 @@ std::string write_run_mat_file(const RunResult& result) {
   if (stem.size() > 4 && stem.compare(stem.size() - 4, 4, ".csv") == 0)
     stem.resize(stem.size() - 4);
   std::string path = stem + ".mat";
+  // The struct is named after the file (S3_asmc, S1b_asmc_per_parameter), so that loading several
+  // runs' files side by side keeps them apart.
   write_mat_file(path, result.csv_path, result.json_path,
-                 result.scenario + "_" + result.controller);
+                 std::filesystem::path(stem).filename().string());
   return path;
 }
 

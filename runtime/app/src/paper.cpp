@@ -7,9 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 
+#include "remora/app/campaign_figures.h"
+#include "remora/app/statistics.h"
 #include "remora/app/time_series.h"
 
 namespace remora {
@@ -38,23 +42,42 @@ std::string reading_label(const Reading& reading) {
   return reading.sign > 0 ? "uniform, s = +1" : "uniform, s = −1";
 }
 
+Reading reading_of(const PaperRun& run) {
+  const UncertaintyParams::Mode mode = run.scenario.uncertainty.mode;
+  return {mode, mode == UncertaintyParams::Mode::uniform ? run.result.uniform_sign : 0};
+}
+
+bool same_reading(const Reading& a, const Reading& b) {
+  return a.mode == b.mode && (a.mode != UncertaintyParams::Mode::uniform || a.sign == b.sign);
+}
+
+const PaperRun& PaperResults::get(const std::string& scenario, ControllerKind controller) const {
+  for (const PaperRun& r : runs)
+    if (r.scenario.name == scenario && r.scenario.controller == controller) return r;
+  throw std::out_of_range("no run " + scenario + "/" + to_string(controller));
+}
+
 const PaperRun& PaperResults::get(const std::string& scenario, ControllerKind controller,
                                   const Reading& reading) const {
-  const PaperRun* own = nullptr;
-  for (const PaperRun& r : runs)
-    if (r.scenario.name == scenario && r.scenario.controller == controller) own = &r;
-  if (reading.mode == UncertaintyParams::Mode::uniform) {
-    for (const PaperRun& r : uniform_runs)
+  for (const std::vector<PaperRun>* list : {&runs, &other_runs})
+    for (const PaperRun& r : *list)
       if (r.scenario.name == scenario && r.scenario.controller == controller &&
-          r.scenario.uncertainty.sign == reading.sign)
-        return r;
-    if (own && !own->scenario.uncertainty.enabled) return *own;  // no draw: one run for all
-    own = nullptr;
-  }
-  if (!own)
-    throw std::out_of_range("no run " + scenario + "/" + to_string(controller) + " (" +
-                            reading_label(reading) + ")");
-  return *own;
+          (!r.scenario.uncertainty.enabled || same_reading(reading_of(r), reading)))
+        return r;  // a scenario without a draw has one run for every reading
+  throw std::out_of_range("no run " + scenario + "/" + to_string(controller) + " (" +
+                          reading_label(reading) + ")");
+}
+
+std::vector<Reading> PaperResults::readings() const {
+  std::vector<Reading> out;
+  for (const PaperRun& r : runs)
+    if (r.scenario.name == "S3") {
+      out.push_back(reading_of(r));
+      break;
+    }
+  for (const Reading& reading : kPaperReadings)
+    if (out.empty() || !same_reading(out.front(), reading)) out.push_back(reading);
+  return out;
 }
 
 long paper_uniform_draws(long draws, long uniform_draws) {
@@ -89,11 +112,11 @@ PaperResults run_paper(const std::string& dir, const std::string& out_dir,
       results.runs.push_back({std::move(s), std::move(r)});
     }
   }
-  // The other reading of the ±15 %: one sign for every parameter, s = +1 and s = -1.
+  // The other readings of the ±15 % at the same seeds; per_parameter's files for its figure.
   for (const Scenario& base : bases) {
     if (!base.uncertainty.enabled) continue;
     for (const Reading& reading : kPaperReadings) {
-      if (reading.mode != UncertaintyParams::Mode::uniform) continue;
+      if (same_reading(reading, {base.uncertainty.mode, base.uncertainty.sign})) continue;
       for (ControllerKind kind : kControllers) {
         Scenario s = base;
         s.controller = kind;
@@ -102,9 +125,13 @@ PaperResults run_paper(const std::string& dir, const std::string& out_dir,
         const std::string label =
             fmt::format("{} {} {}", s.name, to_string(kind), reading_label(reading));
         RunOptions options;
+        if (reading.mode == UncertaintyParams::Mode::per_parameter) {
+          options.out_dir = out_dir;
+          options.file_stem = fmt::format("{}_{}_per_parameter", s.name, to_string(kind));
+        }
         if (progress) options.progress = [&](double f) { progress(label, f); };
         RunResult r = run_scenario(s, options);
-        results.uniform_runs.push_back({std::move(s), std::move(r)});
+        results.other_runs.push_back({std::move(s), std::move(r)});
       }
     }
   }
@@ -160,6 +187,28 @@ Table3Claims check_table3(const std::array<const IndicatorSummary*, 3>& ind) {
           kurtosis[0] < kurtosis[1] && kurtosis[0] < kurtosis[2], (*hi - *lo) / *lo};
 }
 
+namespace {
+
+Table3Claims table3_claims(const std::array<const RunResult*, 3>& runs) {
+  std::array<const IndicatorSummary*, 3> ind{};
+  bool completed = true;
+  for (std::size_t i = 0; i < 3; ++i) {
+    ind[i] = &runs[i]->indicators;
+    completed = completed && runs[i]->completed;
+  }
+  Table3Claims claims = check_table3(ind);
+  claims.computable = completed;
+  return claims;
+}
+
+}  // namespace
+
+Table3Claims check_table3(const PaperResults& results) {
+  return table3_claims({&results.get("S3", kControllers[0]).result,
+                        &results.get("S3", kControllers[1]).result,
+                        &results.get("S3", kControllers[2]).result});
+}
+
 Table3Claims check_table3(const PaperResults& results, const Reading& reading) {
   std::array<const IndicatorSummary*, 3> ind{};
   bool completed = true;
@@ -198,7 +247,7 @@ struct Indicator {
   const std::array<double, 3>* paper;
 };
 
-const std::array<Indicator, 8> kIndicators = {{
+const std::array<Indicator, 9> kIndicators = {{
     {"∫‖τ‖ dt [N s]", [](const IndicatorSummary& x) { return x.tau_norm_integral; }, &kPaperTable3[0].paper},
     {"∫‖σ‖ dt", [](const IndicatorSummary& x) { return x.sigma_norm_integral; }, &kPaperTable3[1].paper},
     {"kurtosis of ‖τ‖ (plain, normal = 3)",
@@ -210,8 +259,10 @@ const std::array<Indicator, 8> kIndicators = {{
     {"RMS ‖σ‖", [](const IndicatorSummary& x) { return x.sigma_norm_rms; }, nullptr},
     {"total variation of τ [N/s]",
      [](const IndicatorSummary& x) { return x.tau_total_variation_rate; }, nullptr},
-    {"max cross-track error [m]", [](const IndicatorSummary& x) { return x.max_cross_track_error; },
-     nullptr},
+    {"max cross-track error (to the route) [m]",
+     [](const IndicatorSummary& x) { return x.max_cross_track_error; }, nullptr},
+    {"max distance to the active segment's line [m]",
+     [](const IndicatorSummary& x) { return x.max_active_line_distance; }, nullptr},
 }};
 
 // Table 3 under every reading: per indicator one row per reading, our three values (a diverged
@@ -220,14 +271,14 @@ std::string table3(const PaperResults& results) {
   std::string out =
       "| indicator | reading | ASMC | SMC | CTC-PD | paper ASMC | paper SMC | paper CTC-PD |\n"
       "|---|---|---|---|---|---|---|---|\n";
-  for (const Reading& reading : kPaperReadings) {
+  for (const Reading& reading : results.readings()) {
     out += "| outcome | " + reading_label(reading) + " ";
     for (ControllerKind k : kControllers)
       out += "| " + short_outcome(results.get("S3", k, reading).result) + " ";
     out += "| completed | completed | completed |\n";
   }
   for (const Indicator& ind : kIndicators)
-    for (const Reading& reading : kPaperReadings) {
+    for (const Reading& reading : results.readings()) {
       out += fmt::format("| {} | {} ", ind.label, reading_label(reading));
       for (ControllerKind k : kControllers) {
         const RunResult& r = results.get("S3", k, reading).result;
@@ -254,8 +305,8 @@ std::string observed(const PaperResults& results, const std::string& scenario,
                      const Reading& reading) {
   const PaperRun& run = results.get(scenario, ControllerKind::asmc, reading);
   const RunResult& r = run.result;
-  if (reading.mode == UncertaintyParams::Mode::uniform && !run.scenario.uncertainty.enabled)
-    return "as per_parameter (no parameter draw)";
+  if (!run.scenario.uncertainty.enabled && !same_reading(reading, results.readings().front()))
+    return "the same run (no parameter draw)";
   if (!r.completed) return outcome(r);
   if (scenario == "S1a")
     return fmt::format("peak K_11 = {:.3g} at t = {:.3g} s; K_11(10 s) = {:.3g} (K_min = {}); "
@@ -363,39 +414,300 @@ std::string campaign_section(const PaperResults& results) {
 
 }  // namespace
 
-std::string paper_report(const PaperResults& results) {
-  std::string out;
+namespace {
+
+// --- the summary: the paper's claims, checked per reading ---
+
+enum class Verdict { holds, refuted, undecided };
+
+const char* verdict_text(Verdict v) {
+  switch (v) {
+    case Verdict::holds: return "holds";
+    case Verdict::refuted: return "refuted";
+    case Verdict::undecided: return "undecided";
+  }
+  return "";
+}
+
+// A claim tested on k of n cases (draws, or paired draws): holds when the Wilson 95 % interval of
+// k/n lies above one half, refuted when below, else undecided.
+Verdict verdict_of(long k, long n) {
+  if (n == 0) return Verdict::undecided;
+  const auto [low, high] = wilson_interval(k, n);
+  if (low > 0.5) return Verdict::holds;
+  if (high < 0.5) return Verdict::refuted;
+  return Verdict::undecided;
+}
+
+struct Cell {
+  std::string text;
+  Verdict verdict = Verdict::undecided;
+};
+
+// "k/n = x % [low, high]" with the Wilson 95 % interval.
+std::string fraction_text(long k, long n) {
+  if (n == 0) return "0 cases";
+  const auto [low, high] = wilson_interval(k, n);
+  return fmt::format("{}/{} = {:.0f} % [{:.0f}, {:.0f}]", k, n,
+                     100.0 * static_cast<double>(k) / static_cast<double>(n), 100.0 * low,
+                     100.0 * high);
+}
+
+// "median [2.5 %, 97.5 %]" of the values (type-7 quantiles), with `digits` significant digits.
+std::string range_text(std::vector<double> values, const char* unit = "") {
+  if (values.empty()) return "–";
+  std::sort(values.begin(), values.end());
+  return fmt::format("{:.3g} [{:.3g}, {:.3g}]{}", quantile_of_sorted(values, 0.5),
+                     quantile_of_sorted(values, 0.025), quantile_of_sorted(values, 0.975), unit);
+}
+
+// The campaign rows of a scenario under a reading, by (scenario, mode label); parsed once.
+class CampaignRows {
+ public:
+  explicit CampaignRows(const PaperResults& results) {
+    for (const PaperCampaign& c : results.campaigns)
+      for (CampaignRow& r : parse_campaign_rows(c.result.runs_csv, c.scenario + " campaign"))
+        rows_[{c.scenario, r.mode_label()}].push_back(std::move(r));
+  }
+  const std::vector<CampaignRow>& of(const std::string& scenario, const Reading& reading) const {
+    static const std::vector<CampaignRow> none;
+    const std::string label =
+        reading.mode == UncertaintyParams::Mode::uniform ? (reading.sign > 0 ? "uniform+"
+                                                                             : "uniform-")
+                                                         : to_string(reading.mode);
+    const auto it = rows_.find({scenario, label});
+    return it == rows_.end() ? none : it->second;
+  }
+
+ private:
+  std::map<std::pair<std::string, std::string>, std::vector<CampaignRow>> rows_;
+};
+
+// A quantity claim on one run of ASMC: its value, and whether the claim holds for it.
+struct QuantityClaim {
+  const char* scenario;
+  const char* unit;
+  std::function<double(const RunResult&)> at_seed;      // the files'-seed run
+  std::function<double(const CampaignRow&)> in_draw;   // a campaign row
+  std::function<bool(double)> holds;
+};
+
+// The files'-seed value, the campaign's distribution over completed ASMC draws, and the share
+// of all draws (a diverged one fails the claim) in which it holds.
+Cell quantity_cell(const PaperResults& results, const CampaignRows& campaigns,
+                   const QuantityClaim& claim, const Reading& reading) {
+  const RunResult& seed_run = results.get(claim.scenario, ControllerKind::asmc, reading).result;
+  Cell cell;
+  std::string at_seed = seed_run.completed
+                            ? fmt::format("{:.3g}{}", claim.at_seed(seed_run), claim.unit)
+                            : fmt::format("diverged at t = {:.3g} s", seed_run.end_time);
+  std::vector<double> values;
+  long n = 0, k = 0;
+  for (const CampaignRow& r : campaigns.of(claim.scenario, reading)) {
+    if (r.controller != "asmc") continue;
+    ++n;
+    if (r.outcome != "completed") continue;
+    const double v = claim.in_draw(r);
+    values.push_back(v);
+    k += claim.holds(v);
+  }
+  if (n == 0) {
+    const bool ok = seed_run.completed && claim.holds(claim.at_seed(seed_run));
+    cell.text = "at the seed " + at_seed + " (no campaign)";
+    cell.verdict = ok ? Verdict::holds : Verdict::refuted;
+    return cell;
+  }
+  cell.text = fmt::format("at the seed {}; over the draws {} ({}/{} completed); holds in {}",
+                          at_seed, range_text(values, claim.unit), values.size(), n,
+                          fraction_text(k, n));
+  cell.verdict = verdict_of(k, n);
+  return cell;
+}
+
+// A Table 3 claim on S3's three controllers: at the files' seed, and over the campaign's paired
+// draws (every controller completed).
+Cell ordering_cell(const PaperResults& results, const CampaignRows& campaigns,
+                   const std::function<bool(const Table3Claims&)>& holds, const Reading& reading) {
+  const Table3Claims at_seed = check_table3(results, reading);
+  std::map<std::pair<long, int>, std::array<const CampaignRow*, 3>> pairs;
+  for (const CampaignRow& r : campaigns.of("S3", reading))
+    pairs[{r.run, r.sign}][static_cast<std::size_t>(controller_kind_from_string(r.controller))] =
+        &r;
+  long n = 0, k = 0;
+  for (const auto& [key, rows] : pairs) {
+    if (std::any_of(rows.begin(), rows.end(),
+                    [](const CampaignRow* r) { return !r || r->outcome != "completed"; }))
+      continue;
+    std::array<IndicatorSummary, 3> ind{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      ind[i].tau_norm_integral = rows[i]->number("int_tau_norm_dt");
+      ind[i].sigma_norm_integral = rows[i]->number("int_sigma_norm_dt");
+      ind[i].tau_norm_kurtosis_pearson = rows[i]->number("kurtosis_tau_norm_plain");
+    }
+    ++n;
+    k += holds(check_table3({&ind[0], &ind[1], &ind[2]}));
+  }
+  Cell cell;
+  const std::string seed_text =
+      at_seed.computable ? (holds(at_seed) ? "holds" : "fails") : "not computable (diverged)";
+  if (campaigns.of("S3", reading).empty()) {
+    cell.text = "at the seed " + seed_text + " (no campaign)";
+    cell.verdict = at_seed.computable && holds(at_seed) ? Verdict::holds : Verdict::refuted;
+    return cell;
+  }
+  cell.text = fmt::format("at the seed {}; in the paired draws {}", seed_text, fraction_text(k, n));
+  cell.verdict = n == 0 ? Verdict::refuted : verdict_of(k, n);
+  return cell;
+}
+
+constexpr double kPaperK11Peak = 4.7;        // §5.2.1, Figure 5
+constexpr double kPaperS1bDeviation = 0.2;   // [m] §5.2.1, Figure 7
+constexpr double kPaperS2SettleTime = 5.0;   // [s] §5.2.2, Figure 8
+constexpr double kPaperS2AxisError = 1e-2;   // [m] §5.2.2, Figure 9
+constexpr double kEffortSpread = 0.10;       // "about equal": the paper's own spread is 5 %
+
+std::string summary_section(const PaperResults& results) {
+  const CampaignRows campaigns(results);
+  const std::vector<Reading> readings = results.readings();
+  const RunResult& s1a = results.get("S1a", ControllerKind::asmc).result;
+  const double K_min = results.get("S1a", ControllerKind::asmc).scenario.gains_asmc.K_min;
+  const double R = results.get("S3", ControllerKind::asmc).scenario.route
+                       ? results.get("S3", ControllerKind::asmc).scenario.route->los.radius
+                       : 1.0;
+
+  std::string out =
+      "## The paper's claims, checked\n\n"
+      "One row per claim of the paper's section 5 and Table 3: the paper's statement, the "
+      "criterion Remora applies to it (the paper's \"≈\" read as stated), and per reading of the "
+      "±15 % Remora's number for ASMC at the scenario files' seed and over the campaign's draws "
+      "(median [2.5 %, 97.5 %] over the completed draws) with the share of draws in which the "
+      "claim holds (a diverged draw fails it; Wilson 95 % interval). A claim holds when that "
+      "interval lies above one half, is refuted when below, and is undecided otherwise; S1a has "
+      "no draw, so its one run decides.\n\n"
+      "| claim | the paper | criterion |";
+  for (const Reading& reading : readings) out += " " + reading_label(reading) + " |";
+  out += " verdict |\n|---|---|---|";
+  for (std::size_t i = 0; i < readings.size(); ++i) out += "---|";
+  out += "---|\n";
+  const auto add_row = [&](const std::string& claim, const std::string& paper,
+                           const std::string& criterion,
+                           const std::function<Cell(const Reading&)>& measure) {
+    out += fmt::format("| {} | {} | {} |", claim, paper, criterion);
+    std::vector<Verdict> verdicts;
+    for (const Reading& reading : readings) {
+      const Cell c = measure(reading);
+      verdicts.push_back(c.verdict);
+      out += fmt::format(" {} — **{}** |", c.text, verdict_text(c.verdict));
+    }
+    const bool same = std::all_of(verdicts.begin(), verdicts.end(),
+                                  [&](Verdict v) { return v == verdicts.front(); });
+    out += fmt::format(" {} |\n", same ? verdict_text(verdicts.front()) : "depends on the reading");
+  };
+
+  // S1a: one deterministic run for every reading.
+  add_row("S1a: K₁₁'s peak", "K_11 rises from K_min to ≈ 4.7 within t ∈ [0, 0.6] s, then decays "
+          "to K_min",
+          "peak within ±20 % of 4.7 at t ≤ 0.6 s; K_11(end) = K_min", [&](const Reading&) {
+            const bool ok = std::abs(s1a.K11_peak / kPaperK11Peak - 1.0) <= 0.2 &&
+                            s1a.K11_peak_time <= 0.6 && s1a.final_K(0) <= K_min * (1 + 1e-9);
+            return Cell{fmt::format("peak {:.3g} at t = {:.3g} s; K_11(end) = {:.3g}", s1a.K11_peak,
+                                    s1a.K11_peak_time, s1a.final_K(0)),
+                        s1a.completed && ok ? Verdict::holds : Verdict::refuted};
+          });
+  const QuantityClaim deviation{
+      "S1b", " m",
+      [&](const RunResult& r) { return (r.final_q.head<2>() - s1a.final_q.head<2>()).norm(); },
+      [&](const CampaignRow& r) {
+        return std::hypot(r.number("final_x") - s1a.final_q(0), r.number("final_y") - s1a.final_q(1));
+      },
+      [](double v) { return v >= 0.5 * kPaperS1bDeviation && v <= 2 * kPaperS1bDeviation; }};
+  add_row("S1b: deviation from S1a", "the xy trajectories with and without disturbance deviate by "
+          "≈ 0.2 m", "xy distance of the end points within [0.1, 0.4] m",
+          [&](const Reading& r) { return quantity_cell(results, campaigns, deviation, r); });
+  const QuantityClaim settle{
+      "S2", " s", [](const RunResult& r) { return r.sigma_settle_time; },
+      [](const CampaignRow& r) { return r.number("sigma_settle_time"); },
+      [](double v) { return v <= 1.2 * kPaperS2SettleTime; }};
+  add_row("S2: settling", "steady state again by t ≈ 5 s after the current starts at 1 s",
+          "max_i \\|σ_i\\| below 10 μ from t ≤ 6 s on",
+          [&](const Reading& r) { return quantity_cell(results, campaigns, settle, r); });
+  const QuantityClaim final_error{
+      "S2", " m", [](const RunResult& r) { return r.final_position_error; },
+      [](const CampaignRow& r) { return r.number("final_position_error"); },
+      [](double v) { return v <= 2 * kPaperS2AxisError * std::sqrt(3.0); }};
+  add_row("S2: final error", "final position error ≈ 1e-2 m in each direction",
+          "‖e(end)‖ ≤ 2e-2 √3 m", [&](const Reading& r) {
+            return quantity_cell(results, campaigns, final_error, r);
+          });
+  const QuantityClaim tracking{
+      "S3", " m", [](const RunResult& r) { return r.indicators.max_cross_track_error; },
+      [](const CampaignRow& r) { return r.number("max_cross_track_error"); },
+      [R](double v) { return v <= R; }};
+  add_row("S3: tracking", "ASMC keeps the AUV on the route at constant speed despite the current",
+          fmt::format("max distance to the route ≤ R = {:g} m", R),
+          [&](const Reading& r) { return quantity_cell(results, campaigns, tracking, r); });
+  add_row("Table 3: ∫‖σ‖ dt", "ASMC 4.0e6 < SMC 4.83e6 < CTC-PD 16.7e6",
+          "ASMC's the smallest of the three", [&](const Reading& r) {
+            return ordering_cell(
+                results, campaigns,
+                [](const Table3Claims& c) { return c.asmc_smallest_sigma_integral; }, r);
+          });
+  add_row("Table 3: kurtosis of ‖τ‖", "ASMC 3.01 < CTC-PD 5.03 < SMC 10.87",
+          "ASMC's the smallest of the three", [&](const Reading& r) {
+            return ordering_cell(results, campaigns,
+                                 [](const Table3Claims& c) { return c.asmc_smallest_kurtosis; }, r);
+          });
+  add_row("Table 3: ∫‖τ‖ dt", "about equal: 5.67e8, 5.58e8, 5.4e8 (spread 5 %)",
+          fmt::format("spread (max − min) / min ≤ {:.0f} %", 100 * kEffortSpread),
+          [&](const Reading& r) {
+            return ordering_cell(
+                results, campaigns,
+                [](const Table3Claims& c) { return c.effort_spread <= kEffortSpread; }, r);
+          });
+  return out;
+}
+
+}  // namespace
+
+PaperReportParts paper_report_parts(const PaperResults& results) {
+  PaperReportParts parts;
+  parts.summary = summary_section(results);
+  const std::vector<Reading> readings = results.readings();
   const PaperRun& s3a = results.get("S3", ControllerKind::asmc);
-  out += fmt::format(
+  std::string& t3 = parts.table3;
+  t3 += fmt::format(
       "## Table 3 — S3 path following at the scenario files' seed ({}), under both readings of "
       "the ±15 %\n\n"
       "The paper: \"all the parameters in Table 1 have been increased or decreased arbitrarily "
-      "by 15 %\". per_parameter (the scenario files' reading): each parameter its own sign, "
-      "drawn from the seed; uniform: one sign s for every parameter, s = +1 and s = −1 (the "
-      "plant's damping and the controller's nominal feed-forward then scale together). The "
+      "by 15 %\". {} is the scenario files' reading. uniform: one sign s for every parameter, "
+      "s = +1 and s = −1 (the plant's damping and the controller's nominal feed-forward then "
+      "scale together); per_parameter: each parameter its own sign, drawn from the seed. The "
       "paper's absolute values are not reproducible from its text (units unstated, spec §7); "
       "its claim is the ordering. A run that diverged has no value.\n\n",
-      s3a.scenario.seed);
-  out += table3(results);
-  out += "\nThe paper's claims on these numbers:\n\n";
-  for (const Reading& reading : kPaperReadings) {
+      s3a.scenario.seed, reading_label(readings.front()));
+  t3 += table3(results);
+  t3 += "\nThe paper's claims on these numbers:\n\n";
+  for (const Reading& reading : readings) {
     const Table3Claims claims = check_table3(results, reading);
-    out += "- " + reading_label(reading) + ": ";
+    t3 += "- " + reading_label(reading) + ": ";
     if (claims.computable) {
-      out += claims_text(claims) + ".\n";
+      t3 += claims_text(claims) + ".\n";
     } else {
-      out += "not computable:";
+      t3 += "not computable:";
       for (ControllerKind k : kControllers)
-        out += fmt::format(" {} {};", display_name(k),
-                           outcome(results.get("S3", k, reading).result));
-      out += "\n";
+        t3 += fmt::format(" {} {};", display_name(k),
+                          outcome(results.get("S3", k, reading).result));
+      t3 += "\n";
     }
   }
 
-  out += "\n## Section 5 observations (ASMC, at the scenario files' seeds, under both "
+  std::string& obs = parts.observations;
+  obs += "## Section 5 observations (ASMC, at the scenario files' seeds, under both "
          "readings)\n\n| scenario | the paper |";
-  for (const Reading& reading : kPaperReadings) out += " " + reading_label(reading) + " |";
-  out += "\n|---|---|---|---|---|\n";
+  for (const Reading& reading : readings) obs += " " + reading_label(reading) + " |";
+  obs += "\n|---|---|";
+  for (std::size_t i = 0; i < readings.size(); ++i) obs += "---|";
+  obs += "\n";
   const std::array<std::pair<const char*, const char*>, 3> claims = {{
       {"S1a", "K_11 rises from K_min to ≈ 4.7 within t ∈ [0, 0.6] s, then decays to K_min"},
       {"S1b", "gains settle at non-zero values that cancel the current; xy deviation from S1a "
@@ -403,30 +715,34 @@ std::string paper_report(const PaperResults& results) {
       {"S2", "steady state again by t ≈ 5 s; final position error ≈ 1e-2 m in each direction"},
   }};
   for (const auto& [scenario, paper] : claims) {
-    out += fmt::format("| {} | {} |", scenario, paper);
-    for (const Reading& reading : kPaperReadings)
-      out += " " + observed(results, scenario, reading) + " |";
-    out += "\n";
+    obs += fmt::format("| {} | {} |", scenario, paper);
+    for (const Reading& reading : readings) obs += " " + observed(results, scenario, reading) + " |";
+    obs += "\n";
   }
 
+  if (!results.campaigns.empty()) parts.campaign = campaign_section(results);
+
+  std::string& out = parts.runs;
   out += "\n## Every run at the scenario files' seeds\n\n"
          "| scenario | reading | controller | outcome | final position error [m] | ∫‖τ‖ dt | "
          "∫‖σ‖ dt | kurtosis ‖τ‖ |\n|---|---|---|---|---|---|---|---|\n";
-  const auto row = [&](const PaperRun& r, const std::string& reading) {
+  const auto row = [&](const PaperRun& r) {
     out += fmt::format("| {} | {} | {} | {} | {:.3g} | {:.4g} | {:.4g} | {:.4g} |\n",
-                       r.scenario.name, reading, display_name(r.scenario.controller),
-                       outcome(r.result), r.result.final_position_error,
-                       r.result.indicators.tau_norm_integral,
+                       r.scenario.name,
+                       r.scenario.uncertainty.enabled ? reading_label(reading_of(r)) : "no draw",
+                       display_name(r.scenario.controller), outcome(r.result),
+                       r.result.final_position_error, r.result.indicators.tau_norm_integral,
                        r.result.indicators.sigma_norm_integral,
                        r.result.indicators.tau_norm_kurtosis_pearson);
   };
-  for (const PaperRun& r : results.runs)
-    row(r, r.scenario.uncertainty.enabled ? to_string(r.scenario.uncertainty.mode) : "no draw");
-  for (const PaperRun& r : results.uniform_runs)
-    row(r, reading_label({r.scenario.uncertainty.mode, r.scenario.uncertainty.sign}));
+  for (const PaperRun& r : results.runs) row(r);
+  for (const PaperRun& r : results.other_runs) row(r);
+  return parts;
+}
 
-  if (!results.campaigns.empty()) out += campaign_section(results);
-  return out;
+std::string paper_report(const PaperResults& results) {
+  const PaperReportParts p = paper_report_parts(results);
+  return p.summary + "\n" + p.table3 + "\n" + p.observations + p.campaign + p.runs;
 }
 
 }  // namespace remora

@@ -6,12 +6,14 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <regex>
 #include <set>
 #include <sstream>
 #include <vector>
 
+#include "remora/app/figures.h"
 #include "remora/app/time_series.h"
 
 #ifndef REMORA_VERSION
@@ -72,11 +74,12 @@ std::string figure_number(const std::string& paper) {
 
 std::string file_name(const std::string& path) { return fs::path(path).filename().string(); }
 
-/// A file name as a relative URL: anything but [A-Za-z0-9._-] percent-encoded.
+/// A relative path inside the report's folder as a URL: anything but [A-Za-z0-9._/-]
+/// percent-encoded.
 std::string url(const std::string& name) {
   std::string out;
   for (unsigned char c : name) {
-    if (std::isalnum(c) || c == '.' || c == '_' || c == '-')
+    if (std::isalnum(c) || c == '.' || c == '_' || c == '-' || c == '/')
       out += static_cast<char>(c);
     else
       out += fmt::format("%{:02X}", c);
@@ -128,48 +131,10 @@ bool separator_row(const std::vector<std::string>& cells) {
   return !cells.empty();
 }
 
-std::string format_value(double v) {
-  return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("–");
-}
-
-/// Table 3 at the scenario files' seed under each reading of the ±15 % (per_parameter, uniform
-/// s = +1, s = -1), built from the results: our three values, then the paper's. A run that diverged has no value (its indicators cover only part of the route).
 struct Table {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
 };
-
-Table table3(const PaperResults& results) {
-  Table t;
-  t.header = {"indicator (S3)", "reading"};
-  for (ControllerKind k : kControllers) t.header.emplace_back(display_name(k));
-  for (ControllerKind k : kControllers) t.header.push_back(std::string("paper ") + display_name(k));
-  for (const Table3Indicator& ind : kPaperTable3)
-    for (const Reading& reading : kPaperReadings) {
-      std::vector<std::string> row = {ind.label, reading_label(reading)};
-      for (ControllerKind k : kControllers) {
-        const RunResult& r = results.get("S3", k, reading).result;
-        row.push_back(r.completed ? format_value(ind.ours(r.indicators)) : "– (diverged)");
-      }
-      for (double p : ind.paper) row.push_back(fmt::format("{:.3g}", p));
-      t.rows.push_back(std::move(row));
-    }
-  for (const Reading& reading : kPaperReadings) {
-    std::vector<std::string> outcome = {"outcome", reading_label(reading)};
-    for (ControllerKind k : kControllers) {
-      const RunResult& r = results.get("S3", k, reading).result;
-      outcome.push_back(
-          r.completed ? (r.route_finished
-                             ? std::string("completed, route finished")
-                             : fmt::format("completed, {:.3g} m short of the last waypoint",
-                                           r.distance_to_last_waypoint))
-                      : fmt::format("diverged at t = {:.3g} s", r.end_time));
-    }
-    for (int i = 0; i < 3; ++i) outcome.emplace_back("completed");
-    t.rows.push_back(std::move(outcome));
-  }
-  return t;
-}
 
 /// The seeds of every scenario, and the parameter draws (one table per distinct draw).
 Table seeds_table(const PaperResults& results) {
@@ -197,22 +162,25 @@ struct Draw {
 std::vector<Draw> distinct_draws(const PaperResults& results) {
   std::vector<Draw> draws;
   std::set<std::string> seen;
-  for (const PaperRun& r : results.runs) {
-    if (!r.scenario.uncertainty.enabled || !seen.insert(r.scenario.name).second) continue;
-    bool merged = false;
-    for (Draw& d : draws) {
-      bool same = d.draw->size() == r.result.draw.size();
-      for (std::size_t i = 0; same && i < r.result.draw.size(); ++i)
-        same = (*d.draw)[i].name == r.result.draw[i].name &&
-               (*d.draw)[i].factor == r.result.draw[i].factor;
-      if (same) {
-        d.scenarios.push_back(r.scenario.name);
-        merged = true;
-        break;
+  for (const std::vector<PaperRun>* list : {&results.runs, &results.other_runs})
+    for (const PaperRun& r : *list) {
+      if (!r.scenario.uncertainty.enabled) continue;
+      const std::string name = r.scenario.name + " (" + reading_label(reading_of(r)) + ")";
+      if (!seen.insert(name).second) continue;
+      bool merged = false;
+      for (Draw& d : draws) {
+        bool same = d.draw->size() == r.result.draw.size();
+        for (std::size_t i = 0; same && i < r.result.draw.size(); ++i)
+          same = (*d.draw)[i].name == r.result.draw[i].name &&
+                 (*d.draw)[i].factor == r.result.draw[i].factor;
+        if (same) {
+          d.scenarios.push_back(name);
+          merged = true;
+          break;
+        }
       }
+      if (!merged) draws.push_back({{name}, &r.result.draw});
     }
-    if (!merged) draws.push_back({{r.scenario.name}, &r.result.draw});
-  }
   return draws;
 }
 
@@ -406,52 +374,133 @@ std::string markdown_to_html(const std::string& markdown) {
   return out;
 }
 
+namespace {
+
+// The report's blocks of figures, in the order a reader asks.
+struct FigureBlocks {
+  std::vector<std::pair<std::string, std::vector<const Figure*>>> paper;     // Figures 5-15
+  std::vector<const Figure*> finding;   // per_parameter: divergence, completion, margin
+  std::vector<const Figure*> boxes;     // the campaigns' box plots
+  std::vector<std::pair<std::string, std::vector<const Figure*>>> other;     // every run's
+};
+
+std::string base_name(const std::string& stem) {
+  const auto slash = stem.rfind('/');
+  return slash == std::string::npos ? stem : stem.substr(slash + 1);
+}
+
+FigureBlocks blocks_of(const FigureReport& figures) {
+  FigureBlocks b;
+  for (const auto& [section, figs] : sections(figures)) {
+    if (section == kPerParameterFindingSection) {
+      b.finding.insert(b.finding.end(), figs.begin(), figs.end());
+      continue;
+    }
+    if (!figs.empty() && figs.front()->stem.rfind("campaign/", 0) == 0) {
+      for (const Figure* f : figs) {
+        const std::string name = base_name(f->stem);
+        if (name.rfind("campaign_box_", 0) == 0)
+          b.boxes.push_back(f);
+        else
+          b.finding.push_back(f);
+      }
+      continue;
+    }
+    (paper_says(figs).empty() ? b.other : b.paper).push_back({section, figs});
+  }
+  return b;
+}
+
+std::string figure_label_of(const Figure& f) {
+  return f.stem.rfind("campaign/", 0) == 0 ? f.section + ": " + f.caption : figure_label(f);
+}
+
+std::string md_figures(const std::vector<const Figure*>& figs) {
+  std::string md;
+  for (const Figure* f : figs)
+    md += fmt::format("![{0}]({1}.png)\n\n*{0}* ([SVG]({1}.svg))\n\n", figure_label_of(*f),
+                      url(f->stem));
+  return md;
+}
+
+std::string html_figures(const std::vector<const Figure*>& figs) {
+  std::string html = "<div class=\"figures\">\n";
+  for (const Figure* f : figs)
+    html += fmt::format(
+        "<figure><a href=\"{0}.svg\"><img src=\"{0}.png\" alt=\"{1}\" loading=\"lazy\"></a>"
+        "<figcaption>{1} (<a href=\"{0}.svg\">SVG</a>)</figcaption></figure>\n",
+        url(f->stem), html_escape(figure_label_of(*f)));
+  return html + "</div>\n";
+}
+
+}  // namespace
+
 void write_paper_report(const PaperResults& results, const FigureReport& figures,
                         const std::string& out_dir, const std::string& command) {
-  const std::string paper_md = paper_report(results);
-  const Table t3 = table3(results);
+  const PaperReportParts parts = paper_report_parts(results);
   const Table seeds = seeds_table(results);
   const std::vector<Draw> draws = distinct_draws(results);
-  const auto groups = sections(figures);
+  const FigureBlocks blocks = blocks_of(figures);
+  const std::string files_reading = reading_label(results.readings().front());
   const std::string title = "Remora: the paper's section 5 reproduced";
   const std::string intro = fmt::format(
       "remora {} · the adaptive sliding-mode controller (ASMC) of the seed paper against SMC "
-      "and CTC-PD on scenarios S1a, S1b, S2 and S3 (spec §6). Every file named here is in this "
-      "folder. Each figure is drawn from the run CSV files by gnuplot (scripts in "
-      "runtime/app/plots); a figure shows what the simulation did, including a run that diverged.",
-      REMORA_VERSION);
+      "and CTC-PD on scenarios S1a, S1b, S2 and S3 (spec §6). First the paper's claims checked, "
+      "then its figures from runs that complete ({}: the scenario files' reading of the ±15 %), "
+      "then the per_parameter reading, where the paper's law diverges. Every file named here is "
+      "in this folder; each figure is drawn from the run CSV files by gnuplot (scripts in "
+      "runtime/app/plots).",
+      REMORA_VERSION, files_reading);
   const std::string no_figures =
       figures.skipped_reason.empty() ? std::string() : "Figures: " + figures.skipped_reason + ".";
+  const std::string finding_text = fmt::format(
+      "Under the per_parameter reading each parameter of Table 1 gets its own sign. A draw that "
+      "lowers the plant's yaw damping N_rr leaves the paper's law (eq. 43) feeding forward more "
+      "damping than the plant dissipates, and the yaw rate runs away (docs/closed-loop.md). "
+      "Below: the files' seed under that reading, then each campaign's completion rate with its "
+      "Wilson 95 % interval ({} draws per_parameter, {} uniform), and each run's outcome against "
+      "its damping margin.",
+      results.draws, results.uniform_draws);
 
   // --- report.md ---
-  std::string md = "# " + title + "\n\n" + intro + "\n\n## Reproduce\n\n```\n" + command +
-                   "\n```\n\n";
+  std::string md = "# " + title + "\n\n" + intro + "\n\n";
   if (!no_figures.empty()) md += "> **" + no_figures + "**\n\n";
-  md += "## Table 3 at the scenario files' seed, under both readings of the ±15 %\n\n" +
-        markdown_table(t3) +
-        "\nA run that diverged has no indicator: it covers only the start of the route.\n\n";
-  md += paper_md + "\n";
-  md += "## Figures\n\n";
+  md += parts.summary + "\n";
+  md += "## Figures 5–15: the paper's experiment (" + files_reading + ")\n\n";
   if (figures.figures.empty()) md += "No figures were drawn.\n\n";
-  for (const auto& [section, figs] : groups) {
+  for (const auto& [section, figs] : blocks.paper) {
     md += "### " + section + "\n\n";
     for (const std::string& said : paper_says(figs)) md += "> The paper, " + said + "\n\n";
-    for (const Figure* f : figs)
-      md += fmt::format("![{0}]({1}.png)\n\n*{0}* ([SVG]({1}.svg))\n\n", figure_label(*f),
-                        url(f->stem));
+    md += md_figures(figs);
   }
+  md += "## " + std::string(kPerParameterFindingSection) + "\n\n" + finding_text + "\n\n" +
+        md_figures(blocks.finding);
+  md += parts.table3 + "\n" + parts.observations + "\n";
+  if (!parts.campaign.empty() || !blocks.boxes.empty())
+    md += parts.campaign + "\n### Campaign box plots\n\n" + md_figures(blocks.boxes);
+  md += "## Every run, seeds, draws and data\n\n";
+  md += parts.runs + "\n";
+  for (const auto& [section, figs] : blocks.other) md += "### " + section + "\n\n" + md_figures(figs);
   md += "## Seeds and the parameter draw\n\n" + markdown_table(seeds) + "\n";
   for (const Draw& d : draws)
     md += "Plant parameters of " + join_names(d.scenarios) +
           " (the controller keeps the nominal values; the parameters not listed are unchanged):\n\n" +
           markdown_table(draw_table(d)) + "\n";
   md += "## Data\n\n";
-  for (const PaperRun& r : results.runs)
-    if (!r.result.csv_path.empty())
-      md += fmt::format("- {} with {}: [{}]({}), [{}]({})\n", r.scenario.name,
-                        display_name(r.scenario.controller), file_name(r.result.csv_path),
-                        url(file_name(r.result.csv_path)), file_name(r.result.json_path),
-                        url(file_name(r.result.json_path)));
+  const auto data_runs = [&](const std::function<void(const PaperRun&)>& each) {
+    for (const std::vector<PaperRun>* list : {&results.runs, &results.other_runs})
+      for (const PaperRun& r : *list)
+        if (!r.result.csv_path.empty()) each(r);
+  };
+  const auto run_name = [](const PaperRun& r) {
+    return fmt::format("{} with {} ({})", r.scenario.name, display_name(r.scenario.controller),
+                       r.scenario.uncertainty.enabled ? reading_label(reading_of(r)) : "no draw");
+  };
+  data_runs([&](const PaperRun& r) {
+    md += fmt::format("- {}: [{}]({}), [{}]({})\n", run_name(r), file_name(r.result.csv_path),
+                      url(file_name(r.result.csv_path)), file_name(r.result.json_path),
+                      url(file_name(r.result.json_path)));
+  });
   for (const std::string& f : figures.data_files)
     md += fmt::format("- figure data: [{}]({})\n", file_name(f), url(file_name(f)));
   for (const PaperCampaign& c : results.campaigns)
@@ -460,6 +509,7 @@ void write_paper_report(const PaperResults& results, const FigureReport& figures
                         "campaign.json)\n",
                         c.scenario, to_string(c.mode), c.scenario, to_string(c.mode));
   md += "- this report: report.md, report.html; `remora paper`'s own summary: [paper.md](paper.md)\n";
+  md += "\n## Reproduce\n\n```\n" + command + "\n```\n";
 
   // --- report.html ---
   std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
@@ -467,42 +517,45 @@ void write_paper_report(const PaperResults& results, const FigureReport& figures
                      "<title>" + html_escape(title) + "</title>\n<style>" + kCss +
                      "</style>\n</head>\n<body>\n";
   html += "<h1>" + html_escape(title) + "</h1>\n<p>" + html_escape(intro) + "</p>\n";
-  html += "<h2>Reproduce</h2>\n<pre>" + html_escape(command) + "</pre>\n";
   if (!no_figures.empty()) html += "<p class=\"notice\">" + html_escape(no_figures) + "</p>\n";
-  html += "<h2>Table 3 at the scenario files' seed, under both readings of the ±15 %</h2>\n" +
-          html_table(t3) +
-          "<p>A run that diverged has no indicator: it covers only the start of the route.</p>\n";
-  html += markdown_to_html(paper_md);
-  html += "<h2>Figures</h2>\n";
+  html += "<section id=\"summary\">\n" + markdown_to_html(parts.summary) + "</section>\n";
+  html += "<section id=\"paper-figures\">\n<h2>Figures 5–15: the paper's experiment (" +
+          html_escape(files_reading) + ")</h2>\n";
   if (figures.figures.empty()) html += "<p>No figures were drawn.</p>\n";
-  for (const auto& [section, figs] : groups) {
-    const bool paper_section = !paper_says(figs).empty();
-    html += paper_section ? "<h3>" + html_escape(section) + "</h3>\n"
-                          : "<details>\n<summary>" + html_escape(section) + "</summary>\n";
+  for (const auto& [section, figs] : blocks.paper) {
+    html += "<h3>" + html_escape(section) + "</h3>\n";
     for (const std::string& said : paper_says(figs))
       html += "<p class=\"paper\">The paper, " + html_escape(said) + "</p>\n";
-    html += "<div class=\"figures\">\n";
-    for (const Figure* f : figs)
-      html += fmt::format(
-          "<figure><a href=\"{0}.svg\"><img src=\"{0}.png\" alt=\"{1}\" loading=\"lazy\"></a>"
-          "<figcaption>{1} (<a href=\"{0}.svg\">SVG</a>)</figcaption></figure>\n",
-          url(f->stem), html_escape(figure_label(*f)));
-    html += "</div>\n";
-    if (!paper_section) html += "</details>\n";
+    html += html_figures(figs);
   }
-  html += "<h2>Seeds and the parameter draw</h2>\n" + html_table(seeds);
+  html += "</section>\n<section id=\"per-parameter\">\n<h2>" +
+          html_escape(kPerParameterFindingSection) + "</h2>\n<p>" + html_escape(finding_text) +
+          "</p>\n" + html_figures(blocks.finding) + "</section>\n";
+  html += "<section id=\"table3\">\n" + markdown_to_html(parts.table3) +
+          markdown_to_html(parts.observations) + "</section>\n";
+  if (!parts.campaign.empty() || !blocks.boxes.empty())
+    html += "<section id=\"campaigns\">\n" + markdown_to_html(parts.campaign) +
+            "<h3>Campaign box plots</h3>\n" + html_figures(blocks.boxes) + "</section>\n";
+  html += "<h2>Every run, seeds, draws and data</h2>\n";
+  html += "<details>\n<summary>Every run at the scenario files' seeds</summary>\n" +
+          markdown_to_html(parts.runs) + "</details>\n";
+  for (const auto& [section, figs] : blocks.other)
+    html += "<details>\n<summary>" + html_escape(section) + "</summary>\n" + html_figures(figs) +
+            "</details>\n";
+  html += "<details>\n<summary>Seeds and the parameter draw</summary>\n<h3>Seeds and the "
+          "parameter draw</h3>\n" + html_table(seeds);
   for (const Draw& d : draws)
     html += "<p>Plant parameters of " + html_escape(join_names(d.scenarios)) +
             " (the controller keeps the nominal values; the parameters not listed are "
             "unchanged):</p>\n" + html_table(draw_table(d));
-  html += "<h2>Data</h2>\n<ul>\n";
-  for (const PaperRun& r : results.runs)
-    if (!r.result.csv_path.empty())
-      html += fmt::format("<li>{} with {}: <a href=\"{}\">{}</a>, <a href=\"{}\">{}</a></li>\n",
-                          html_escape(r.scenario.name), display_name(r.scenario.controller),
-                          url(file_name(r.result.csv_path)), html_escape(file_name(r.result.csv_path)),
-                          url(file_name(r.result.json_path)),
-                          html_escape(file_name(r.result.json_path)));
+  html += "</details>\n<details>\n<summary>Data</summary>\n<ul>\n";
+  data_runs([&](const PaperRun& r) {
+    html += fmt::format("<li>{}: <a href=\"{}\">{}</a>, <a href=\"{}\">{}</a></li>\n",
+                        html_escape(run_name(r)), url(file_name(r.result.csv_path)),
+                        html_escape(file_name(r.result.csv_path)),
+                        url(file_name(r.result.json_path)),
+                        html_escape(file_name(r.result.json_path)));
+  });
   for (const std::string& f : figures.data_files)
     html += fmt::format("<li>figure data: <a href=\"{}\">{}</a></li>\n", url(file_name(f)),
                         html_escape(file_name(f)));
@@ -512,7 +565,8 @@ void write_paper_report(const PaperResults& results, const FigureReport& figures
                           "(runs.csv, summary.json, campaign.json)</li>\n",
                           html_escape(c.scenario), to_string(c.mode));
   html += "<li><code>remora paper</code>'s own summary: <a href=\"paper.md\">paper.md</a></li>\n"
-          "</ul>\n</body>\n</html>\n";
+          "</ul>\n</details>\n";
+  html += "<h2>Reproduce</h2>\n<pre>" + html_escape(command) + "</pre>\n</body>\n</html>\n";
 
   write_file_atomically(out_dir + "/report.md", md);
   write_file_atomically(out_dir + "/report.html", html);

@@ -109,6 +109,7 @@ std::string summary_json(const RunResult& r, const Scenario& s) {
       {"kurtosis_tau_norm_excess", json_number(i.tau_norm_kurtosis_excess)},
       {"tau_total_variation_per_second", json_number(i.tau_total_variation_rate)},
       {"max_cross_track_error", json_number(i.max_cross_track_error)},
+      {"max_active_line_distance", json_number(i.max_active_line_distance)},
   };
   j["final"] = {{"q", json_list(r.final_q)},
                 {"qdot", json_list(r.final_qdot)},

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <string>
+#include <system_error>
 #include <utility>
+#include <vector>
 
 #include "remora/app/vehicle_registry.h"
 #include "remora/vehicle_file/vehicle_file.h"
@@ -416,6 +419,31 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
 
 Scenario read_scenario_file(const std::string& path) {
   return parse_scenario(read_input_file<ScenarioFileError>(path), path);
+}
+
+std::string find_scenario_file(const std::string& name_or_path, const std::string& built_in_dir,
+                               bool* built_in) {
+  namespace fs = std::filesystem;
+  if (built_in) *built_in = false;
+  std::error_code ec;
+  const fs::path given(name_or_path);
+  if (name_or_path.empty() || fs::exists(given, ec) || given.has_parent_path()) return name_or_path;
+  const std::string stem = given.extension() == ".yaml" ? given.stem().string() : name_or_path;
+  const fs::path candidate = fs::path(built_in_dir) / (stem + ".yaml");
+  if (fs::is_regular_file(candidate, ec)) {
+    if (built_in) *built_in = true;
+    return candidate.string();
+  }
+  std::vector<std::string> known;
+  for (const auto& entry : fs::directory_iterator(built_in_dir, ec))
+    if (entry.path().extension() == ".yaml") known.push_back(entry.path().stem().string());
+  std::sort(known.begin(), known.end());
+  std::string list;
+  for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+  throw ScenarioFileError(name_or_path, 0, "",
+                          "no such file, and no built-in scenario of that name (built in: " +
+                              (list.empty() ? std::string("none found in ") + built_in_dir : list) +
+                              ")");
 }
 
 }  // namespace remora

@@ -1,6 +1,7 @@
 #include "remora/control/guidance.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -162,6 +163,21 @@ double LosGuidance::cross_track_error(const Eigen::Vector3d& p_w) const noexcept
   }
   // Distance to a line: |(p - p_k) x u|.
   return (p_w - p_k_w).cross(segment_w / length).norm();
+}
+
+double LosGuidance::distance_to_route(const Eigen::Vector3d& p_w) const noexcept {
+  if (!p_w.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < route_.size(); ++i) {
+    const Eigen::Vector3d& a = route_[i].position_w;
+    const Eigen::Vector3d ab = route_[i + 1].position_w - a;
+    const double length_squared = ab.squaredNorm();
+    // The segment's point nearest p: a + t (b - a), t clamped to [0, 1].
+    const double t =
+        length_squared > 0.0 ? std::clamp((p_w - a).dot(ab) / length_squared, 0.0, 1.0) : 0.0;
+    nearest = std::min(nearest, (p_w - (a + t * ab)).norm());
+  }
+  return nearest;
 }
 
 }  // namespace remora

@@ -21,12 +21,13 @@ void Indicators::reset() noexcept {
   start_time_ = end_time_ = duration_ = 0.0;
   tau_norm_integral_ = tau_norm_squared_integral_ = 0.0;
   sigma_norm_integral_ = sigma_norm_squared_integral_ = 0.0;
-  total_variation_ = max_cross_track_error_ = 0.0;
+  total_variation_ = max_cross_track_error_ = max_active_line_distance_ = 0.0;
   tau_norm_mean_ = tau_norm_m2_ = tau_norm_m3_ = tau_norm_m4_ = 0.0;
 }
 
 void Indicators::add(double t, double h, const Eigen::Ref<const Eigen::VectorXd>& tau,
-                     const Eigen::Matrix<double, 6, 1>& sigma, double cross_track_error) {
+                     const Eigen::Matrix<double, 6, 1>& sigma, double cross_track_error,
+                     double active_line_distance) {
   if (tau.size() != previous_tau_.size()) {
     throw std::invalid_argument(fmt::format("indicators: tau must have {} values, got {}",
                                             static_cast<long long>(previous_tau_.size()),
@@ -54,11 +55,15 @@ void Indicators::add(double t, double h, const Eigen::Ref<const Eigen::VectorXd>
   sigma_norm_integral_ += std::sqrt(sigma_norm_squared) * h;
   sigma_norm_squared_integral_ += sigma_norm_squared * h;
 
-  if (std::isnan(cross_track_error) || std::isnan(max_cross_track_error_)) {
-    max_cross_track_error_ = IndicatorSummary::kNaN;  // sticky: a NaN is never hidden by max
-  } else if (cross_track_error > max_cross_track_error_) {
-    max_cross_track_error_ = cross_track_error;
-  }
+  // Sticky: a NaN is never hidden by max.
+  const auto keep_max = [](double& max, double sample) {
+    if (std::isnan(sample) || std::isnan(max))
+      max = IndicatorSummary::kNaN;
+    else if (sample > max)
+      max = sample;
+  };
+  keep_max(max_cross_track_error_, cross_track_error);
+  keep_max(max_active_line_distance_, active_line_distance);
 
   // One-pass central moments of |tau| (Pébay 2008, eq. 2.2, one sample at a time).
   const double n1 = static_cast<double>(count_);
@@ -95,6 +100,7 @@ IndicatorSummary Indicators::summary() const noexcept {
   }
   s.tau_total_variation_rate = total_variation_ / duration_;
   s.max_cross_track_error = max_cross_track_error_;
+  s.max_active_line_distance = max_active_line_distance_;
   return s;
 }
 

@@ -9,7 +9,8 @@ namespace {
 
 std::string format_error(const std::string& file, int line, const std::string& field,
                          const std::string& message) {
-  std::string text = file + ":" + std::to_string(line) + ": ";
+  // Line 0: the file as a whole (it could not be opened or read), so no line is named.
+  std::string text = line > 0 ? file + ":" + std::to_string(line) + ": " : file + ": ";
   if (!field.empty()) text += "field '" + field + "': ";
   return text + message;
 }

@@ -4,11 +4,12 @@
 // Run i (0-based) of a campaign of seed S has the run seed derived_seed(derived_seed(S, 3), i),
 // from which Scenario::set_seed derives its current's and its draw's seeds: it depends on S and
 // i only, and every controller meets the same draw and current (paired). In the `uniform` mode
-// each run is simulated with s = +1 and with s = -1. Shard K/N (1 <= K <= N) runs the indices i
+// each run is simulated with s = +1 and with s = -1, unless the scenario file's reading is uniform
+// with a sign (and no --uncertainty replaces it): then with that sign only. Shard K/N (1 <= K <= N) runs the indices i
 // with i mod N = K - 1.
 //
 // Files in the output folder DIR:
-//   campaign.json  what the campaign is (scenario and its SHA-256, seed, runs, mode,
+//   campaign.json  what the campaign is (scenario and its SHA-256, seed, runs, mode, signs,
 //                  controllers, version, shard): --resume and campaign-merge check it;
 //   runs.csv       one row per run x sign x controller (campaign_columns). Rows are appended as
 //                  runs finish, each with one write, so a killed campaign leaves whole rows; at
@@ -34,7 +35,9 @@ struct CampaignOptions {
   std::string scenario_file;
   long runs = 100;
   std::vector<ControllerKind> controllers{kControllerKinds.begin(), kControllerKinds.end()};
-  std::optional<UncertaintyParams::Mode> mode;  // default: the scenario's
+  /// Default: the scenario's reading (its mode and, for uniform, its sign); given, it replaces
+  /// both (uniform then runs s = +1 and s = -1).
+  std::optional<UncertaintyParams::Mode> mode;
   std::optional<std::uint64_t> seed;            // default: the scenario's
   int jobs = 0;                                 // worker threads; 0: every core
   int shard = 1, shards = 1;                    // run only shard K of N

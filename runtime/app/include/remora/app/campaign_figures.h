@@ -15,6 +15,8 @@
 #pragma once
 
 #include <array>
+#include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -35,6 +37,13 @@ struct CampaignRow {
   double end_time = 0.0, margin_min = 0.0, margin_yaw = 0.0;
   bool predicted_divergence = false;
   std::array<double, kCampaignBoxIndicators.size()> indicators{};
+  /// Every field of the row that reads as a number (nan and inf included), by column name.
+  std::map<std::string, double> numbers;
+  /// numbers.at(column), or NaN when the row has no such number.
+  double number(const std::string& column) const {
+    const auto it = numbers.find(column);
+    return it == numbers.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
+  }
   /// The group's mode as summary.json names it: `uniform+` / `uniform-` by sign, else the mode.
   std::string mode_label() const;
 };
@@ -43,6 +52,9 @@ struct CampaignRow {
 /// missing file or column, a row with another number of fields, a field that is not what its
 /// column holds).
 std::vector<CampaignRow> read_campaign_rows(const std::string& runs_csv_path);
+/// The same from runs.csv's text (a campaign computed in memory); `where` names it in errors.
+std::vector<CampaignRow> parse_campaign_rows(const std::string& runs_csv_text,
+                                             const std::string& where);
 
 /// The figures of a campaign folder, planned: the data files (name in the folder, CSV text) and
 /// the gnuplot drawings that read them from the folder. Reads DIR/runs.csv, DIR/summary.json

@@ -55,11 +55,18 @@ FigureReport draw_with_gnuplot(const std::vector<GnuplotFigure>& figures,
 /// The absolute path of `program` found on the PATH environment variable, or "" when none.
 std::string find_on_path(const std::string& program);
 
+/// The section of the per_parameter divergence figure in `remora paper`'s report.
+inline constexpr const char* kPerParameterFindingSection =
+    "The per_parameter reading: the paper's law diverges";
+
 /// All figures of `remora paper`: per run (every scenario and controller) the body linear and
 /// angular velocities, horizontal and vertical thrusts, adaptive gains and |σ_i|; the 3-D
 /// trajectory of S1a and S1b (Figure 7), the xy trajectory of S2 (Figure 9), and for S3 the
 /// 3-D trajectories with the waypoints (Figure 13), ‖τ‖ (Figure 14) and ‖σ‖ (Figure 15) of the
-/// three controllers. `plots_dir` holds the gnuplot scripts (runtime/app/plots).
+/// three controllers; S1b's angular velocities at the files' seed in the per_parameter reading
+/// (section kPerParameterFindingSection); and each campaign's figures (campaign_figures.h),
+/// drawn into its folder, their stems relative to out_dir ("campaign/S1b/per_parameter/...").
+/// `plots_dir` holds the gnuplot scripts (runtime/app/plots).
 FigureReport make_paper_figures(const PaperResults& results, const std::string& out_dir,
                                 const std::string& plots_dir,
                                 const FigureProgress& progress = {});

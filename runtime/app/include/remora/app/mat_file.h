@@ -33,7 +33,8 @@ std::string time_series_column_unit(const std::string& column);
 void write_mat_file(const std::string& mat_path, const std::string& csv_path,
                     const std::string& json_path, const std::string& struct_name);
 
-/// write_mat_file beside the run's CSV (same stem, `.mat`); returns its path. The run must have
+/// write_mat_file beside the run's CSV (same stem, `.mat`, the struct named after the stem);
+/// returns its path. The run must have
 /// written its CSV (RunOptions::out_dir not empty).
 std::string write_run_mat_file(const RunResult& result);
 

@@ -46,20 +46,31 @@ struct PaperCampaign {
 };
 
 struct PaperResults {
-  /// S1a, S1b, S2, S3 x asmc, smc, pd at the files' seeds and in the files' reading
-  /// (per_parameter); their CSV and JSON are written.
+  /// S1a, S1b, S2, S3 x asmc, smc, pd at the files' seeds in the files' own reading (as shipped:
+  /// uniform, s = +1, under which the paper's law completes); their CSV and JSON are written,
+  /// and Figures 5-15 are drawn from them.
   std::vector<PaperRun> runs;
-  /// The scenarios with a parameter draw (S1b, S2, S3) x s = +1, -1 x asmc, smc, pd, at the
-  /// files' seeds in the uniform reading; no files.
-  std::vector<PaperRun> uniform_runs;
+  /// The scenarios with a parameter draw (S1b, S2, S3) x every other reading of kPaperReadings
+  /// x asmc, smc, pd, at the files' seeds. The per_parameter ones' CSV and JSON are written as
+  /// <name>_<controller>_per_parameter (the divergence figure); the others' are not.
+  std::vector<PaperRun> other_runs;
   /// S1b, S2, S3 x per_parameter (draws > 0), uniform (uniform_draws > 0).
   std::vector<PaperCampaign> campaigns;
   long draws = 0;          // per_parameter: a parameter draw and a current each
   long uniform_draws = 0;  // uniform: a current each, run with s = +1 and s = -1
+  /// The run at the files' seed in the files' reading.
+  const PaperRun& get(const std::string& scenario, ControllerKind controller) const;
   /// The run at the files' seed under `reading` (S1a, which has no draw: its only run).
   const PaperRun& get(const std::string& scenario, ControllerKind controller,
-                      const Reading& reading = {}) const;
+                      const Reading& reading) const;
+  /// The files' reading (S3's), then the other readings of kPaperReadings: the report's order.
+  std::vector<Reading> readings() const;
 };
+
+/// The reading a run was simulated under (uniform: with the sign it drew or was given).
+Reading reading_of(const PaperRun& run);
+/// Same mode, and for uniform the same sign.
+bool same_reading(const Reading& a, const Reading& b);
 
 /// `remora paper --draws`, `--uniform-draws`: the largest number of draws per campaign.
 inline constexpr long kMaxPaperDraws = 100000000;
@@ -71,9 +82,9 @@ inline constexpr long kDefaultPaperUniformDraws = 32;
 /// kMaxPaperDraws] (and not -1).
 long paper_uniform_draws(long draws, long uniform_draws);
 
-/// Runs every scenario file `<dir>/{S1a,S1b,S2,S3}.yaml` with each controller, writing CSV and
-/// JSON into out_dir (when not empty); the perturbed ones again in the uniform reading with
-/// s = +1 and s = -1 (no files); then per perturbed scenario a campaign of `draws` runs in the
+/// Runs every scenario file `<dir>/{S1a,S1b,S2,S3}.yaml` with each controller in the file's
+/// reading, writing CSV and JSON into out_dir (when not empty); the perturbed ones again in each
+/// other reading of kPaperReadings (files for per_parameter only); then per perturbed scenario a campaign of `draws` runs in the
 /// per_parameter reading (none when 0) and one of `uniform_draws` in the uniform reading (each
 /// with both signs; none when 0; -1: kDefaultPaperUniformDraws or `draws` if fewer), on every
 /// core, whose runs.csv, summary.json
@@ -84,8 +95,17 @@ PaperResults run_paper(const std::string& scenarios_dir, const std::string& out_
                        const std::function<void(const std::string&, double)>& progress = {},
                        long draws = 0, long uniform_draws = -1);
 
-/// The report: Table 3 and the observations under each reading, every run, and the campaign
-/// summary, as plain text (Markdown tables).
+/// The report's parts, each Markdown with its own `##` heading: `summary`, one row per claim of
+/// the paper's section 5 and Table 3 with the paper's statement, Remora's number at the files'
+/// seed and over the campaign's draws (95 % intervals) and a verdict per reading; `table3`,
+/// Table 3 under every reading with the claims on it; `observations`, section 5 beside what
+/// Remora measures; `campaign`, the campaign summary (empty without campaigns); `runs`, every
+/// run at the files' seeds.
+struct PaperReportParts {
+  std::string summary, table3, observations, campaign, runs;
+};
+PaperReportParts paper_report_parts(const PaperResults& results);
+/// The parts in that order: `remora paper`'s paper.md.
 std::string paper_report(const PaperResults& results);
 
 /// One indicator of the paper's Table 3 (S3; units unstated, spec §7): how Remora computes it
@@ -106,7 +126,8 @@ struct Table3Claims {
   double effort_spread;  // (max - min) / min of int |tau| dt over the three controllers
 };
 Table3Claims check_table3(const std::array<const IndicatorSummary*, 3>& asmc_smc_pd);
-/// On the S3 runs of `reading` at the files' seed.
-Table3Claims check_table3(const PaperResults& results, const Reading& reading = {});
+/// On the S3 runs at the files' seed, in the files' reading or under `reading`.
+Table3Claims check_table3(const PaperResults& results);
+Table3Claims check_table3(const PaperResults& results, const Reading& reading);
 
 }  // namespace remora

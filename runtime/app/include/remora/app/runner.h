@@ -38,6 +38,8 @@ struct RunOptions {
   /// OutputTransaction: into `output` when given (the caller adds files, e.g. figures, and
   /// commits), else one of the run's own, committed when the run ends.
   std::string out_dir;
+  /// The files' name without extension; empty: <name>_<controller> (the scenario's).
+  std::string file_stem;
   OutputTransaction* output = nullptr;
   /// Called about every 1 % of the run with the fraction done (progress display); may be empty.
   std::function<void(double)> progress;
@@ -315,7 +317,8 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   std::optional<OutputTransaction> own_output;
   OutputTransaction* output = options.output;
   if (!options.out_dir.empty() && output == nullptr) output = &own_output.emplace(options.out_dir);
-  const std::string base = s.name + "_" + result.controller;
+  const std::string base =
+      options.file_stem.empty() ? s.name + "_" + result.controller : options.file_stem;
   const std::string stem = options.out_dir.empty() ? std::string() : options.out_dir + "/" + base;
   // The CSV's columns, and a row buffer of their width, only when a time series is written.
   const std::vector<std::string> columns =
@@ -373,12 +376,13 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
       const Eigen::Matrix3d& A = frame.A;
       Vector6 V_d = s.command_b.value_or(Vector6::Zero());
       int waypoint = -1;
-      double cross_track = 0.0;
+      double cross_track = 0.0, active_line = 0.0;
       if (guidance) {
         const LosCommand cmd = guidance->update(x.q.template head<3>(), A);
         V_d = cmd.velocity_b;
         waypoint = cmd.active_waypoint;
-        cross_track = guidance->cross_track_error(x.q.template head<3>());
+        cross_track = guidance->distance_to_route(x.q.template head<3>());
+        active_line = guidance->cross_track_error(x.q.template head<3>());
       }
       const ControllerOutput<Model>& u = controller.update(x.q, x.qdot, V_d, h, frame);
       if (k > 0) {  // eq. (45): Δ = σ̇ − u_a over the previous step
@@ -408,7 +412,7 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
       }
       result.K_peak = result.K_peak.cwiseMax(u.K);
       const Eigen::Vector3d v_c = current.update(t, h);
-      indicators.add(t, h, u.tau, u.sigma, cross_track);
+      indicators.add(t, h, u.tau, u.sigma, cross_track, active_line);
       if (u.K(0) > result.K11_peak) {
         result.K11_peak = u.K(0);
         result.K11_peak_time = t;

@@ -142,6 +142,14 @@ Scenario read_scenario_file(const std::string& path);
 /// resolved against.
 Scenario parse_scenario(const std::string& yaml_text, const std::string& file);
 
+/// What a command line's SCENARIO names: the file `name_or_path` when it exists; else, when it
+/// has no folder part, the built-in scenario of that name in `built_in_dir` ("S3" or "S3.yaml"
+/// for built_in_dir/S3.yaml), with `*built_in` set true; else `name_or_path` unchanged (reading
+/// it then fails naming it). A bare name that is neither throws ScenarioFileError naming it and
+/// listing the built-in scenarios.
+std::string find_scenario_file(const std::string& name_or_path, const std::string& built_in_dir,
+                               bool* built_in = nullptr);
+
 /// Independent seeds for the current and the uncertainty draw, derived from the scenario seed
 /// (splitmix64), so that the same seed gives the same current for every controller.
 std::uint64_t derived_seed(std::uint64_t seed, std::uint64_t stream);

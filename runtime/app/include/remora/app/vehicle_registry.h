@@ -23,6 +23,8 @@ struct DrawPreview {
 /// What the application can do with one built-in generated model, type-erased.
 struct BuiltInVehicle {
   std::string_view name;                    // the model's name (its vehicle file's `name:`)
+  std::string_view vehicle_sha256;          // of the vehicle file it was generated from
+  std::string_view generator_version;       // of the remora-gen that generated it
   std::vector<std::string> thruster_names;  // in tau order
   /// The closed loop of a scenario on this vehicle (runner.h run_vehicle).
   RunResult (*run)(const Scenario& scenario, const RunOptions& options);
@@ -49,5 +51,10 @@ const BuiltInVehicle& built_in_vehicle(std::string_view name);
 
 /// "micro_auv, bluerov2_heavy": for messages.
 std::string built_in_vehicle_names();
+
+/// `remora --version`: "remora VERSION", then per built-in vehicle its name, the SHA-256 of the
+/// vehicle file it was generated from and the remora-gen version (the generated banner's); one
+/// line each, no final newline.
+std::string version_report();
 
 }  // namespace remora

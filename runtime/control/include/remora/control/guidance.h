@@ -91,8 +91,14 @@ class LosGuidance {
 
   /// Distance [m] from p_w to the line through the active segment (not clamped to the segment).
   /// Once finished, the last segment is used; a zero-length segment gives the distance to its
-  /// point.
+  /// point. Just after a waypoint switch it reads about R: the new line is R away (the
+  /// indicator `max_active_line_distance`); the cross-track error is distance_to_route.
   [[nodiscard]] double cross_track_error(const Eigen::Vector3d& p_w) const noexcept;
+
+  /// The cross-track error [m]: the distance from p_w to the route itself, the polyline of the
+  /// waypoints (each point's nearest segment, clamped to its ends). Independent of the active
+  /// segment.
+  [[nodiscard]] double distance_to_route(const Eigen::Vector3d& p_w) const noexcept;
 
   /// k: the active segment runs from waypoint k to waypoint k+1; route().size() - 1 once finished.
   std::size_t active_segment() const noexcept { return k_; }

@@ -32,7 +32,13 @@ struct IndicatorSummary {
   /// Chattering index: sum over k >= 1 of |tau_k - tau_k-1|_1, divided by duration [N/s].
   double tau_total_variation_rate = kNaN;
 
-  double max_cross_track_error = 0.0;  // [m] max over the samples (NaN if any sample was NaN)
+  /// [m] max over the samples of the distance to the route (LosGuidance::distance_to_route);
+  /// NaN if any sample was NaN.
+  double max_cross_track_error = 0.0;
+  /// [m] max over the samples of the distance to the active segment's line
+  /// (LosGuidance::cross_track_error): about R after every waypoint switch, so it measures the
+  /// switching, not the tracking. NaN if any sample was NaN.
+  double max_active_line_distance = 0.0;
 };
 
 /// Accumulates the indicators step by step, in O(1) memory and without heap allocation in add().
@@ -57,11 +63,18 @@ class Indicators {
 
   /// One control step starting at t [s], of length h [s] > 0: thrusts tau [N] (tau_size values;
   /// pass a plain vector, an expression would be evaluated into a temporary), sliding variable
-  /// sigma (spec §4, 6 values), cross-track error [m] (LosGuidance::cross_track_error, or 0).
+  /// sigma (spec §4, 6 values), cross-track error [m] (LosGuidance::distance_to_route, or 0)
+  /// and distance to the active segment's line [m] (LosGuidance::cross_track_error, or 0).
   /// Throws std::invalid_argument on a tau of the wrong size or an h that is not finite and > 0.
   /// Non-finite tau or sigma propagate into the sums (a diverged run shows as NaN/inf).
   void add(double t, double h, const Eigen::Ref<const Eigen::VectorXd>& tau,
-           const Eigen::Matrix<double, 6, 1>& sigma, double cross_track_error);
+           const Eigen::Matrix<double, 6, 1>& sigma, double cross_track_error,
+           double active_line_distance);
+  /// The same with one distance for both (a caller without a route passes 0).
+  void add(double t, double h, const Eigen::Ref<const Eigen::VectorXd>& tau,
+           const Eigen::Matrix<double, 6, 1>& sigma, double cross_track_error) {
+    add(t, h, tau, sigma, cross_track_error, cross_track_error);
+  }
 
   [[nodiscard]] IndicatorSummary summary() const noexcept;
 
@@ -80,6 +93,7 @@ class Indicators {
   double sigma_norm_squared_integral_ = 0.0;
   double total_variation_ = 0.0;
   double max_cross_track_error_ = 0.0;
+  double max_active_line_distance_ = 0.0;
   // Central moments of |tau| (Pébay): mean and sums of squared, cubed, 4th-power deviations.
   double tau_norm_mean_ = 0.0;
   double tau_norm_m2_ = 0.0;

@@ -24,7 +24,8 @@
 
 namespace remora {
 
-/// An error in an input file. what() reads "FILE:LINE: field 'a.b.c': what is wrong".
+/// An error in an input file. what() reads "FILE:LINE: field 'a.b.c': what is wrong", or
+/// "FILE: what is wrong" when it concerns the whole file (line 0: it could not be opened or read).
 class InputFileError : public std::runtime_error {
  public:
   InputFileError(const std::string& file, int line, const std::string& field,
