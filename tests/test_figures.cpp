@@ -162,6 +162,10 @@ TEST_F(PaperFigures, EveryFigureIsAValidSvgAndPngOfPlausibleSize) {
     for (const auto& c : kControllers)
       for (const auto& f : kRunFigures) stems.push_back(s + "_" + c + "_" + f);
   ASSERT_EQ(stems.size(), 77u);
+  // The disturbance beside ASMC's runs, the route from above, the heading against the LOS one.
+  for (const char* extra : {"S1b_asmc_current", "S2_asmc_current", "S3_asmc_current",
+                            "S3_asmc_heading", "S3_route_xy"})
+    stems.push_back(extra);
   stems.push_back("S1b_asmc_per_parameter_velocity_angular");  // the per_parameter finding
   // Each campaign's figures in its folder: completion, three box plots, a margin scatter per
   // controller.
@@ -172,7 +176,7 @@ TEST_F(PaperFigures, EveryFigureIsAValidSvgAndPngOfPlausibleSize) {
             "campaign_box_kurtosis_tau_norm_plain", "campaign_margin_asmc", "campaign_margin_smc",
             "campaign_margin_pd"})
         stems.push_back(std::string("campaign/") + scenario + "/" + mode + "/" + f);
-  ASSERT_EQ(stems.size(), 78u + 6u * 7u);
+  ASSERT_EQ(stems.size(), 83u + 6u * 7u);
   for (const std::string& stem : stems) {
     const fs::path svg = out_ / (stem + ".svg"), png = out_ / (stem + ".png");
     ASSERT_TRUE(fs::exists(svg)) << svg;
@@ -182,7 +186,7 @@ TEST_F(PaperFigures, EveryFigureIsAValidSvgAndPngOfPlausibleSize) {
     EXPECT_GT(fs::file_size(png), kMinPngBytes) << png;
     EXPECT_GT(fs::file_size(svg), kMinSvgBytes) << svg;
   }
-  EXPECT_NE(out_text_.find("drew 120 figures"), std::string::npos) << out_text_;
+  EXPECT_NE(out_text_.find("drew 125 figures"), std::string::npos) << out_text_;
   for (const auto& entry : fs::directory_iterator(out_))
     EXPECT_TRUE(entry.path().filename().string()[0] != '.' || entry.path().filename() == ".inputs")
         << "a temporary file was left behind: " << entry.path();
@@ -199,6 +203,33 @@ TEST_F(PaperFigures, TitlesNameScenarioControllerAndSeed) {
   const std::string tau = read_file(out_ / "S3_tau_norm.svg");
   for (const char* name : {"ASMC", "SMC", "CTC-PD", "seed 2019", "[N]"})
     EXPECT_NE(tau.find(name), std::string::npos) << name;
+}
+
+// The figures a reader of this paper expects beside Figures 5-15: the current, S3 from above
+// with the LOS spheres, and the heading against the LOS heading.
+TEST_F(PaperFigures, TheDisturbanceTheRouteFromAboveAndTheHeadingAreDrawn) {
+  for (const char* s : {"S1b", "S2", "S3"}) {
+    const std::string svg = read_file(out_ / (std::string(s) + "_asmc_current.svg"));
+    for (const char* text : {" · ASMC · seed 2019 — water current", "current speed",
+                             "current direction", "direction"})
+      EXPECT_NE(svg.find(text), std::string::npos) << s << ": " << text;
+  }
+  EXPECT_FALSE(fs::exists(out_ / "S1a_asmc_current.svg")) << "S1a has no current";
+  const std::string route = read_file(out_ / "S3_route_xy.svg");
+  for (const char* text : {"the route from above", "LOS sphere (R = 1 m)", "route (waypoints)",
+                           "ASMC", "SMC", "CTC-PD"})
+    EXPECT_NE(route.find(text), std::string::npos) << text;
+  const std::string heading = read_file(out_ / "S3_asmc_heading.svg");
+  for (const char* text : {"heading and LOS heading", "heading [deg]", "active waypoint"})
+    EXPECT_NE(heading.find(text), std::string::npos) << text;
+  // Each sits in the report beside its run's figures.
+  const std::string md = read_file(out_ / "report.md");
+  const auto figures = md.find("## Figures 5–15");
+  const auto finding = md.find("## The per_parameter reading");
+  for (const char* stem : {"S3_asmc_current.png", "S3_asmc_heading.png", "S3_route_xy.png"}) {
+    const auto at = md.find(std::string("](") + stem + ")");
+    EXPECT_TRUE(at != std::string::npos && at > figures && at < finding) << stem;
+  }
 }
 
 TEST_F(PaperFigures, LegendsAndAxesNameTheSeries) {
@@ -265,7 +296,7 @@ TEST_F(PaperFigures, ReportReferencesOnlyFilesInItsFolder) {
   for (auto it = std::sregex_iterator(html.begin(), html.end(), ref); it != std::sregex_iterator();
        ++it)
     refs.insert((*it)[2].str());
-  EXPECT_GT(refs.size(), 150u) << "120 figures (PNG and SVG), the data, paper.md";
+  EXPECT_GT(refs.size(), 150u) << "125 figures (PNG and SVG), the data, paper.md";
   for (const std::string& r : refs) {
     EXPECT_NE(r.front(), '/') << "not a relative path: " << r;
     EXPECT_EQ(r.find(".."), std::string::npos) << "not inside DIR: " << r;

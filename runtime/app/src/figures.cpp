@@ -164,6 +164,37 @@ std::vector<Job> run_jobs(const RunResult& r, const Scenario& s, bool paper_numb
   return jobs;
 }
 
+/// Beside a run's own figures: the current it met (when there is one) and, on a route, its
+/// heading against the LOS heading.
+std::vector<Job> disturbance_jobs(const RunResult& r, const Scenario& s) {
+  std::vector<Job> jobs;
+  if (r.csv_path.empty()) return jobs;
+  const std::string stem = s.name + "_" + r.controller + "_";
+  if (s.current.enabled) {
+    Job job;
+    job.figure = {stem + "current", section_of(s, r),
+                  "The water current the run met (eq. 30): its speed |v_c| and its direction in "
+                  "the horizontal plane; the same for every controller at this seed.",
+                  ""};
+    job.script = "current.gp";
+    job.strings = {{"figtitle", run_title(r, "water current")}, {"datafile", r.csv_path}};
+    jobs.push_back(std::move(job));
+  }
+  if (s.route) {
+    Job job;
+    job.figure = {stem + "heading", section_of(s, r),
+                  "Heading ψ against the LOS heading ψ + e_ψ (e_ψ = r_d / K_ψ, eqs. 76–79), with "
+                  "the active waypoint.",
+                  ""};
+    job.script = "heading.gp";
+    job.strings = {{"figtitle", run_title(r, "heading and LOS heading")},
+                   {"datafile", r.csv_path}};
+    job.numbers = {{"yaw_gain", s.route->los.yaw_gain}};
+    jobs.push_back(std::move(job));
+  }
+  return jobs;
+}
+
 /// Several runs on one figure: file1..file<n>, title1..title<n>.
 void add_runs(Job& job, const std::vector<std::pair<const RunResult*, std::string>>& runs) {
   job.numbers.emplace_back("n", static_cast<double>(runs.size()));
@@ -459,11 +490,15 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
                                 const std::string& plots_dir, const FigureProgress& progress) {
   std::vector<Job> jobs;
   std::vector<std::string> data_files;
-  // Per run, the paper's order: S1a, S1b, S2, S3, ASMC first (the paper shows only ASMC).
+  // Per run, the paper's order: S1a, S1b, S2, S3, ASMC first (the paper shows only ASMC); beside
+  // ASMC's, the current it met and, on a route, its heading against the LOS heading.
   for (ControllerKind kind : kControllerKinds)
     for (const PaperRun& run : results.runs)
-      if (run.scenario.controller == kind)
+      if (run.scenario.controller == kind) {
         for (Job& job : run_jobs(run.result, run.scenario, true)) jobs.push_back(std::move(job));
+        if (kind != ControllerKind::asmc || run.result.csv_path.empty()) continue;
+        for (Job& job : disturbance_jobs(run.result, run.scenario)) jobs.push_back(std::move(job));
+      }
 
   auto find = [&](const std::string& name, ControllerKind kind) -> const PaperRun* {
     for (const PaperRun& r : results.runs)
@@ -540,6 +575,22 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
                                  : name);
     add_runs(trajectory, routed);
     jobs.push_back(std::move(trajectory));
+
+    Job from_above;
+    from_above.figure = {"S3_route_xy", section,
+                         "S3's route from above for the three controllers: the waypoints, and "
+                         "the LOS sphere of radius R around each, where the guidance switches to "
+                         "the next segment.",
+                         ""};
+    from_above.script = "trajectory_xy.gp";
+    from_above.strings = {{"figtitle", fmt::format("S3 · ASMC, SMC, CTC-PD · seed {} — the route "
+                                                   "from above", seed)},
+                          {"waypoints", waypoints}};
+    from_above.numbers = {{"radius", first != nullptr && first->scenario.route
+                                         ? first->scenario.route->los.radius
+                                         : 0.0}};
+    add_runs(from_above, routed);
+    jobs.push_back(std::move(from_above));
 
     const auto [horizontal, vertical] = thruster_groups(*runs.front().first);
     std::vector<std::string> thrusters = horizontal;
