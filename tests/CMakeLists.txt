@@ -6,9 +6,18 @@ function(remora_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main remora_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # REMORA_SANITIZER_BUILD: 1 under REMORA_SANITIZE, where the heaviest end-to-end tests run
+  # the same code paths over fewer draws (docs/hardening.md, "A sanitizer suite that costs what
+  # it finds").
+  if(REMORA_SANITIZE)
+    set(_sanitizer_build 1)
+  else()
+    set(_sanitizer_build 0)
+  endif()
   target_compile_definitions(${name} PRIVATE
     REMORA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    REMORA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    REMORA_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    REMORA_SANITIZER_BUILD=${_sanitizer_build})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

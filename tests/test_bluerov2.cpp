@@ -166,9 +166,14 @@ void expect_s3_completes_with_asmc(std::uint64_t first_seed, std::uint64_t last_
   EXPECT_GT(with_lower_yaw_damping, 0) << "no draw with the lower yaw damping was exercised";
 }
 
-TEST(BlueRov2Heavy, S3CompletesWithAsmcAtSeedsOneToEight) { expect_s3_completes_with_asmc(1, 8); }
+// 140 s of S3 per seed: under the sanitizers (REMORA_SANITIZER_BUILD) the first four seeds of
+// each half, the same assertions.
+constexpr std::uint64_t kSeedsPerHalf = REMORA_SANITIZER_BUILD ? 4 : 8;
+TEST(BlueRov2Heavy, S3CompletesWithAsmcAtSeedsOneToEight) {
+  expect_s3_completes_with_asmc(1, kSeedsPerHalf);
+}
 TEST(BlueRov2Heavy, S3CompletesWithAsmcAtSeedsNineToSixteen) {
-  expect_s3_completes_with_asmc(9, 16);
+  expect_s3_completes_with_asmc(9, 8 + kSeedsPerHalf);
 }
 
 /// Reads the x, y, z columns of a run's CSV: the position error of S2, where x_d = q0 = 0.

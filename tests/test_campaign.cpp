@@ -31,9 +31,14 @@ namespace {
 
 const std::string kScenarios = std::string(REMORA_SOURCE_DIR) + "/runtime/app/scenarios/";
 
+// `remora campaign` on a shipped scenario, in the per_parameter reading unless `args` names
+// one: its draws differ in their parameters and many diverge early, so the campaigns here are
+// varied (rows with causes) and cheap; the files' own reading is uniform, s = +1.
 std::string campaign(const std::string& scenario, const std::string& args, const fs::path& out) {
+  const std::string reading =
+      args.find("--uncertainty") == std::string::npos ? " --uncertainty per_parameter" : "";
   return std::string("'") + REMORA_EXE + "' campaign '" + kScenarios + scenario + ".yaml' " +
-         args + " --quiet --out '" + out.string() + "'";
+         args + reading + " --quiet --out '" + out.string() + "'";
 }
 
 std::vector<std::string> lines_of(const std::string& text) {
@@ -141,8 +146,8 @@ TEST(Campaign, KilledCampaignLeavesWholeRowsAndResumeCompletesIt) {
     const std::string scenario = kScenarios + "S3.yaml";
     const std::string out = killed.string();
     execl(REMORA_EXE, REMORA_EXE, "campaign", scenario.c_str(), "--runs", "12", "--controllers",
-          "asmc,smc", "--seed", "5", "--jobs", "2", "--quiet", "--out", out.c_str(),
-          static_cast<char*>(nullptr));
+          "asmc,smc", "--seed", "5", "--jobs", "2", "--uncertainty", "per_parameter", "--quiet",
+          "--out", out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   // Wait (bounded) until some rows are on disk, then SIGKILL it mid-campaign.

@@ -31,25 +31,15 @@ remora::Scenario scenario(const std::string& name, std::uint64_t seed,
 }
 
 // The scenario files reproduce the paper by default: S1b, S2 and S3 read the ±15 % as one sign
-// for every parameter, +15 %, and the paper's law completes them with every controller, as in
-// its figures (docs/closed-loop.md, "Two readings of the ±15 %").
-TEST(ClosedLoop, TheScenarioFilesAsShippedCompleteWithEveryController) {
+// for every parameter, +15 % (docs/closed-loop.md, "Two readings of the ±15 %"). That the
+// paper's law then completes them with every controller is asserted on `remora paper`'s runs
+// below (Table3.EveryReadingRunsBesideTheFilesOne...).
+TEST(ClosedLoop, TheScenarioFilesReadTheUncertaintyAsOneSignForAll) {
   for (const char* name : {"S1b", "S2", "S3"}) {
     const remora::Scenario file = remora::read_scenario_file(kScenarios + name + ".yaml");
+    EXPECT_TRUE(file.uncertainty.enabled) << name;
     EXPECT_EQ(file.uncertainty.mode, remora::UncertaintyParams::Mode::uniform) << name;
     EXPECT_EQ(file.uncertainty.sign, 1) << name;
-    for (remora::ControllerKind kind : remora::kControllerKinds) {
-      remora::Scenario s = file;
-      s.controller = kind;
-      const auto r = remora::run_scenario(s, {});
-      EXPECT_TRUE(r.completed) << name << " " << remora::to_string(kind) << ": " << r.failure;
-      EXPECT_EQ(r.end_time, s.duration) << name;
-      EXPECT_EQ(r.uniform_sign, 1) << name;
-      for (const auto& d : r.draw)
-        if (d.factor != 1.0) {
-          EXPECT_EQ(d.factor, 1.15) << name << " " << d.name;
-        }
-    }
   }
 }
 
@@ -178,10 +168,11 @@ TEST(Table3, EveryDivergenceOfS1bComesWithALoweredYawDamping) {
 
 // `remora paper` runs each perturbed scenario at the files' seed in the files' reading (uniform,
 // s = +1) and again in the other readings, per_parameter and uniform with s = -1: other plants,
-// other numbers.
-TEST(Table3, EveryReadingRunsBesideTheFilesOne) {
-  const remora::PaperResults results = remora::run_paper(kScenarios, "", {}, 0);
-  EXPECT_TRUE(results.campaigns.empty()) << "draws 0: no campaign";
+// other numbers. Its uniform campaigns have their own count (--uniform-draws; its draws differ
+// only by the current): by default kDefaultPaperUniformDraws, or --draws when that is fewer.
+// One run_paper serves both (under the sanitizers it is among the suite's longest tests).
+TEST(Table3, EveryReadingRunsBesideTheFilesOneAndTheUniformCampaignsHaveTheirOwnDraws) {
+  const remora::PaperResults results = remora::run_paper(kScenarios, "", {}, 2, 1);
   EXPECT_EQ(results.runs.size(), 4u * 3u) << "S1a, S1b, S2, S3 x 3";
   EXPECT_EQ(results.other_runs.size(), 3u * 2u * 3u) << "S1b, S2, S3 x 2 other readings x 3";
   const std::vector<remora::Reading> readings = results.readings();
@@ -192,7 +183,9 @@ TEST(Table3, EveryReadingRunsBesideTheFilesOne) {
     for (remora::ControllerKind kind : remora::kControllerKinds) {
       const remora::PaperRun& own = results.get(name, kind);
       EXPECT_EQ(&own, &results.get(name, kind, readings[0]));
+      // The scenario file as shipped: the paper's law completes it, as the paper's figures do.
       ASSERT_TRUE(own.result.completed) << name << " " << own.result.failure;
+      EXPECT_EQ(own.result.end_time, own.scenario.duration) << name;
       std::array<double, 3> sigma{};
       for (std::size_t i = 0; i < 3; ++i) {
         const remora::PaperRun& run = results.get(name, kind, readings[i]);
@@ -217,13 +210,7 @@ TEST(Table3, EveryReadingRunsBesideTheFilesOne) {
   // S1a has no draw: its one run stands for every reading.
   EXPECT_EQ(&results.get("S1a", remora::ControllerKind::asmc, remora::kPaperReadings[0]),
             &results.get("S1a", remora::ControllerKind::asmc));
-  EXPECT_THROW(remora::run_paper(kScenarios, "", {}, -1), std::invalid_argument);
-}
 
-// The uniform reading's campaigns have their own count (--uniform-draws): its draws differ only
-// by the current. By default kDefaultPaperUniformDraws, or --draws when that is fewer.
-TEST(PaperCampaigns, TheUniformReadingHasItsOwnNumberOfDraws) {
-  const remora::PaperResults results = remora::run_paper(kScenarios, "", {}, 2, 1);
   EXPECT_EQ(results.draws, 2);
   EXPECT_EQ(results.uniform_draws, 1);
   ASSERT_EQ(results.campaigns.size(), 6u) << "S1b, S2, S3 x per_parameter, uniform";
@@ -237,12 +224,14 @@ TEST(PaperCampaigns, TheUniformReadingHasItsOwnNumberOfDraws) {
   EXPECT_NE(report.find("## Campaign: 2 draws per scenario in the per_parameter reading, 1 in "
                         "the uniform one"),
             std::string::npos);
+  EXPECT_EQ(report.rfind("## The paper's claims, checked", 0), 0u) << "the summary first";
   // Unless told (-1), the uniform campaigns take the default, or --draws when that is fewer.
   EXPECT_EQ(remora::paper_uniform_draws(256, -1), remora::kDefaultPaperUniformDraws);
   EXPECT_EQ(remora::paper_uniform_draws(3, -1), 3);
   EXPECT_EQ(remora::paper_uniform_draws(3, 100), 100);
   EXPECT_EQ(remora::paper_uniform_draws(0, -1), 0);
   EXPECT_THROW(remora::paper_uniform_draws(1, -2), std::invalid_argument);
+  EXPECT_THROW(remora::run_paper(kScenarios, "", {}, -1), std::invalid_argument);
   EXPECT_THROW(remora::run_paper(kScenarios, "", {}, 1, -2), std::invalid_argument);
 }
 

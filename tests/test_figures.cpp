@@ -165,8 +165,8 @@ TEST_F(PaperFigures, EveryFigureIsAValidSvgAndPngOfPlausibleSize) {
   // The disturbance beside ASMC's runs, the route from above, the heading against the LOS one.
   for (const char* extra : {"S1b_asmc_current", "S2_asmc_current", "S3_asmc_current",
                             "S3_asmc_heading", "S3_route_xy"})
-    stems.push_back(extra);
-  stems.push_back("S1b_asmc_per_parameter_velocity_angular");  // the per_parameter finding
+    stems.emplace_back(extra);
+  stems.emplace_back("S1b_asmc_per_parameter_velocity_angular");  // the per_parameter finding
   // Each campaign's figures in its folder: completion, three box plots, a margin scatter per
   // controller.
   for (const char* scenario : {"S1b", "S2", "S3"})

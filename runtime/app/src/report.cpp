@@ -26,8 +26,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const std::array<ControllerKind, 3>& kControllers = kControllerKinds;
-
 // What the paper says about its figures (section 5.2), to read beside ours.
 const std::map<std::string, std::string> kPaperSays = {
     {"Figure 5",
