@@ -98,7 +98,7 @@ remora::UncertaintyParams::Mode parse_mode(const std::string& text) {
 // The scenario a command line names: a file, or a built-in scenario by name (said on stdout).
 std::string scenario_argument(const std::string& given, const std::string& scenarios_dir) {
   bool built_in = false;
-  const std::string path = remora::find_scenario_file(given, scenarios_dir, &built_in);
+  std::string path = remora::find_scenario_file(given, scenarios_dir, &built_in);
   if (built_in) fmt::print("scenario {}: the built-in {}\n", given, path);
   return path;
 }

@@ -404,7 +404,7 @@ FigureBlocks blocks_of(const FigureReport& figures) {
       }
       continue;
     }
-    (paper_says(figs).empty() ? b.other : b.paper).push_back({section, figs});
+    (paper_says(figs).empty() ? b.other : b.paper).emplace_back(section, figs);
   }
   return b;
 }
