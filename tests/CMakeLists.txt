@@ -18,6 +18,11 @@ function(remora_add_test name)
     REMORA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     REMORA_BINARY_DIR="${PROJECT_BINARY_DIR}"
     REMORA_SANITIZER_BUILD=${_sanitizer_build})
+  # The test executables at -O1, whatever the build type's level: most of the build's time is
+  # their compiling (Google Test's macros, Eigen's templates), about 30 % less at -O1, while what
+  # they run is mostly the libraries, compiled at the build type's level (docs/hardening.md,
+  # "Build anatomy"). The benchmarks are not built through this function and keep it.
+  target_compile_options(${name} PRIVATE -O1)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
