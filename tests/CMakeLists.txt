@@ -18,11 +18,15 @@ function(remora_add_test name)
     REMORA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     REMORA_BINARY_DIR="${PROJECT_BINARY_DIR}"
     REMORA_SANITIZER_BUILD=${_sanitizer_build})
-  # The test executables at -O1, whatever the build type's level: most of the build's time is
-  # their compiling (Google Test's macros, Eigen's templates), about 30 % less at -O1, while what
-  # they run is mostly the libraries, compiled at the build type's level (docs/hardening.md,
-  # "Build anatomy"). The benchmarks are not built through this function and keep it.
-  target_compile_options(${name} PRIVATE -O1)
+  # The test executables at -O1 in the normal build, whatever the build type's level: most of the
+  # build's time is their compiling (Google Test's macros, Eigen's templates), about 30 % less at
+  # -O1 with GCC, while what they run is mostly the libraries, compiled at the build type's level
+  # (docs/hardening.md, "Build anatomy"). Not in the sanitizer build: there clang saves about 6 %
+  # of the compiling and the instrumented tests run longer. The benchmarks are not built through
+  # this function and keep the build type's level.
+  if(NOT REMORA_SANITIZE)
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
