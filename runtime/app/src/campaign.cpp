@@ -363,6 +363,11 @@ long execute(const Campaign& c, const std::vector<Task>& todo, int jobs_option, 
 
 }  // namespace
 
+std::string campaign_mode_label(const std::string& mode, int sign) {
+  if (mode == "uniform") return sign > 0 ? "uniform+" : "uniform-";
+  return mode;
+}
+
 std::uint64_t campaign_run_seed(std::uint64_t campaign_seed, long run) {
   return derived_seed(derived_seed(campaign_seed, 3), static_cast<std::uint64_t>(run));
 }
@@ -528,10 +533,7 @@ std::string campaign_summary_json(const std::string& text, std::uint64_t seed) {
     rows.push_back(std::move(r));
   }
   // Groups: controller x mode label (uniform splits by sign).
-  const auto label = [](const Row& r) {
-    return r.mode == "uniform" ? (r.sign > 0 ? std::string("uniform+") : std::string("uniform-"))
-                               : r.mode;
-  };
+  const auto label = [](const Row& r) { return campaign_mode_label(r.mode, r.sign); };
   std::vector<std::string> labels, controllers;
   for (const Row& r : rows) {
     if (std::find(labels.begin(), labels.end(), label(r)) == labels.end())

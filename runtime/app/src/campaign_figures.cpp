@@ -1,5 +1,7 @@
 #include "remora/app/campaign_figures.h"
 
+#include "remora/app/campaign.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -117,10 +119,7 @@ std::string data_header(const std::string& sources, const std::string& what) {
 
 }  // namespace
 
-std::string CampaignRow::mode_label() const {
-  if (mode == "uniform") return sign > 0 ? "uniform+" : "uniform-";
-  return mode;
-}
+std::string CampaignRow::mode_label() const { return campaign_mode_label(mode, sign); }
 
 std::vector<CampaignRow> read_campaign_rows(const std::string& path) {
   if (!fs::is_regular_file(path)) fail(path, "no such file (not a campaign folder?)");

@@ -412,10 +412,6 @@ std::string campaign_section(const PaperResults& results) {
   return out + paired;
 }
 
-}  // namespace
-
-namespace {
-
 // --- the summary: the paper's claims, checked per reading ---
 
 enum class Verdict { holds, refuted, undecided };
@@ -453,7 +449,7 @@ std::string fraction_text(long k, long n) {
                      100.0 * high);
 }
 
-// "median [2.5 %, 97.5 %]" of the values (type-7 quantiles), with `digits` significant digits.
+// "median [2.5 %, 97.5 %]" of the values (type-7 quantiles), three significant digits.
 std::string range_text(std::vector<double> values, const char* unit = "") {
   if (values.empty()) return "–";
   std::sort(values.begin(), values.end());
@@ -471,11 +467,8 @@ class CampaignRows {
   }
   const std::vector<CampaignRow>& of(const std::string& scenario, const Reading& reading) const {
     static const std::vector<CampaignRow> none;
-    const std::string label =
-        reading.mode == UncertaintyParams::Mode::uniform ? (reading.sign > 0 ? "uniform+"
-                                                                             : "uniform-")
-                                                         : to_string(reading.mode);
-    const auto it = rows_.find({scenario, label});
+    const auto it = rows_.find({scenario, campaign_mode_label(to_string(reading.mode),
+                                                              reading.sign)});
     return it == rows_.end() ? none : it->second;
   }
 

@@ -76,6 +76,10 @@ CampaignResult compute_campaign(const CampaignOptions& options);
 /// a row is missing or duplicated.
 CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::string& out_dir);
 
+/// The group label of a campaign row's reading, as summary.json names it: "uniform+" and
+/// "uniform-" by sign for the uniform mode, else the mode ("per_parameter", "uniform_range").
+std::string campaign_mode_label(const std::string& mode, int sign);
+
 /// The summary of a campaign's runs.csv text (what summary.json holds), and its printed table.
 std::string campaign_summary_json(const std::string& runs_csv_text, std::uint64_t seed);
 std::string campaign_summary_table(const std::string& summary_json);
