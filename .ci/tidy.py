@@ -6,12 +6,13 @@ Usage: tidy.py BUILD_DIR SOURCE_ROOT CLANG_TIDY JOBS CACHE_DIR LOG
 Checks every file of BUILD_DIR/compile_commands.json under SOURCE_ROOT/{generator,runtime,tests}
 with CLANG_TIDY (the configuration is the .clang-tidy files of the source tree), JOBS at a time,
 largest first. A file is skipped when CACHE_DIR holds a clean result for its key: the SHA-256 of
-the clang-tidy version, every .clang-tidy file, the file's compile command and the text of every
-file its preprocessing reads (the source and every header it includes, with their comments and
-so their NOLINTs). Which files those are comes from the build's own dependency record (Ninja's
-`ninja -t deps`, written by the compiler as it built the file); without one (another generator,
-an unbuilt file) the key hashes the preprocessed text (`-E -C`) instead. A file with a finding is
-never cached. Prints one line per finding and a summary; exits 1 on any finding.
+the clang-tidy version, every .clang-tidy file, the extra arguments, the file's compile command
+and the text of every file its preprocessing reads (the source and every header it includes,
+with their comments and so their NOLINTs). Which files those are comes from the build's own
+dependency record (Ninja's `ninja -t deps`, written by the compiler as it built the file);
+without one (another generator, an unbuilt file) the key hashes the preprocessed text (`-E -C`)
+instead. A file with a finding is never cached. Prints one line per finding and a summary;
+exits 1 on any finding.
 """
 import concurrent.futures
 import hashlib
@@ -23,6 +24,15 @@ import shlex
 import subprocess
 import sys
 import time
+
+
+# Two warnings of clang 22's compiler about third-party code under the build's flags, which the
+# build itself (GCC 12, -Wall -Wextra -Wpedantic -Werror) still applies to Remora's code:
+# libstdc++ 12's std::stable_sort calls std::get_temporary_buffer, which it marks deprecated in
+# C++17, and clang 22 reports that use inside the system header; Google Test's and Google
+# Benchmark's registration macros use __COUNTER__, which clang 22's -Wpedantic calls a C2y
+# extension.
+EXTRA_ARGUMENTS = ["--extra-arg=-Wno-deprecated-declarations", "--extra-arg=-Wno-c2y-extensions"]
 
 
 def arguments(entry):
@@ -120,7 +130,8 @@ def main():
                                   capture_output=True, check=True).stdout
             known = text, len(text)
         h = hashlib.sha256()
-        for part in (version.encode(), config.encode(), json.dumps(entry).encode(), known[0]):
+        for part in (version.encode(), config.encode(), " ".join(EXTRA_ARGUMENTS).encode(),
+                     json.dumps(entry).encode(), known[0]):
             h.update(hashlib.sha256(part).digest())
         return h.hexdigest(), known[1]
 
@@ -135,7 +146,8 @@ def main():
         entry, k, _ = item
         path = source_of(entry)
         began = time.monotonic()
-        r = subprocess.run([tidy, "-p", build, "--quiet", path], capture_output=True, text=True)
+        r = subprocess.run([tidy, "-p", build, "--quiet", *EXTRA_ARGUMENTS, path], capture_output=True,
+                           text=True)
         clean = r.returncode == 0
         if clean:
             (cache / k).touch()

@@ -48,6 +48,7 @@ Monomial monomial_of(const ExpressionGraph& g, int id) {
 
 int node_of(ExpressionGraph& g, const Monomial& m) {
   std::vector<int> factors;
+  factors.reserve(m.factors.size());
   for (const auto& [key, f] : m.factors) factors.push_back(g.power(f.first, f.second));
   return g.product(m.coefficient, m.coefficient_exact, std::move(factors));
 }
@@ -122,6 +123,7 @@ int Factoring::factor(int id) {
       break;
     case NodeKind::add: {
       std::vector<Monomial> terms;
+      terms.reserve(n.children.size());
       for (int c : n.children) terms.push_back(monomial_of(g_, factor(c)));
       result = horner(g_, std::move(terms));
       break;
@@ -149,6 +151,7 @@ int Factoring::factor(int id) {
     case NodeKind::function: {
       // Factored arguments: |a x + a y| and the a (x + y) elsewhere become one node.
       std::vector<int> args;
+      args.reserve(n.children.size());
       for (int c : n.children) args.push_back(factor(c));
       result = g_.function(n.name, std::move(args));
       break;

@@ -31,7 +31,11 @@ std::string render(const fs::path& template_path, const mu::data& data) {
   mu::mustache tmpl(read_text(template_path));
   if (!tmpl.is_valid())
     throw std::runtime_error(template_path.string() + ": " + tmpl.error_message());
-  std::string out = tmpl.render(data);
+  // The data pushed onto a context here, not by mu::context's constructor, which calls the
+  // virtual push() while it constructs (clang-analyzer-optin.cplusplus.VirtualCall).
+  mu::context<std::string> context;
+  context.push(&data);
+  std::string out = tmpl.render(context);
   if (!tmpl.is_valid())
     throw std::runtime_error(template_path.string() + ": " + tmpl.error_message());
   return out;

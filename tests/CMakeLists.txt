@@ -211,6 +211,9 @@ remora_add_test(test_thrusters SOURCES test_thrusters.cpp LIBS remora_app micro_
 
 # --- the Python module, .mat files, the report in a browser (pytest, tests/python/) ---
 # pytest's exit status 5 (no test collected) fails the test like any other non-zero status.
+# Each suite has its own --basetemp: with the default (/tmp/pytest-of-USER, where each pytest
+# process keeps only the three newest folders) suites that ctest runs at once remove each
+# other's temporary folders.
 if(REMORA_BUILD_PYTHON)
   foreach(t models run mat example report_in_browser)
     add_test(NAME python_${t}
@@ -218,6 +221,7 @@ if(REMORA_BUILD_PYTHON)
                      PYTHONDONTWRITEBYTECODE=1 REMORA_EXE=$<TARGET_FILE:remora>
                      REMORA_ARTIFACT_DIR=${PROJECT_BINARY_DIR}/test-artifacts
                      ${REMORA_PYTHON} -m pytest -q -p no:cacheprovider
+                     --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest-${t}
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${t}.py)
   endforeach()
   # The browser test saves build/test-artifacts/report.png.

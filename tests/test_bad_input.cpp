@@ -107,10 +107,14 @@ bool wait_until(F ready) {
   return false;
 }
 
-// S1a, long enough (duration 1000 s, 10^6 steps) to be caught running.
+// S1a run long enough that another process can start while it runs: 1000 s (1.9 s of wall
+// time in the normal build), under the sanitizers 250 s, which take longer there (about 5 s).
+constexpr int kLongDuration = REMORA_SANITIZER_BUILD ? 250 : 1000;
+
 fs::path long_scenario(const fs::path& dir) {
   fs::path file = dir / "long.yaml";
-  write_file(file, replace_first(read_file(kScenarios / "S1a.yaml"), "duration: 10", "duration: 1000"));
+  write_file(file, replace_first(read_file(kScenarios / "S1a.yaml"), "duration: 10",
+                                 "duration: " + std::to_string(kLongDuration)));
   return file;
 }
 
@@ -391,7 +395,7 @@ TEST(OutputFolder, SecondRunIntoTheSameFolderIsRefusedAndTheFirstRunsFilesMatch)
   // The pair is the first run's, whole.
   EXPECT_FALSE(fs::exists(out / "S1a_smc.csv"));
   const json summary = json::parse(read_file(out / "S1a_asmc.json"));
-  EXPECT_EQ(summary.at("duration"), 1000);
+  EXPECT_EQ(summary.at("duration"), kLongDuration);
   const std::string csv = read_file(out / "S1a_asmc.csv");
   std::istringstream rows(csv);
   std::string header, row, last;
@@ -403,7 +407,7 @@ TEST(OutputFolder, SecondRunIntoTheSameFolderIsRefusedAndTheFirstRunsFilesMatch)
     last = row;
     ++count;
   }
-  EXPECT_EQ(count, 100000u);
+  EXPECT_EQ(count, static_cast<std::size_t>(kLongDuration) * 100u) << "a row every 10 ms";
   EXPECT_TRUE(temporaries_in(out).empty());
   // And the folder is free again.
   const auto third = run_command(remora_cmd("run " + quoted(kScenarios / "S1a.yaml") +
@@ -438,7 +442,7 @@ TEST(OutputFolder, KilledPaperLeavesTemporariesThatTheNextRunRemoves) {
   fs::create_directories(scenarios);
   for (const char* name : {"S1b.yaml", "S2.yaml", "S3.yaml"})
     fs::copy_file(kScenarios / name, scenarios / name);
-  fs::copy_file(long_scenario(dir.path()), scenarios / "S1a.yaml");  // S1a runs 1000 s
+  fs::copy_file(long_scenario(dir.path()), scenarios / "S1a.yaml");  // S1a runs long
   const pid_t paper = spawn({REMORA_EXE, "paper", "--quiet", "--draws", "2", "--no-figures",
                              "--scenarios", scenarios.string(), "--out", out.string()},
                             dir.path() / "paper.out", dir.path() / "paper.err");

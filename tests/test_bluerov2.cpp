@@ -134,7 +134,7 @@ TEST(BlueRov2Heavy, S3CompletesWithAsmcAtTheFileSeed) {
   // The route is 64.2 m at 0.5 m/s (~128 s) in a 140 s run: the last waypoint is reached (the
   // guidance switches at R = 2 m from it and then holds), and the vehicle stays on the route.
   EXPECT_TRUE(r.route_finished);
-  EXPECT_LT(r.distance_to_last_waypoint, file.route->los.radius + 0.1);
+  EXPECT_LT(r.distance_to_last_waypoint, file.route.value().los.radius + 0.1);
   // The LOS corner cut is R at most at the waypoints; measured 2.000 m.
   EXPECT_LT(r.indicators.max_cross_track_error, 2.5);
   // The desired trajectory is tracked: |q - x_d| at the end is sqrt(3) mu / lambda = 0.0173 m

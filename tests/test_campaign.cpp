@@ -108,6 +108,49 @@ TEST(Campaign, ShardsMergedEqualTheUnshardedCampaign) {
   EXPECT_NE(csv.find(",uniform,-1,"), std::string::npos);
 }
 
+// --shard K/N: two decimal integers, 1 <= K <= N, each within an int; anything else is refused
+// before a run starts (exit 2, nothing written), never wrapped around to another shard.
+TEST(Campaign, ShardOutsideOneToNOrBeyondAnIntIsRefused) {
+  ScratchDir dir("campaign-bad-shard");
+  for (const char* bad : {"0/4", "5/4", "1/0", "1/4294967297", "4294967297/4", "-1/4", "+1/4",
+                          " 1/4", "1/4 ", "1/", "/4", "1/4/5", "a/b", "14", ""}) {
+    const fs::path out = dir.path() / "out";
+    const auto r = run_command(
+        campaign("S1b", std::string("--runs 2 --controllers asmc --shard '") + bad + "'", out),
+        dir.path());
+    EXPECT_EQ(r.status, 2) << "--shard '" << bad << "': " << r.err;
+    EXPECT_NE(r.err.find("--shard"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out / "runs.csv")) << bad;
+  }
+}
+
+// Every refused command line exits 2, CLI11's refusals too (its own codes are 100 and up), and a
+// seed is an integer in [0, 2^64 - 1], never wrapped around (-1) nor read as a float (1e3).
+TEST(Campaign, RefusedOptionsExitTwoAndSeedsAreWholeUnsignedIntegers) {
+  ScratchDir dir("campaign-bad-options");
+  const fs::path out = dir.path() / "out";
+  for (const char* bad : {"--runs 0", "--runs 100000001", "--seed -1", "--seed 1e3",
+                          "--seed 99999999999999999999", "--seed ''", "--jobs 0",
+                          "--jobs 1099511627776", "--controllers xyz", "--uncertainty sometimes"}) {
+    const auto r = run_command(campaign("S1b", std::string("--controllers asmc ") + bad, out),
+                               dir.path());
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
+    EXPECT_FALSE(r.err.empty()) << bad;
+    EXPECT_FALSE(fs::exists(out / "runs.csv")) << bad;
+  }
+  const auto wrong_controller = run_command(
+      std::string("'") + REMORA_EXE + "' run S1a --controller xyz --quiet --out '" + out.string() +
+          "'",
+      dir.path());
+  EXPECT_EQ(wrong_controller.status, 2) << wrong_controller.err;
+  EXPECT_NE(wrong_controller.err.find("--controller"), std::string::npos) << wrong_controller.err;
+  // The largest seed is a seed.
+  const auto largest = run_command(
+      campaign("S1b", "--runs 1 --controllers asmc --seed 18446744073709551615", out), dir.path());
+  EXPECT_EQ(largest.status, 0) << largest.err;
+  EXPECT_NE(read_file(out / "campaign.json").find("18446744073709551615"), std::string::npos);
+}
+
 TEST(Campaign, MergeRefusesFoldersOfDifferentCampaignsAndMissingShards) {
   ScratchDir dir("campaign-refuse");
   ASSERT_EQ(run_command(campaign("S1b", "--runs 2 --controllers asmc --seed 1 --shard 1/2",
@@ -136,16 +179,21 @@ TEST(Campaign, MergeRefusesFoldersOfDifferentCampaignsAndMissingShards) {
   EXPECT_NE(missing.err.find("shard 2/2 is missing"), std::string::npos) << missing.err;
 }
 
+// 12 draws of S3 per controller; 6 under the sanitizers, where each takes several times longer:
+// the kill still comes after some rows and before the last.
+constexpr int kKilledRuns = REMORA_SANITIZER_BUILD ? 6 : 12;
+
 TEST(Campaign, KilledCampaignLeavesWholeRowsAndResumeCompletesIt) {
   ScratchDir dir("campaign-kill");
-  const std::string args = "--runs 12 --controllers asmc,smc --seed 5 --jobs 2";
+  const std::string runs = std::to_string(kKilledRuns);
+  const std::string args = "--runs " + runs + " --controllers asmc,smc --seed 5 --jobs 2";
   const fs::path killed = dir.path() / "killed";
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     const std::string scenario = kScenarios + "S3.yaml";
     const std::string out = killed.string();
-    execl(REMORA_EXE, REMORA_EXE, "campaign", scenario.c_str(), "--runs", "12", "--controllers",
+    execl(REMORA_EXE, REMORA_EXE, "campaign", scenario.c_str(), "--runs", runs.c_str(), "--controllers",
           "asmc,smc", "--seed", "5", "--jobs", "2", "--uncertainty", "per_parameter", "--quiet",
           "--out", out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
@@ -155,18 +203,18 @@ TEST(Campaign, KilledCampaignLeavesWholeRowsAndResumeCompletesIt) {
   std::size_t rows_seen = 0;
   while (std::chrono::steady_clock::now() < deadline) {
     rows_seen = lines_of(read_file(killed / "runs.csv")).size();
-    if (rows_seen >= 6) break;
+    if (rows_seen >= kKilledRuns / 2) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the campaign finished before it could be killed";
-  ASSERT_GE(rows_seen, 6u);
+  ASSERT_GE(rows_seen, static_cast<std::size_t>(kKilledRuns / 2));
   const std::string partial = read_file(killed / "runs.csv");
   const auto lines = lines_of(partial);
   ASSERT_GE(lines.size(), 2u);
-  ASSERT_LT(lines.size(), 1u + 24u) << "killed before the end";
+  ASSERT_LT(lines.size(), 1u + 2u * kKilledRuns) << "killed before the end";
   EXPECT_EQ(partial.back(), '\n') << "no row cut short";
   for (const std::string& line : lines)
     EXPECT_EQ(field_count(line), field_count(lines[0])) << line;
@@ -179,7 +227,7 @@ TEST(Campaign, KilledCampaignLeavesWholeRowsAndResumeCompletesIt) {
   EXPECT_EQ(read_file(killed / "runs.csv"), read_file(dir.path() / "whole/runs.csv"));
   EXPECT_EQ(read_file(killed / "summary.json"), read_file(dir.path() / "whole/summary.json"));
   // Resuming with another seed is refused.
-  const auto other = run_command(campaign("S3", "--runs 12 --controllers asmc,smc --seed 6 --resume",
+  const auto other = run_command(campaign("S3", "--runs " + runs + " --controllers asmc,smc --seed 6 --resume",
                                           killed),
                                  dir.path());
   EXPECT_EQ(other.status, 2);

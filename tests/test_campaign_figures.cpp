@@ -388,6 +388,7 @@ TEST(CampaignFiguresModes, AUniformCampaignHasAGroupPerControllerAndSign) {
   ASSERT_EQ(r.status, 0) << r.err;
   const remora::CampaignFigurePlan plan = remora::plan_campaign_figures(dir.string());
   std::vector<std::string> stems;
+  stems.reserve(plan.figures.size());
   for (const auto& f : plan.figures) stems.push_back(f.figure.stem);
   EXPECT_EQ(stems, stems_of({"asmc", "pd"}));
   std::map<std::string, std::string> data(plan.data.begin(), plan.data.end());

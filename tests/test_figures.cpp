@@ -248,12 +248,12 @@ TEST_F(PaperFigures, WaypointDataHoldTheRouteOfS3) {
   ASSERT_TRUE(s3.route.has_value());
   const Csv wp = read_csv(out_ / "S3_waypoints.dat");
   ASSERT_EQ(wp.header, (std::vector<std::string>{"x", "y", "z", "V"}));
-  ASSERT_EQ(wp.rows.size(), s3.route->waypoints.size());
+  ASSERT_EQ(wp.rows.size(), s3.route.value().waypoints.size());
   ASSERT_EQ(wp.rows.size(), 5u);
   for (std::size_t i = 0; i < wp.rows.size(); ++i) {
     for (int k = 0; k < 3; ++k)
-      EXPECT_DOUBLE_EQ(wp.rows[i][static_cast<std::size_t>(k)], s3.route->waypoints[i].position_w(k));
-    EXPECT_DOUBLE_EQ(wp.rows[i][3], s3.route->waypoints[i].speed);
+      EXPECT_DOUBLE_EQ(wp.rows[i][static_cast<std::size_t>(k)], s3.route.value().waypoints[i].position_w(k));
+    EXPECT_DOUBLE_EQ(wp.rows[i][3], s3.route.value().waypoints[i].speed);
   }
 }
 
@@ -276,9 +276,9 @@ TEST_F(PaperFigures, TrajectoryDataStartAtTheOriginAndEndWhereTheRunEnded) {
       EXPECT_GE(csv.rows.back()[t], end_time - 0.01 - 1e-9) << "the data reach the run's end";
       if (s != "S3") continue;
       const Eigen::Vector3d last(csv.rows.back()[x], csv.rows.back()[x + 1], csv.rows.back()[x + 2]);
-      const double to_go = (last - s3.route->waypoints.back().position_w).norm();
+      const double to_go = (last - s3.route.value().waypoints.back().position_w).norm();
       if (summary["route"]["finished"].get<bool>())
-        EXPECT_LT(to_go, s3.route->los.radius + 0.5) << c << " finished the route";
+        EXPECT_LT(to_go, s3.route.value().los.radius + 0.5) << c << " finished the route";
       else
         std::printf("[ note ] S3 %s did not finish the route (ended at t = %.3g s, %.3g m from the "
                     "last waypoint)\n", c.c_str(), end_time, to_go);
@@ -621,7 +621,7 @@ TEST(Progress, DrawsLabelAndPercentOnlyWhenEnabled) {
     remora::Progress p(f, true);
     for (int i = 0; i <= 10000; ++i) p.update("S3 asmc", i / 10000.0);
   }
-  std::rewind(f);
+  ASSERT_EQ(std::fseek(f, 0, SEEK_SET), 0);
   std::string text;
   for (int c; (c = std::fgetc(f)) != EOF;) text += static_cast<char>(c);
   std::fclose(f);

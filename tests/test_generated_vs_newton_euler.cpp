@@ -213,7 +213,7 @@ TYPED_TEST(GeneratedVsNewtonEuler, SeparateFunctionsEqualDynamicsOutputs) {
   }
   worst.Report(kSameCodeTolerance);
   std::cout << "[ measured ] bitwise-equal samples of " << kSamples << ": M " << bitwise_M
-            << ", H " << bitwise_H << ", S " << bitwise_S << std::endl;
+            << ", H " << bitwise_H << ", S " << bitwise_S << '\n';
 }
 
 // Outputs are written through pointers that may be null (STYLE.md, generated code): asking for

@@ -36,7 +36,7 @@ TEST(HandCases, SeedAtRestAndLevelRisesByNetBuoyancy) {
   const double expected_z = NetBuoyancyHeaveAcceleration(p);
   std::cout << "[ measured ] micro_auv: m g = " << p.m * p.g << " N, rho Vol g = "
             << p.rho * p.volume * p.g << " N, expected qddot_z = " << expected_z << " m/s^2"
-            << std::endl;
+            << '\n';
   ASSERT_LT(expected_z, 0.0) << "the seed vehicle is positively buoyant (spec §8)";
 
   RandomStateGenerator rng;
@@ -71,7 +71,7 @@ TEST(HandCases, TiltedAuvAtRestAndLevelHeaveByNetBuoyancy) {
   EXPECT_EQ(std::signbit(qddot(2)), std::signbit(p.m - p.rho * p.volume));
   EXPECT_LT(std::abs(qddot(0)) + std::abs(qddot(1)), kClosedFormTolerance * std::abs(expected_z));
   std::cout << "[ measured ] tilted_auv: qddot at rest, level = " << qddot.transpose()
-            << " (expected heave " << expected_z << ")" << std::endl;
+            << " (expected heave " << expected_z << ")" << '\n';
 }
 
 TEST(HandCases, BlueRov2HeavyAtRestAndLevelSinksByNetWeight) {
@@ -99,7 +99,7 @@ TEST(HandCases, BlueRov2HeavyAtRestAndLevelSinksByNetWeight) {
   }
   std::cout << "[ measured ] bluerov2_heavy: m g - rho Vol g = "
             << p.m * p.g - p.rho * p.volume * p.g << " N, qddot_z at rest = " << expected_z
-            << " m/s^2" << std::endl;
+            << " m/s^2" << '\n';
 }
 
 // qddot(tau) - qddot(0) from rest at q = 0 must be [F/(m + m_ax), 0, 0, 0, 0, 0]: the thrust
@@ -115,7 +115,7 @@ void CheckPureSurge(const typename V::Params& p, const typename V::ThrustVector&
   const Vector6 thrust_part = qddot - qddot_unforced;
   const double expected_surge = force / (p.m + p.m_ax);
   std::cout << "[ measured ] " << V::kName << ": tau = " << tau.transpose()
-            << ", qddot(tau) - qddot(0) = " << thrust_part.transpose() << std::endl;
+            << ", qddot(tau) - qddot(0) = " << thrust_part.transpose() << '\n';
   EXPECT_TRUE(CompareScalars(thrust_part(0), expected_surge, expected_surge, kClosedFormTolerance, 0.0));
   // Sway, heave, roll, pitch and yaw: |.| < 1e-12 relative to the surge acceleration.
   for (int i = 1; i < 6; ++i) {
@@ -174,7 +174,7 @@ TEST(HandCases, BlueRov2HeavyHorizontalAndVerticalGroups) {
   expected(0) = surge;
   expected(4) = p.t1_b_z * surge;  // M = z F_x for a force F_x applied b_z below the CG
   std::cout << "[ measured ] bluerov2_heavy: S(0) (+f,+f,-f,-f,0,0,0,0) = "
-            << Vector6(S * tau).transpose() << std::endl;
+            << Vector6(S * tau).transpose() << '\n';
   EXPECT_TRUE(CompareMatrices(Vector6(S * tau), expected, kClosedFormTolerance, 0.0));
   tau << 0, 0, 0, 0, f, f, f, f;
   expected.setZero();
@@ -202,7 +202,7 @@ void CheckRankSix(const Vector6& q) {
   V::Model::input_matrix(p, q, &S);
   const Eigen::VectorXd sv = oracle::singular_values(S);
   std::cout << "[ measured ] " << V::kName << ": singular values of S(" << q.transpose()
-            << ") = " << sv.transpose() << ", ratio " << sv(5) / sv(0) << std::endl;
+            << ") = " << sv.transpose() << ", ratio " << sv(5) / sv(0) << '\n';
   ASSERT_EQ(sv.size(), 6);
   EXPECT_GT(sv(5), kRankThreshold * sv(0)) << "S has rank < 6";
 }

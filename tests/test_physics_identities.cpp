@@ -78,7 +78,7 @@ TYPED_TEST(PhysicsIdentities, MassMatrixIsSymmetricPositiveDefinite) {
     max_cond = std::max(max_cond, hi / lo);
   }
   std::cout << "[ measured ] " << V::kName << ": smallest eigenvalue of M " << min_eig
-            << ", largest condition number " << max_cond << std::endl;
+            << ", largest condition number " << max_cond << '\n';
   ::testing::Test::RecordProperty("min_eigenvalue_M", std::to_string(min_eig));
 }
 
@@ -156,7 +156,7 @@ void CheckEnergyConserved(const typename V::Params& p, const char* label) {
             << " J, T0 = " << T0 << " J, max T = " << max_T << " J, max |T - T0| = "
             << max_exchange << " J, max |E - E0| = " << max_drift
             << " J, relative to max T = " << relative_drift << " (bound " << kEnergyDriftBound
-            << "), max |theta| = " << max_abs_theta << " rad" << std::endl;
+            << "), max |theta| = " << max_abs_theta << " rad" << '\n';
   ::testing::Test::RecordProperty(std::string(label) + "_relative_energy_drift",
                                   std::to_string(relative_drift));
 }
@@ -250,7 +250,7 @@ TYPED_TEST(PhysicsIdentities, DriftingWithUniformCurrentFeelsOnlyRestoringForces
         << "the current has no effect on a vehicle held still";
   }
   std::cout << "[ measured ] " << V::kName << ": drifting H bitwise equal to restoring H in "
-            << bitwise << " of " << kCurrentSamples << " samples" << std::endl;
+            << bitwise << " of " << kCurrentSamples << " samples" << '\n';
 }
 
 }  // namespace

@@ -30,12 +30,12 @@ TEST(ScenarioFile, TheFourPaperScenariosRead) {
   EXPECT_FALSE(s1a.current.enabled);
   EXPECT_FALSE(s1a.uncertainty.enabled);
   ASSERT_TRUE(s1a.command_b.has_value());
-  EXPECT_EQ((*s1a.command_b)(0), 1.0);
+  EXPECT_EQ(s1a.command_b.value()(0), 1.0);
   const auto s2 = remora::read_scenario_file((kScenarios / "S2.yaml").string());
   EXPECT_EQ(s2.current.switch_on_time, 1.0);
   const auto s3 = remora::read_scenario_file((kScenarios / "S3.yaml").string());
   ASSERT_TRUE(s3.route.has_value());
-  EXPECT_EQ(s3.route->waypoints.size(), 5u);
+  EXPECT_EQ(s3.route.value().waypoints.size(), 5u);
   EXPECT_EQ(s3.duration, 60.0);
   EXPECT_NE(s3.current.seed, s3.uncertainty.seed) << "independent streams from one seed";
 }

@@ -180,7 +180,7 @@ class WorstError {
     }
     ::testing::Test::RecordProperty(key, os.str());
     std::cout << "[ measured ] " << what_ << ": worst " << std::setprecision(3) << worst_
-              << " (sample " << sample_ << "), bound " << bound << std::endl;
+              << " (sample " << sample_ << "), bound " << bound << '\n';
   }
 
  private:

@@ -281,6 +281,7 @@ TEST(Reconfiguration, TheExactlyActuatedSeedVehicleNamesItsLostDofs) {
   s3.set(2);
   const AllocationStatus& status = c.set_failed_thrusters(s3, names);
   std::vector<std::string> lost;
+  lost.reserve(status.lost.size());
   for (const LostAxis& a : status.lost) lost.emplace_back(a.name);
   EXPECT_NE(std::find(lost.begin(), lost.end(), "sway"), lost.end()) << status.message;
   EXPECT_EQ(std::find(lost.begin(), lost.end(), "heave"), lost.end()) << status.message;
@@ -483,6 +484,7 @@ TEST(ThrusterFailureClosedLoop, TheSeedVehicleReportsTheDofsItLoses) {
   EXPECT_DOUBLE_EQ(f.time, 5.0);
   EXPECT_EQ(f.allocation_rank, 5);
   std::vector<std::string> lost;
+  lost.reserve(f.lost_dofs.size());
   for (const LostAxis& a : f.lost_dofs) lost.emplace_back(a.name);
   EXPECT_NE(std::find(lost.begin(), lost.end(), "sway"), lost.end()) << f.message;
   EXPECT_NE(f.message.find("cannot produce"), std::string::npos);
@@ -605,10 +607,10 @@ TEST(ScenarioThrusters, TheSectionIsRead) {
                            "  anti_windup: false\n";
   const Scenario s = parse_scenario(text, "t.yaml");
   ASSERT_TRUE(s.thrusters.limits.any());
-  EXPECT_EQ(*s.thrusters.limits.max_forward, 5.0);
-  EXPECT_EQ(*s.thrusters.limits.max_reverse, 4.0);
-  EXPECT_EQ(*s.thrusters.limits.dead_zone, 0.1);
-  EXPECT_EQ(*s.thrusters.limits.time_constant, 0.05);
+  EXPECT_EQ(s.thrusters.limits.max_forward.value(), 5.0);
+  EXPECT_EQ(s.thrusters.limits.max_reverse.value(), 4.0);
+  EXPECT_EQ(s.thrusters.limits.dead_zone.value(), 0.1);
+  EXPECT_EQ(s.thrusters.limits.time_constant.value(), 0.05);
   ASSERT_EQ(s.thrusters.failures.size(), 2u);
   EXPECT_EQ(s.thrusters.failures[0].thruster, "s3");
   EXPECT_EQ(s.thrusters.failures[0].time, 2.5);
@@ -621,9 +623,9 @@ TEST(ScenarioThrusters, TheSectionIsRead) {
   EXPECT_TRUE(plain.thrusters.anti_windup);
   // The shipped S3 with limits.
   const Scenario limited = read_scenario_file(kScenarios + "S3_limited.yaml");
-  EXPECT_EQ(*limited.thrusters.limits.max_forward, 5.0);
-  EXPECT_EQ(*limited.thrusters.limits.max_reverse, 4.0);
-  EXPECT_EQ(*limited.thrusters.limits.time_constant, 0.05);
+  EXPECT_EQ(limited.thrusters.limits.max_forward.value(), 5.0);
+  EXPECT_EQ(limited.thrusters.limits.max_reverse.value(), 4.0);
+  EXPECT_EQ(limited.thrusters.limits.time_constant.value(), 0.05);
   EXPECT_EQ(limited.seed, 1u);
 }
 

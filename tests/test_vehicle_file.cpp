@@ -553,16 +553,16 @@ TEST(VehicleFile, ThrusterLimitsAreOptionalAndRead) {
       kFile);
   EXPECT_FALSE(v.thrusters[0].limits.has_value());
   ASSERT_TRUE(v.thrusters[1].limits.has_value());
-  const auto& l = *v.thrusters[1].limits;
+  const auto& l = v.thrusters[1].limits.value();
   ASSERT_TRUE(l.max_forward && l.max_reverse && l.dead_zone && l.time_constant);
-  EXPECT_EQ(l.max_forward->value, 5.1);
-  EXPECT_EQ(l.max_forward->unit, "N");
-  EXPECT_EQ(l.max_forward->source, "datasheet");
-  EXPECT_EQ(l.max_reverse->value, 4.2);
-  EXPECT_EQ(l.dead_zone->value, 0.05);
-  EXPECT_EQ(l.time_constant->value, 0.08);
-  EXPECT_EQ(l.time_constant->unit, "s");
-  EXPECT_EQ(l.time_constant->source, "step test");
+  EXPECT_EQ(l.max_forward.value().value, 5.1);
+  EXPECT_EQ(l.max_forward.value().unit, "N");
+  EXPECT_EQ(l.max_forward.value().source, "datasheet");
+  EXPECT_EQ(l.max_reverse.value().value, 4.2);
+  EXPECT_EQ(l.dead_zone.value().value, 0.05);
+  EXPECT_EQ(l.time_constant.value().value, 0.08);
+  EXPECT_EQ(l.time_constant.value().unit, "s");
+  EXPECT_EQ(l.time_constant.value().source, "step test");
 
   // Any subset; the others stay absent (ideal in that respect). Zero dead zone and lag are valid.
   const VehicleDescription some = parse_vehicle(
@@ -570,8 +570,8 @@ TEST(VehicleFile, ThrusterLimitsAreOptionalAndRead) {
                      "    time_constant: {value: 0, unit: s}\n"),
       kFile);
   ASSERT_TRUE(some.thrusters[1].limits.has_value());
-  EXPECT_FALSE(some.thrusters[1].limits->max_forward.has_value());
-  EXPECT_EQ(some.thrusters[1].limits->max_reverse->value, 3.0);
+  EXPECT_FALSE(some.thrusters[1].limits.value().max_forward.has_value());
+  EXPECT_EQ(some.thrusters[1].limits.value().max_reverse.value().value, 3.0);
 }
 
 TEST(VehicleFile, ThrusterLimitsAreNotModelParameters) {

@@ -78,7 +78,14 @@ int main(int argc, char** argv) {
     if (a == "--quick") {
       quick = true;
     } else if (a == "--bound" && i + 1 < argc) {
-      new_bound = std::atof(argv[++i]);
+      const char* text = argv[++i];
+      char* end = nullptr;
+      new_bound = std::strtod(text, &end);
+      if (end == text || *end != '\0' || !(new_bound > 0.0)) {
+        std::fprintf(stderr, "substep_accuracy: --bound must be a positive number, got '%s'\n",
+                     text);
+        return 2;
+      }
     } else if (a == "--integrator" && i + 1 < argc) {
       const std::string name = argv[++i];
       if (name != "rk4" && name != "exponential") {

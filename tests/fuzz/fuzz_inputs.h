@@ -23,25 +23,29 @@
 namespace remora::fuzz {
 
 /// A vehicle file's text: parse_vehicle, then the parameter table and the built-in model's
-/// Params from it (what remora-gen and `--vehicle FILE` do with an accepted file).
-inline void vehicle_file(const std::string& text) {
+/// Params from it (what remora-gen and `--vehicle FILE` do with an accepted file). True when the
+/// file is accepted, false for its documented rejection (VehicleFileError).
+inline bool vehicle_file(const std::string& text) {
   try {
     const VehicleDescription vehicle = parse_vehicle(text, "fuzz.yaml");
     (void)parameter_table(vehicle);
     (void)params_from_vehicle<micro_auv::Model>(vehicle);
+    return true;
   } catch (const InputFileError&) {
-    // documented rejection (VehicleFileError)
+    return false;
   }
 }
 
 /// A scenario file's text: parse_scenario (the vehicle, a vehicle_file and failures are resolved
-/// when a run starts, not here).
-inline void scenario_file(const std::string& text) {
+/// when a run starts, not here). True when the file is accepted, false for its documented
+/// rejection (ScenarioFileError).
+inline bool scenario_file(const std::string& text) {
   try {
     const Scenario scenario = parse_scenario(text, "fuzz.yaml");
     (void)scenario.gains();
+    return true;
   } catch (const InputFileError&) {
-    // documented rejection (ScenarioFileError)
+    return false;
   }
 }
 

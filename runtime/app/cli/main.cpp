@@ -324,7 +324,7 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
                   "write the runs and paper.md only: no figures, no report.html / report.md");
   remora::CampaignOptions campaign_options;
   std::string campaign_controllers = "asmc,smc,pd", campaign_mode, campaign_shard = "1/1";
-  std::uint64_t campaign_seed = 0;
+  std::string campaign_seed;
   CLI::App* campaign = app.add_subcommand(
       "campaign", "a Monte-Carlo campaign: N parameter draws and currents for each controller, "
                   "on all cores; runs.csv, summary.json");
@@ -341,7 +341,8 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
                        "uniform_range (default: the scenario's)")
       ->check(CLI::IsMember({"per_parameter", "uniform", "uniform_range"}));
   CLI::Option* campaign_seed_option =
-      campaign->add_option("--seed", campaign_seed, "campaign seed (default: the scenario's)");
+      campaign->add_option("--seed", campaign_seed,
+                           "campaign seed, an integer in [0, 2^64 - 1] (default: the scenario's)");
   campaign->add_option("--jobs", campaign_options.jobs, "worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   campaign->add_option("--shard", campaign_shard,
@@ -370,7 +371,13 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
                           "summary.json");
   campaign_figures->add_option("dir", figures_dir, "the campaign folder")->required();
   campaign_figures->add_flag("--quiet", quiet, "no progress display");
-  CLI11_PARSE(app, argc, argv);
+  // A command line CLI11 refuses exits 2, as every other refusal does (CLI11's own codes are
+  // 100 and up); --help and --version exit 0.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   try {
     if (*model) {
@@ -389,16 +396,16 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
       std::stringstream list(campaign_controllers);
       for (std::string name; std::getline(list, name, ',');)
         campaign_options.controllers.push_back(remora::controller_kind_from_string(name));
+      if (*campaign_seed_option) campaign_options.seed = parse_seed(campaign_seed);
       campaign_options.scenario_file =
           scenario_argument(campaign_options.scenario_file, scenarios_dir);
       if (!campaign_mode.empty()) campaign_options.mode = parse_mode(campaign_mode);
-      if (*campaign_seed_option) campaign_options.seed = campaign_seed;
-      int k = 0, n = 0;
-      char rest = 0;
-      if (std::sscanf(campaign_shard.c_str(), "%d/%d%c", &k, &n, &rest) != 2)
-        throw std::invalid_argument("--shard must be K/N, e.g. 1/4, got '" + campaign_shard + "'");
-      campaign_options.shard = k;
-      campaign_options.shards = n;
+      const std::optional<remora::Shard> shard = remora::parse_shard(campaign_shard);
+      if (!shard)
+        throw std::invalid_argument("--shard must be K/N with 1 <= K <= N, e.g. 1/4, got '" +
+                                    campaign_shard + "'");
+      campaign_options.shard = shard->k;
+      campaign_options.shards = shard->n;
       return run_campaign_command(campaign_options, quiet, campaign_plot);
     }
     if (*merge) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -203,6 +204,27 @@ std::string row_line(const Task& t, const Scenario& s, const RunResult& r) {
   for (std::size_t i = 0; i < f.size(); ++i) line += (i ? "," : "") + f[i];
   return line + "\n";
 }
+
+}  // namespace
+
+std::optional<Shard> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) return std::nullopt;
+  const auto integer = [](const char* first, const char* last) -> std::optional<int> {
+    int value = 0;
+    if (first == last || *first < '0' || *first > '9') return std::nullopt;  // no sign, no space
+    const auto [end, error] = std::from_chars(first, last, value);
+    if (error != std::errc() || end != last) return std::nullopt;
+    return value;
+  };
+  const char* begin = text.data();
+  const auto k = integer(begin, begin + slash);
+  const auto n = integer(begin + slash + 1, begin + text.size());
+  if (!k || !n || *k < 1 || *k > *n) return std::nullopt;
+  return Shard{*k, *n};
+}
+
+namespace {
 
 Campaign prepare(const CampaignOptions& o) {
   if (o.runs < 1 || o.runs > 100000000)
@@ -453,9 +475,11 @@ CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::
       throw std::invalid_argument(dir + ": no campaign.json (not a campaign folder)");
     json id = json::parse(read_text_file(id_path));
     const std::string shard_text = id.value("shard", "");
-    int k = 0, n = 0;
-    if (std::sscanf(shard_text.c_str(), "%d/%d", &k, &n) != 2 || k < 1 || k > n)
-      throw std::invalid_argument(id_path + ": field 'shard' is not K/N: '" + shard_text + "'");
+    const std::optional<Shard> shard = parse_shard(shard_text);
+    if (!shard)
+      throw std::invalid_argument(id_path + ": field 'shard' is not K/N with 1 <= K <= N: '" +
+                                  shard_text + "'");
+    const int k = shard->k, n = shard->n;
     id.erase("shard");
     if (identity.is_null()) {
       identity = id;

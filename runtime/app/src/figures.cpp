@@ -218,12 +218,12 @@ std::string route_note(const RunResult& r, const Scenario& s) {
 
 /// The route's waypoints as CSV (x,y,z,V), next to the figures that draw them; into `output`
 /// when given. Returns the path to read them from now (the temporary, with `output`).
-std::string write_waypoints(const Scenario& s, const std::string& out_dir,
+std::string write_waypoints(const Scenario& s, const Route& route, const std::string& out_dir,
                             OutputTransaction* output = nullptr) {
   std::string text = fmt::format(
       "# {} route ({}): waypoint positions, NED world frame [m], and speeds [m/s]\nx,y,z,V\n",
       s.name, s.file.empty() ? std::string("built in") : fs::path(s.file).filename().string());
-  for (const Waypoint& w : s.route->waypoints)
+  for (const Waypoint& w : route.waypoints)
     text += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g}\n", w.position_w.x(), w.position_w.y(),
                         w.position_w.z(), w.speed);
   const std::string name = s.name + "_waypoints.dat";
@@ -554,7 +554,7 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
     const std::uint64_t seed = runs.front().first->seed;
     std::string waypoints;
     if (first != nullptr && first->scenario.route) {
-      waypoints = write_waypoints(first->scenario, out_dir);
+      waypoints = write_waypoints(first->scenario, *first->scenario.route, out_dir);
       data_files.push_back(waypoints);
     }
     Job trajectory;
@@ -668,7 +668,7 @@ FigureReport make_run_figures(const RunResult& result, const Scenario& scenario,
   if (!result.csv_path.empty()) {
     std::string waypoints;
     if (scenario.route) {
-      waypoints = write_waypoints(scenario, out_dir, output);
+      waypoints = write_waypoints(scenario, *scenario.route, out_dir, output);
       data_files.push_back(out_dir + "/" + scenario.name + "_waypoints.dat");
     }
     const std::string stem = scenario.name + "_" + result.controller + "_";

@@ -564,9 +564,8 @@ std::string summary_section(const PaperResults& results) {
   const std::vector<Reading> readings = results.readings();
   const RunResult& s1a = results.get("S1a", ControllerKind::asmc).result;
   const double K_min = results.get("S1a", ControllerKind::asmc).scenario.gains_asmc.K_min;
-  const double R = results.get("S3", ControllerKind::asmc).scenario.route
-                       ? results.get("S3", ControllerKind::asmc).scenario.route->los.radius
-                       : 1.0;
+  const std::optional<Route>& s3_route = results.get("S3", ControllerKind::asmc).scenario.route;
+  const double R = s3_route ? s3_route->los.radius : 1.0;
 
   std::string out =
       "## The paper's claims, checked\n\n"

@@ -70,6 +70,13 @@ struct CampaignResult {
 };
 CampaignResult compute_campaign(const CampaignOptions& options);
 
+/// A shard "K/N" as `--shard` and campaign.json's `shard` spell it: two decimal integers with
+/// 1 <= K <= N, nothing before, between or after them; no value that does not fit an int.
+struct Shard {
+  int k = 1, n = 1;
+};
+std::optional<Shard> parse_shard(const std::string& text);
+
 /// Combines the folders of the N shards of one campaign into `out_dir`: the same runs.csv,
 /// summary.json and campaign.json as the unsharded campaign. Throws std::invalid_argument
 /// naming the folder when they are of different campaigns, a shard is missing or repeated, or

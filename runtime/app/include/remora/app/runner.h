@@ -464,7 +464,7 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   result.final_qdot = plant.state().qdot;
   result.final_position_error = result.final_error.template head<3>().norm();
   result.indicators = indicators.summary();
-  if (guidance) {
+  if (guidance && s.route) {
     result.route_finished = guidance->finished();
     result.distance_to_last_waypoint =
         (plant.state().q.template head<3>() - s.route->waypoints.back().position_w).norm();
