@@ -479,6 +479,41 @@ TEST(OutputFolder, JsonDestinationThatIsAFolderKeepsNoNewCsvAndNoTemporary) {
   EXPECT_TRUE(temporaries_in(out).empty());
 }
 
+// The .mat is part of the run's transaction: with its destination a folder, neither the CSV nor
+// the JSON is committed and no temporary is left, for `run --mat` and `paper --mat` alike.
+TEST(OutputFolder, MatDestinationThatIsAFolderCommitsNothingAndLeavesNoTemporary) {
+  ScratchDir dir("output-mat-dir");
+  const fs::path out = dir.path() / "out";
+  fs::create_directories(out / "S1a_asmc.mat");
+  const auto r = run_command(remora_cmd("run " + quoted(kScenarios / "S1a.yaml") +
+                                        " --mat --quiet --out " + quoted(out)),
+                             dir.path());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("S1a_asmc.mat"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "S1a_asmc.csv"));
+  EXPECT_FALSE(fs::exists(out / "S1a_asmc.json"));
+  EXPECT_TRUE(temporaries_in(out).empty()) << temporaries_in(out).front();
+  // The paper: S1a with ASMC is its first run; nothing of it is committed.
+  const fs::path paper_out = dir.path() / "paper";
+  fs::create_directories(paper_out / "S1a_asmc.mat");
+  const auto p = run_command(remora_cmd("paper --mat --no-figures --draws 0 --quiet --out " +
+                                        quoted(paper_out)),
+                             dir.path());
+  EXPECT_EQ(p.status, 2) << p.err;
+  EXPECT_FALSE(fs::exists(paper_out / "S1a_asmc.csv"));
+  EXPECT_FALSE(fs::exists(paper_out / "S1a_asmc.json"));
+  EXPECT_TRUE(temporaries_in(paper_out).empty()) << temporaries_in(paper_out).front();
+  // And with the destination free, the three are there.
+  fs::remove(out / "S1a_asmc.mat");
+  const auto again = run_command(remora_cmd("run " + quoted(kScenarios / "S1a.yaml") +
+                                            " --mat --quiet --out " + quoted(out)),
+                                 dir.path());
+  EXPECT_EQ(again.status, 0) << again.err;
+  for (const char* f : {"S1a_asmc.csv", "S1a_asmc.json", "S1a_asmc.mat"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  EXPECT_TRUE(temporaries_in(out).empty());
+}
+
 TEST(OutputFolder, UnwritableFolderIsAnErrorWithAMessage) {
   ScratchDir dir("output-unwritable");
   write_file(dir.path() / "file", "not a folder\n");

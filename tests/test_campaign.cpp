@@ -7,9 +7,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <sys/mount.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -151,6 +157,170 @@ TEST(Campaign, RefusedOptionsExitTwoAndSeedsAreWholeUnsignedIntegers) {
   EXPECT_NE(read_file(out / "campaign.json").find("18446744073709551615"), std::string::npos);
 }
 
+// A campaign folder edited by hand or by another program: a kept row with a word where a number
+// belongs, a row of no run of the campaign's plan, a campaign.json that is empty, cut short, a
+// folder, or of the wrong types. Each is refused before anything is written, naming the file (and
+// the line and column or field), and the folder stays as it was.
+class EditedCampaignFolder : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scratch_ = std::make_unique<ScratchDir>("campaign-edited");
+    folder_ = scratch_->path() / "c";
+    ASSERT_EQ(run_command(campaign("S1b", kArgs, folder_), scratch_->path()).status, 0);
+    csv_ = read_file(folder_ / "runs.csv");
+    summary_ = read_file(folder_ / "summary.json");
+    identity_ = read_file(folder_ / "campaign.json");
+    lines_ = lines_of(csv_);
+    ASSERT_EQ(lines_.size(), 7u);
+    header_ = split(lines_[0]);
+    for (std::size_t i = 1; i < lines_.size() && plain_ == 0; ++i)
+      if (lines_[i].find('"') == std::string::npos) plain_ = i - 1;  // no quoted cause
+    ASSERT_EQ(split(lines_[plain_ + 1]).size(), header_.size()) << "a row without a quoted field";
+  }
+  static std::vector<std::string> split(const std::string& line) {
+    std::vector<std::string> fields;
+    std::stringstream in(line);
+    for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+    return fields;
+  }
+  static std::string join(const std::vector<std::string>& fields) {
+    std::string line;
+    for (std::size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + fields[i];
+    return line;
+  }
+  std::size_t column(const std::string& name) const {
+    const auto it = std::find(header_.begin(), header_.end(), name);
+    EXPECT_NE(it, header_.end()) << name;
+    return static_cast<std::size_t>(it - header_.begin());
+  }
+  // The row of run `i` (sorted by run: line i + 1), with `name` set to `value`.
+  std::string row_with(std::size_t i, const std::string& name, const std::string& value) const {
+    std::vector<std::string> f = split(lines_[i + 1]);
+    f[column(name)] = value;
+    return join(f);
+  }
+  void write_rows(const std::vector<std::string>& rows) const {
+    std::string text;
+    for (const std::string& r : rows) text += r + "\n";
+    remora::test::write_file(folder_ / "runs.csv", text);
+  }
+  remora::test::CommandResult resume() const {
+    return run_command(campaign("S1b", kArgs + std::string(" --resume"), folder_),
+                       scratch_->path());
+  }
+  void expect_refused_and_untouched(const remora::test::CommandResult& r,
+                                    const std::string& where, const std::string& what) const {
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find(where), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("json.exception"), std::string::npos) << r.err;
+    EXPECT_EQ(read_file(folder_ / "summary.json"), summary_) << "summary.json untouched";
+  }
+  static constexpr const char* kArgs = "--runs 6 --controllers asmc --seed 3";
+  std::unique_ptr<ScratchDir> scratch_;
+  fs::path folder_;
+  std::string csv_, summary_, identity_;
+  std::vector<std::string> lines_, header_;
+  std::size_t plain_ = 0;  // a run whose row has no quoted field (a completed one)
+};
+
+TEST_F(EditedCampaignFolder, AWordInANumberColumnIsRefusedWithTheLineAndTheColumn) {
+  write_rows({lines_[0], lines_[plain_ + 1], row_with(plain_, "margin_min", "abc")});
+  const std::string before = read_file(folder_ / "runs.csv");
+  expect_refused_and_untouched(resume(), (folder_ / "runs.csv").string() + ":3:",
+                               "column 'margin_min' is 'abc', expected a number");
+  EXPECT_EQ(read_file(folder_ / "runs.csv"), before) << "runs.csv untouched";
+}
+
+TEST_F(EditedCampaignFolder, ARowOutsideThePlanIsRefusedOnResumeAndMerge) {
+  write_rows({lines_[0], lines_[1], row_with(plain_, "run", "999")});
+  expect_refused_and_untouched(resume(), (folder_ / "runs.csv").string() + ":3:",
+                               "run 999 is not a run of shard 1/1");
+  write_rows({lines_[0], lines_[1], row_with(plain_, "controller", "smc")});
+  expect_refused_and_untouched(resume(), (folder_ / "runs.csv").string() + ":3:",
+                               "column 'controller' is 'smc'");
+  // Merge: run 99 in place of the campaign's last run.
+  std::vector<std::string> rows(lines_.begin(), lines_.end() - 1);
+  rows.push_back(row_with(plain_, "run", "99"));
+  write_rows(rows);
+  const auto merged = run_command(std::string("'") + REMORA_EXE + "' campaign-merge '" +
+                                      folder_.string() + "' --out '" +
+                                      (scratch_->path() / "m").string() + "'",
+                                  scratch_->path());
+  EXPECT_EQ(merged.status, 2) << merged.err;
+  EXPECT_NE(merged.err.find((folder_ / "runs.csv").string() + ":7:"), std::string::npos)
+      << merged.err;
+  EXPECT_FALSE(fs::exists(scratch_->path() / "m/runs.csv"));
+}
+
+TEST_F(EditedCampaignFolder, ABrokenCampaignJsonIsRefusedWithTheFileAndTheField) {
+  const std::string id = (folder_ / "campaign.json").string();
+  const auto merge = [&] {
+    return run_command(std::string("'") + REMORA_EXE + "' campaign-merge '" + folder_.string() +
+                           "' --out '" + (scratch_->path() / "m").string() + "'",
+                       scratch_->path());
+  };
+  remora::test::write_file(id, "");
+  expect_refused_and_untouched(resume(), id + ": ", "the file is empty");
+  expect_refused_and_untouched(merge(), id + ": ", "the file is empty");
+  remora::test::write_file(id, identity_.substr(0, identity_.size() / 2));
+  expect_refused_and_untouched(resume(), id + ":", "not valid JSON");
+  expect_refused_and_untouched(merge(), id + ":", "not valid JSON");
+  std::string runs_as_text = identity_;
+  const auto at = runs_as_text.find("\"runs\": 6");
+  ASSERT_NE(at, std::string::npos) << identity_;
+  runs_as_text.replace(at, std::string("\"runs\": 6").size(), "\"runs\": \"6\"");
+  remora::test::write_file(id, runs_as_text);
+  expect_refused_and_untouched(merge(), id + ": ", "field 'runs' is \"6\"");
+  fs::remove(id);
+  fs::create_directory(id);
+  expect_refused_and_untouched(resume(), id + ": ", "it is a directory");
+  expect_refused_and_untouched(merge(), id + ": ", "it is a directory");
+  EXPECT_FALSE(fs::exists(scratch_->path() / "m/runs.csv"));
+}
+
+TEST_F(EditedCampaignFolder, AnIncompleteShardIsNamed) {
+  write_rows({lines_[0], lines_[1], lines_[2]});
+  const auto merged = run_command(std::string("'") + REMORA_EXE + "' campaign-merge '" +
+                                      folder_.string() + "' --out '" +
+                                      (scratch_->path() / "m").string() + "'",
+                                  scratch_->path());
+  EXPECT_EQ(merged.status, 2) << merged.err;
+  EXPECT_NE(merged.err.find("shard 1/1 has 2 of its 6 rows"), std::string::npos) << merged.err;
+}
+
+// A full disk: the campaign stops at the first row it cannot write, says why (the errno text),
+// and leaves whole rows that --resume continues from.
+TEST(Campaign, FullDiskStopsAtTheFirstFailedRowAndLeavesWholeRows) {
+  ScratchDir dir("campaign-full-disk");
+  const fs::path small = dir.path() / "small";
+  fs::create_directories(small);
+  if (::mount("tmpfs", small.c_str(), "tmpfs", 0, "size=24k") != 0)
+    GTEST_SKIP() << "cannot mount a small tmpfs (needs root): " << std::strerror(errno);
+  const std::string args = "--runs 60 --controllers asmc --seed 2 --jobs 2";
+  const auto r = run_command(campaign("S1b", args, small / "c"), dir.path());
+  const std::string partial = read_file(small / "c/runs.csv");
+  const bool summary_written = fs::exists(small / "c/summary.json");
+  fs::copy(small / "c", dir.path() / "c");
+  ::umount(small.c_str());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("runs.csv: a row could not be written: No space left on device"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(summary_written);
+  const auto lines = lines_of(partial);
+  ASSERT_GE(lines.size(), 2u) << "some rows fit";
+  ASSERT_LT(lines.size(), 61u) << "not every row fits";
+  EXPECT_EQ(partial.back(), '\n') << "no row cut short";
+  for (const std::string& line : lines) EXPECT_EQ(field_count(line), field_count(lines[0]));
+  // Resumed on a disk with room: the same rows as an uninterrupted campaign.
+  const auto resumed = run_command(campaign("S1b", args + " --resume", dir.path() / "c"),
+                                   dir.path());
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  ASSERT_EQ(run_command(campaign("S1b", args, dir.path() / "whole"), dir.path()).status, 0);
+  EXPECT_EQ(read_file(dir.path() / "c/runs.csv"), read_file(dir.path() / "whole/runs.csv"));
+}
+
 TEST(Campaign, MergeRefusesFoldersOfDifferentCampaignsAndMissingShards) {
   ScratchDir dir("campaign-refuse");
   ASSERT_EQ(run_command(campaign("S1b", "--runs 2 --controllers asmc --seed 1 --shard 1/2",
@@ -232,6 +402,55 @@ TEST(Campaign, KilledCampaignLeavesWholeRowsAndResumeCompletesIt) {
                                  dir.path());
   EXPECT_EQ(other.status, 2);
   EXPECT_NE(other.err.find("another campaign"), std::string::npos) << other.err;
+}
+
+// One writer per folder: a second campaign into the folder a campaign is writing is refused (the
+// first one's rows stay), and a folder holding a finished campaign of other settings is refused
+// unless --replace is given; the same campaign again is allowed.
+TEST(Campaign, AFolderInUseOrHoldingAnotherCampaignIsRefused) {
+  ScratchDir dir("campaign-lock");
+  const fs::path out = dir.path() / "c";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string scenario = kScenarios + "S3.yaml";
+    const std::string where = out.string();
+    execl(REMORA_EXE, REMORA_EXE, "campaign", scenario.c_str(), "--runs", "12", "--controllers",
+          "asmc,smc", "--seed", "5", "--jobs", "1", "--uncertainty", "per_parameter", "--quiet",
+          "--out", where.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline &&
+         lines_of(read_file(out / "runs.csv")).size() < 2)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const auto second = run_command(campaign("S1b", "--runs 2 --controllers asmc --seed 7", out),
+                                  dir.path());
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the first campaign finished before the second started";
+  EXPECT_EQ(second.status, 2) << second.err;
+  EXPECT_NE(second.err.find("is in use by another remora process"), std::string::npos)
+      << second.err;
+  EXPECT_NE(read_file(out / "campaign.json").find("\"S3\""), std::string::npos)
+      << "the first campaign's, not replaced";
+  EXPECT_GE(lines_of(read_file(out / "runs.csv")).size(), 2u) << "the first campaign's rows";
+  // Finished: another campaign is refused, the same one allowed, another with --replace too.
+  const fs::path done = dir.path() / "done";
+  const std::string first = "--runs 2 --controllers asmc --seed 7";
+  const std::string other = "--runs 2 --controllers asmc --seed 8";
+  ASSERT_EQ(run_command(campaign("S1b", first, done), dir.path()).status, 0);
+  const std::string rows = read_file(done / "runs.csv");
+  const auto refused = run_command(campaign("S1b", other, done), dir.path());
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_NE(refused.err.find("holds another campaign"), std::string::npos) << refused.err;
+  EXPECT_EQ(read_file(done / "runs.csv"), rows) << "untouched";
+  const auto same = run_command(campaign("S1b", first, done), dir.path());
+  EXPECT_EQ(same.status, 0) << same.err;
+  const auto replaced = run_command(campaign("S1b", other + " --replace", done), dir.path());
+  EXPECT_EQ(replaced.status, 0) << replaced.err;
+  EXPECT_NE(read_file(done / "campaign.json").find("\"seed\": 8"), std::string::npos);
 }
 
 TEST(Campaign, DivergentRunsAreRowsWithTheirCause) {

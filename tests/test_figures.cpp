@@ -566,6 +566,30 @@ TEST(PaperDraws, BadValuesAreRefusedWithExitTwoAndNoOutput) {
   }
 }
 
+// Every scenario file of --scenarios is read before the first run: with S3.yaml missing or bad,
+// nothing runs and nothing is written, not even S1a's files.
+TEST(PaperScenarios, AMissingOrBadFileIsRefusedBeforeTheFirstRun) {
+  ScratchDir scratch("figures-paper-scenarios");
+  const fs::path scenarios = scratch.path() / "scenarios";
+  fs::create_directories(scenarios);
+  for (const char* name : {"S1a.yaml", "S1b.yaml", "S2.yaml"})
+    fs::copy_file(kScenarios / name, scenarios / name);
+  const auto paper = [&](const fs::path& out) {
+    return run_command(std::string("'") + REMORA_EXE + "' paper --quiet --no-figures --draws 0 " +
+                           "--scenarios '" + scenarios.string() + "' --out '" + out.string() + "'",
+                       scratch.path());
+  };
+  const auto missing = paper(scratch.path() / "out");
+  EXPECT_EQ(missing.status, 2) << missing.err;
+  EXPECT_NE(missing.err.find((scenarios / "S3.yaml").string()), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(scratch.path() / "out")) << "nothing written";
+  remora::test::write_file(scenarios / "S3.yaml", "name: S3\nduration: -1\n");
+  const auto bad = paper(scratch.path() / "out2");
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("S3.yaml:"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(scratch.path() / "out2")) << "nothing written";
+}
+
 TEST(PaperWithoutGnuplot, StillWritesTheDataAndSaysWhyFiguresAreMissing) {
   ScratchDir scratch("figures-no-gnuplot");
   const fs::path empty_bin = scratch.path() / "bin";  // PATH with no gnuplot in it

@@ -180,13 +180,14 @@ remora::Scenario load_scenario(const std::string& source, bool is_file,
 }
 
 py::dict run(const std::string& source, bool is_file, const std::string& overrides_json,
-             const std::string& controller, long long seed, const std::string& out_dir,
+             const std::string& controller, const std::string& seed, const std::string& out_dir,
              bool mat) {
   remora::Scenario s = load_scenario(source, is_file, overrides_json, "scenario");
   if (!controller.empty()) s.controller = remora::controller_kind_from_string(controller);
-  if (seed >= 0) s.set_seed(static_cast<std::uint64_t>(seed));
+  if (!seed.empty()) s.set_seed(remora::parse_seed(seed, "seed"));  // the CLI's rule
   remora::RunOptions options;
   options.out_dir = out_dir;
+  options.mat = mat;  // committed with the CSV and JSON, or not at all
   remora::RunResult r;
   {
     py::gil_scoped_release release;
@@ -195,7 +196,7 @@ py::dict run(const std::string& source, bool is_file, const std::string& overrid
   py::dict d;
   d["csv"] = r.csv_path;
   d["json"] = r.json_path;
-  d["mat"] = mat ? remora::write_run_mat_file(r) : std::string();
+  d["mat"] = r.mat_path;
   d["completed"] = r.completed;
   d["failure"] = r.failure;
   return d;
@@ -204,7 +205,7 @@ py::dict run(const std::string& source, bool is_file, const std::string& overrid
 // `remora campaign` (campaign.h): std::invalid_argument (bad input) reaches Python as ValueError.
 py::dict campaign(const std::string& scenario_file, long runs,
                   const std::vector<std::string>& controllers, const std::string& mode,
-                  long long seed, int jobs, int shard, int shards, bool resume,
+                  const std::string& seed, int jobs, int shard, int shards, bool resume,
                   const std::string& out_dir) {
   remora::CampaignOptions o;
   o.scenario_file = scenario_file;
@@ -218,7 +219,7 @@ py::dict campaign(const std::string& scenario_file, long runs,
   else if (!mode.empty())
     throw std::invalid_argument("uncertainty: expected per_parameter, uniform or uniform_range, "
                                 "got '" + mode + "'");
-  if (seed >= 0) o.seed = static_cast<std::uint64_t>(seed);
+  if (!seed.empty()) o.seed = remora::parse_seed(seed, "seed");  // the CLI's rule
   o.jobs = jobs;
   o.shard = shard;
   o.shards = shards;

@@ -27,6 +27,18 @@ def test_mat_file_equals_the_csv(tmp_path, remora_exe, scenarios_dir):
         assert json.loads(run.summary_json) == json.load(f)
 
 
+def test_seed_beyond_53_bits_is_stored_exactly(tmp_path, remora_exe, scenarios_dir):
+    seed = 9007199254740993  # 2**53 + 1: a double would store 2**53
+    done = run_cli(remora_exe, "run", f"{scenarios_dir}/S1a.yaml", "--seed", str(seed), "--quiet",
+                   "--mat", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    stored = scipy.io.loadmat(tmp_path / "S1a_asmc.mat")["S1a_asmc"]["seed"][0, 0]
+    assert stored.dtype == np.uint64 and stored.shape == (1, 1)
+    assert int(stored[0, 0]) == seed
+    with open(tmp_path / "S1a_asmc.json", encoding="utf-8") as f:
+        assert json.load(f)["seed"] == seed
+
+
 def test_csv_stays_the_default(tmp_path, remora_exe, scenarios_dir):
     done = run_cli(remora_exe, "run", f"{scenarios_dir}/S1a.yaml", "--quiet", "--out",
                    str(tmp_path))

@@ -91,6 +91,7 @@ BAD = [
     ("controller", lambda: remora.run("S1a", controller=3)),
     ("seed", lambda: remora.run("S1a", seed=-2)),
     ("seed", lambda: remora.run("S1a", seed=1.5)),
+    ("seed", lambda: remora.run("S1a", seed=2**64)),
     ("schema", lambda: remora.run({"name": "x"})),
     ("nonsense", lambda: remora.run("S1a", nonsense=1)),
     ("vehicle", lambda: remora.run("S1a", vehicle="submarine")),
@@ -126,6 +127,29 @@ def test_campaign_equals_the_cli(tmp_path, remora_exe, scenarios_dir):
         remora.campaign(scenario, runs=0)
     with pytest.raises(ValueError, match="uncertainty"):
         remora.campaign(scenario, runs=1, uncertainty="sometimes")
+
+
+def test_integers_have_the_cli_bounds_and_seeds_all_64_bits(tmp_path, remora_exe, scenarios_dir):
+    scenario = os.path.join(scenarios_dir, "S1b.yaml")
+    for bad in ({"runs": 10**8 + 1}, {"jobs": 2**40}, {"jobs": -1}, {"seed": 2**64},
+                {"seed": -1}, {"shard": (1, 2**32 + 1)}, {"shard": (2**32 + 1, 4)},
+                {"shard": (0, 4)}, {"shard": (5, 4)}):
+        name = next(iter(bad))
+        with pytest.raises(ValueError, match=name):
+            remora.campaign(scenario, **{"runs": 1, **bad})
+    # A seed above 2**63 runs, as `remora run --seed` does, with the same numbers.
+    seed = 2**63 + 5
+    series, summary = remora.run("S1a", seed=seed, out_dir=tmp_path / "py")
+    assert summary["seed"] == seed
+    done = run_cli(remora_exe, "run", "S1a", "--seed", str(seed), "--quiet", "--out",
+                   str(tmp_path / "cli"))
+    assert done.returncode == 0, done.stderr
+    with open(tmp_path / "cli" / "S1a_asmc.json", encoding="utf-8") as f:
+        assert comparable(json.load(f)) == comparable(summary)
+    remora.campaign(scenario, runs=1, controllers="asmc", seed=2**64 - 1,
+                    out_dir=tmp_path / "campaign")
+    with open(tmp_path / "campaign" / "campaign.json", encoding="utf-8") as f:
+        assert json.load(f)["seed"] == 2**64 - 1
 
 
 def test_version_names_each_model_and_the_hash_of_its_vehicle_file(remora_exe):

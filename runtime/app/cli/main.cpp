@@ -77,17 +77,6 @@ void print_figures(const remora::FigureReport& f, const std::string& where) {
   if (!f.skipped_reason.empty()) std::cerr << "remora: " << f.skipped_reason << "\n";
 }
 
-// --seed N: a non-negative integer that fits in 64 bits, or an error (never clamped).
-std::uint64_t parse_seed(const std::string& text) {
-  std::uint64_t value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (text.empty() || ec != std::errc() || ptr != end)
-    throw std::invalid_argument("--seed: must be an integer in [0, 18446744073709551615], got '" +
-                                text + "'");
-  return value;
-}
-
 // "per_parameter", "uniform", "uniform_range": --uncertainty (checked by CLI11 already).
 remora::UncertaintyParams::Mode parse_mode(const std::string& text) {
   if (text == "uniform") return remora::UncertaintyParams::Mode::uniform;
@@ -124,7 +113,7 @@ void apply(const RunOverrides& o, remora::Scenario& s) {
           remora::to_string(s.uncertainty.mode)));
     s.uncertainty.sign = o.sign == "-1" ? -1 : 1;
   }
-  if (!o.seed.empty()) s.set_seed(parse_seed(o.seed));
+  if (!o.seed.empty()) s.set_seed(remora::parse_seed(o.seed));
 }
 
 int run_one(const std::string& file, const RunOverrides& overrides, const std::string& out_dir,
@@ -138,6 +127,7 @@ int run_one(const std::string& file, const RunOverrides& overrides, const std::s
   remora::RunOptions options;
   options.out_dir = out_dir;
   options.output = &output;
+  options.mat = mat;  // committed with the CSV and JSON, or not at all
   remora::Progress progress(quiet);
   const std::string label = s.name + " " + remora::to_string(s.controller);
   if (progress.enabled()) options.progress = [&](double f) { progress.update(label, f); };
@@ -169,7 +159,7 @@ int run_one(const std::string& file, const RunOverrides& overrides, const std::s
   }
   output.commit();
   fmt::print("  wrote {} and {}\n", r.csv_path, r.json_path);
-  if (mat) fmt::print("  wrote {}\n", remora::write_run_mat_file(r));
+  if (mat) fmt::print("  wrote {}\n", r.mat_path);
   if (plot) print_figures(figures, out_dir);
   if (!r.completed) {
     std::cerr << "remora run: " << r.failure << "\n";
@@ -193,17 +183,15 @@ long parse_draws(const std::string& text, const char* flag = "--draws") {
 
 int run_paper(const std::string& scenarios_dir, const std::string& out_dir, long draws,
               long uniform_draws, bool quiet, bool figures_too, bool mat, const std::string& command) {
+  // Every scenario file checked before the output folder is made or anything is run.
+  const std::vector<remora::Scenario> scenarios = remora::read_paper_scenarios(scenarios_dir);
   const remora::OutputFolderLock lock(out_dir);  // and the temporaries of a killed run go
   remora::Progress progress(quiet);
   std::function<void(const std::string&, double)> show;
   if (progress.enabled()) show = [&](const std::string& label, double f) { progress.update(label, f); };
   const remora::PaperResults results =
-      remora::run_paper(scenarios_dir, out_dir, show, draws, uniform_draws);
+      remora::run_paper(scenarios, out_dir, show, draws, uniform_draws, mat);
   progress.clear();
-  if (mat)  // beside each CSV written: the files' reading, and per_parameter's
-    for (const auto* list : {&results.runs, &results.other_runs})
-      for (const remora::PaperRun& run : *list)
-        if (!run.result.csv_path.empty()) remora::write_run_mat_file(run.result);
   const std::string report = remora::paper_report(results);
   remora::write_file_atomically(out_dir + "/paper.md", report);
   std::cout << report << "\nCSV, JSON and this report (paper.md) are in " << out_dir << "\n";
@@ -350,6 +338,8 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
       ->capture_default_str();
   campaign->add_flag("--resume", campaign_options.resume,
                      "keep the whole rows of OUT/runs.csv and run only what is missing");
+  campaign->add_flag("--replace", campaign_options.replace,
+                     "replace the campaign of other settings that OUT holds");
   campaign->add_option("--out", campaign_options.out_dir, "output folder")->capture_default_str();
   campaign->add_flag("--quiet", quiet, "no progress display");
   bool campaign_plot = false;
@@ -396,7 +386,7 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
       std::stringstream list(campaign_controllers);
       for (std::string name; std::getline(list, name, ',');)
         campaign_options.controllers.push_back(remora::controller_kind_from_string(name));
-      if (*campaign_seed_option) campaign_options.seed = parse_seed(campaign_seed);
+      if (*campaign_seed_option) campaign_options.seed = remora::parse_seed(campaign_seed);
       campaign_options.scenario_file =
           scenario_argument(campaign_options.scenario_file, scenarios_dir);
       if (!campaign_mode.empty()) campaign_options.mode = parse_mode(campaign_mode);

@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -289,39 +291,140 @@ Scenario scenario_of(const Campaign& c, const Task& t) {
   return s;
 }
 
-// Parses a row's task key; throws std::invalid_argument when it is not a whole row.
-Task task_of_row(const std::vector<std::string>& fields, std::size_t columns) {
-  if (fields.size() != columns)
-    throw std::invalid_argument(fmt::format("{} fields, expected {}", fields.size(), columns));
-  Task t;
-  t.run = std::stol(fields[0]);
-  t.controller = controller_kind_from_string(fields[1]);
-  t.sign = std::stoi(fields[3]);
-  return t;
+// What a row of one shard of a campaign may hold: runs K-1, K-1+N, ... below `runs`, the
+// campaign's controllers, signs and mode (a row outside it is another campaign's, or edited).
+struct RowPlan {
+  long runs = 0;
+  int shard = 1, shards = 1;
+  std::vector<int> signs;
+  std::vector<std::string> controllers;
+  std::string mode;
+};
+
+// The columns the summary reads as numbers (campaign_summary_json), each checked as the file is
+// read, so that a bad value is refused before anything is written.
+bool is_number_column(const std::string& name) {
+  if (name == "margin_min") return true;
+  return std::find_if(std::begin(kSummarised), std::end(kSummarised),
+                      [&](const char* s) { return name == s; }) != std::end(kSummarised);
 }
 
-// The whole rows of a runs.csv text (header checked), by task key.
+// The whole rows of a runs.csv text (header checked), by task key; `where` names the file.
+// Throws std::invalid_argument with `where:LINE` and the column for a row that is not whole,
+// holds a value that is not a number where one belongs, or lies outside `plan`.
 std::map<std::tuple<long, int, int>, std::string> rows_of(const std::string& text,
                                                           const std::vector<std::string>& columns,
-                                                          const std::string& where) {
+                                                          const std::string& where,
+                                                          const RowPlan& plan) {
   std::map<std::tuple<long, int, int>, std::string> rows;
   std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line) || line + "\n" != header_line(columns))
-    throw std::invalid_argument(where + ": the header is not this campaign's");
-  while (std::getline(in, line)) {
+    throw std::invalid_argument(where + ":1: the header is not this campaign's");
+  for (long number = 2; std::getline(in, line); ++number) {
     if (in.eof() && text.back() != '\n') break;  // a row cut short by a kill: run it again
-    try {
-      const Task t = task_of_row(split_csv_line(line), columns.size());
-      if (!rows.emplace(key_of(t), line + "\n").second)
-        throw std::invalid_argument("duplicate row for run " + std::to_string(t.run));
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(where + ": a bad row: " + e.what());
-    } catch (const std::out_of_range& e) {
-      throw std::invalid_argument(where + ": a bad row: " + e.what());
+    const std::string at = fmt::format("{}:{}: ", where, number);
+    const std::vector<std::string> fields = split_csv_line(line);
+    if (fields.size() != columns.size())
+      throw std::invalid_argument(at + fmt::format("{} fields, expected {}", fields.size(),
+                                                   columns.size()));
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      if (!is_number_column(columns[i])) continue;
+      try {
+        (void)parse_number(fields[i]);
+      } catch (const std::exception&) {
+        throw std::invalid_argument(at + fmt::format("column '{}' is '{}', expected a number",
+                                                     columns[i], fields[i]));
+      }
     }
+    long run = -1;
+    int sign = 0;
+    const auto integer = [&](std::size_t i, auto& value) {
+      const std::string& f = fields[i];
+      const auto [end, error] = std::from_chars(f.data(), f.data() + f.size(), value);
+      if (f.empty() || error != std::errc() || end != f.data() + f.size())
+        throw std::invalid_argument(at + fmt::format("column '{}' is '{}', expected an integer",
+                                                     columns[i], f));
+    };
+    integer(0, run);
+    integer(3, sign);
+    if (run < 0 || run >= plan.runs || run % plan.shards != plan.shard - 1)
+      throw std::invalid_argument(
+          at + fmt::format("run {} is not a run of shard {}/{} of this campaign of {} runs", run,
+                           plan.shard, plan.shards, plan.runs));
+    if (std::find(plan.controllers.begin(), plan.controllers.end(), fields[1]) ==
+        plan.controllers.end())
+      throw std::invalid_argument(at + fmt::format("column 'controller' is '{}', not one of "
+                                                   "this campaign's ({})",
+                                                   fields[1], fmt::join(plan.controllers, ",")));
+    if (fields[2] != plan.mode)
+      throw std::invalid_argument(at + fmt::format("column 'mode' is '{}', this campaign's is '{}'",
+                                                   fields[2], plan.mode));
+    if (std::find(plan.signs.begin(), plan.signs.end(), sign) == plan.signs.end())
+      throw std::invalid_argument(at + fmt::format("column 'sign' is {}, not one of this "
+                                                   "campaign's ({})",
+                                                   sign, fmt::join(plan.signs, ",")));
+    const Task t{run, sign, controller_kind_from_string(fields[1])};
+    if (!rows.emplace(key_of(t), line + "\n").second)
+      throw std::invalid_argument(at + fmt::format("a second row for run {} with {}", run,
+                                                   fields[1]));
   }
   return rows;
+}
+
+// A campaign folder's campaign.json: a JSON object, or std::invalid_argument naming the file (and
+// the line, for a syntax error).
+json read_campaign_json(const std::string& path) {
+  if (fs::is_directory(path))
+    throw std::invalid_argument(path + ": cannot read the file: it is a directory");
+  const std::string text = read_text_file(path);
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw std::invalid_argument(path + ": the file is empty");
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    const std::size_t byte = std::min<std::size_t>(e.byte, text.size());
+    const auto end = text.begin() + static_cast<std::ptrdiff_t>(byte == 0 ? 0 : byte - 1);
+    const auto line = 1 + std::count(text.begin(), end, '\n');
+    throw std::invalid_argument(fmt::format("{}:{}: not valid JSON (cut short or edited?)", path,
+                                            line));
+  }
+  if (!j.is_object()) throw std::invalid_argument(path + ": expected a JSON object");
+  return j;
+}
+
+// A field of campaign.json, of the type the campaign wrote it with, or std::invalid_argument
+// naming the file and the field.
+template <typename T>
+T campaign_field(const json& j, const char* field, const std::string& path) {
+  const auto it = j.find(field);
+  if (it == j.end()) throw std::invalid_argument(path + fmt::format(": field '{}' is missing", field));
+  try {
+    if constexpr (std::is_integral_v<T>) {
+      if (!it->is_number_integer()) throw std::invalid_argument("not an integer");
+    }
+    return it->get<T>();
+  } catch (const std::exception&) {
+    throw std::invalid_argument(path + fmt::format(": field '{}' is {}, not of the type a "
+                                                   "campaign writes",
+                                                   field, it->dump()));
+  }
+}
+
+// The plan of shard `shard`/`shards` of the campaign campaign.json describes.
+RowPlan plan_of(const json& identity, int shard, int shards, const std::string& path) {
+  RowPlan plan;
+  plan.runs = campaign_field<long>(identity, "runs", path);
+  plan.shard = shard;
+  plan.shards = shards;
+  plan.mode = campaign_field<std::string>(identity, "mode", path);
+  plan.controllers = campaign_field<std::vector<std::string>>(identity, "controllers", path);
+  plan.signs = identity.contains("signs")
+                   ? campaign_field<std::vector<int>>(identity, "signs", path)
+                   : (plan.mode == "uniform" ? std::vector<int>{1, -1} : std::vector<int>{0});
+  if (plan.runs < 1) throw std::invalid_argument(path + ": field 'runs' must be at least 1");
+  return plan;
 }
 
 std::string sorted_csv(const std::vector<std::string>& columns,
@@ -344,14 +447,17 @@ void write_outputs(const std::string& out_dir, const std::string& csv, const jso
 
 // Runs `todo` on `jobs` worker threads (0: every core); `sink(task, row)` is called under a
 // lock as each run finishes, then `progress(kept + finished, total)`. Returns the runs done.
+// Runs `todo` on `jobs_option` threads (0: every core), handing each finished row to `sink`
+// (one at a time); when `sink` returns false no further run starts (the runs under way finish).
 long execute(const Campaign& c, const std::vector<Task>& todo, int jobs_option, long kept,
              long total, const std::function<void(long, long)>& progress,
-             const std::function<void(const Task&, const std::string&)>& sink) {
+             const std::function<bool(const Task&, const std::string&)>& sink) {
   std::mutex mutex;
   std::atomic<std::size_t> next{0};
   std::atomic<long> finished{0};
+  std::atomic<bool> stop{false};
   const auto worker = [&]() {
-    for (std::size_t i = next++; i < todo.size(); i = next++) {
+    for (std::size_t i = next++; i < todo.size() && !stop; i = next++) {
       const Task& t = todo[i];
       const Scenario s = scenario_of(c, t);
       std::string line;
@@ -366,7 +472,7 @@ long execute(const Campaign& c, const std::vector<Task>& todo, int jobs_option, 
       }
       {
         const std::lock_guard<std::mutex> lock(mutex);
-        sink(t, line);
+        if (!sink(t, line)) stop = true;
       }
       const long n = ++finished;
       if (progress) progress(n + kept, total);
@@ -398,20 +504,36 @@ CampaignReport run_campaign(const CampaignOptions& o) {
   const Campaign c = prepare(o);
   json identity = c.identity;
   identity["shard"] = fmt::format("{}/{}", o.shard, o.shards);
-  fs::create_directories(o.out_dir);
+  // One writer per folder, as for `remora run` and `remora paper`: a second campaign (or run)
+  // into it is refused while this one holds it. Creates the folder.
+  const OutputFolderLock lock(o.out_dir);
   const std::string csv_path = o.out_dir + "/runs.csv";
   const std::string identity_path = o.out_dir + "/campaign.json";
+  if (!o.resume && !o.replace && fs::exists(identity_path)) {
+    const json previous = read_campaign_json(identity_path);
+    if (previous != identity)
+      throw std::invalid_argument(identity_path + ": the folder holds another campaign (" +
+                                  previous.dump() + "); choose another --out, --resume the "
+                                  "same campaign, or --replace it");
+  }
 
   std::map<std::tuple<long, int, int>, std::string> done;
   if (o.resume && fs::exists(csv_path)) {
     if (!fs::exists(identity_path))
       throw std::invalid_argument(o.out_dir + ": has runs.csv but no campaign.json to resume");
-    const json previous = json::parse(read_text_file(identity_path));
+    const json previous = read_campaign_json(identity_path);
     if (previous != identity)
       throw std::invalid_argument(identity_path + ": another campaign (" + previous.dump() +
                                   "); resume needs the same scenario, seed, runs, mode, "
                                   "controllers, version and shard");
-    done = rows_of(read_text_file(csv_path), c.columns, csv_path);
+    RowPlan plan;
+    plan.runs = o.runs;
+    plan.shard = o.shard;
+    plan.shards = o.shards;
+    plan.signs = c.signs;
+    for (ControllerKind k : c.controllers) plan.controllers.emplace_back(to_string(k));
+    plan.mode = to_string(c.mode);
+    done = rows_of(read_text_file(csv_path), c.columns, csv_path, plan);
   }
   write_file_atomically(identity_path, identity.dump(2) + "\n");
   // The journal: the kept rows, then every finished run appended with one write(2).
@@ -430,11 +552,31 @@ CampaignReport run_campaign(const CampaignOptions& o) {
   std::string error;
   report.ran = execute(c, todo, o.jobs, report.kept, report.tasks, o.progress,
                        [&](const Task& t, const std::string& line) {
-                         if (::write(fd, line.data(), line.size()) !=
-                                 static_cast<ssize_t>(line.size()) &&
-                             error.empty())
-                           error = csv_path + ": a row could not be written";
+                         if (!error.empty()) return false;
+                         // A failed write (a full disk) is cut back to the rows before it, which
+                         // stay whole: --resume continues from there.
+                         const off_t before = ::lseek(fd, 0, SEEK_END);
+                         std::size_t written = 0;
+                         int cause = 0;
+                         while (written < line.size()) {
+                           const ssize_t n =
+                               ::write(fd, line.data() + written, line.size() - written);
+                           if (n <= 0) {
+                             cause = n < 0 ? errno : 0;
+                             break;
+                           }
+                           written += static_cast<std::size_t>(n);
+                         }
+                         if (written != line.size()) {
+                           if (before >= 0) static_cast<void>(::ftruncate(fd, before));
+                           error = fmt::format(
+                               "{}: a row could not be written: {}; the campaign stopped there, "
+                               "its rows so far are whole (--resume continues)",
+                               csv_path, cause == 0 ? "short write" : std::strerror(cause));
+                           return false;
+                         }
                          done.emplace(key_of(t), line);
+                         return true;
                        });
   ::close(fd);
   if (!error.empty()) throw std::runtime_error(error);
@@ -451,7 +593,10 @@ CampaignResult compute_campaign(const CampaignOptions& o) {
   const std::vector<Task> all = tasks_of(c, o.runs, 1, 1);
   std::map<std::tuple<long, int, int>, std::string> done;
   execute(c, all, o.jobs, 0, static_cast<long>(all.size()), o.progress,
-          [&](const Task& t, const std::string& line) { done.emplace(key_of(t), line); });
+          [&](const Task& t, const std::string& line) {
+            done.emplace(key_of(t), line);
+            return true;
+          });
   CampaignResult result;
   result.tasks = static_cast<long>(all.size());
   result.runs_csv = sorted_csv(c.columns, done);
@@ -463,6 +608,9 @@ CampaignResult compute_campaign(const CampaignOptions& o) {
 
 CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::string& out_dir) {
   if (dirs.empty()) throw std::invalid_argument("campaign-merge: no folder given");
+  for (const std::string& dir : dirs)
+    if (fs::weakly_canonical(dir) == fs::weakly_canonical(out_dir))
+      throw std::invalid_argument(dir + ": is also the --out folder; merge into another one");
   json identity;
   int shards = 0;
   std::set<int> seen;
@@ -473,8 +621,8 @@ CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::
     const std::string id_path = dir + "/campaign.json";
     if (!fs::exists(id_path))
       throw std::invalid_argument(dir + ": no campaign.json (not a campaign folder)");
-    json id = json::parse(read_text_file(id_path));
-    const std::string shard_text = id.value("shard", "");
+    json id = read_campaign_json(id_path);
+    const std::string shard_text = campaign_field<std::string>(id, "shard", id_path);
     const std::optional<Shard> shard = parse_shard(shard_text);
     if (!shard)
       throw std::invalid_argument(id_path + ": field 'shard' is not K/N with 1 <= K <= N: '" +
@@ -498,7 +646,17 @@ CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::
       header = first;
       columns = split_csv_line(first);
     }
-    for (auto& [key, line] : rows_of(text, columns, dir + "/runs.csv"))
+    const RowPlan plan = plan_of(identity, k, n, id_path);
+    const auto shard_rows = rows_of(text, columns, dir + "/runs.csv", plan);
+    // Every row of the shard's plan: runs k-1, k-1+n, ... below `runs`, each controller and sign.
+    const long shard_runs = plan.runs >= k ? (plan.runs - k) / n + 1 : 0;
+    const std::size_t shard_expected = static_cast<std::size_t>(shard_runs) * plan.signs.size() *
+                                       plan.controllers.size();
+    if (shard_rows.size() != shard_expected)
+      throw std::invalid_argument(fmt::format(
+          "{}: shard {} has {} of its {} rows: it is incomplete (resume it with --shard {})",
+          dir, shard_text, shard_rows.size(), shard_expected, shard_text));
+    for (auto& [key, line] : shard_rows)
       if (!rows.emplace(key, line).second)
         throw std::invalid_argument(dir + ": run " + std::to_string(std::get<0>(key)) +
                                     " is also in another shard");
@@ -507,23 +665,21 @@ CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::
     if (!seen.count(k))
       throw std::invalid_argument(fmt::format("campaign-merge: shard {}/{} is missing", k, shards));
   // Every task of the campaign, once.
-  const long runs = identity.at("runs").get<long>();
-  const std::size_t signs =
-      identity.contains("signs") ? identity.at("signs").size()
-                                 : (identity.at("mode").get<std::string>() == "uniform" ? 2 : 1);
-  const std::size_t expected =
-      static_cast<std::size_t>(runs) * signs * identity.at("controllers").size();
+  const RowPlan whole = plan_of(identity, 1, 1, dirs.front() + "/campaign.json");
+  const std::size_t expected = static_cast<std::size_t>(whole.runs) * whole.signs.size() *
+                               whole.controllers.size();
   if (rows.size() != expected)
     throw std::invalid_argument(fmt::format(
         "campaign-merge: {} rows, the campaign has {}: a shard is incomplete (resume it)",
         rows.size(), expected));
-  fs::create_directories(out_dir);
+  const OutputFolderLock lock(out_dir);  // creates it; one writer at a time
   identity["shard"] = "1/1";
   CampaignReport report;
   report.tasks = static_cast<long>(rows.size());
   report.kept = report.tasks;
-  write_outputs(out_dir, sorted_csv(columns, rows), identity, identity.at("seed").get<std::uint64_t>(),
-                report);
+  const std::uint64_t seed =
+      campaign_field<std::uint64_t>(identity, "seed", dirs.front() + "/campaign.json");
+  write_outputs(out_dir, sorted_csv(columns, rows), identity, seed, report);
   return report;
 }
 

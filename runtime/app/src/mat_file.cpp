@@ -6,6 +6,7 @@
 
 #include <cctype>
 #include <cerrno>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -56,6 +57,12 @@ Var double_var(const char* name, const double* values, std::size_t rows, std::si
   size_t dims[2] = {rows, cols};
   return Var(Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims,
                            const_cast<double*>(values), 0));
+}
+
+Var uint64_var(const char* name, const std::uint64_t* values, std::size_t rows, std::size_t cols) {
+  size_t dims[2] = {rows, cols};
+  return Var(Mat_VarCreate(name, MAT_C_UINT64, MAT_T_UINT64, 2, dims,
+                           const_cast<std::uint64_t*>(values), 0));
 }
 
 Var struct_var(const char* name, const std::vector<std::string>& fields) {
@@ -128,8 +135,12 @@ std::string time_series_column_unit(const std::string& c) {
   return "-";  // waypoint index, allocation rank
 }
 
-void write_mat_file(const std::string& mat_path, const std::string& csv_path,
-                    const std::string& json_path, const std::string& struct_name) {
+namespace {
+
+// The .mat of write_mat_file, written to `file` (a temporary of a transaction); `mat_path` is
+// the name in messages.
+void write_mat_to(const std::string& file, const std::string& mat_path, const std::string& csv_path,
+                  const std::string& json_path, const std::string& struct_name) {
   const TimeSeriesTable table = read_time_series_csv(csv_path);
   const std::string summary = json_path.empty() ? std::string("{}") : read_text_file(json_path);
   const nlohmann::json j = nlohmann::json::parse(summary, nullptr, false);
@@ -159,26 +170,42 @@ void write_mat_file(const std::string& mat_path, const std::string& csv_path,
   };
   for (const char* key : {"scenario", "controller", "vehicle"})
     set_field(run.get(), key, char_var(key, text(key)), mat_path);
-  const double seed = j.is_object() && j.contains("seed") && j["seed"].is_number()
-                          ? j["seed"].get<double>() : -1.0;
-  set_field(run.get(), "seed", double_var("seed", &seed, 1, 1), mat_path);
+  // The seed as the 64-bit unsigned integer it is (a double holds only 53 bits); 0x0 if absent.
+  const bool has_seed = j.is_object() && j.contains("seed") && j["seed"].is_number_unsigned();
+  const std::uint64_t seed = has_seed ? j["seed"].get<std::uint64_t>() : 0;
+  set_field(run.get(), "seed", uint64_var("seed", &seed, has_seed ? 1 : 0, has_seed ? 1 : 0),
+            mat_path);
   const double completed =
       j.is_object() && j.contains("completed") && j["completed"].is_boolean() &&
               j["completed"].get<bool>() ? 1.0 : 0.0;
   set_field(run.get(), "completed", double_var("completed", &completed, 1, 1), mat_path);
   set_field(run.get(), "summary_json", char_var("summary_json", summary), mat_path);
 
-  const std::string temporary = mat_path + ".tmp";
-  mat_t* mat = Mat_CreateVer(temporary.c_str(), nullptr, MAT_FT_MAT5);
-  if (mat == nullptr) throw std::runtime_error("cannot write " + temporary);
+  mat_t* mat = Mat_CreateVer(file.c_str(), nullptr, MAT_FT_MAT5);
+  if (mat == nullptr) throw std::runtime_error("cannot write " + mat_path);
   const int written = Mat_VarWrite(mat, run.get(), MAT_COMPRESSION_ZLIB);
   Mat_Close(mat);
-  if (written != 0) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error("cannot write " + temporary);
-  }
-  if (std::rename(temporary.c_str(), mat_path.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + temporary + " to " + mat_path);
+  if (written != 0) throw std::runtime_error("cannot write " + mat_path);
+}
+
+}  // namespace
+
+void write_mat_file(const std::string& mat_path, const std::string& csv_path,
+                    const std::string& json_path, const std::string& struct_name) {
+  // A transaction of one file: a unique temporary, removed on failure, renamed when whole.
+  const std::filesystem::path path(mat_path);
+  OutputTransaction output(path.has_parent_path() ? path.parent_path().string() : ".");
+  write_mat_to(output.add(path.filename().string()), mat_path, csv_path, json_path, struct_name);
+  output.commit();
+}
+
+std::string stage_run_mat_file(OutputTransaction& output, const std::string& base) {
+  const std::string mat_path = output.dir() + "/" + base + ".mat";
+  const std::string csv = output.temporary(base + ".csv"), json = output.temporary(base + ".json");
+  if (csv.empty() || json.empty())
+    throw std::runtime_error(mat_path + ": the run staged no CSV and JSON to convert");
+  write_mat_to(output.add(base + ".mat"), mat_path, csv, json, base);
+  return mat_path;
 }
 
 std::string write_run_mat_file(const RunResult& result) {

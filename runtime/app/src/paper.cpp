@@ -88,9 +88,23 @@ long paper_uniform_draws(long draws, long uniform_draws) {
   return uniform_draws;
 }
 
+std::vector<Scenario> read_paper_scenarios(const std::string& dir) {
+  std::vector<Scenario> scenarios;
+  scenarios.reserve(kScenarios.size());
+  for (const char* name : kScenarios)
+    scenarios.push_back(read_scenario_file(dir + "/" + name + ".yaml"));
+  return scenarios;
+}
+
 PaperResults run_paper(const std::string& dir, const std::string& out_dir,
                        const std::function<void(const std::string&, double)>& progress,
                        long draws, long uniform_draws) {
+  return run_paper(read_paper_scenarios(dir), out_dir, progress, draws, uniform_draws);
+}
+
+PaperResults run_paper(const std::vector<Scenario>& bases, const std::string& out_dir,
+                       const std::function<void(const std::string&, double)>& progress,
+                       long draws, long uniform_draws, bool mat) {
   if (draws < 0 || draws > kMaxPaperDraws)
     throw std::invalid_argument(
         fmt::format("--draws: must be an integer in [0, {}], got {}", kMaxPaperDraws, draws));
@@ -98,15 +112,14 @@ PaperResults run_paper(const std::string& dir, const std::string& out_dir,
   PaperResults results;
   results.draws = draws;
   results.uniform_draws = uniform_draws;
-  std::vector<Scenario> bases;
-  for (const char* name : kScenarios) {
-    bases.push_back(read_scenario_file(dir + "/" + name + ".yaml"));
+  for (const Scenario& base : bases) {
     for (ControllerKind kind : kControllers) {
-      Scenario s = bases.back();
+      Scenario s = base;
       s.controller = kind;
       const std::string label = fmt::format("{} {}", s.name, to_string(kind));
       RunOptions options;
       options.out_dir = out_dir;
+      options.mat = mat && !out_dir.empty();
       if (progress) options.progress = [&](double f) { progress(label, f); };
       RunResult r = run_scenario(s, options);
       results.runs.push_back({std::move(s), std::move(r)});
@@ -128,6 +141,7 @@ PaperResults run_paper(const std::string& dir, const std::string& out_dir,
         if (reading.mode == UncertaintyParams::Mode::per_parameter) {
           options.out_dir = out_dir;
           options.file_stem = fmt::format("{}_{}_per_parameter", s.name, to_string(kind));
+          options.mat = mat && !out_dir.empty();
         }
         if (progress) options.progress = [&](double f) { progress(label, f); };
         RunResult r = run_scenario(s, options);

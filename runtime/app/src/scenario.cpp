@@ -1,6 +1,7 @@
 #include "remora/app/scenario.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -388,6 +389,16 @@ const SlidingModeGains& Scenario::gains() const {
     case ControllerKind::asmc: break;
   }
   return gains_asmc;
+}
+
+std::uint64_t parse_seed(const std::string& text, const std::string& what) {
+  std::uint64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end)
+    throw std::invalid_argument(what + ": must be an integer in [0, 18446744073709551615], got '" +
+                                text + "'");
+  return value;
 }
 
 void Scenario::set_seed(std::uint64_t new_seed) {

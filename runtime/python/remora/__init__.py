@@ -246,7 +246,7 @@ def run(scenario, *, out_dir=None, mat=False, **overrides):
         where = tmp if out_dir is None else os.fspath(out_dir)
         os.makedirs(where, exist_ok=True)
         files = _remora.run(source, is_file, overrides_json, controller or "",
-                            -1 if seed is None else int(seed), where, bool(mat))
+                            "" if seed is None else str(int(seed)), where, bool(mat))
         columns, values = _remora.read_csv(files["csv"])
         with open(files["json"], encoding="utf-8") as f:
             summary = json.load(f)
@@ -271,23 +271,25 @@ def campaign(scenario, *, runs=100, controllers=("asmc", "smc", "pd"), uncertain
         scenario = scenario_path(scenario)
     elif not os.path.isfile(scenario):
         raise ValueError(f"scenario: no such file {scenario!r}")
-    for name, value in (("runs", runs), ("jobs", jobs)):
+    # The bounds of `remora campaign --runs/--jobs/--shard` (jobs 0: every core).
+    for name, value, low, high in (("runs", runs, 1, 100000000), ("jobs", jobs, 0, 1024)):
         if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) \
-                or value < (1 if name == "runs" else 0):
-            raise ValueError(f"{name}: expected an integer >= {1 if name == 'runs' else 0}, "
-                             f"got {value!r}")
+                or not low <= value <= high:
+            raise ValueError(f"{name}: expected an integer in [{low}, {high}], got {value!r}")
     if seed is not None and (isinstance(seed, (bool, np.bool_))
                              or not isinstance(seed, (int, np.integer)) or seed < 0):
         raise ValueError(f"seed: expected an integer >= 0, got {seed!r}")
     if isinstance(controllers, str):
         controllers = controllers.split(",")
-    if len(shard) != 2:
-        raise ValueError(f"shard: expected (K, N), got {shard!r}")
+    if len(shard) != 2 or any(isinstance(v, (bool, np.bool_))
+                              or not isinstance(v, (int, np.integer)) for v in shard) \
+            or not 1 <= shard[0] <= shard[1] <= 2**31 - 1:
+        raise ValueError(f"shard: expected (K, N) with 1 <= K <= N <= 2**31 - 1, got {shard!r}")
     import csv
     with tempfile.TemporaryDirectory(prefix="remora-campaign-") as tmp:
         where = tmp if out_dir is None else os.fspath(out_dir)
         files = _remora.campaign(scenario, int(runs), list(controllers), uncertainty or "",
-                                 -1 if seed is None else int(seed), int(jobs), int(shard[0]),
+                                 "" if seed is None else str(int(seed)), int(jobs), int(shard[0]),
                                  int(shard[1]), bool(resume), where)
         with open(files["runs_csv"], newline="", encoding="utf-8") as f:
             table = list(csv.reader(f))

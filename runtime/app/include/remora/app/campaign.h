@@ -42,6 +42,9 @@ struct CampaignOptions {
   int jobs = 0;                                 // worker threads; 0: every core
   int shard = 1, shards = 1;                    // run only shard K of N
   bool resume = false;  // keep the whole rows of DIR/runs.csv and run only what is missing
+  /// A folder that holds another campaign (campaign.json of other settings) is refused unless
+  /// this is set (`--replace`); the same campaign again is always allowed.
+  bool replace = false;
   std::string out_dir = "out/campaign";
   /// Called after each finished task with (done, total) from a worker thread; may be empty.
   std::function<void(long, long)> progress;

@@ -82,9 +82,14 @@ inline constexpr long kDefaultPaperUniformDraws = 32;
 /// kMaxPaperDraws] (and not -1).
 long paper_uniform_draws(long draws, long uniform_draws);
 
-/// Runs every scenario file `<dir>/{S1a,S1b,S2,S3}.yaml` with each controller in the file's
-/// reading, writing CSV and JSON into out_dir (when not empty); the perturbed ones again in each
-/// other reading of kPaperReadings (files for per_parameter only); then per perturbed scenario a campaign of `draws` runs in the
+/// The paper's scenario files `<dir>/{S1a,S1b,S2,S3}.yaml`, every one read and checked
+/// (ScenarioFileError with FILE:LINE, before anything is run or written).
+std::vector<Scenario> read_paper_scenarios(const std::string& scenarios_dir);
+
+/// Runs every scenario file `<dir>/{S1a,S1b,S2,S3}.yaml` (read_paper_scenarios) with each
+/// controller in the file's reading, writing CSV and JSON into out_dir (when not empty); the
+/// perturbed ones again in each other reading of kPaperReadings (files for per_parameter only);
+/// then per perturbed scenario a campaign of `draws` runs in the
 /// per_parameter reading (none when 0) and one of `uniform_draws` in the uniform reading (each
 /// with both signs; none when 0; -1: kDefaultPaperUniformDraws or `draws` if fewer), on every
 /// core, whose runs.csv, summary.json
@@ -94,6 +99,11 @@ long paper_uniform_draws(long draws, long uniform_draws);
 PaperResults run_paper(const std::string& scenarios_dir, const std::string& out_dir,
                        const std::function<void(const std::string&, double)>& progress = {},
                        long draws = 0, long uniform_draws = -1);
+/// The same from scenarios already read (read_paper_scenarios); with `mat`, each run that writes
+/// a CSV also writes its .mat in the same transaction (RunOptions::mat).
+PaperResults run_paper(const std::vector<Scenario>& scenarios, const std::string& out_dir,
+                       const std::function<void(const std::string&, double)>& progress = {},
+                       long draws = 0, long uniform_draws = -1, bool mat = false);
 
 /// The report's parts, each Markdown with its own `##` heading: `summary`, one row per claim of
 /// the paper's section 5 and Table 3 with the paper's statement, Remora's number at the files'

@@ -41,6 +41,9 @@ struct RunOptions {
   /// The files' name without extension; empty: <name>_<controller> (the scenario's).
   std::string file_stem;
   OutputTransaction* output = nullptr;
+  /// Also DIR/<stem>.mat (MATLAB, stage_run_mat_file), in the same transaction as the CSV and
+  /// JSON: all three are committed, or none.
+  bool mat = false;
   /// Called about every 1 % of the run with the fraction done (progress display); may be empty.
   std::function<void(double)> progress;
   /// Tools only (the substep accuracy check): changes the plant's settings the scenario gives,
@@ -98,6 +101,7 @@ struct RunResult {
   double delta_max = 0.0, delta_max_time = 0.0;
   std::vector<std::string> thruster_names;
   std::string csv_path, json_path;
+  std::string mat_path;  // RunOptions::mat: the .mat file, else empty
   // thrusters as they are.
   std::vector<ThrusterLimits> thruster_limits;  // per thruster, as the run applied them
   bool anti_windup = true;
@@ -269,6 +273,11 @@ inline std::vector<std::pair<long, int>> resolve_thruster_failures(
 /// (scenario thrusters.anti_windup). With ideal thrusters and no failure, tau applied is tau
 /// commanded bit for bit and the loop is the ideal one. The indicators are of tau commanded (the
 /// controller's signal; the applied thrust is in the CSV).
+/// Stages DIR/<base>.mat in `output` from the CSV and the JSON the run staged there as
+/// <base>.csv and <base>.json (the struct named <base>); returns the .mat's final path. Defined
+/// with the .mat writer (mat_file.cpp). Throws std::runtime_error naming the file.
+std::string stage_run_mat_file(OutputTransaction& output, const std::string& base);
+
 template <class Model>
 RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nominal,
                           const std::vector<std::string>& thruster_names,
@@ -475,6 +484,7 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
     result.csv_path = csv->path();
     result.json_path = stem + ".json";
     output->write(base + ".json", summary_json(result, s), /*marker=*/true);
+    if (options.mat) result.mat_path = stage_run_mat_file(*output, base);
     if (own_output) own_output->commit();
   }
   return result;

@@ -142,6 +142,10 @@ Scenario read_scenario_file(const std::string& path);
 /// resolved against.
 Scenario parse_scenario(const std::string& yaml_text, const std::string& file);
 
+/// A seed given as text (`--seed N`, Python's `seed=`): a decimal integer in [0, 2^64 - 1], or
+/// std::invalid_argument naming `what`; never wrapped around, clamped or read as a float.
+std::uint64_t parse_seed(const std::string& text, const std::string& what = "--seed");
+
 /// What a command line's SCENARIO names: the file `name_or_path` when it exists; else, when it
 /// has no folder part, the built-in scenario of that name in `built_in_dir` ("S3" or "S3.yaml"
 /// for built_in_dir/S3.yaml), with `*built_in` set true; else `name_or_path` unchanged (reading
