@@ -71,13 +71,14 @@ if(REMORA_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(REMORA_FUZZ)
-  # libFuzzer's coverage (comparisons, edges) in the three readers' code: the vehicle-file
-  # library, the scenario reader and the dynamics line reader. Not in the model, the plant or the
+  # libFuzzer's coverage (comparisons, edges) in the readers' code: the vehicle-file library, the
+  # scenario reader, the dynamics line reader and the campaign folder's reader. Not in the model, the plant or the
   # controllers: straight-line arithmetic that guides no fuzzing there, and that the coverage
   # hooks made 1.7x slower for the whole sanitizer suite, which runs in the same build.
   target_compile_options(remora_vehicle_file PRIVATE -fsanitize=fuzzer-no-link)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/runtime/app/src/scenario.cpp
                               ${PROJECT_SOURCE_DIR}/runtime/app/src/dynamics_command.cpp
+                              ${PROJECT_SOURCE_DIR}/runtime/app/src/campaign.cpp
                               TARGET_DIRECTORY remora_app
                               PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
   add_subdirectory(tests/fuzz)

@@ -13,6 +13,12 @@ namespace {
 
 constexpr int kMaxRounds = 500;
 
+// A sum or product of more operands than this is not searched for pairs: its pairs grow with
+// the square of its size (a 1000-thruster S tau has sums of 1000 terms, half a million pairs per
+// round, each round), while the built-in vehicles' largest have 8 (micro_auv) and 10
+// (bluerov2_heavy) operands and lose nothing.
+constexpr std::size_t kMaxPairedOperands = 64;
+
 std::vector<int> reachable(const ExpressionGraph& g, const std::vector<int>& outputs) {
   std::vector<int> order, stack(outputs.begin(), outputs.end());
   std::unordered_set<int> seen;
@@ -50,7 +56,7 @@ std::vector<int> extract_common_operands(ExpressionGraph& g, std::vector<int> ou
       if (!is_pairable(g, id)) continue;
       const Node& n = g.node(id);
       const std::vector<int> ops = operands(g, n);
-      if (ops.size() < 3) continue;
+      if (ops.size() < 3 || ops.size() > kMaxPairedOperands) continue;
       for (std::size_t i = 0; i < ops.size(); ++i)
         for (std::size_t j = i + 1; j < ops.size(); ++j) {
           std::uint64_t ka = g.node(ops[i]).key, kb = g.node(ops[j]).key;

@@ -1,10 +1,23 @@
 #include "derivation.h"
 
+#include <cmath>
+
 #include "forward_dynamics.h"
 
 namespace remora::gen {
 
 namespace {
+
+// The exact rational equal to a finite double: its 53-bit significand times a power of two. A
+// fixed value of 2.5 or 0.1 is folded as the very double the file gives (2.5 = 5/2; 0.1 =
+// 3602879701896397/2^55), so that the code emitted from it, and the proof, stay exact.
+GiNaC::ex exact_rational(double value) {
+  if (value == 0.0) return 0;
+  int exponent = 0;
+  const double fraction = std::frexp(value, &exponent);  // value = fraction * 2^exponent
+  const auto significand = static_cast<long long>(std::ldexp(fraction, 53));  // exact
+  return GiNaC::numeric(significand) * GiNaC::pow(GiNaC::numeric(2), exponent - 53);
+}
 
 // Lagrange's outputs as derived: tau_gen = M qddot + H.
 EmittedOutputs expanded_outputs(const DerivedModel& d) {
@@ -56,7 +69,7 @@ DerivedModel derive_model(const VehicleDescription& vehicle, const DerivationOpt
   for (std::size_t i = 0; i < d.symbols.table.size(); ++i) {
     const Parameter& p = d.symbols.table[i];
     if (!p.fixed) continue;
-    fixed[d.symbols.params[i]] = p.value == 0.0 ? GiNaC::ex(0) : GiNaC::ex(GiNaC::numeric(p.value));
+    fixed[d.symbols.params[i]] = exact_rational(p.value);
   }
   if (!fixed.empty()) {
     const auto fold = [&fixed](GiNaC::matrix& m) {

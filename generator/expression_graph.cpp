@@ -1,6 +1,7 @@
 #include "expression_graph.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace remora::gen {
@@ -184,6 +185,18 @@ int ExpressionGraph::materialise(Signed s) { return s.sign > 0 ? s.id : negate(s
 
 int ExpressionGraph::add(const GiNaC::ex& e) { return materialise(convert(e)); }
 
+namespace {
+// The double of an exact rational the code will hold; one that overflows or underflows to zero
+// (the product of extreme fixed values) cannot be emitted.
+double as_double(const GiNaC::numeric& v) {
+  const double d = v.to_double();
+  if (!std::isfinite(d) || (d == 0.0 && !v.is_zero()))
+    throw UnsupportedExpression("a constant beyond the range of double: " +
+                                std::to_string(d) + " (from fixed values too large or small)");
+  return d;
+}
+}  // namespace
+
 ExpressionGraph::Signed ExpressionGraph::convert(const GiNaC::ex& e) {
   const auto cached = memo_.find(e);
   if (cached != memo_.end()) return cached->second;
@@ -198,7 +211,7 @@ ExpressionGraph::Signed ExpressionGraph::convert(const GiNaC::ex& e) {
     const GiNaC::numeric& v = GiNaC::ex_to<GiNaC::numeric>(e);
     if (!v.is_rational())
       throw UnsupportedExpression("not an exact rational number: " + to_text(e));
-    result.id = number(v.to_double(), to_text(e));
+    result.id = number(as_double(v), to_text(e));
   } else if (GiNaC::is_a<GiNaC::add>(e)) {
     Node n;
     n.kind = NodeKind::add;
@@ -226,7 +239,7 @@ ExpressionGraph::Signed ExpressionGraph::convert(const GiNaC::ex& e) {
       if (sf.sign < 0) c = -c;
       factors.push_back(sf.id);
     }
-    result.id = product(c.to_double(), to_text(c), std::move(factors));
+    result.id = product(as_double(c), to_text(c), std::move(factors));
   } else if (GiNaC::is_a<GiNaC::power>(e)) {
     const GiNaC::ex exponent = e.op(1);
     if (!GiNaC::is_a<GiNaC::numeric>(exponent) ||

@@ -34,8 +34,21 @@ class RationalPoints {
   std::mt19937_64 rng_;
 };
 
+// `e` with every subexpression that is a key of `point` replaced by its value, bottom-up from
+// the first match. Unlike ex::subs, which scans the whole map on every call, this looks each
+// node up once: evaluating a model's entries stays linear in the number of thrusters.
+struct AtPoint : GiNaC::map_function {
+  explicit AtPoint(const GiNaC::exmap& p) : point(p) {}
+  ex operator()(const ex& e) override {
+    const auto it = point.find(e);
+    return it != point.end() ? it->second : e.map(*this);
+  }
+  const GiNaC::exmap& point;
+};
+
 numeric evaluate(const ex& e, const GiNaC::exmap& point, const std::string& what) {
-  const ex v = e.subs(point, GiNaC::subs_options::no_pattern);
+  AtPoint at(point);
+  const ex v = at(e);
   if (!GiNaC::is_a<numeric>(v))
     throw std::logic_error("form check: " + what + " is not a number at the check point");
   return GiNaC::ex_to<numeric>(v);

@@ -34,7 +34,7 @@ matrix generalized_moment(const ModelSymbols& s, const Kinematics& k, const matr
 }
 
 GeneralizedForces make_generalized_forces(const ModelSymbols& s, const Kinematics& k) {
-  GeneralizedForces f{matrix(6, 1), matrix(6, 1)};
+  GeneralizedForces f{matrix(6, 1), {}, matrix(6, 1)};
 
   // Thrusters (eqs. 15–18, generalised to any position and 3-D direction): thruster i pushes
   // with tau_i along its unit direction d_i at its position b_i.
@@ -46,7 +46,14 @@ GeneralizedForces make_generalized_forces(const ModelSymbols& s, const Kinematic
     const matrix d = vector3(s.param(prefix + "d_x"), s.param(prefix + "d_y"),
                              s.param(prefix + "d_z"));
     const matrix F = d.mul_scalar(s.tau[i]);
-    f.thrust = f.thrust.add(generalized_force_at_point(s, k, b, F));
+    f.thrusters.push_back(generalized_force_at_point(s, k, b, F));
+  }
+  // One sum per row, built once (adding matrix by matrix would rebuild each row n times).
+  for (unsigned row = 0; row < 6; ++row) {
+    GiNaC::exvector terms;
+    terms.reserve(n);
+    for (const matrix& Q : f.thrusters) terms.push_back(Q(row, 0));
+    f.thrust(row, 0) = GiNaC::add(terms);
   }
 
   // Damping (eq. 19) on the relative body velocity nu_r = J qdot_r (spec §3): the velocity

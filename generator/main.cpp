@@ -117,7 +117,8 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
     std::cerr << "remora-gen: error: " << e.what() << "\n";
     return 2;
   } catch (const remora::gen::UnsupportedExpression& e) {
-    std::cerr << "remora-gen: error: cannot emit C++ for " << e.what() << "\n";
+    std::cerr << "remora-gen: error: " << vehicle_path << ": cannot emit C++ for " << e.what()
+              << "\n";
     return 3;
   } catch (const std::exception& e) {
     std::cerr << "remora-gen: error: " << e.what() << "\n";

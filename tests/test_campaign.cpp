@@ -137,7 +137,8 @@ TEST(Campaign, RefusedOptionsExitTwoAndSeedsAreWholeUnsignedIntegers) {
   const fs::path out = dir.path() / "out";
   for (const char* bad : {"--runs 0", "--runs 100000001", "--seed -1", "--seed 1e3",
                           "--seed 99999999999999999999", "--seed ''", "--jobs 0",
-                          "--jobs 1099511627776", "--controllers xyz", "--uncertainty sometimes"}) {
+                          "--jobs 1099511627776", "--runs +5", "--runs ' 5'", "--jobs 1e3", "--runs 5.0",
+                          "--controllers xyz", "--uncertainty sometimes"}) {
     const auto r = run_command(campaign("S1b", std::string("--controllers asmc ") + bad, out),
                                dir.path());
     EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
@@ -451,6 +452,63 @@ TEST(Campaign, AFolderInUseOrHoldingAnotherCampaignIsRefused) {
   const auto replaced = run_command(campaign("S1b", other + " --replace", done), dir.path());
   EXPECT_EQ(replaced.status, 0) << replaced.err;
   EXPECT_NE(read_file(done / "campaign.json").find("\"seed\": 8"), std::string::npos);
+}
+
+// The plan is computed run by run, not built up front: a campaign of 10^8 runs in the uniform
+// reading (6 * 10^8 tasks, once a 10 GB list and std::bad_alloc) starts and writes rows under a
+// 1.5 GB address-space limit. Not under the sanitizers, whose shadow memory needs more.
+TEST(Campaign, AHundredMillionRunsStartInBoundedMemory) {
+  if (REMORA_SANITIZER_BUILD) GTEST_SKIP() << "the sanitizers reserve more than the limit";
+  ScratchDir dir("campaign-huge");
+  const fs::path out = dir.path() / "huge";
+  const auto r = run_command(
+      "ulimit -v 1500000 && timeout -s KILL 4 " +
+          campaign("S1b", "--runs 100000000 --uncertainty uniform --jobs 1", out),
+      dir.path());
+  EXPECT_EQ(r.status, 137) << "killed by the timeout, still running: " << r.err;
+  EXPECT_EQ(r.err.find("bad_alloc"), std::string::npos) << r.err;
+  EXPECT_NE(read_file(out / "campaign.json").find("\"runs\": 100000000"), std::string::npos);
+  EXPECT_GE(lines_of(read_file(out / "runs.csv")).size(), 3u) << "rows were written";
+}
+
+// A campaign replaces a folder's files only once its first row is ready: one killed before
+// (here, during a first run of 3000 simulated seconds) leaves the finished campaign it was
+// told to --replace as it was.
+TEST(Campaign, NothingIsReplacedBeforeTheFirstRowIsReady) {
+  ScratchDir dir("campaign-first-row");
+  const fs::path out = dir.path() / "c";
+  ASSERT_EQ(run_command(campaign("S1b", "--runs 2 --controllers asmc --seed 7", out), dir.path())
+                .status,
+            0);
+  const std::string identity = read_file(out / "campaign.json");
+  const std::string rows = read_file(out / "runs.csv");
+  std::string slow = read_file(kScenarios + "S1a.yaml");
+  const std::size_t at = slow.find("\nduration: 10 ");
+  ASSERT_NE(at, std::string::npos);
+  slow.replace(at, std::string("\nduration: 10 ").size(), "\nduration: 3000 ");
+  remora::test::write_file(dir.path() / "slow.yaml", slow);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string scenario = (dir.path() / "slow.yaml").string();
+    const std::string where = out.string();
+    execl(REMORA_EXE, REMORA_EXE, "campaign", scenario.c_str(), "--runs", "1", "--controllers",
+          "asmc", "--jobs", "1", "--replace", "--quiet", "--out", where.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait (bounded) until it holds the folder, give it time to start its run, then SIGKILL it.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < deadline &&
+         read_file(out / ".remora.lock") != std::to_string(pid))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the campaign ended before it could be killed";
+  EXPECT_EQ(read_file(out / "campaign.json"), identity) << "replaced before a row was ready";
+  EXPECT_EQ(read_file(out / "runs.csv"), rows) << "replaced before a row was ready";
 }
 
 TEST(Campaign, DivergentRunsAreRowsWithTheirCause) {

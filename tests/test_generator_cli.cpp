@@ -6,14 +6,17 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <random>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "cli/many_thrusters.h"
 #include "cli/run_command.h"
 
 namespace fs = std::filesystem;
@@ -83,6 +86,85 @@ TEST(GeneratorCli, FixedValuesAreFoldedAndTheirZerosVanish) {
   EXPECT_LT(dynamics_ops(folded), dynamics_ops(seed_model));
   const std::string params = read_file(dir.path() / "fixed/micro_auv/params.hpp");
   EXPECT_NE(params.find("— fixed: folded into"), std::string::npos);
+}
+
+// Any value can be fixed, not only those GiNaC reads as exact rationals: 2.5 kg, 0.048 N s/m and
+// 0.01 m are folded as the very doubles the file gives. Each literal the generator writes for
+// them parses back to the file's double, and their parameters are no longer read at run time.
+TEST(GeneratorCli, AnyFiniteFixedValueIsFoldedAsTheSameDouble) {
+  ScratchDir dir("fixed-doubles");
+  std::string vehicle = read_file(kSeedVehicle);
+  const std::pair<std::string, std::string> edits[] = {
+      {"mass: {value: 2.5, unit: kg,", "mass: {value: 2.5, unit: kg, fixed: true,"},
+      {"surge: {value: 0.048, unit: N s/m,", "surge: {value: 0.048, unit: N s/m, fixed: true,"},
+      {"center_of_buoyancy: {value: [0, 0, 0], unit: m,",
+       "center_of_buoyancy: {value: [0, 0, 0.01], unit: m, fixed: true,"}};
+  for (const auto& [from, to] : edits) {
+    const std::size_t at = vehicle.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    vehicle.replace(at, from.size(), to);
+  }
+  write_file(dir.path() / "micro_auv.yaml", vehicle);
+  const auto r =
+      run_command(generate(dir.path() / "micro_auv.yaml", dir.path() / "out"), dir.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string model = read_file(dir.path() / "out/micro_auv/model.hpp");
+  for (const char* field : {"p.m ", "p.m)", "p.X_u ", "p.X_u)", "p.r_B_z"})
+    EXPECT_EQ(model.find(field), std::string::npos) << field << " was not folded";
+  std::set<double> literals;
+  const std::regex literal("Scalar\\(([-+0-9.eE]+)\\)");
+  for (auto it = std::sregex_iterator(model.begin(), model.end(), literal);
+       it != std::sregex_iterator(); ++it)
+    literals.insert(std::stod((*it)[1]));
+  for (const double value : {2.5, 0.048, 0.01})
+    EXPECT_EQ(literals.count(value), 1U) << "no literal of the fixed value " << value;
+}
+
+// The generator's algebra combines fixed constants exactly before they become doubles (a
+// product, a common factor's inverse): a fixed value must be 0 or within [1e-100, 1e100] in
+// magnitude, and one outside is refused at its line, before anything is derived.
+TEST(GeneratorCli, AFixedValueBeyondTheFoldableRangeIsRefusedAtItsLine) {
+  ScratchDir dir("fixed-range");
+  for (const char* value : {"1e-310", "-1e-101", "1e101"}) {
+    std::string vehicle = read_file(kSeedVehicle);
+    const std::string from = "center_of_buoyancy: {value: [0, 0, 0], unit: m,";
+    const std::size_t at = vehicle.find(from);
+    ASSERT_NE(at, std::string::npos);
+    vehicle.replace(at, from.size(), std::string("center_of_buoyancy: {value: [0, ") + value +
+                                         ", 0], unit: m, fixed: true,");
+    const int line = 1 + static_cast<int>(std::count(vehicle.begin(), vehicle.begin() +
+                                                     static_cast<long>(at), '\n'));
+    write_file(dir.path() / "micro_auv.yaml", vehicle);
+    const auto r =
+        run_command(generate(dir.path() / "micro_auv.yaml", dir.path() / "out"), dir.path());
+    EXPECT_EQ(r.status, 2) << value;
+    EXPECT_NE(r.err.find("micro_auv.yaml:" + std::to_string(line) +
+                         ": field 'hydrostatics.center_of_buoyancy.value': a fixed value must be "
+                         "0 or of magnitude within [1e-100, 1e+100]"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(dir.path() / "out/micro_auv/model.hpp")) << value;
+  }
+}
+
+// The generator's cost grows about linearly with the number of thrusters (S's columns are
+// derived thruster by thruster, the proof evaluates without rescanning its point, and the sums
+// of S tau are too long to search for common pairs): a 1000-thruster vehicle is derived, proved
+// and emitted. It took more than 100 s before; the bound is a guard against a hang, the cost
+// itself is measured by the benchmarks (docs/performance.md).
+TEST(GeneratorCli, AThousandThrustersAreDerivedProvedAndEmitted) {
+  ScratchDir dir("thousand-thrusters");
+  write_file(dir.path() / "micro_auv.yaml",
+             remora::test::many_thruster_vehicle(read_file(kSeedVehicle), 1000));
+  const auto r = run_command("timeout 300 " + generate(dir.path() / "micro_auv.yaml",
+                                                       dir.path() / "out"),
+                             dir.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(read_file(dir.path() / "out/micro_auv/params.hpp").find("kNumThrusters = 1000;"),
+            std::string::npos);
+  const std::string model = read_file(dir.path() / "out/micro_auv/model.hpp");
+  EXPECT_NE(model.find("random points: M H S qddot tau_gen\n"), std::string::npos)
+      << "every output proved equal to Lagrange's";
 }
 
 // The cost the generator records for a function in kFunctionCosts: {ops, ops before CSE}.

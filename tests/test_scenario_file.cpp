@@ -2,10 +2,13 @@
 // line and the field named; `remora run` exits non-zero and leaves no half-written file.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 
 #include "cli/run_command.h"
+#include "remora/app/integer_text.h"
 #include "remora/app/runner.h"
 #include "remora/app/scenario.h"
 
@@ -18,6 +21,27 @@ using remora::test::write_file;
 namespace {
 
 const fs::path kScenarios = fs::path(REMORA_SOURCE_DIR) / "runtime/app/scenarios";
+
+// The one reader of integer options and fields (integer_text.h): decimal digits that fit the
+// type, a '-' for a signed type only, and the bounds, with the option's name in the message.
+TEST(IntegerText, DigitsOnlyWithinTheTypeAndTheBounds) {
+  EXPECT_EQ(remora::read_integer<long>("12"), 12L);
+  EXPECT_EQ(remora::read_integer<int>("-3"), -3);
+  EXPECT_EQ(remora::read_integer<std::uint64_t>("18446744073709551615"),
+            std::numeric_limits<std::uint64_t>::max());
+  for (const char* bad : {"", "+5", " 5", "5 ", "1e3", "5.0", "0x10", "-", "five", "18446744073709551616"})
+    EXPECT_FALSE(remora::read_integer<std::uint64_t>(bad).has_value()) << "'" << bad << "'";
+  EXPECT_FALSE(remora::read_integer<std::uint64_t>("-1").has_value());
+  EXPECT_FALSE(remora::read_integer<int>("2147483648").has_value());
+  EXPECT_EQ(remora::parse_integer<long>("7", "--runs", 1, 10), 7L);
+  try {
+    (void)remora::parse_integer<long>("0", "--runs", 1, 100000000);
+    ADD_FAILURE() << "0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "--runs: must be an integer in [1, 100000000], got '0'");
+  }
+  EXPECT_THROW((void)remora::parse_integer<int>("1025", "--jobs", 1, 1024), std::invalid_argument);
+}
 
 TEST(ScenarioFile, TheFourPaperScenariosRead) {
   for (const char* name : {"S1a", "S1b", "S2", "S3"}) {

@@ -13,10 +13,14 @@
 #include <vector>
 
 #include "remora/app/campaign.h"
+#include "remora/app/dynamics_command.h"
+#include "remora/app/integer_text.h"
 #include "remora/app/mat_file.h"
 #include "remora/app/runner.h"
 #include "remora/app/scenario.h"
+#include "remora/app/time_series.h"
 #include "remora/app/vehicle_registry.h"
+#include "remora/vehicle_file/vehicle_file.h"
 #include "remora_python_vehicles.h"  // REMORA_PYTHON_VEHICLES(X) and their model.hpp, from CMake
 
 namespace py = pybind11;
@@ -34,6 +38,11 @@ const double* rows_of(const Array& a, const char* name, py::ssize_t width, py::s
   return a.data();
 }
 
+// "row k: " in a batch's message; the Python side drops it for a single state.
+std::string row_label(py::ssize_t k, py::ssize_t n) {
+  return n == 1 ? std::string() : "row " + std::to_string(k) + ": ";
+}
+
 template <class Model>
 typename Model::Params params_from(const Array& values) {
   if (values.ndim() != 1 || values.shape(0) != Model::num_params)
@@ -42,7 +51,25 @@ typename Model::Params params_from(const Array& values) {
   typename Model::Params p;
   const double* v = values.data();
   int i = 0;
-  p.for_each([&](std::string_view, double& value) { value = v[i++]; });
+  // The vehicle file's bounds (a zero mass would give NaN and inf, not an answer).
+  p.for_each([&](std::string_view name, double& value) {
+    value = v[i++];
+    const std::string problem = remora::parameter_value_problem(std::string(name), value);
+    if (!problem.empty())
+      throw std::invalid_argument("params['" + std::string(name) + "']: " + problem);
+  });
+  for (const std::string_view thruster : Model::thruster_names) {
+    double norm = 0.0;
+    p.for_each([&](std::string_view name, double value) {
+      const std::string prefix = std::string(thruster) + "_d_";
+      if (name.size() == prefix.size() + 1 && name.substr(0, prefix.size()) == prefix)
+        norm += value * value;
+    });
+    if (!(norm > 0.0))
+      throw std::invalid_argument("params: thruster " + std::string(thruster) +
+                                  "'s direction (" + std::string(thruster) + "_d_x, _d_y, _d_z) "
+                                  "is zero");
+  }
   return p;
 }
 
@@ -70,6 +97,9 @@ py::tuple dynamics_batch(const Array& params, const Array& q, const Array& qdot,
       const Eigen::Map<const Eigen::Matrix<double, 6, 1>> qk(q_ + 6 * k), qdotk(qdot_ + 6 * k);
       const Eigen::Map<const Eigen::Vector3d> vck(vc_ + 3 * k);
       Model::dynamics(p, qk, qdotk, vck, &Mk, &Hk, &Sk);
+      remora::require_finite_result("M", Mk.allFinite(), row_label(k, n));
+      remora::require_finite_result("H", Hk.allFinite(), row_label(k, n));
+      remora::require_finite_result("S", Sk.allFinite(), row_label(k, n));
       Eigen::Map<RowMajor6>(M_ + 36 * k) = Mk;
       Eigen::Map<Eigen::Matrix<double, 6, 1>>(H_ + 6 * k) = Hk;
       Eigen::Map<RowMajorS>(S_ + 6 * k * m) = Sk;
@@ -103,6 +133,7 @@ Array forward_dynamics_batch(const Array& params, const Array& q, const Array& q
       const Eigen::Map<const Eigen::Vector3d> vck(vc_ + 3 * k);
       const Eigen::Map<const typename Model::ThrustVector> tauk(tau_ + m * k);
       Model::forward_dynamics(p, qk, qdotk, vck, tauk, &a);
+      remora::require_finite_result("qddot", a.allFinite(), row_label(k, n));
       Eigen::Map<Eigen::Matrix<double, 6, 1>>(out + 6 * k) = a;
     }
   }
@@ -152,20 +183,23 @@ void merge(YAML::Node base, const YAML::Node& overrides) {
 }
 
 // The scenario from a file (`is_file`) or a YAML/JSON text, with `overrides_json` (a JSON
-// object, "{}" for none) merged into its top level.
+// object, "{}" for none) merged into its top level. A file is read and checked as the CLI reads
+// it (read_scenario_text: a regular file of bounded size; parse_scenario) before any override.
 remora::Scenario load_scenario(const std::string& source, bool is_file,
                                const std::string& overrides_json, const std::string& label) {
+  const std::string text = is_file ? remora::read_scenario_text(source) : source;
+  const std::string name = is_file ? source : label;
   const YAML::Node overrides = YAML::Load(overrides_json);
-  if (is_file && overrides.size() == 0) return remora::read_scenario_file(source);
+  if (overrides.size() == 0) return remora::parse_scenario(text, name);
+  // A file must be a scenario on its own, as `remora run FILE --flags` requires.
+  if (is_file) static_cast<void>(remora::parse_scenario(text, name));
   YAML::Node root;
   try {
-    root = is_file ? YAML::LoadFile(source) : YAML::Load(source);
-  } catch (const YAML::Exception& e) {
-    // parse_scenario reports syntax errors with the file and the line.
-    if (is_file) return remora::read_scenario_file(source);
-    return remora::parse_scenario(source, label);
+    root = YAML::Load(text);
+  } catch (const YAML::Exception&) {
+    return remora::parse_scenario(text, name);  // reports the syntax error with its line
   }
-  if (!root.IsMap()) return remora::parse_scenario(source, label);  // its own message
+  if (!root.IsMap()) return remora::parse_scenario(text, name);  // its own message
   merge(root, overrides);
   // An override of the reading replaces it whole, as `remora run --uncertainty` does: a new
   // mode other than uniform drops the file's sign unless the override gives one.
@@ -176,7 +210,7 @@ remora::Scenario load_scenario(const std::string& source, bool is_file,
   YAML::Emitter out;
   out << root;
   // Line numbers are of the merged document, so the message names it as such.
-  return remora::parse_scenario(out.c_str(), (is_file ? source : label) + " (with overrides)");
+  return remora::parse_scenario(out.c_str(), name + " (with overrides)");
 }
 
 py::dict run(const std::string& source, bool is_file, const std::string& overrides_json,
@@ -185,6 +219,7 @@ py::dict run(const std::string& source, bool is_file, const std::string& overrid
   remora::Scenario s = load_scenario(source, is_file, overrides_json, "scenario");
   if (!controller.empty()) s.controller = remora::controller_kind_from_string(controller);
   if (!seed.empty()) s.set_seed(remora::parse_seed(seed, "seed"));  // the CLI's rule
+  const remora::OutputFolderLock lock(out_dir);  // one writer per folder, as `remora run`
   remora::RunOptions options;
   options.out_dir = out_dir;
   options.mat = mat;  // committed with the CSV and JSON, or not at all
@@ -203,13 +238,14 @@ py::dict run(const std::string& source, bool is_file, const std::string& overrid
 }
 
 // `remora campaign` (campaign.h): std::invalid_argument (bad input) reaches Python as ValueError.
-py::dict campaign(const std::string& scenario_file, long runs,
+// The integers come as text and are read by the CLI's parser and bounds (integer_text.h).
+py::dict campaign(const std::string& scenario_file, const std::string& runs,
                   const std::vector<std::string>& controllers, const std::string& mode,
-                  const std::string& seed, int jobs, int shard, int shards, bool resume,
-                  const std::string& out_dir) {
+                  const std::string& seed, const std::string& jobs, const std::string& shard,
+                  bool resume, const std::string& out_dir) {
   remora::CampaignOptions o;
   o.scenario_file = scenario_file;
-  o.runs = runs;
+  o.runs = remora::parse_integer<long>(runs, "runs", 1, remora::kMaxCampaignRuns);
   o.controllers.clear();
   for (const std::string& c : controllers)
     o.controllers.push_back(remora::controller_kind_from_string(c));
@@ -220,9 +256,15 @@ py::dict campaign(const std::string& scenario_file, long runs,
     throw std::invalid_argument("uncertainty: expected per_parameter, uniform or uniform_range, "
                                 "got '" + mode + "'");
   if (!seed.empty()) o.seed = remora::parse_seed(seed, "seed");  // the CLI's rule
-  o.jobs = jobs;
-  o.shard = shard;
-  o.shards = shards;
+  o.jobs = remora::parse_integer<int>(jobs, "jobs", 0, remora::kMaxCampaignJobs);  // 0: all
+  const std::optional<remora::Shard> slice = remora::parse_shard(shard);
+  if (!slice)
+    throw std::invalid_argument("shard: expected (K, N) with 1 <= K <= N <= " +
+                                std::to_string(std::numeric_limits<int>::max()) + ", got (" +
+                                shard.substr(0, shard.find('/')) + ", " +
+                                shard.substr(shard.find('/') + 1) + ")");
+  o.shard = slice->k;
+  o.shards = slice->n;
   o.resume = resume;
   o.out_dir = out_dir;
   remora::CampaignReport r;
@@ -269,8 +311,13 @@ PYBIND11_MODULE(_remora, m) {
         py::arg("controller"), py::arg("seed"), py::arg("out_dir"), py::arg("mat"));
   m.def("read_csv", &read_csv, py::arg("path"));
   m.def("campaign", &campaign, py::arg("scenario_file"), py::arg("runs"), py::arg("controllers"),
-        py::arg("mode"), py::arg("seed"), py::arg("jobs"), py::arg("shard"), py::arg("shards"),
-        py::arg("resume"), py::arg("out_dir"));
+        py::arg("mode"), py::arg("seed"), py::arg("jobs"), py::arg("shard"), py::arg("resume"), py::arg("out_dir"));
+  m.def("find_scenario_file",
+        [](const std::string& name_or_path, const std::string& built_in_dir) {
+          return remora::find_scenario_file(name_or_path, built_in_dir);
+        },
+        py::arg("name_or_path"), py::arg("built_in_dir"));
+  m.def("parameter_problem", &remora::parameter_value_problem, py::arg("name"), py::arg("value"));
   m.def("column_unit", &remora::time_series_column_unit, py::arg("column"));
   m.def("built_in_vehicle_names", &remora::built_in_vehicle_names);
   m.attr("source_scenarios_dir") = REMORA_SOURCE_SCENARIOS_DIR;

@@ -8,11 +8,15 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "micro_auv/model.hpp"
 #include "micro_auv_expanded/model.hpp"
 #include "bench/ratio_reporter.h"
+#include "cli/many_thrusters.h"
 #include "oracle/newton_euler.h"
 
 namespace {
@@ -129,6 +133,21 @@ void generator_wall_time(benchmark::State& st) {
     if (std::system(cmd.c_str()) != 0) st.SkipWithError("remora-gen failed");
 }
 
+// remora-gen on a vehicle of `thrusters` thrusters (tests/cli/many_thrusters.h): its cost grows
+// about linearly with the number; the ratio of 1000 to 100 thrusters says how nearly.
+void generator_thrusters(benchmark::State& st, int thrusters) {
+  const std::string dir = "/tmp/remora-bench-gen-" + std::to_string(thrusters);
+  std::filesystem::create_directories(dir);
+  std::ifstream seed(std::string(REMORA_SOURCE_DIR) + "/generator/vehicles/micro_auv.yaml");
+  const std::string text((std::istreambuf_iterator<char>(seed)), std::istreambuf_iterator<char>());
+  std::ofstream(dir + "/many.yaml")
+      << remora::test::many_thruster_vehicle(text, thrusters);
+  const std::string cmd = std::string("'") + REMORA_GEN + "' '" + dir + "/many.yaml' --out '" +
+                          dir + "/out' --quiet";
+  for (auto _ : st)
+    if (std::system(cmd.c_str()) != 0) st.SkipWithError("remora-gen failed");
+}
+
 BENCHMARK(generated_dynamics);
 BENCHMARK(expanded_dynamics);
 BENCHMARK(newton_euler_dynamics);
@@ -138,6 +157,10 @@ BENCHMARK(generated_forward_dynamics);
 BENCHMARK(expanded_forward_dynamics);
 BENCHMARK(newton_euler_forward_dynamics);
 BENCHMARK(generator_wall_time)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(generator_thrusters, 100, 100)
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(generator_thrusters, 1000, 1000)
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 
@@ -148,7 +171,8 @@ int main(int argc, char** argv) {
                                     {"generated_forward_dynamics", "newton_euler_forward_dynamics"},
                                     {"generated_dynamics_float", "generated_dynamics"},
                                     {"generated_forward_dynamics_float",
-                                     "generated_forward_dynamics"}});
+                                     "generated_forward_dynamics"},
+                                    {"generator_thrusters/100", "generator_thrusters/1000"}});
   for (std::size_t i = 0; i < remora::micro_auv::kFunctionCosts.size(); ++i) {
     const auto& f = remora::micro_auv::kFunctionCosts[i];
     const auto& e = remora::micro_auv_expanded::kFunctionCosts[i];

@@ -1,9 +1,10 @@
-// The three untrusted-input readers, each as one function of a byte string: the libFuzzer
+// The untrusted-input readers, each as one function of a byte string: the libFuzzer
 // targets (fuzz_*.cpp, built with REMORA_FUZZ=ON) call them, and so does test_fuzz_inputs (every
 // seed and every regression input, in the normal test suite, with any compiler).
 //
 // A documented rejection is a normal outcome: remora::InputFileError (VehicleFileError,
-// ScenarioFileError) from the file readers, an error line from the dynamics reader. Anything else
+// ScenarioFileError) from the file readers, an error line from the dynamics reader,
+// std::invalid_argument from the campaign folder's reader. Anything else
 // escaping — another exception type, a crash, a sanitizer report, a hang — is a finding.
 #pragma once
 
@@ -16,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "micro_auv/model.hpp"
+#include "remora/app/campaign.h"
 #include "remora/app/dynamics_command.h"
 #include "remora/app/scenario.h"
 #include "remora/vehicle_file/vehicle_file.h"
@@ -71,6 +73,35 @@ inline void dynamics_lines(const std::string& text) {
     if (!parsed.is_object()) throw std::logic_error("a dynamics reply is not a JSON object");
   }
   if (received != expected) throw std::logic_error("not one dynamics reply per input line");
+}
+
+/// A campaign folder's campaign.json, as --resume and campaign-merge read it, in a folder without
+/// runs.csv (check_campaign_folder_text). True when accepted, false for its documented rejection.
+inline bool campaign_json(const std::string& text) {
+  try {
+    (void)check_campaign_folder_text(text, "", "fuzz");
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
+/// The campaign.json the runs_csv target's rows are read against: 3 runs of S1b in the uniform
+/// reading (both signs), ASMC and PD, shard 1/1 (the seed corpus's runs.csv is its campaign's).
+inline constexpr const char* kRunsCsvCampaign =
+    R"({"controllers": ["asmc", "pd"], "mode": "uniform", "remora": "0.1.0", "runs": 3,
+        "scenario": "S1b", "scenario_file": "S1b.yaml", "scenario_fnv1a64": "1adcb6b28baa964d",
+        "schema": "remora-campaign/1", "seed": 7, "shard": "1/1", "signs": [1, -1]})";
+
+/// A runs.csv (its header and rows), read against kRunsCsvCampaign as --resume reads the rows it
+/// keeps, and summarised. True when every row is accepted, false for the documented rejection.
+inline bool runs_csv(const std::string& text) {
+  try {
+    (void)check_campaign_folder_text(kRunsCsvCampaign, text, "fuzz");
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
 }
 
 inline std::string as_text(const std::uint8_t* data, std::size_t size) {

@@ -58,6 +58,12 @@ void replay(const std::string& target, const std::function<void(const std::strin
 TEST(FuzzInputs, VehicleFile) { replay("vehicle_file", remora::fuzz::vehicle_file); }
 TEST(FuzzInputs, ScenarioFile) { replay("scenario_file", remora::fuzz::scenario_file); }
 TEST(FuzzInputs, DynamicsLines) { replay("dynamics_lines", remora::fuzz::dynamics_lines); }
+TEST(FuzzInputs, CampaignJson) {
+  replay("campaign_json", [](const std::string& t) { (void)remora::fuzz::campaign_json(t); });
+}
+TEST(FuzzInputs, RunsCsv) {
+  replay("runs_csv", [](const std::string& t) { (void)remora::fuzz::runs_csv(t); });
+}
 
 // The seeds are accepted where they should be: the real vehicle files and scenario files parse.
 TEST(FuzzInputs, RealFilesAreAccepted) {
@@ -68,6 +74,14 @@ TEST(FuzzInputs, RealFilesAreAccepted) {
   for (const fs::path& file : inputs("corpus", "scenario_file")) {
     SCOPED_TRACE(file.string());
     EXPECT_NO_THROW(remora::parse_scenario(contents(file), file.string()));
+  }
+  for (const fs::path& file : inputs("corpus", "campaign_json")) {
+    SCOPED_TRACE(file.string());
+    EXPECT_TRUE(remora::fuzz::campaign_json(contents(file)));
+  }
+  for (const fs::path& file : inputs("corpus", "runs_csv")) {
+    SCOPED_TRACE(file.string());
+    EXPECT_TRUE(remora::fuzz::runs_csv(contents(file)));
   }
 }
 

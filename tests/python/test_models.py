@@ -121,3 +121,54 @@ def test_empty_batch_and_the_core_checks_shapes_too():
         core["dynamics"](np.zeros(3), np.zeros((2, 6)), np.zeros((2, 6)), np.zeros((2, 3)))
     with pytest.raises((ValueError, TypeError)):
         core["dynamics"](np.zeros(64), "not an array", np.zeros((2, 6)), np.zeros((2, 3)))
+
+
+def test_a_state_too_large_for_the_model_is_refused_as_the_cli_refuses_it(remora_exe):
+    """qdot = 1e200 is finite, but H squares it to infinity: `remora dynamics` answers such a
+    line with an error, and so does Python, naming the result (and the row of a batch)."""
+    auv = remora.models["micro_auv"]
+    huge = np.full(6, 1e200)
+    with pytest.raises(ValueError, match="the result H is not finite") as single:
+        auv.dynamics(np.zeros(6), huge)
+    line = json.dumps({"q": [0] * 6, "qdot": [1e200] * 6, "tau": [0] * 6})
+    r = run_cli(remora_exe, "dynamics", stdin=line + "\n")
+    assert str(single.value) in json.loads(r.stdout)["error"]
+    states_ = np.zeros((3, 6))
+    states_[2] = huge
+    with pytest.raises(ValueError, match="row 2: the result H is not finite"):
+        auv.dynamics(np.zeros((3, 6)), states_)
+    with pytest.raises(ValueError, match="row 2: the result qddot is not finite"):
+        auv.forward_dynamics(np.zeros((3, 6)), states_, None, np.zeros(6))
+
+
+@pytest.mark.parametrize("name,value,message", [
+    ("m", 0.0, "must be > 0, got 0"),
+    ("J_zz", -1e-3, "must be > 0"),
+    ("rho", 0.0, "must be > 0"),
+    ("volume", -1.0, "must be > 0"),
+    ("m_ay", -0.5, "must be >= 0"),
+    ("N_rr", -2.0, "must be >= 0"),
+])
+def test_physically_impossible_params_are_refused(name, value, message):
+    """The vehicle file's bounds, applied to a Params: by item assignment, in a dict of values,
+    and by the compiled core past the Python checks. Values the file allows stay allowed."""
+    auv = remora.models["micro_auv"]
+    p = auv.params()
+    with pytest.raises(ValueError, match=rf"params\['{name}'\]: {message}"):
+        p[name] = value
+    with pytest.raises(ValueError, match=rf"params\['{name}'\]: {message}"):
+        auv.dynamics(np.zeros(6), np.zeros(6), params={name: value})
+    array = auv.params().to_array()
+    array[list(p).index(name)] = value
+    core = remora._remora.models["micro_auv"]
+    with pytest.raises(ValueError, match=message):
+        core["dynamics"](array, np.zeros((1, 6)), np.zeros((1, 6)), np.zeros((1, 3)))
+    p["N_r"] = 0.0  # zero damping is allowed, as in the file
+    p["r_B_z"] = -0.01  # any sign
+    assert np.isfinite(auv.dynamics(np.zeros(6), np.ones(6), params=p)[1]).all()
+
+
+def test_a_thruster_without_a_direction_is_refused():
+    auv = remora.models["micro_auv"]
+    with pytest.raises(ValueError, match="thruster s2's direction"):
+        auv.dynamics(np.zeros(6), np.zeros(6), params={"s2_d_x": 0, "s2_d_y": 0, "s2_d_z": 0})

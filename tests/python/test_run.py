@@ -137,6 +137,16 @@ def test_integers_have_the_cli_bounds_and_seeds_all_64_bits(tmp_path, remora_exe
         name = next(iter(bad))
         with pytest.raises(ValueError, match=name):
             remora.campaign(scenario, **{"runs": 1, **bad})
+    # The CLI's parser and bounds, so the CLI's words after the option's name.
+    cli = run_cli(remora_exe, "campaign", scenario, "--runs", "0", "--out",
+                  str(tmp_path / "refused"))
+    assert cli.returncode == 2
+    with pytest.raises(ValueError) as e:
+        remora.campaign(scenario, runs=0)
+    assert str(e.value) == "runs: must be an integer in [1, 100000000], got '0'"
+    assert "--" + str(e.value) in cli.stderr
+    with pytest.raises(ValueError, match=r"jobs: must be an integer in \[0, 1024\]"):
+        remora.campaign(scenario, runs=1, jobs=2**40)  # 0: every core, as the CLI's default
     # A seed above 2**63 runs, as `remora run --seed` does, with the same numbers.
     seed = 2**63 + 5
     series, summary = remora.run("S1a", seed=seed, out_dir=tmp_path / "py")
@@ -186,3 +196,48 @@ def test_built_in_scenario_names_and_a_missing_file(tmp_path, remora_exe):
     done = run_cli(remora_exe, "run", "S1b", "--uncertainty", "per_parameter", "--sign", "1",
                    "--out", str(tmp_path / "d"))
     assert done.returncode == 2 and "--sign applies only to the uniform reading" in done.stderr
+
+
+def test_scenario_files_are_read_with_the_cli_checks(tmp_path, remora_exe):
+    """run() and campaign() read a scenario file through the CLI's reader: a file over the size
+    limit, a device, a folder and a document that is not a map are refused with the CLI's own
+    message, with or without overrides, before anything runs."""
+    big = tmp_path / "big.yaml"
+    big.write_text("# padding\n" * 210000)  # 2.1 MB, over the 1 MiB limit
+    folder = tmp_path / "folder.yaml"
+    folder.mkdir()
+    not_a_map = tmp_path / "list.yaml"
+    not_a_map.write_text("- 1\n- 2\n")
+    second = tmp_path / "two.yaml"
+    second.write_text(open(remora.scenario_path("S1a")).read() + "---\nname: other\n")
+    cases = [(big, "more than the limit of 1048576"), ("/dev/zero", "it is not a regular file"),
+             (folder, "it is a directory"), (not_a_map, ""), (second, "expected one YAML document")]
+    for path, message in cases:
+        cli = run_cli(remora_exe, "run", str(path), "--out", str(tmp_path / "cli"))
+        assert cli.returncode == 2, (path, cli.stderr)
+        expected = cli.stderr.strip().removeprefix("remora: error: ")
+        assert message in expected, (path, expected)
+        for call in (lambda: remora.run(str(path)), lambda: remora.run(str(path), duration=1),
+                     lambda: remora.campaign(str(path), runs=1)):
+            with pytest.raises(ValueError) as e:
+                call()
+            assert str(e.value) == expected, (path, str(e.value), expected)
+    assert not (tmp_path / "cli").exists() or not any((tmp_path / "cli").iterdir())
+
+
+def test_run_and_campaign_take_the_folder_lock(tmp_path):
+    """A folder another remora process holds (here: this test, holding its lock file as a
+    remora process does) is refused by run() and campaign(), and its files are left alone."""
+    import fcntl
+    folder = tmp_path / "held"
+    folder.mkdir()
+    (folder / "S1a_asmc.csv").write_text("kept\n")
+    with open(folder / ".remora.lock", "w") as held:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        with pytest.raises(RuntimeError, match="is in use by another remora process"):
+            remora.run("S1a", duration=0.2, out_dir=folder)
+        with pytest.raises(RuntimeError, match="is in use by another remora process"):
+            remora.campaign("S1b", runs=1, out_dir=folder)
+    assert (folder / "S1a_asmc.csv").read_text() == "kept\n"
+    _, summary = remora.run("S1a", duration=0.2, out_dir=folder)  # released: it runs
+    assert summary["completed"]

@@ -16,7 +16,6 @@
 
 #include <unistd.h>
 
-#include <charconv>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -33,6 +32,7 @@
 #include "remora/app/campaign.h"
 #include "remora/app/campaign_figures.h"
 #include "remora/app/figures.h"
+#include "remora/app/integer_text.h"
 #include "remora/app/mat_file.h"
 #include "remora/app/paper.h"
 #include "remora/app/progress.h"
@@ -170,15 +170,26 @@ int run_one(const std::string& file, const RunOverrides& overrides, const std::s
 
 // --draws N, --uniform-draws N: an integer in [0, kMaxPaperDraws], or an error naming the flag.
 long parse_draws(const std::string& text, const char* flag = "--draws") {
-  long value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (text.empty() || ec != std::errc() || ptr != end || value < 0 ||
-      value > remora::kMaxPaperDraws)
-    throw std::invalid_argument(fmt::format(
-        "{}: must be an integer in [0, {}] (0: no campaign), got '{}'", flag,
-        remora::kMaxPaperDraws, text));
-  return value;
+  try {
+    return remora::parse_integer<long>(text, flag, 0, remora::kMaxPaperDraws);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()) + " (0: no campaign)");
+  }
+}
+
+// A CLI11 check by parse_integer's rule, for an option CLI11 then converts itself.
+template <class Integer>
+CLI::Validator integer_in(Integer low, Integer high) {
+  return CLI::Validator(
+      [low, high](std::string& text) -> std::string {
+        try {
+          static_cast<void>(remora::parse_integer<Integer>(text, "value", low, high));
+          return {};
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what()).substr(std::string("value: ").size());
+        }
+      },
+      fmt::format("INT in [{}, {}]", low, high));
 }
 
 int run_paper(const std::string& scenarios_dir, const std::string& out_dir, long draws,
@@ -321,7 +332,7 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
       ->required();
   campaign->add_option("--runs", campaign_options.runs, "number of runs (draws)")
       ->capture_default_str()
-      ->check(CLI::Range(1L, 100000000L));
+      ->check(integer_in(1L, remora::kMaxCampaignRuns));
   campaign->add_option("--controllers", campaign_controllers, "comma-separated: asmc,smc,pd")
       ->capture_default_str();
   campaign->add_option("--uncertainty", campaign_mode,
@@ -332,7 +343,7 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
       campaign->add_option("--seed", campaign_seed,
                            "campaign seed, an integer in [0, 2^64 - 1] (default: the scenario's)");
   campaign->add_option("--jobs", campaign_options.jobs, "worker threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
+      ->check(integer_in(1, remora::kMaxCampaignJobs));
   campaign->add_option("--shard", campaign_shard,
                        "run only the K-th of N deterministic slices of the runs, K/N")
       ->capture_default_str();

@@ -1,4 +1,5 @@
 #include "remora/app/campaign.h"
+#include "remora/app/integer_text.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -8,7 +9,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
-#include <charconv>
 #include <cstring>
 #include <cmath>
 #include <filesystem>
@@ -212,16 +212,9 @@ std::string row_line(const Task& t, const Scenario& s, const RunResult& r) {
 std::optional<Shard> parse_shard(const std::string& text) {
   const auto slash = text.find('/');
   if (slash == std::string::npos) return std::nullopt;
-  const auto integer = [](const char* first, const char* last) -> std::optional<int> {
-    int value = 0;
-    if (first == last || *first < '0' || *first > '9') return std::nullopt;  // no sign, no space
-    const auto [end, error] = std::from_chars(first, last, value);
-    if (error != std::errc() || end != last) return std::nullopt;
-    return value;
-  };
-  const char* begin = text.data();
-  const auto k = integer(begin, begin + slash);
-  const auto n = integer(begin + slash + 1, begin + text.size());
+  const std::string_view whole(text);
+  const auto k = read_integer<int>(whole.substr(0, slash));
+  const auto n = read_integer<int>(whole.substr(slash + 1));
   if (!k || !n || *k < 1 || *k > *n) return std::nullopt;
   return Shard{*k, *n};
 }
@@ -229,9 +222,12 @@ std::optional<Shard> parse_shard(const std::string& text) {
 namespace {
 
 Campaign prepare(const CampaignOptions& o) {
-  if (o.runs < 1 || o.runs > 100000000)
-    throw std::invalid_argument("campaign: --runs must be in [1, 1e8], got " +
-                                std::to_string(o.runs));
+  if (o.runs < 1 || o.runs > kMaxCampaignRuns)
+    throw std::invalid_argument(fmt::format("campaign: --runs must be in [1, {}], got {}",
+                                            kMaxCampaignRuns, o.runs));
+  if (o.jobs < 0 || o.jobs > kMaxCampaignJobs)
+    throw std::invalid_argument(fmt::format("campaign: --jobs must be in [0, {}] (0: every "
+                                            "core), got {}", kMaxCampaignJobs, o.jobs));
   if (o.shards < 1 || o.shard < 1 || o.shard > o.shards)
     throw std::invalid_argument(fmt::format("campaign: --shard K/N needs 1 <= K <= N, got {}/{}",
                                             o.shard, o.shards));
@@ -273,13 +269,28 @@ Campaign prepare(const CampaignOptions& o) {
   return c;
 }
 
-std::vector<Task> tasks_of(const Campaign& c, long runs, int shard, int shards) {
-  std::vector<Task> tasks;
-  for (long i = shard - 1; i < runs; i += shards) {
-    for (int sign : c.signs)
-      for (ControllerKind k : c.controllers) tasks.push_back({i, sign, k});
+// The tasks of one shard (runs K-1, K-1+N, ... below `runs`; each with every sign and
+// controller), computed from their index: the plan takes the same memory whatever --runs is.
+struct TaskPlan {
+  long first_run = 0, runs = 0, stride = 1;
+  std::vector<int> signs;
+  std::vector<ControllerKind> controllers;
+
+  long per_run() const { return static_cast<long>(signs.size() * controllers.size()); }
+  long size() const {
+    const long shard_runs = first_run < runs ? (runs - 1 - first_run) / stride + 1 : 0;
+    return shard_runs * per_run();
   }
-  return tasks;
+  Task at(long i) const {
+    const long within = i % per_run();
+    const auto n = static_cast<long>(controllers.size());
+    return {first_run + (i / per_run()) * stride, signs[static_cast<std::size_t>(within / n)],
+            controllers[static_cast<std::size_t>(within % n)]};
+  }
+};
+
+TaskPlan tasks_of(const Campaign& c, long runs, int shard, int shards) {
+  return {shard - 1, runs, shards, c.signs, c.controllers};
 }
 
 Scenario scenario_of(const Campaign& c, const Task& t) {
@@ -321,6 +332,17 @@ std::map<std::tuple<long, int, int>, std::string> rows_of(const std::string& tex
   std::string line;
   if (!std::getline(in, line) || line + "\n" != header_line(columns))
     throw std::invalid_argument(where + ":1: the header is not this campaign's");
+  // The columns a row is read by and the summary is made of, where they are written.
+  const char* const leading[] = {"run", "controller", "mode", "sign"};
+  for (std::size_t i = 0; i < std::size(leading); ++i)
+    if (columns.size() <= i || columns[i] != leading[i])
+      throw std::invalid_argument(fmt::format("{}:1: column {} of the header must be '{}'",
+                                              where, i + 1, leading[i]));
+  std::vector<std::string> needed = {"outcome", "predicted_divergence", "margin_min"};
+  needed.insert(needed.end(), std::begin(kSummarised), std::end(kSummarised));
+  for (const std::string& name : needed)
+    if (std::find(columns.begin(), columns.end(), name) == columns.end())
+      throw std::invalid_argument(fmt::format("{}:1: the header has no column '{}'", where, name));
   for (long number = 2; std::getline(in, line); ++number) {
     if (in.eof() && text.back() != '\n') break;  // a row cut short by a kill: run it again
     const std::string at = fmt::format("{}:{}: ", where, number);
@@ -337,17 +359,15 @@ std::map<std::tuple<long, int, int>, std::string> rows_of(const std::string& tex
                                                      columns[i], fields[i]));
       }
     }
-    long run = -1;
-    int sign = 0;
-    const auto integer = [&](std::size_t i, auto& value) {
-      const std::string& f = fields[i];
-      const auto [end, error] = std::from_chars(f.data(), f.data() + f.size(), value);
-      if (f.empty() || error != std::errc() || end != f.data() + f.size())
+    const auto integer = [&](std::size_t i, auto type) {
+      const auto value = read_integer<decltype(type)>(fields[i]);
+      if (!value)
         throw std::invalid_argument(at + fmt::format("column '{}' is '{}', expected an integer",
-                                                     columns[i], f));
+                                                     columns[i], fields[i]));
+      return *value;
     };
-    integer(0, run);
-    integer(3, sign);
+    const long run = integer(0, 0L);
+    const int sign = integer(3, 0);
     if (run < 0 || run >= plan.runs || run % plan.shards != plan.shard - 1)
       throw std::invalid_argument(
           at + fmt::format("run {} is not a run of shard {}/{} of this campaign of {} runs", run,
@@ -374,10 +394,7 @@ std::map<std::tuple<long, int, int>, std::string> rows_of(const std::string& tex
 
 // A campaign folder's campaign.json: a JSON object, or std::invalid_argument naming the file (and
 // the line, for a syntax error).
-json read_campaign_json(const std::string& path) {
-  if (fs::is_directory(path))
-    throw std::invalid_argument(path + ": cannot read the file: it is a directory");
-  const std::string text = read_text_file(path);
+json parse_campaign_json(const std::string& text, const std::string& path) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw std::invalid_argument(path + ": the file is empty");
   json j;
@@ -389,9 +406,18 @@ json read_campaign_json(const std::string& path) {
     const auto line = 1 + std::count(text.begin(), end, '\n');
     throw std::invalid_argument(fmt::format("{}:{}: not valid JSON (cut short or edited?)", path,
                                             line));
+  } catch (const json::out_of_range&) {  // a number beyond a double
+    throw std::invalid_argument(path + ": not valid JSON: a number too large for a double "
+                                       "(edited?)");
   }
   if (!j.is_object()) throw std::invalid_argument(path + ": expected a JSON object");
   return j;
+}
+
+json read_campaign_json(const std::string& path) {
+  if (fs::is_directory(path))
+    throw std::invalid_argument(path + ": cannot read the file: it is a directory");
+  return parse_campaign_json(read_text_file(path), path);
 }
 
 // A field of campaign.json, of the type the campaign wrote it with, or std::invalid_argument
@@ -445,20 +471,25 @@ void write_outputs(const std::string& out_dir, const std::string& csv, const jso
   report.table = campaign_summary_table(summary);
 }
 
-// Runs `todo` on `jobs` worker threads (0: every core); `sink(task, row)` is called under a
-// lock as each run finishes, then `progress(kept + finished, total)`. Returns the runs done.
-// Runs `todo` on `jobs_option` threads (0: every core), handing each finished row to `sink`
-// (one at a time); when `sink` returns false no further run starts (the runs under way finish).
-long execute(const Campaign& c, const std::vector<Task>& todo, int jobs_option, long kept,
-             long total, const std::function<void(long, long)>& progress,
+// Runs the tasks of `plan` that `kept` does not hold on `jobs_option` threads (0: every core),
+// handing each finished row to `sink` (one at a time), then calling
+// `progress(kept + finished, total)`; when `sink` returns false no further run starts (the runs
+// under way finish). Returns the runs done.
+long execute(const Campaign& c, const TaskPlan& plan,
+             const std::set<std::tuple<long, int, int>>& kept, int jobs_option,
+             const std::function<void(long, long)>& progress,
              const std::function<bool(const Task&, const std::string&)>& sink) {
   std::mutex mutex;
-  std::atomic<std::size_t> next{0};
+  std::atomic<long> next{0};
   std::atomic<long> finished{0};
   std::atomic<bool> stop{false};
+  const long size = plan.size();
+  const auto total = size;
+  const auto already = static_cast<long>(kept.size());
   const auto worker = [&]() {
-    for (std::size_t i = next++; i < todo.size() && !stop; i = next++) {
-      const Task& t = todo[i];
+    for (long i = next++; i < size && !stop; i = next++) {
+      const Task t = plan.at(i);
+      if (kept.count(key_of(t)) != 0) continue;
       const Scenario s = scenario_of(c, t);
       std::string line;
       try {
@@ -475,13 +506,13 @@ long execute(const Campaign& c, const std::vector<Task>& todo, int jobs_option, 
         if (!sink(t, line)) stop = true;
       }
       const long n = ++finished;
-      if (progress) progress(n + kept, total);
+      if (progress) progress(n + already, total);
     }
   };
   unsigned jobs =
       jobs_option > 0 ? static_cast<unsigned>(jobs_option) : std::thread::hardware_concurrency();
-  jobs = std::max(1u, std::min<unsigned>(
-                          jobs, static_cast<unsigned>(std::max<std::size_t>(1, todo.size()))));
+  const long remaining = std::max(1L, size - already);
+  jobs = std::max(1u, static_cast<unsigned>(std::min<long>(jobs, remaining)));
   std::vector<std::thread> threads;
   for (unsigned j = 1; j < jobs; ++j) threads.emplace_back(worker);
   worker();
@@ -535,24 +566,37 @@ CampaignReport run_campaign(const CampaignOptions& o) {
     plan.mode = to_string(c.mode);
     done = rows_of(read_text_file(csv_path), c.columns, csv_path, plan);
   }
-  write_file_atomically(identity_path, identity.dump(2) + "\n");
-  // The journal: the kept rows, then every finished run appended with one write(2).
-  write_file_atomically(csv_path, sorted_csv(c.columns, done));
-  const int fd = ::open(csv_path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (fd < 0) throw std::runtime_error(csv_path + ": cannot be opened for appending");
+  // The journal: the kept rows, then every finished run appended with one write(2). The
+  // folder's files are replaced only once the first new row is ready: a campaign that fails
+  // before (no memory, a bad scenario at run time) leaves the folder as it was.
+  int fd = -1;
+  const auto open_journal = [&]() {
+    write_file_atomically(identity_path, identity.dump(2) + "\n");
+    write_file_atomically(csv_path, sorted_csv(c.columns, done));
+    fd = ::open(csv_path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    if (fd < 0) throw std::runtime_error(csv_path + ": cannot be opened for appending");
+  };
 
-  std::vector<Task> todo;
-  const std::vector<Task> all = tasks_of(c, o.runs, o.shard, o.shards);
-  for (const Task& t : all)
-    if (!done.count(key_of(t))) todo.push_back(t);
+  const TaskPlan plan = tasks_of(c, o.runs, o.shard, o.shards);
+  std::set<std::tuple<long, int, int>> kept;
+  for (const auto& row : done) kept.insert(row.first);
 
   CampaignReport report;
-  report.tasks = static_cast<long>(all.size());
+  report.tasks = plan.size();
   report.kept = static_cast<long>(done.size());
   std::string error;
-  report.ran = execute(c, todo, o.jobs, report.kept, report.tasks, o.progress,
+  report.ran = execute(c, plan, kept, o.jobs, o.progress,
                        [&](const Task& t, const std::string& line) {
                          if (!error.empty()) return false;
+                         if (fd < 0) {
+                           try {
+                             open_journal();
+                           } catch (const std::exception& e) {
+                             error = e.what();
+                             return false;
+                           }
+                           if (fd < 0) return false;
+                         }
                          // A failed write (a full disk) is cut back to the rows before it, which
                          // stay whole: --resume continues from there.
                          const off_t before = ::lseek(fd, 0, SEEK_END);
@@ -578,7 +622,7 @@ CampaignReport run_campaign(const CampaignOptions& o) {
                          done.emplace(key_of(t), line);
                          return true;
                        });
-  ::close(fd);
+  if (fd >= 0) ::close(fd);
   if (!error.empty()) throw std::runtime_error(error);
   write_outputs(o.out_dir, sorted_csv(c.columns, done), identity, c.seed, report);
   return report;
@@ -590,15 +634,14 @@ CampaignResult compute_campaign(const CampaignOptions& o) {
   const Campaign c = prepare(o);
   json identity = c.identity;
   identity["shard"] = "1/1";
-  const std::vector<Task> all = tasks_of(c, o.runs, 1, 1);
+  const TaskPlan plan = tasks_of(c, o.runs, 1, 1);
   std::map<std::tuple<long, int, int>, std::string> done;
-  execute(c, all, o.jobs, 0, static_cast<long>(all.size()), o.progress,
-          [&](const Task& t, const std::string& line) {
-            done.emplace(key_of(t), line);
-            return true;
-          });
+  execute(c, plan, {}, o.jobs, o.progress, [&](const Task& t, const std::string& line) {
+    done.emplace(key_of(t), line);
+    return true;
+  });
   CampaignResult result;
-  result.tasks = static_cast<long>(all.size());
+  result.tasks = plan.size();
   result.runs_csv = sorted_csv(c.columns, done);
   result.summary_json = campaign_summary_json(result.runs_csv, c.seed);
   result.campaign_json = identity.dump(2) + "\n";
@@ -681,6 +724,26 @@ CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::
       campaign_field<std::uint64_t>(identity, "seed", dirs.front() + "/campaign.json");
   write_outputs(out_dir, sorted_csv(columns, rows), identity, seed, report);
   return report;
+}
+
+std::size_t check_campaign_folder_text(const std::string& campaign_json,
+                                       const std::string& runs_csv, const std::string& dir) {
+  const std::string id_path = dir + "/campaign.json";
+  const json identity = parse_campaign_json(campaign_json, id_path);
+  const std::string shard_text = campaign_field<std::string>(identity, "shard", id_path);
+  const std::optional<Shard> shard = parse_shard(shard_text);
+  if (!shard)
+    throw std::invalid_argument(id_path + ": field 'shard' is '" + shard_text +
+                                "', expected K/N with 1 <= K <= N");
+  const RowPlan plan = plan_of(identity, shard->k, shard->n, id_path);
+  const auto seed = campaign_field<std::uint64_t>(identity, "seed", id_path);
+  if (runs_csv.empty()) return 0;  // no runs.csv yet: killed before its first row
+  const std::vector<std::string> columns = split_csv_line(runs_csv.substr(0, runs_csv.find('\n')));
+  const auto rows = rows_of(runs_csv, columns, dir + "/runs.csv", plan);
+  std::string kept = header_line(columns);
+  for (const auto& [key, line] : rows) kept += line;
+  static_cast<void>(campaign_summary_json(kept, seed));
+  return rows.size();
 }
 
 std::string campaign_summary_json(const std::string& text, std::uint64_t seed) {

@@ -1,4 +1,5 @@
 #include "remora/app/campaign_figures.h"
+#include "remora/app/integer_text.h"
 
 #include "remora/app/campaign.h"
 
@@ -82,9 +83,9 @@ bool parse_double(const std::string& text, double& value) {
 
 template <class Int>
 bool parse_int(const std::string& text, Int& value) {
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  return !text.empty() && ec == std::errc() && ptr == end;
+  const std::optional<Int> read = read_integer<Int>(text);
+  if (read) value = *read;
+  return read.has_value();
 }
 
 std::string number(double v) {

@@ -1,8 +1,9 @@
 #include "remora/app/scenario.h"
+#include "remora/app/integer_text.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -392,13 +393,7 @@ const SlidingModeGains& Scenario::gains() const {
 }
 
 std::uint64_t parse_seed(const std::string& text, const std::string& what) {
-  std::uint64_t value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (text.empty() || ec != std::errc() || ptr != end)
-    throw std::invalid_argument(what + ": must be an integer in [0, 18446744073709551615], got '" +
-                                text + "'");
-  return value;
+  return parse_integer<std::uint64_t>(text, what, 0, std::numeric_limits<std::uint64_t>::max());
 }
 
 void Scenario::set_seed(std::uint64_t new_seed) {
@@ -428,8 +423,12 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
   return s;
 }
 
+std::string read_scenario_text(const std::string& path) {
+  return read_input_file<ScenarioFileError>(path);
+}
+
 Scenario read_scenario_file(const std::string& path) {
-  return parse_scenario(read_input_file<ScenarioFileError>(path), path);
+  return parse_scenario(read_scenario_text(path), path);
 }
 
 std::string find_scenario_file(const std::string& name_or_path, const std::string& built_in_dir,

@@ -29,7 +29,8 @@ InputFileError = _remora.InputFileError  # a ValueError: a bad scenario or vehic
 class Params(collections.abc.MutableMapping):
     """A vehicle's model parameters: name -> value (float), in the generated declaration order,
     with the vehicle file's units in ``units`` (name -> unit string, "" when dimensionless).
-    Only the model's names can be set; values must be finite real numbers."""
+    Only the model's names can be set; values must be finite real numbers within the vehicle
+    file's bounds (a mass, inertia, density, g or volume > 0; added mass and damping >= 0)."""
 
     def __init__(self, names, values, units):
         self._names = tuple(names)
@@ -41,7 +42,12 @@ class Params(collections.abc.MutableMapping):
         return float(self._values[self._key(name)])
 
     def __setitem__(self, name, value):
-        self._values[self._key(name)] = _number(f"params[{name!r}]", value)
+        key = self._key(name)
+        value = _number(f"params[{name!r}]", value)
+        problem = _remora.parameter_problem(name, value)  # the vehicle file's bounds
+        if problem:
+            raise ValueError(f"params[{name!r}]: {problem}")
+        self._values[key] = value
 
     def __delitem__(self, name):
         raise TypeError("a model parameter cannot be removed")
@@ -205,6 +211,15 @@ def scenario_path(name):
     return path
 
 
+def _scenario_file(scenario):
+    """A run's or campaign's scenario argument as a file path, by `remora run`'s rule: an
+    existing file, else a built-in scenario's name; the file itself is checked when read."""
+    path = _remora.find_scenario_file(scenario, _scenarios_dir())
+    if not os.path.lexists(path):
+        raise ValueError(f"scenario: no such file {path!r}")
+    return path
+
+
 def run(scenario, *, out_dir=None, mat=False, **overrides):
     """Runs a scenario (docs/closed-loop.md) and returns (series, summary).
 
@@ -221,20 +236,14 @@ def run(scenario, *, out_dir=None, mat=False, **overrides):
         overrides["controller"], controller = controller, None
     if controller is not None and not isinstance(controller, str):
         raise ValueError(f"controller: expected 'asmc', 'smc' or 'pd', got {controller!r}")
-    if seed is not None:
-        if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)) \
-                or seed < 0:
-            raise ValueError(f"seed: expected an integer >= 0, got {seed!r}")
+    if seed is not None and (isinstance(seed, (bool, np.bool_))
+                             or not isinstance(seed, (int, np.integer))):
+        raise ValueError(f"seed: expected an integer, got {seed!r}")  # bounds: the CLI's
     if isinstance(scenario, os.PathLike):
         scenario = os.fspath(scenario)
     if isinstance(scenario, str):
         is_file = True
-        if not os.path.exists(scenario) and os.sep not in scenario \
-                and not scenario.endswith((".yaml", ".yml")):
-            scenario = scenario_path(scenario)
-        elif not os.path.isfile(scenario):
-            raise ValueError(f"scenario: no such file {scenario!r}")
-        source = scenario
+        source = _scenario_file(scenario)
     elif isinstance(scenario, collections.abc.Mapping):
         is_file = False
         source = _json("scenario", scenario)
@@ -266,31 +275,22 @@ def campaign(scenario, *, runs=100, controllers=("asmc", "smc", "pd"), uncertain
         scenario = os.fspath(scenario)
     if not isinstance(scenario, str):
         raise ValueError(f"scenario: expected a file path or a name, got {type(scenario).__name__}")
-    if not os.path.exists(scenario) and os.sep not in scenario \
-            and not scenario.endswith((".yaml", ".yml")):
-        scenario = scenario_path(scenario)
-    elif not os.path.isfile(scenario):
-        raise ValueError(f"scenario: no such file {scenario!r}")
-    # The bounds of `remora campaign --runs/--jobs/--shard` (jobs 0: every core).
-    for name, value, low, high in (("runs", runs, 1, 100000000), ("jobs", jobs, 0, 1024)):
-        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) \
-                or not low <= value <= high:
-            raise ValueError(f"{name}: expected an integer in [{low}, {high}], got {value!r}")
-    if seed is not None and (isinstance(seed, (bool, np.bool_))
-                             or not isinstance(seed, (int, np.integer)) or seed < 0):
-        raise ValueError(f"seed: expected an integer >= 0, got {seed!r}")
+    scenario = _scenario_file(scenario)
+    # Integers only here; their bounds are `remora campaign`'s, checked by its parser in C++.
+    for name, value in (("runs", runs), ("jobs", jobs), ("seed", 0 if seed is None else seed)):
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+            raise ValueError(f"{name}: expected an integer, got {value!r}")
     if isinstance(controllers, str):
         controllers = controllers.split(",")
-    if len(shard) != 2 or any(isinstance(v, (bool, np.bool_))
-                              or not isinstance(v, (int, np.integer)) for v in shard) \
-            or not 1 <= shard[0] <= shard[1] <= 2**31 - 1:
-        raise ValueError(f"shard: expected (K, N) with 1 <= K <= N <= 2**31 - 1, got {shard!r}")
+    if not isinstance(shard, (tuple, list)) or len(shard) != 2 or any(
+            isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)) for v in shard):
+        raise ValueError(f"shard: expected (K, N), two integers, got {shard!r}")
     import csv
     with tempfile.TemporaryDirectory(prefix="remora-campaign-") as tmp:
         where = tmp if out_dir is None else os.fspath(out_dir)
-        files = _remora.campaign(scenario, int(runs), list(controllers), uncertainty or "",
-                                 "" if seed is None else str(int(seed)), int(jobs), int(shard[0]),
-                                 int(shard[1]), bool(resume), where)
+        files = _remora.campaign(scenario, str(int(runs)), list(controllers), uncertainty or "",
+                                 "" if seed is None else str(int(seed)), str(int(jobs)),
+                                 f"{int(shard[0])}/{int(shard[1])}", bool(resume), where)
         with open(files["runs_csv"], newline="", encoding="utf-8") as f:
             table = list(csv.reader(f))
         with open(files["summary_json"], encoding="utf-8") as f:

@@ -69,7 +69,23 @@ class Reader : public yaml::YamlReader<VehicleFileError> {
     q.unit = unit(field, expected_unit);
     q.source = optional_string(field, "source");
     q.fixed = fixed(field);
+    if (q.fixed) check_foldable(value_field, q.value);
     return q;
+  }
+
+  // A fixed value is folded into the generated code as an exact constant, and the generator's
+  // algebra combines such constants (products, quotients, common factors) before they become
+  // doubles: 0 or a magnitude in [kMinFixedMagnitude, kMaxFixedMagnitude] keeps every
+  // combination a normal, finite double.
+  void check_foldable(const Field& value_field, double value) const {
+    const double magnitude = std::abs(value);
+    if (value == 0.0 || (magnitude >= kMinFixedMagnitude && magnitude <= kMaxFixedMagnitude))
+      return;
+    std::ostringstream why;
+    why << "a fixed value must be 0 or of magnitude within [" << kMinFixedMagnitude << ", "
+        << kMaxFixedMagnitude << "] (it is folded into the generated code), got "
+        << value;
+    fail(value_field, why.str());
   }
 
   Quantity quantity(const Field& map, const std::string& key, const std::string& expected_unit,
@@ -81,10 +97,13 @@ class Reader : public yaml::YamlReader<VehicleFileError> {
   Vector3Quantity vector_quantity(const Field& field, const std::string& expected_unit) const {
     expect_map(field, {"value", "unit", "source", "fixed"});
     Vector3Quantity q;
-    q.value = numbers<3>(child(field, "value"));
+    const Field value_field = child(field, "value");
+    q.value = numbers<3>(value_field);
     q.unit = unit(field, expected_unit);
     q.source = optional_string(field, "source");
     q.fixed = fixed(field);
+    if (q.fixed)
+      for (const double v : q.value) check_foldable(value_field, v);
     return q;
   }
 };
@@ -319,6 +338,32 @@ VehicleDescription read_vehicle_file(const std::string& path) {
 // ---------------------------------------------------------------------------------------------
 // Parameter table
 
+namespace {
+
+// The damping parameters' names, axis by axis (surge, sway, heave, roll, pitch, yaw).
+constexpr const char* kLinearDampingNames[6] = {"X_u", "Y_v", "Z_w", "K_p", "M_q", "N_r"};
+constexpr const char* kQuadraticDampingNames[6] = {"X_uu", "Y_vv", "Z_ww",
+                                                   "K_pp", "M_qq", "N_rr"};
+
+}  // namespace
+
+std::string parameter_value_problem(const std::string& name, double value) {
+  if (!std::isfinite(value)) return "is not finite";
+  // The bounds read_vehicle_file applies to the fields these parameters come from.
+  static const std::set<std::string> positive = {"m", "J_xx", "J_yy", "J_zz",
+                                                 "rho", "g", "volume"};
+  static const std::set<std::string> non_negative = [] {
+    std::set<std::string> names = {"m_ax", "m_ay", "m_az", "J_xx_a", "J_yy_a", "J_zz_a"};
+    names.insert(std::begin(kLinearDampingNames), std::end(kLinearDampingNames));
+    names.insert(std::begin(kQuadraticDampingNames), std::end(kQuadraticDampingNames));
+    return names;
+  }();
+  std::ostringstream why;
+  if (positive.count(name) != 0 && !(value > 0.0)) why << "must be > 0, got " << value;
+  if (non_negative.count(name) != 0 && !(value >= 0.0)) why << "must be >= 0, got " << value;
+  return why.str();
+}
+
 std::vector<Parameter> parameter_table(const VehicleDescription& vehicle) {
   std::vector<Parameter> table;
   const auto add = [&](std::string name, const Quantity& q, std::string meaning) {
@@ -348,12 +393,11 @@ std::vector<Parameter> parameter_table(const VehicleDescription& vehicle) {
   add("g", vehicle.g, "gravitational acceleration");
   add("volume", vehicle.volume, "displaced volume");
   add_vector("r_B", vehicle.center_of_buoyancy, "centre of buoyancy relative to the CM");
-  static const char* const linear[6] = {"X_u", "Y_v", "Z_w", "K_p", "M_q", "N_r"};
   for (std::size_t i = 0; i < 6; ++i)
-    add(linear[i], vehicle.linear_damping[i], std::string("linear damping, ") + axis_names[i]);
-  static const char* const quadratic[6] = {"X_uu", "Y_vv", "Z_ww", "K_pp", "M_qq", "N_rr"};
+    add(kLinearDampingNames[i], vehicle.linear_damping[i],
+        std::string("linear damping, ") + axis_names[i]);
   for (std::size_t i = 0; i < 6; ++i)
-    add(quadratic[i], vehicle.quadratic_damping[i],
+    add(kQuadraticDampingNames[i], vehicle.quadratic_damping[i],
         std::string("quadratic damping, ") + axis_names[i]);
 
   const std::size_t fixed_count = table.size();

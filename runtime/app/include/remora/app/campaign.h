@@ -31,6 +31,10 @@
 
 namespace remora {
 
+/// The most runs a campaign takes (--runs) and the most worker threads (--jobs; 0: every core).
+inline constexpr long kMaxCampaignRuns = 100000000;
+inline constexpr int kMaxCampaignJobs = 1024;
+
 struct CampaignOptions {
   std::string scenario_file;
   long runs = 100;
@@ -79,6 +83,15 @@ struct Shard {
   int k = 1, n = 1;
 };
 std::optional<Shard> parse_shard(const std::string& text);
+
+/// What --resume and campaign-merge read of a campaign folder `dir`, from its files' text (the
+/// fuzzing targets' entry): campaign.json (a JSON object of the fields a campaign writes), the
+/// plan of its shard, the whole rows of runs.csv that fit the plan (the header's columns taken
+/// as given; an empty `runs_csv` is a folder without one), and their summary. Returns the number
+/// of rows kept; throws std::invalid_argument
+/// naming the file with its line, column or field for everything a campaign refuses.
+std::size_t check_campaign_folder_text(const std::string& campaign_json,
+                                       const std::string& runs_csv, const std::string& dir);
 
 /// Combines the folders of the N shards of one campaign into `out_dir`: the same runs.csv,
 /// summary.json and campaign.json as the unsharded campaign. Throws std::invalid_argument

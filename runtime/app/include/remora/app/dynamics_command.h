@@ -57,6 +57,15 @@ Eigen::Matrix<double, N, 1> read_json_vector(const nlohmann::json& line, const c
   return v;
 }
 
+/// The rule for a model's answer, in `remora dynamics` and the Python module alike: finite
+/// inputs can still overflow (qdot = 1e200 squares to infinity), and a non-finite result is not
+/// an answer. Throws std::invalid_argument, `where` first ("row 3: "), naming the result.
+inline void require_finite_result(const char* what, bool finite, const std::string& where = {}) {
+  if (!finite)
+    throw std::invalid_argument(where + "the result " + what +
+                                " is not finite: the inputs are too large for the model");
+}
+
 /// One `remora dynamics` line evaluated with Model's generated dynamics and forward dynamics.
 template <class Model>
 nlohmann::json evaluate_dynamics(const typename Model::Params& p, const nlohmann::json& line) {
@@ -79,13 +88,10 @@ nlohmann::json evaluate_dynamics(const typename Model::Params& p, const nlohmann
   const typename Model::PreparedParams prepared(p);
   Model::dynamics(prepared, q, qdot, vc, &M, &H, &S);
   Model::forward_dynamics(prepared, q, qdot, vc, tau, &qddot);
-  // Finite inputs can still overflow (qdot = 1e200 squares to infinity): not an answer.
-  for (const auto& [what, finite] : {std::pair{"M", M.allFinite()}, std::pair{"H", H.allFinite()},
-                                     std::pair{"S", S.allFinite()},
-                                     std::pair{"qddot", qddot.allFinite()}})
-    if (!finite)
-      throw std::invalid_argument(std::string("the result ") + what +
-                                  " is not finite: the inputs are too large for the model");
+  require_finite_result("M", M.allFinite());
+  require_finite_result("H", H.allFinite());
+  require_finite_result("S", S.allFinite());
+  require_finite_result("qddot", qddot.allFinite());
   nlohmann::json out;
   out["q"] = json_list(q);
   out["qdot"] = json_list(qdot);

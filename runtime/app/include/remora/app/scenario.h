@@ -138,6 +138,9 @@ struct Scenario {
 /// vehicle and whose thrusters span the six wrench axes (errors in it name it and its line).
 /// The file must be a regular file of at most kMaxInputFileBytes with one YAML document.
 Scenario read_scenario_file(const std::string& path);
+/// The text of the scenario file at `path`, with read_scenario_file's checks of the file itself
+/// (a regular file, at most kMaxInputFileBytes): what every reader of a scenario file reads.
+std::string read_scenario_text(const std::string& path);
 /// Same, from YAML text; `file` names it in messages and is the folder `vehicle_file` is
 /// resolved against.
 Scenario parse_scenario(const std::string& yaml_text, const std::string& file);

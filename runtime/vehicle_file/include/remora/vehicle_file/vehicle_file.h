@@ -85,6 +85,12 @@ struct VehicleDescription {
 };
 
 /// One named runtime parameter of the generated model, flattened from the description.
+/// The magnitudes a `fixed: true` value may have (besides 0): folded into the generated code as
+/// exact constants, which the generator combines before they become doubles, values outside
+/// would underflow or overflow there (a fixed 1e-310 would give inf * 0).
+inline constexpr double kMinFixedMagnitude = 1e-100;
+inline constexpr double kMaxFixedMagnitude = 1e100;
+
 struct Parameter {
   std::string name;  // C identifier, e.g. "m", "X_uu", "r_B_x", "s1_b_x", "s1_d_x"
   double value = 0.0;
@@ -108,5 +114,11 @@ VehicleDescription parse_vehicle(const std::string& yaml_text, const std::string
 /// The flat, ordered list of runtime parameters. This order and these names define the generated
 /// Params struct; the runtime uses the same function to fill Params from another file.
 std::vector<Parameter> parameter_table(const VehicleDescription& vehicle);
+
+/// Why `value` cannot be the runtime parameter `name` (a parameter_table() name), by the bounds
+/// read_vehicle_file applies to its field: not finite; m, J_xx, J_yy, J_zz, rho, g, volume not
+/// > 0; added mass, added inertia and damping not >= 0. Empty when it can (every other
+/// parameter may be any finite number). The Python module checks a Params with it.
+std::string parameter_value_problem(const std::string& name, double value);
 
 }  // namespace remora
