@@ -511,6 +511,40 @@ TEST(Campaign, NothingIsReplacedBeforeTheFirstRowIsReady) {
   EXPECT_EQ(read_file(out / "runs.csv"), rows) << "replaced before a row was ready";
 }
 
+// The damping feed-forwards that cannot blow up (damping_feedforward.h): on per-parameter draws
+// of S1b where the paper's law diverges in some, each of passive, reference and saturated
+// completes every draw for all three controllers.
+TEST(Campaign, TheRepairedDampingFeedforwardsCompleteEveryDrawOfS1b) {
+  ScratchDir dir("campaign-feedforward");
+  const std::string s1b = read_file(kScenarios + "S1b.yaml");
+  const std::string at = "\n  kind: asmc\n";
+  ASSERT_NE(s1b.find(at), std::string::npos);
+  const std::string runs = REMORA_SANITIZER_BUILD ? "4" : "8";
+  const auto completion = [&](const std::string& form) {
+    std::string text = s1b;
+    text.replace(text.find(at), at.size(), at + "  damping_feedforward: " + form + "\n");
+    const fs::path file = dir.path() / (form + ".yaml");
+    remora::test::write_file(file, text);
+    const fs::path out = dir.path() / form;
+    const auto r = run_command(std::string("'") + REMORA_EXE + "' campaign '" + file.string() +
+                                   "' --runs " + runs + " --seed 11 --uncertainty per_parameter "
+                                   "--quiet --out '" + out.string() + "'",
+                               dir.path());
+    EXPECT_EQ(r.status, 0) << form << ": " << r.err;
+    std::vector<double> rates;
+    const nlohmann::json summary = nlohmann::json::parse(read_file(out / "summary.json"));
+    for (const auto& g : summary.at("groups"))
+      rates.push_back(g.at("completion_rate").get<double>());
+    EXPECT_EQ(rates.size(), 3u) << form;
+    return rates;
+  };
+  const std::vector<double> paper = completion("nominal");
+  EXPECT_LT(*std::min_element(paper.begin(), paper.end()), 1.0)
+      << "draws where the paper's law diverges, or the test shows nothing";
+  for (const char* form : {"passive", "reference", "saturated"})
+    for (const double rate : completion(form)) EXPECT_EQ(rate, 1.0) << form;
+}
+
 TEST(Campaign, DivergentRunsAreRowsWithTheirCause) {
   // The paper's law under the per-parameter reading: the draws that lower N_rr diverge.
   ScratchDir dir("campaign-diverge");

@@ -19,6 +19,7 @@
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include "remora/control/damping_feedforward.h"
 #include "remora/control/kinematics.h"
 #include "micro_auv/model.hpp"
 #include "remora/control/plant.h"
@@ -97,6 +98,86 @@ double structured_pseudo_inverse_error(const char* name, bool check_minimum_norm
     EXPECT_LT(worst_row_space, kPseudoInverseTolerance) << name;
   }
   return worst;
+}
+
+// ------------------------------------------------------------------------------------------
+// Damping feed-forwards (damping_feedforward.h): hand-built velocities, the sign and the growth
+// of each form's damping, and what the controller adds to its command.
+
+// The damping each form feeds forward along surge, at body velocity nu = s e_x with a fixed
+// reference velocity nu_r = 0.3 e_x and commanded velocity nu_d = 0.3 e_x.
+double fed_forward_surge(DampingFeedforward form, const BodyDamping& d, double s) {
+  Vector6 nu = Vector6::Zero(), nu_r = Vector6::Zero(), nu_d = Vector6::Zero();
+  nu(0) = s;
+  nu_r(0) = 0.3;
+  nu_d(0) = 0.3;
+  return (d.force(nu) + body_damping_correction(form, d, nu, nu - nu_r, nu_d, 0.25))(0);
+}
+
+TEST(DampingFeedforward, EachFormHasTheSignAndTheGrowthItsDerivationGives) {
+  const BodyDamping d = body_damping(Micro::Params{});
+  ASSERT_GT(d.quadratic(0), 0.0);
+  const double X_u = d.linear(0), X_uu = d.quadratic(0);
+  for (const double s : {0.5, 2.0, 40.0, 1e4}) {
+    // nominal: the measured velocity's own damping, (X_u + X_uu |s|) s: quadratic.
+    EXPECT_DOUBLE_EQ(fed_forward_surge(DampingFeedforward::nominal, d, s), (X_u + X_uu * s) * s);
+    // passive: D(nu) nu_r = (X_u + X_uu |s|) 0.3: linear in s, of the reference's sign.
+    EXPECT_NEAR(fed_forward_surge(DampingFeedforward::passive, d, s), (X_u + X_uu * s) * 0.3,
+                1e-12 * s * s);
+    EXPECT_GT(fed_forward_surge(DampingFeedforward::passive, d, -s), -1e-12)
+        << "the sign of nu_r, not of nu";
+    // reference: d(nu_r), whatever nu.
+    EXPECT_NEAR(fed_forward_surge(DampingFeedforward::reference, d, s),
+                (X_u + X_uu * 0.3) * 0.3, 1e-9 * s * s);
+    // saturated: d(clip(nu, 0.3 + 0.25)), bounded; nu itself while inside the clip.
+    const double clipped = std::min(s, 0.55);
+    EXPECT_NEAR(fed_forward_surge(DampingFeedforward::saturated, d, s),
+                (X_u + X_uu * clipped) * clipped, 1e-9 * s * s);
+    EXPECT_NEAR(fed_forward_surge(DampingFeedforward::saturated, d, -s),
+                -(X_u + X_uu * clipped) * clipped, 1e-9 * s * s);
+  }
+  // The growth from s to 2 s at high speed (100 m/s, where X_u is 1e-4 of X_uu |s|): 4x for
+  // nominal, 2x for passive, 1x for the others (to the round-off of d(nu) - d(nu), 1e-12 here).
+  const auto growth = [&](DampingFeedforward form) {
+    return fed_forward_surge(form, d, 200.0) / fed_forward_surge(form, d, 100.0);
+  };
+  EXPECT_NEAR(growth(DampingFeedforward::nominal), 4.0, 1e-3);
+  EXPECT_NEAR(growth(DampingFeedforward::passive), 2.0, 1e-3);
+  EXPECT_NEAR(growth(DampingFeedforward::reference), 1.0, 1e-9);
+  EXPECT_NEAR(growth(DampingFeedforward::saturated), 1.0, 1e-9);
+  // At nu = nu_r (sigma = 0) every form feeds forward the nominal damping.
+  for (const DampingFeedforward form :
+       {DampingFeedforward::passive, DampingFeedforward::reference, DampingFeedforward::saturated})
+    EXPECT_NEAR(fed_forward_surge(form, d, 0.3), (X_u + X_uu * 0.3) * 0.3, 1e-15);
+}
+
+// The controller's command under a form differs from the paper's law by B^+ times the form's
+// body damping correction, computed here from the plant's frame: J qdot, J sigma and V_d.
+TEST(DampingFeedforward, TheControllerAddsTheCorrectionToItsBodyWrench) {
+  const Micro::Params params;
+  const BodyDamping d = body_damping(params);
+  Vector6 q, qdot, V_d;
+  q << 0.2, -0.1, 0.3, 0.05, -0.08, 0.4;
+  qdot << 0.6, -0.2, 0.1, 0.05, 0.02, -0.3;
+  V_d << 0.3, 0.0, 0.0, 0.0, 0.0, 0.1;
+  const AttitudeFrame frame = attitude_frame(q);
+  for (const DampingFeedforward form :
+       {DampingFeedforward::passive, DampingFeedforward::reference, DampingFeedforward::saturated}) {
+    SlidingModeController<Micro> paper(params, SlidingModeGains::asmc(), Vector6::Zero());
+    SlidingModeController<Micro> repaired(params, SlidingModeGains::asmc(), Vector6::Zero());
+    repaired.set_damping_feedforward(form, 0.1);
+    EXPECT_EQ(repaired.damping_feedforward(), form);
+    const auto& a = paper.update(q, qdot, V_d, kStep);
+    const auto& b = repaired.update(q, qdot, V_d, kStep);
+    const Vector6 correction = body_damping_correction(form, d, frame.to_body(qdot),
+                                                       frame.to_body(a.sigma), V_d, 0.1);
+    EXPECT_GT(correction.norm(), 1e-3) << to_string(form) << ": a state where the forms differ";
+    const auto expected = (a.tau + paper.allocation_pseudo_inverse() * correction).eval();
+    EXPECT_LT((b.tau - expected).cwiseAbs().maxCoeff(), 1e-12) << to_string(form);
+  }
+  SlidingModeController<Micro> c(params, SlidingModeGains::asmc(), Vector6::Zero());
+  EXPECT_THROW(c.set_damping_feedforward(DampingFeedforward::saturated, -0.1),
+               std::invalid_argument);
 }
 
 TEST(SlidingModeController, StructuredPseudoInverseEqualsGeneralSquare) {

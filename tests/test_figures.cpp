@@ -538,6 +538,43 @@ TEST_F(PaperFigures, CampaignFoldersAreWhatRemoraCampaignWrites) {
     EXPECT_EQ(read_file(dir / f), read_file(out_ / "campaign" / "S1b" / "per_parameter" / f)) << f;
 }
 
+// The repaired law (kRepairedDampingFeedforward, `reference`) on the per_parameter draws: the
+// same rows as `remora campaign` of the scenario with that damping feed-forward, and the report's
+// section gives each group's completion from its summary.
+TEST_F(PaperFigures, TheRepairedLawRunsTheSameDrawsAndTheReportShowsIt) {
+  ScratchDir scratch("figures-repaired");
+  std::string s1b = read_file(kScenarios / "S1b.yaml");
+  const std::string at = "\n  kind: asmc\n";
+  ASSERT_NE(s1b.find(at), std::string::npos);
+  s1b.replace(s1b.find(at), at.size(), at + "  damping_feedforward: reference\n");
+  remora::test::write_file(scratch.path() / "S1b.yaml", s1b);
+  const fs::path dir = scratch.path() / "out";
+  const auto r = run_command(std::string("'") + REMORA_EXE + "' campaign '" +
+                                 (scratch.path() / "S1b.yaml").string() + "' --runs " +
+                                 std::to_string(kDraws) +
+                                 " --uncertainty per_parameter --quiet --out '" + dir.string() +
+                                 "'",
+                             scratch.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const fs::path repaired = out_ / "campaign" / "S1b" / "per_parameter_reference";
+  EXPECT_EQ(read_file(dir / "runs.csv"), read_file(repaired / "runs.csv"));
+  EXPECT_NE(read_file(repaired / "campaign.json").find("\"damping_feedforward\": \"reference\""),
+            std::string::npos);
+  const std::string md = read_file(out_ / "paper.md");
+  ASSERT_NE(md.find("\n## The repaired law on the per_parameter draws\n"), std::string::npos);
+  const auto summary = nlohmann::json::parse(read_file(repaired / "summary.json"));
+  for (const auto& g : summary.at("groups")) {
+    const std::string name = controller_title(g.at("controller").get<std::string>());
+    const auto rows = md_rows(md, {"S1b", name});
+    const std::string completed = std::to_string(g.at("completed").get<long>()) + "/" +
+                                  std::to_string(g.at("runs").get<long>()) + " = ";
+    bool found = false;
+    for (const auto& row : rows)
+      if (row.size() > 3 && row[3].rfind(completed, 0) == 0) found = true;
+    EXPECT_TRUE(found) << name << ": no row with the repaired completion " << completed;
+  }
+}
+
 // A bad --draws is refused before anything runs: exit 2, the flag and the value named, no
 // output folder.
 TEST(PaperDraws, BadValuesAreRefusedWithExitTwoAndNoOutput) {

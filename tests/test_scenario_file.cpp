@@ -74,6 +74,41 @@ std::string replace_first(std::string s, const std::string& from, const std::str
   return pos == std::string::npos ? s : s.replace(pos, from.size(), to);
 }
 
+// controller.damping_feedforward takes each form by its name, damping_saturation_margin the
+// saturated form's delta (default kDefaultDampingSaturationMargin); anything else is refused at
+// its line.
+TEST(ScenarioFile, DampingFeedforwardFormsAndTheSaturationMarginAreRead) {
+  const std::string s1b = read_file(kScenarios / "S1b.yaml");
+  const std::string at = "\n  kind: asmc\n";
+  ASSERT_NE(s1b.find(at), std::string::npos);
+  for (const remora::DampingFeedforward form :
+       {remora::DampingFeedforward::nominal, remora::DampingFeedforward::guaranteed,
+        remora::DampingFeedforward::passive, remora::DampingFeedforward::reference,
+        remora::DampingFeedforward::saturated}) {
+    const std::string text = replace_first(
+        s1b, at, at + "  damping_feedforward: " + remora::to_string(form) + "\n");
+    const remora::Scenario s = remora::parse_scenario(text, "S1b.yaml");
+    EXPECT_EQ(s.damping_feedforward, form);
+    EXPECT_EQ(s.damping_saturation_margin, remora::kDefaultDampingSaturationMargin);
+  }
+  const remora::Scenario with_margin = remora::parse_scenario(
+      replace_first(s1b, at,
+                    at + "  damping_feedforward: saturated\n  damping_saturation_margin: 0.4\n"),
+      "S1b.yaml");
+  EXPECT_EQ(with_margin.damping_saturation_margin, 0.4);
+  for (const char* bad : {"  damping_feedforward: passivity\n",
+                          "  damping_saturation_margin: -0.1\n"}) {
+    try {
+      (void)remora::parse_scenario(replace_first(s1b, at, at + bad), "S1b.yaml");
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const remora::ScenarioFileError& e) {
+      EXPECT_NE(std::string(e.what()).find("S1b.yaml:13: field 'controller.damping_"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 int line_at(const std::string& text, std::size_t pos) {
   int line = 1;
   for (std::size_t i = 0; i < pos; ++i) line += text[i] == '\n';

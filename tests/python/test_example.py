@@ -14,3 +14,24 @@ def test_paper_s1a_example_writes_a_png(tmp_path):
     assert done.returncode == 0, done.stderr
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert out.stat().st_size > 10_000
+
+
+def test_damping_feedforward_study_prints_both_tables(tmp_path):
+    """The study docs/campaign.md quotes, on one draw: a completion cell per scenario, controller
+    and form, and the nominal plant's int|sigma| dt with the paper's law (nominal) as the
+    reference of each ratio."""
+    script = os.path.join(SOURCE, "examples", "python", "damping_feedforward_study.py")
+    done = subprocess.run([sys.executable, script, "--draws", "1", "--jobs", "1"],
+                          capture_output=True, text=True, timeout=300, check=False)
+    assert done.returncode == 0, done.stderr
+    rows = [line.split("|")[1:-1] for line in done.stdout.splitlines()
+            if line.startswith("| S")]
+    completion, nominal = rows[:9], rows[9:]
+    assert len(completion) == 9 and len(nominal) == 9, done.stdout
+    for cells in completion:
+        assert all(c.strip() in ("0.0 %", "100.0 %") for c in cells[2:]), cells
+    for cells in nominal:
+        paper = float(cells[2])
+        for cell in cells[3:]:
+            value, ratio = cell.split()
+            assert abs(float(value) / paper - float(ratio.strip("()"))) < 0.01, cells

@@ -241,6 +241,7 @@ Campaign prepare(const CampaignOptions& o) {
     c.scenario.uncertainty.mode = *o.mode;
     c.scenario.uncertainty.sign = 0;
   }
+  if (o.damping_feedforward) c.scenario.damping_feedforward = *o.damping_feedforward;
   c.mode = c.scenario.uncertainty.mode;
   if (c.mode != UncertaintyParams::Mode::uniform)
     c.signs = {0};
@@ -266,6 +267,7 @@ Campaign prepare(const CampaignOptions& o) {
                 {"signs", c.signs},
                 {"controllers", controllers},
                 {"remora", REMORA_VERSION}};
+  if (o.damping_feedforward) c.identity["damping_feedforward"] = to_string(*o.damping_feedforward);
   return c;
 }
 

@@ -157,7 +157,11 @@ PaperResults run_paper(const std::vector<Scenario>& bases, const std::string& ou
     if (draws > 0) modes.emplace_back(UncertaintyParams::Mode::per_parameter, draws);
     if (base.uncertainty.enabled && uniform_draws > 0)
       modes.emplace_back(UncertaintyParams::Mode::uniform, uniform_draws);
-    for (const auto& [mode, runs] : modes) {
+    // The per_parameter draws once more under the repaired law, the same seeds.
+    if (draws > 0) modes.emplace_back(UncertaintyParams::Mode::per_parameter, -draws);
+    for (auto [mode, runs] : modes) {
+      const bool repaired = runs < 0;
+      runs = std::abs(runs);
       PaperCampaign campaign;
       campaign.scenario = base.name;
       campaign.file = fs::path(base.file).filename().string();
@@ -166,8 +170,14 @@ PaperResults run_paper(const std::vector<Scenario>& bases, const std::string& ou
       options.scenario_file = base.file;
       options.runs = runs;
       options.mode = mode;
-      const std::string label =
-          fmt::format("campaign {} {}, {} draws", base.name, to_string(mode), runs);
+      if (repaired) {
+        campaign.damping_feedforward = kRepairedDampingFeedforward;
+        options.damping_feedforward = kRepairedDampingFeedforward;
+      }
+      const std::string folder =
+          repaired ? fmt::format("{}_{}", to_string(mode), to_string(kRepairedDampingFeedforward))
+                   : std::string(to_string(mode));
+      const std::string label = fmt::format("campaign {} {}, {} draws", base.name, folder, runs);
       if (progress)
         options.progress = [&](long done, long total) {
           const std::lock_guard<std::mutex> lock(mutex);
@@ -175,7 +185,7 @@ PaperResults run_paper(const std::vector<Scenario>& bases, const std::string& ou
         };
       campaign.result = compute_campaign(options);
       if (!out_dir.empty()) {
-        campaign.dir = out_dir + "/campaign/" + base.name + "/" + to_string(mode);
+        campaign.dir = out_dir + "/campaign/" + base.name + "/" + folder;
         const OutputFolderLock lock(campaign.dir);  // creates it, removes stale temporaries
         OutputTransaction output(campaign.dir);
         output.write("runs.csv", campaign.result.runs_csv);
@@ -183,7 +193,7 @@ PaperResults run_paper(const std::vector<Scenario>& bases, const std::string& ou
         output.write("summary.json", campaign.result.summary_json, /*marker=*/true);
         output.commit();
       }
-      results.campaigns.push_back(std::move(campaign));
+      (repaired ? results.repaired : results.campaigns).push_back(std::move(campaign));
     }
   }
   return results;
@@ -424,6 +434,50 @@ std::string campaign_section(const PaperResults& results) {
     }
   }
   return out + paired;
+}
+
+// The per_parameter campaigns under the repaired law beside the paper's, group by group.
+std::string repaired_law_section(const PaperResults& results) {
+  const char* form = to_string(kRepairedDampingFeedforward);
+  std::string out = fmt::format(
+      "\n## The repaired law on the per_parameter draws\n\n"
+      "The same draws (the same parameters and currents) with `controller.damping_feedforward: "
+      "{}`: the damping eq. (43) feeds forward is the nominal damping of the reference "
+      "velocity ν_r = J (q̇_d − λ e), D_n(ν_r) ν_r, not D_n(ν) ν: it does not grow with the "
+      "measured velocity at all, so the plant's own quadratic damping wins at high speed "
+      "(docs/campaign.md, \"Damping feed-forwards that cannot blow up\", where it completes "
+      "every draw and costs nothing on the nominal plant). Rows and summaries in "
+      "campaign/SCENARIO/per_parameter_{}/.\n\n"
+      "| scenario | controller | paper's law completed | repaired completed [95 % CI] | "
+      "∫‖σ‖ dt, paper's law | ∫‖σ‖ dt, repaired |\n|---|---|---|---|---|---|\n",
+      form, form);
+  for (const PaperCampaign& r : results.repaired) {
+    const PaperCampaign* paper = nullptr;
+    for (const PaperCampaign& c : results.campaigns)
+      if (c.scenario == r.scenario && c.mode == r.mode) paper = &c;
+    const json fixed = json::parse(r.result.summary_json);
+    const json original = paper ? json::parse(paper->result.summary_json) : json::object();
+    for (const json& g : fixed.at("groups")) {
+      const std::string controller = g.at("controller").get<std::string>();
+      std::string before = "–", before_sigma = "–";
+      if (original.contains("groups"))
+        for (const json& o : original.at("groups"))
+          if (o.at("controller") == controller && o.at("mode") == g.at("mode")) {
+            before = fmt::format("{}/{} = {:.1f} %", o.at("completed").get<long>(),
+                                 o.at("runs").get<long>(),
+                                 100.0 * o.at("completion_rate").get<double>());
+            before_sigma = spread_cell(o.at("indicators").at("int_sigma_norm_dt"));
+          }
+      const json& ci = g.at("completion_rate_wilson95");
+      out += fmt::format("| {} | {} | {} | {}/{} = {:.1f} % [{:.1f}, {:.1f}] | {} | {} |\n",
+                         r.scenario, display_name(controller_kind_from_string(controller)),
+                         before, g.at("completed").get<long>(), g.at("runs").get<long>(),
+                         100.0 * g.at("completion_rate").get<double>(),
+                         100.0 * ci[0].get<double>(), 100.0 * ci[1].get<double>(), before_sigma,
+                         spread_cell(g.at("indicators").at("int_sigma_norm_dt")));
+    }
+  }
+  return out;
 }
 
 // --- the summary: the paper's claims, checked per reading ---
@@ -727,6 +781,7 @@ PaperReportParts paper_report_parts(const PaperResults& results) {
   }
 
   if (!results.campaigns.empty()) parts.campaign = campaign_section(results);
+  if (!results.repaired.empty()) parts.campaign += repaired_law_section(results);
 
   std::string& out = parts.runs;
   out += "\n## Every run at the scenario files' seeds\n\n"

@@ -142,6 +142,8 @@ std::string summary_json(const RunResult& r, const Scenario& s) {
       {"angles", angles}};
   j["outcome"] = to_string(r.outcome);
   j["damping_feedforward"] = to_string(s.damping_feedforward);
+  if (s.damping_feedforward == DampingFeedforward::saturated)
+    j["damping_saturation_margin"] = s.damping_saturation_margin;
   json margin = json::array();
   for (int a = 0; a < 6; ++a) margin.push_back(json_number(r.margin.margin(a)));
   j["damping_margin"] = {

@@ -79,15 +79,24 @@ void read_gains(const Reader& r, const Field& f, SlidingModeGains& g) {
 }
 
 void read_controller(const Reader& r, const Field& f, Scenario& s) {
-  r.expect_map(f, {"kind", "gains", "damping_feedforward"});
+  r.expect_map(f, {"kind", "gains", "damping_feedforward", "damping_saturation_margin"});
   if (auto x = r.optional_child(f, "damping_feedforward")) {
     const std::string d = r.string(*x);
-    if (d == "nominal")
-      s.damping_feedforward = DampingFeedforward::nominal;
-    else if (d == "guaranteed")
-      s.damping_feedforward = DampingFeedforward::guaranteed;
-    else
-      r.fail(*x, "must be nominal or guaranteed, got '" + d + "'");
+    bool known = false;
+    for (const DampingFeedforward form :
+         {DampingFeedforward::nominal, DampingFeedforward::guaranteed, DampingFeedforward::passive,
+          DampingFeedforward::reference, DampingFeedforward::saturated})
+      if (d == to_string(form)) {
+        s.damping_feedforward = form;
+        known = true;
+      }
+    if (!known)
+      r.fail(*x, "must be nominal, guaranteed, passive, reference or saturated, got '" + d + "'");
+  }
+  if (auto x = r.optional_child(f, "damping_saturation_margin")) {
+    s.damping_saturation_margin = r.number(*x);
+    if (!(s.damping_saturation_margin >= 0.0))
+      r.fail(*x, "must be >= 0 [m/s, rad/s], got " + x->node.Scalar());
   }
   const Field kind = r.child(f, "kind");
   try {
@@ -363,9 +372,7 @@ const char* to_string(ControllerKind kind) {
   return "?";
 }
 
-const char* to_string(DampingFeedforward d) {
-  return d == DampingFeedforward::guaranteed ? "guaranteed" : "nominal";
-}
+
 
 const char* display_name(ControllerKind kind) {
   switch (kind) {

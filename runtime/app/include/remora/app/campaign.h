@@ -43,6 +43,9 @@ struct CampaignOptions {
   /// both (uniform then runs s = +1 and s = -1).
   std::optional<UncertaintyParams::Mode> mode;
   std::optional<std::uint64_t> seed;            // default: the scenario's
+  /// Default: the scenario's controller.damping_feedforward; given, it replaces it (and
+  /// campaign.json records it as `damping_feedforward`).
+  std::optional<DampingFeedforward> damping_feedforward;
   int jobs = 0;                                 // worker threads; 0: every core
   int shard = 1, shards = 1;                    // run only shard K of N
   bool resume = false;  // keep the whole rows of DIR/runs.csv and run only what is missing

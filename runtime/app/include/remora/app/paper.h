@@ -42,8 +42,15 @@ struct PaperCampaign {
   std::string file;      // the scenario file's name, "S1b.yaml"
   UncertaintyParams::Mode mode = UncertaintyParams::Mode::per_parameter;
   std::string dir;       // where runs.csv, summary.json and campaign.json are ("": not written)
+  /// The law's damping feed-forward: the scenario file's (the paper's, nominal) in `campaigns`,
+  /// kRepairedDampingFeedforward in `repaired`.
+  DampingFeedforward damping_feedforward = DampingFeedforward::nominal;
   CampaignResult result;
 };
+
+/// The damping feed-forward of the report's repaired law (docs/campaign.md, "Damping
+/// feed-forwards that cannot blow up", says why this one).
+inline constexpr DampingFeedforward kRepairedDampingFeedforward = DampingFeedforward::reference;
 
 struct PaperResults {
   /// S1a, S1b, S2, S3 x asmc, smc, pd at the files' seeds in the files' own reading (as shipped:
@@ -56,6 +63,8 @@ struct PaperResults {
   std::vector<PaperRun> other_runs;
   /// S1b, S2, S3 x per_parameter (draws > 0), uniform (uniform_draws > 0).
   std::vector<PaperCampaign> campaigns;
+  /// The per_parameter campaigns again, on the same draws, under the repaired law.
+  std::vector<PaperCampaign> repaired;
   long draws = 0;          // per_parameter: a parameter draw and a current each
   long uniform_draws = 0;  // uniform: a current each, run with s = +1 and s = -1
   /// The run at the files' seed in the files' reading.

@@ -300,7 +300,13 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
       s.damping_feedforward == DampingFeedforward::guaranteed
           ? with_damping_scaled(nominal, guaranteed_damping_fraction(s.uncertainty.relative))
           : nominal;
-  result.margin = damping_margin<Model>(controller_params, perturbed.params);
+  // The margin weighs the quadratic damping the law feeds forward at the measured velocity; the
+  // passive, reference and saturated forms feed none forward (damping_feedforward.h).
+  const bool quadratic_feedforward = s.damping_feedforward == DampingFeedforward::nominal ||
+                                     s.damping_feedforward == DampingFeedforward::guaranteed;
+  result.margin = damping_margin<Model>(
+      quadratic_feedforward ? controller_params : with_damping_scaled(controller_params, 0.0),
+      perturbed.params);
   PlantSettings settings;
   settings.step = s.step;
   settings.pitch_margin = s.pitch_margin;
@@ -309,6 +315,7 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   if (options.adjust_plant) options.adjust_plant(settings);
   Plant<Model> plant(perturbed.params, settings, PlantState{s.q0, s.qdot0});
   SlidingModeController<Model> controller(controller_params, s.gains(), s.q0);
+  controller.set_damping_feedforward(s.damping_feedforward, s.damping_saturation_margin);
   const auto limits = resolve_thruster_limits<kThrusters>(s, vehicle_limits, thruster_names);
   ThrusterBank<kThrusters> thrusters(limits);
   result.thruster_limits.assign(limits.begin(), limits.end());

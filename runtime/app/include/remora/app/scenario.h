@@ -41,12 +41,8 @@ const char* display_name(ControllerKind kind);
 /// Throws std::invalid_argument for anything but "asmc", "smc", "pd".
 ControllerKind controller_kind_from_string(const std::string& name);
 
-/// What eq. (43) feeds forward of the damping: the nominal model's (the paper's law), or only
-/// the fraction the plant is guaranteed to dissipate under the scenario's declared uncertainty
-/// (damping_margin.h: guaranteed_damping_fraction), so that the mismatch always dissipates.
-enum class DampingFeedforward { nominal, guaranteed };
-/// "nominal", "guaranteed".
-const char* to_string(DampingFeedforward d);
+// DampingFeedforward (remora/control/damping_feedforward.h): what eq. (43) feeds forward of
+// the damping, the scenario's `controller.damping_feedforward`.
 
 struct Route {
   LosGuidanceParams los;
@@ -116,6 +112,7 @@ struct Scenario {
   SlidingModeGains gains_smc = SlidingModeGains::smc();
   SlidingModeGains gains_pd = SlidingModeGains::pd();
   DampingFeedforward damping_feedforward = DampingFeedforward::nominal;  // controller.*
+  double damping_saturation_margin = kDefaultDampingSaturationMargin;  // controller.*: delta
   CurrentParams current;
   UncertaintyParams uncertainty;
   std::uint64_t seed = 1;  // current and uncertainty streams are derived from it

@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "remora/control/allocation.h"
+#include "remora/control/damping_feedforward.h"
 #include "remora/control/kinematics.h"
 #include "remora/control/model_trig.h"
 
@@ -205,7 +206,7 @@ class SlidingModeController {
   /// allocation B = S(0) without rank 6 (naming the wrench directions the thrusters cannot
   /// produce).
   SlidingModeController(const Params& nominal, const SlidingModeGains& gains, const Vector6& q0)
-      : params_(nominal), gains_(gains) {
+      : params_(nominal), gains_(gains), damping_(body_damping(nominal)) {
     validate(gains_);
     Model::input_matrix(params_, Vector6::Zero(), &B_);  // B = S(0), since J(0) = I
     if (!B_.allFinite()) {
@@ -231,6 +232,21 @@ class SlidingModeController {
     step_count_ = 0;
     actuators_saturated_ = false;
   }
+
+  /// What the law feeds forward of the damping (damping_feedforward.h): nominal, the paper's,
+  /// by default; passive, reference or saturated replace the nominal d_n(nu) of H in the
+  /// commanded body wrench (guaranteed is a Params scaling, the caller's). delta: the saturated
+  /// form's margin [m/s, rad/s]. Throws std::invalid_argument for a delta that is negative or
+  /// not finite.
+  void set_damping_feedforward(DampingFeedforward form,
+                               double delta = kDefaultDampingSaturationMargin) {
+    if (!(delta >= 0.0) || !std::isfinite(delta))
+      throw std::invalid_argument("controller: the damping saturation margin must be finite and "
+                                  ">= 0");
+    damping_form_ = form;
+    damping_margin_delta_ = delta;
+  }
+  [[nodiscard]] DampingFeedforward damping_feedforward() const noexcept { return damping_form_; }
 
   /// Anti-windup input: whether the actuators are saturated (the last command was clipped). The
   /// next update()s adapt K with Kdot_i = min(Kdot_i, 0) while it is true. reset() clears it;
@@ -337,6 +353,10 @@ class SlidingModeController {
     Vector6 wrench_b;
     wrench_b.head<3>() = A * Q.head<3>();
     wrench_b.tail<3>() = W_inv.transpose() * Q.tail<3>();
+    if (damping_form_ != DampingFeedforward::nominal &&
+        damping_form_ != DampingFeedforward::guaranteed)
+      wrench_b += body_damping_correction(damping_form_, damping_, frame.to_body(qdot),
+                                          frame.to_body(out.sigma), V_d, damping_margin_delta_);
     out.tau = B_pinv_ * wrench_b;
 
     // spec §4, paper eq. (47): after u_a, with this step's sigma; fixed gains never change.
@@ -409,6 +429,9 @@ class SlidingModeController {
 
   typename Model::PreparedParams params_;  // nominal, with what derives from them alone
   SlidingModeGains gains_;
+  BodyDamping damping_;  // the nominal body damping, for the damping feed-forward forms
+  DampingFeedforward damping_form_ = DampingFeedforward::nominal;
+  double damping_margin_delta_ = kDefaultDampingSaturationMargin;
   InputMatrix B_;
   InputMatrix B_active_;  // B with the failed columns zeroed
   AllocationPseudoInverse B_pinv_;
