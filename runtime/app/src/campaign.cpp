@@ -340,6 +340,12 @@ std::map<std::tuple<long, int, int>, std::string> rows_of(const std::string& tex
     if (columns.size() <= i || columns[i] != leading[i])
       throw std::invalid_argument(fmt::format("{}:1: column {} of the header must be '{}'",
                                               where, i + 1, leading[i]));
+  // A column named twice would be read by name in one place and by position in another.
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    if (std::find(columns.begin(), columns.begin() + static_cast<std::ptrdiff_t>(i),
+                  columns[i]) != columns.begin() + static_cast<std::ptrdiff_t>(i))
+      throw std::invalid_argument(fmt::format("{}:1: the header names column '{}' twice", where,
+                                              columns[i]));
   std::vector<std::string> needed = {"outcome", "predicted_divergence", "margin_min"};
   needed.insert(needed.end(), std::begin(kSummarised), std::end(kSummarised));
   for (const std::string& name : needed)
