@@ -34,8 +34,9 @@ class RationalPoints {
   std::mt19937_64 rng_;
 };
 
-// `e` with every subexpression that is a key of `point` replaced by its value, bottom-up from
-// the first match. Unlike ex::subs, which scans the whole map on every call, this looks each
+// `e` with every subexpression that is a key of `point` replaced by its value: from the top, a
+// node found in `point` is replaced whole, any other rebuilt from its mapped children. Unlike
+// ex::subs, which scans the whole map on every call, this looks each
 // node up once: evaluating a model's entries stays linear in the number of thrusters.
 struct AtPoint : GiNaC::map_function {
   explicit AtPoint(const GiNaC::exmap& p) : point(p) {}

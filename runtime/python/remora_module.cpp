@@ -38,7 +38,7 @@ const double* rows_of(const Array& a, const char* name, py::ssize_t width, py::s
   return a.data();
 }
 
-// "row k: " in a batch's message; the Python side drops it for a single state.
+// "row k: " in a batch's message; none for a batch of one (a single state from Python).
 std::string row_label(py::ssize_t k, py::ssize_t n) {
   return n == 1 ? std::string() : "row " + std::to_string(k) + ": ";
 }

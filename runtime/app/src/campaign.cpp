@@ -492,7 +492,6 @@ long execute(const Campaign& c, const TaskPlan& plan,
   std::atomic<long> finished{0};
   std::atomic<bool> stop{false};
   const long size = plan.size();
-  const auto total = size;
   const auto already = static_cast<long>(kept.size());
   const auto worker = [&]() {
     for (long i = next++; i < size && !stop; i = next++) {
@@ -514,7 +513,7 @@ long execute(const Campaign& c, const TaskPlan& plan,
         if (!sink(t, line)) stop = true;
       }
       const long n = ++finished;
-      if (progress) progress(n + already, total);
+      if (progress) progress(n + already, size);
     }
   };
   unsigned jobs =
@@ -748,9 +747,7 @@ std::size_t check_campaign_folder_text(const std::string& campaign_json,
   if (runs_csv.empty()) return 0;  // no runs.csv yet: killed before its first row
   const std::vector<std::string> columns = split_csv_line(runs_csv.substr(0, runs_csv.find('\n')));
   const auto rows = rows_of(runs_csv, columns, dir + "/runs.csv", plan);
-  std::string kept = header_line(columns);
-  for (const auto& [key, line] : rows) kept += line;
-  static_cast<void>(campaign_summary_json(kept, seed));
+  static_cast<void>(campaign_summary_json(sorted_csv(columns, rows), seed));
   return rows.size();
 }
 
