@@ -153,15 +153,18 @@ PaperResults run_paper(const std::vector<Scenario>& bases, const std::string& ou
   std::mutex mutex;
   for (const Scenario& base : bases) {
     if (!base.uncertainty.enabled && !base.current.enabled) continue;  // S1a: nothing to draw
-    std::vector<std::pair<UncertaintyParams::Mode, long>> modes;
-    if (draws > 0) modes.emplace_back(UncertaintyParams::Mode::per_parameter, draws);
+    struct Planned {
+      UncertaintyParams::Mode mode;
+      long runs;
+      bool repaired;  // under kRepairedDampingFeedforward
+    };
+    std::vector<Planned> modes;
+    if (draws > 0) modes.push_back({UncertaintyParams::Mode::per_parameter, draws, false});
     if (base.uncertainty.enabled && uniform_draws > 0)
-      modes.emplace_back(UncertaintyParams::Mode::uniform, uniform_draws);
+      modes.push_back({UncertaintyParams::Mode::uniform, uniform_draws, false});
     // The per_parameter draws once more under the repaired law, the same seeds.
-    if (draws > 0) modes.emplace_back(UncertaintyParams::Mode::per_parameter, -draws);
-    for (auto [mode, runs] : modes) {
-      const bool repaired = runs < 0;
-      runs = std::abs(runs);
+    if (draws > 0) modes.push_back({UncertaintyParams::Mode::per_parameter, draws, true});
+    for (const auto& [mode, runs, repaired] : modes) {
       PaperCampaign campaign;
       campaign.scenario = base.name;
       campaign.file = fs::path(base.file).filename().string();
