@@ -117,5 +117,63 @@ TEST(DivergenceWarning, ThePushIndexSeesAConstantPushBeyondTheFold) {
   EXPECT_TRUE(warning.fired());
 }
 
+// The memo hands back what escape_rays finds for the same two models, bit for bit, and finds
+// another draw's own rays; the prediction from them is the one from the parameters.
+TEST(EscapeRayMemo, GivesEachDrawItsOwnRaysAndTheSameRaysAgain) {
+  const Model::Params nominal;
+  Model::Params yaw = nominal, sway = nominal;
+  yaw.N_rr *= 0.85;
+  sway.Y_vv *= 0.85;
+  EscapeRayMemo<Model> memo;
+  const double tolerance = DivergenceThresholds{}.growth_tolerance;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const Model::Params* plant : {&yaw, &sway}) {
+      const MismatchField<Model> f(nominal, *plant);
+      const std::vector<EscapeRay> direct = escape_rays(f, tolerance);
+      const std::vector<EscapeRay>& kept = memo.rays(nominal, *plant, f, tolerance);
+      ASSERT_EQ(kept.size(), direct.size());
+      ASSERT_FALSE(direct.empty());
+      for (std::size_t i = 0; i < direct.size(); ++i) {
+        EXPECT_EQ(kept[i].direction, direct[i].direction);
+        EXPECT_EQ(kept[i].growth, direct[i].growth);
+        EXPECT_EQ(kept[i].axis, direct[i].axis);
+      }
+      const DivergencePrediction from_memo =
+          predict_divergence(f, kept, SlidingModeGains::asmc(), Vector6::Unit(0));
+      const DivergencePrediction from_params =
+          predict_divergence<Model>(nominal, *plant, SlidingModeGains::asmc(), Vector6::Unit(0));
+      EXPECT_EQ(from_memo.verdict, from_params.verdict);
+      ASSERT_EQ(from_memo.rays.size(), from_params.rays.size());
+      for (std::size_t i = 0; i < from_memo.rays.size(); ++i)
+        EXPECT_EQ(from_memo.rays[i].escape_speed, from_params.rays[i].escape_speed);
+    }
+  }
+  // The two draws' rays point along their own axes.
+  const MismatchField<Model> f_yaw(nominal, yaw), f_sway(nominal, sway);
+  EXPECT_EQ(memo.rays(nominal, yaw, f_yaw, tolerance).front().axis, 5);
+  EXPECT_EQ(memo.rays(nominal, sway, f_sway, tolerance).front().axis, 1);
+}
+
+// update_body(t, J(q) qdot) is update(t, q, qdot).
+TEST(DivergenceWarning, TheBodyVelocityFormIsTheStateForm) {
+  const Model::Params nominal;
+  Model::Params plant = nominal;
+  plant.N_rr *= 0.85;
+  const DivergencePrediction p =
+      predict_divergence<Model>(nominal, plant, SlidingModeGains::asmc(), Vector6::Zero());
+  DivergenceWarning from_state(p, 1.0), from_body(p, 1.0);
+  Vector6 q, qdot;
+  q << 1.0, -2.0, 0.5, 0.3, -0.2, 1.1;
+  for (int k = 1; k <= 50; ++k) {
+    qdot << 0.1 * k, -0.02 * k, 0.01, 0.05, -0.03, 0.02 * k;
+    const double t = 1e-3 * k;
+    const auto a = from_state.update(t, q, qdot);
+    const auto b = from_body.update_body(t, attitude_frame(q).to_body(qdot));
+    EXPECT_EQ(a.has_value(), b.has_value());
+    EXPECT_EQ(from_state.balance(), from_body.balance());
+    EXPECT_EQ(from_state.push(), from_body.push());
+  }
+}
+
 }  // namespace
 }  // namespace remora

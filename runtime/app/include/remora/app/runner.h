@@ -335,8 +335,11 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   const typename Model::Params fed_forward =
       quadratic_feedforward ? controller_params : with_damping_scaled(controller_params, 0.0);
   result.margin = damping_margin<Model>(fed_forward, perturbed.params);
-  result.prediction = predict_divergence<Model>(fed_forward, perturbed.params, s.gains(),
-                                                initial_command(s), frozen_loop_settings(s));
+  const MismatchField<Model> field(fed_forward, perturbed.params);
+  thread_local EscapeRayMemo<Model> memo;  // a campaign's draw comes once per controller
+  result.prediction = predict_divergence<Model>(
+      field, memo.rays(fed_forward, perturbed.params, field, DivergenceThresholds{}.growth_tolerance),
+      s.gains(), initial_command(s), frozen_loop_settings(s));
   DivergenceWarning warning(result.prediction, kEarlyWarningThreshold, 5e-3,
                             /*fire_on_verdict=*/true);
   PlantSettings settings;
@@ -495,7 +498,8 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
       result.final_sigma = u.sigma;
       result.final_K = u.K;
       const PlantState& next = plant.step(tau_applied, v_c);
-      if (!result.early_warning) result.early_warning = warning.update(plant.time(), next.q, next.qdot);
+      if (!result.early_warning)
+        result.early_warning = warning.update_body(plant.time(), plant.frame().to_body(next.qdot));
       if (options.observe_plant) options.observe_plant(plant.time(), next);
       if (options.stop_on_warning && result.early_warning) {
         if (csv && last_sampled != k) write_sample();  // the step's start, as at a divergence

@@ -49,10 +49,14 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 #include <optional>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -61,6 +65,7 @@
 #include "remora/control/allocation.h"
 #include "remora/control/controller.h"
 #include "remora/control/kinematics.h"
+#include "remora/control/model_trig.h"
 
 namespace remora {
 
@@ -187,8 +192,8 @@ class MismatchField {
                                    const Eigen::Vector3d& v_c = Eigen::Vector3d::Zero()) const {
     Vector6 H_c, H_p;
     const Vector6 q0 = Vector6::Zero();
-    Model::bias_vector(controller_, q0, qdot, Eigen::Vector3d::Zero(), &H_c);
-    Model::bias_vector(plant_, q0, qdot, v_c, &H_p);
+    bias_vector_in_frame<Model>(controller_, q0, rest_, qdot, Eigen::Vector3d::Zero(), &H_c);
+    bias_vector_in_frame<Model>(plant_, q0, rest_, qdot, v_c, &H_p);
     return M_p_inverse_ * (G_ * H_c - H_p);
   }
   /// f₂(s), from qdot = 0, s and 2s (f(r s) = f₀ + r f₁(s) + r² f₂(s) for r > 0).
@@ -200,6 +205,7 @@ class MismatchField {
 
  private:
   typename Model::PreparedParams controller_, plant_;
+  AttitudeFrame rest_ = attitude_frame(Vector6::Zero());  // q = 0: J = I
   Matrix6 G_ = Matrix6::Identity(), P_ = Matrix6::Identity(), M_p_inverse_ = Matrix6::Identity();
   Vector6 f0_ = Vector6::Zero();
 };
@@ -306,18 +312,19 @@ template <class Model>
   return out;
 }
 
-/// The verdict of a draw (see the top of this file): `controller_params` the model the law
-/// feeds forward (eq. 43), `plant` the draw's, `commanded_velocity` the body velocity V_d the
-/// run starts with, `settings` the frozen loop's (the scenario's mean current).
+/// The verdict of a draw from its field `f` and the rays escape_rays(f, growth_tolerance) found
+/// on it (they depend on the two models alone, not on the gains: a caller that runs one draw
+/// under several laws finds them once, EscapeRayMemo). `commanded_velocity` is the body velocity
+/// V_d the run starts with, `settings` the frozen loop's (the scenario's mean current).
 template <class Model>
-[[nodiscard]] DivergencePrediction predict_divergence(
-    const typename Model::Params& controller_params, const typename Model::Params& plant,
-    const SlidingModeGains& gains, const Vector6& commanded_velocity,
-    const FrozenLoopSettings& settings = {}, const DivergenceThresholds& thresholds = {}) {
-  const MismatchField<Model> f(controller_params, plant);
+[[nodiscard]] DivergencePrediction predict_divergence(const MismatchField<Model>& f,
+                                                      std::vector<EscapeRay> rays,
+                                                      const SlidingModeGains& gains,
+                                                      const Vector6& commanded_velocity,
+                                                      const FrozenLoopSettings& settings = {}) {
   DivergencePrediction p;
   p.allocation_gain = f.allocation_gain();
-  p.rays = escape_rays(f, thresholds.growth_tolerance);
+  p.rays = std::move(rays);
   const Vector6 K = gains.adaptive ? Vector6::Constant(gains.K_min) : gains.K_fixed;
   const Vector6 linear = Vector6::Constant(gains.lambda) + gains.K2;
   for (EscapeRay& r : p.rays) {
@@ -343,6 +350,63 @@ template <class Model>
   return p;
 }
 
+/// The verdict of a draw (see the top of this file): `controller_params` the model the law
+/// feeds forward (eq. 43), `plant` the draw's, `commanded_velocity` the body velocity V_d the
+/// run starts with, `settings` the frozen loop's (the scenario's mean current).
+template <class Model>
+[[nodiscard]] DivergencePrediction predict_divergence(
+    const typename Model::Params& controller_params, const typename Model::Params& plant,
+    const SlidingModeGains& gains, const Vector6& commanded_velocity,
+    const FrozenLoopSettings& settings = {}, const DivergenceThresholds& thresholds = {}) {
+  const MismatchField<Model> f(controller_params, plant);
+  return predict_divergence(f, escape_rays(f, thresholds.growth_tolerance), gains,
+                            commanded_velocity, settings);
+}
+
+/// The rays of the last few draws' fields, by the two models' parameters (bit for bit): the
+/// same rays escape_rays finds, without the search when a draw comes again under another law.
+/// Not thread-safe: one per thread. Params that are not trivially copyable are never matched.
+template <class Model>
+class EscapeRayMemo {
+ public:
+  using Params = typename Model::Params;
+
+  /// escape_rays(f, growth_tolerance) for the field of (controller_params, plant) `f`.
+  [[nodiscard]] const std::vector<EscapeRay>& rays(const Params& controller_params,
+                                                   const Params& plant,
+                                                   const MismatchField<Model>& f,
+                                                   double growth_tolerance) {
+    for (const Entry& e : entries_)
+      if (e.growth_tolerance == growth_tolerance && same(e.controller, controller_params) &&
+          same(e.plant, plant))
+        return e.rays;
+    Entry& e = entries_[next_];
+    next_ = (next_ + 1) % entries_.size();
+    e = Entry{controller_params, plant, growth_tolerance, escape_rays(f, growth_tolerance)};
+    return e.rays;
+  }
+
+ private:
+  struct Entry {
+    Params controller{}, plant{};
+    double growth_tolerance = std::numeric_limits<double>::quiet_NaN();  // NaN: empty
+    std::vector<EscapeRay> rays;
+  };
+  // Bit for bit, for Params that are plain bytes (a generated model's); others never match.
+  static bool same(const Params& a, const Params& b) noexcept {
+    if constexpr (std::is_trivially_copyable_v<Params>) {
+      std::array<unsigned char, sizeof(Params)> x{}, y{};
+      std::memcpy(x.data(), &a, sizeof(Params));
+      std::memcpy(y.data(), &b, sizeof(Params));
+      return x == y;
+    } else {
+      return false;
+    }
+  }
+  std::array<Entry, 4> entries_{};
+  std::size_t next_ = 0;
+};
+
 /// The early warning of a run (see the top of this file), updated once per step.
 class DivergenceWarning {
  public:
@@ -357,7 +421,13 @@ class DivergenceWarning {
 
   /// The state after a step at time t [s]; returns the time the warning fired, if it has.
   std::optional<double> update(double t, const Vector6& q, const Vector6& qdot) {
-    const Vector6 nu = body_velocity(q, qdot);
+    return update_body(t, body_velocity(q, qdot));
+  }
+
+  /// The same from the body velocity nu = J(q) qdot [m/s, rad/s] at time t [s], for a caller
+  /// that has it (a plant's frame().to_body(qdot): the same value, without the sines and
+  /// cosines of q again).
+  std::optional<double> update_body(double t, const Vector6& nu) {
     const double dt = t - previous_time_;
     const bool rate = previous_time_ > -std::numeric_limits<double>::infinity() && dt > 0.0;
     balance_ = push_index_ = 0.0;

@@ -1,7 +1,7 @@
 // A generated model's functions each have a form that takes the sines and cosines of q's Euler
 // angles (`Model::EulerTrig`, after q) instead of computing them: the plant's first stage and
 // the controller call that form with the ones their AttitudeFrame already holds, through
-// forward_dynamics_in_frame and inverse_dynamics_in_frame. A model type without EulerTrig (a
+// forward_dynamics_in_frame and inverse_dynamics_in_frame (and the other *_in_frame forms). A model type without EulerTrig (a
 // hand-written reference model) is called with q alone.
 #pragma once
 
@@ -44,6 +44,16 @@ void mass_matrix_in_frame(const Prepared& prepared, const Vector6& q, const Atti
     Model::mass_matrix(prepared, q, euler_trig_of<Model>(frame), M);
   else
     Model::mass_matrix(prepared, q, M);
+}
+
+/// Model::bias_vector at q whose attitude_frame is `frame`, likewise.
+template <class Model, class Prepared>
+void bias_vector_in_frame(const Prepared& prepared, const Vector6& q, const AttitudeFrame& frame,
+                          const Vector6& qdot, const Eigen::Vector3d& v_c_w, Vector6* H) {
+  if constexpr (takes_euler_trig<Model>::value)
+    Model::bias_vector(prepared, q, euler_trig_of<Model>(frame), qdot, v_c_w, H);
+  else
+    Model::bias_vector(prepared, q, qdot, v_c_w, H);
 }
 
 /// Model::inverse_dynamics at q whose attitude_frame is `frame`, likewise.
