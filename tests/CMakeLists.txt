@@ -118,6 +118,7 @@ add_test(NAME boundary_control_does_not_link_the_application
 remora_add_test(test_guidance SOURCES test_guidance.cpp LIBS remora_control)
 remora_add_test(test_current SOURCES test_current.cpp LIBS remora_control)
 remora_add_test(test_metrics SOURCES test_metrics.cpp LIBS remora_control)
+remora_add_test(test_finite SOURCES test_finite.cpp LIBS remora_control)
 remora_add_test(test_controller SOURCES test_controller.cpp LIBS remora_control micro_auv tilted_auv
                 remora_oracle)
 remora_add_test(test_plant SOURCES test_plant.cpp LIBS remora_control micro_auv tilted_auv)

@@ -9,6 +9,8 @@
 #include <Eigen/Geometry>  // cross()
 #include <fmt/format.h>
 
+#include "remora/control/finite.h"
+
 namespace remora {
 
 const char* to_string(LosCase los_case) noexcept {
@@ -167,7 +169,9 @@ double LosGuidance::cross_track_error(const Eigen::Vector3d& p_w) const noexcept
 }
 
 double LosGuidance::distance_to_route(const Eigen::Vector3d& p_w) const noexcept {
-  if (!p_w.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  if (!all_finite(p_w)) return std::numeric_limits<double>::quiet_NaN();
+  // The nearest squared distance, then its root: sqrt is monotone and correctly rounded, so
+  // this is the least of the segments' distances, bit for bit.
   double nearest = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i + 1 < route_.size(); ++i) {
     const Eigen::Vector3d& a = route_[i].position_w;
@@ -176,9 +180,9 @@ double LosGuidance::distance_to_route(const Eigen::Vector3d& p_w) const noexcept
     // The segment's point nearest p: a + t (b - a), t clamped to [0, 1].
     const double t =
         length_squared > 0.0 ? std::clamp((p_w - a).dot(ab) / length_squared, 0.0, 1.0) : 0.0;
-    nearest = std::min(nearest, (p_w - (a + t * ab)).norm());
+    nearest = std::min(nearest, (p_w - (a + t * ab)).squaredNorm());
   }
-  return nearest;
+  return std::sqrt(nearest);
 }
 
 }  // namespace remora

@@ -19,6 +19,7 @@
 
 #include "remora/control/allocation.h"
 #include "remora/control/damping_feedforward.h"
+#include "remora/control/finite.h"
 #include "remora/control/kinematics.h"
 #include "remora/control/model_trig.h"
 
@@ -424,7 +425,7 @@ class SlidingModeController {
     if (!(std::isfinite(dt) && dt > 0.0)) {
       throw std::invalid_argument(fmt::format("controller: dt must be finite and > 0, got {}", dt));
     }
-    if (!(q.allFinite() && qdot.allFinite() && V_d.allFinite())) {
+    if (!(all_finite(q) && all_finite(qdot) && all_finite(V_d))) {
       throw std::invalid_argument("controller: q, qdot and V_d must be finite");
     }
     if (!(std::abs(q(4)) < kHalfPi)) {

@@ -21,6 +21,7 @@
 
 #include "remora/control/current.h"
 #include "remora/control/damping_feedforward.h"
+#include "remora/control/finite.h"
 #include "remora/control/kinematics.h"
 #include "remora/control/model_trig.h"
 
@@ -286,7 +287,7 @@ class Plant {
     substep_count_ += substeps_;
     frame_ = attitude_frame(state_.q);  // the next step's start, the next controller update's
 
-    if (!(state_.q.allFinite() && state_.qdot.allFinite())) {
+    if (!(all_finite(state_.q) && all_finite(state_.qdot))) {
       std::string cause = "the state is not finite";
       if (!tau.allFinite()) cause += " (the thrust tau was not finite)";
       if (!v_c_w.allFinite()) cause += " (the current v_c_w was not finite)";
