@@ -1,8 +1,10 @@
 include(GoogleTest)
 
-# remora_add_test(NAME SOURCES... [LIBS libs...]): one Google Test executable, registered with ctest.
+# remora_add_test(NAME SOURCES... [LIBS libs...] [RUNS remora remora-gen]): one Google Test
+# executable, registered with ctest. RUNS names the programs of this build it runs: each is built
+# first and its path is the macro REMORA_EXE (remora) or REMORA_GEN (remora-gen).
 function(remora_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;RUNS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main remora_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -27,6 +29,16 @@ function(remora_add_test name)
   if(NOT REMORA_SANITIZE)
     target_compile_options(${name} PRIVATE -O1)
   endif()
+  foreach(program IN LISTS ARG_RUNS)
+    if(program STREQUAL "remora")
+      target_compile_definitions(${name} PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")
+    elseif(program STREQUAL "remora-gen")
+      target_compile_definitions(${name} PRIVATE REMORA_GEN="$<TARGET_FILE:remora-gen>")
+    else()
+      message(FATAL_ERROR "remora_add_test(${name}): RUNS ${program}: not remora or remora-gen")
+    endif()
+    add_dependencies(${name} ${program})
+  endforeach()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -79,18 +91,12 @@ remora_add_test(test_sympy_reference SOURCES test_sympy_reference.cpp
                 LIBS ${REMORA_MODEL_TEST_LIBS} micro_auv_sympy)
 
 # --- generator command line: determinism, sync of generated/, bad input ---
-remora_add_test(test_generator_cli SOURCES test_generator_cli.cpp)
-target_compile_definitions(test_generator_cli PRIVATE REMORA_GEN="$<TARGET_FILE:remora-gen>")
-add_dependencies(test_generator_cli remora-gen)
+remora_add_test(test_generator_cli SOURCES test_generator_cli.cpp LIBS remora_vehicle_file RUNS remora-gen)
 
 # --- the application's command line ---
-remora_add_test(test_dynamics_cli SOURCES test_dynamics_cli.cpp LIBS remora_oracle nlohmann_json::nlohmann_json)
-target_compile_definitions(test_dynamics_cli PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")
-add_dependencies(test_dynamics_cli remora)
+remora_add_test(test_dynamics_cli SOURCES test_dynamics_cli.cpp LIBS remora_oracle nlohmann_json::nlohmann_json RUNS remora)
 
-remora_add_test(test_scenario_file SOURCES test_scenario_file.cpp LIBS remora_app)
-target_compile_definitions(test_scenario_file PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")
-add_dependencies(test_scenario_file remora)
+remora_add_test(test_scenario_file SOURCES test_scenario_file.cpp LIBS remora_app RUNS remora)
 
 remora_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS remora_app)
 remora_add_test(test_time_series SOURCES test_time_series.cpp LIBS remora_app)
@@ -115,6 +121,7 @@ add_test(NAME boundary_control_does_not_link_the_application
 
 # --- the control library ---
 # (each is its own executable: they replace global operator new to count allocations)
+remora_add_test(test_kinematics SOURCES test_kinematics.cpp LIBS remora_control)
 remora_add_test(test_guidance SOURCES test_guidance.cpp LIBS remora_control)
 remora_add_test(test_current SOURCES test_current.cpp LIBS remora_control)
 remora_add_test(test_metrics SOURCES test_metrics.cpp LIBS remora_control)
@@ -171,9 +178,7 @@ set_tests_properties(reproduction_is_up_to_date PROPERTIES COST 10000)
 
 # --- campaigns ---
 remora_add_test(test_campaign SOURCES test_campaign.cpp
-                LIBS remora_control micro_auv nlohmann_json::nlohmann_json)
-target_compile_definitions(test_campaign PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")
-add_dependencies(test_campaign remora)
+                LIBS remora_control micro_auv nlohmann_json::nlohmann_json RUNS remora)
 # The summary statistics against an independent computation on runs.csv (Python's stdlib).
 add_test(NAME campaign_summary_matches_an_independent_computation
          COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/campaign_check' && '$<TARGET_FILE:remora>' campaign '${PROJECT_SOURCE_DIR}/runtime/app/scenarios/S1b.yaml' --runs 24 --uncertainty uniform_range --quiet --out '${CMAKE_CURRENT_BINARY_DIR}/campaign_check' > /dev/null && python3 '${CMAKE_CURRENT_SOURCE_DIR}/campaign_check.py' '${CMAKE_CURRENT_BINARY_DIR}/campaign_check'")
@@ -193,14 +198,10 @@ set_tests_properties(slurm_campaign PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
                      RESOURCE_LOCK slurm_campaign)
 
 # --- figures and report ---
-remora_add_test(test_figures SOURCES test_figures.cpp LIBS remora_app nlohmann_json::nlohmann_json)
-target_compile_definitions(test_figures PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")
-add_dependencies(test_figures remora)
+remora_add_test(test_figures SOURCES test_figures.cpp LIBS remora_app nlohmann_json::nlohmann_json RUNS remora)
 # The campaign figures: valid files, and the data drawn against runs.csv.
 remora_add_test(test_campaign_figures SOURCES test_campaign_figures.cpp
-                LIBS remora_app nlohmann_json::nlohmann_json)
-target_compile_definitions(test_campaign_figures PRIVATE REMORA_EXE="$<TARGET_FILE:remora>")
-add_dependencies(test_campaign_figures remora)
+                LIBS remora_app nlohmann_json::nlohmann_json RUNS remora)
 
 # --- BlueROV2 Heavy ---
 # The second real vehicle (generator/vehicles/bluerov2_heavy.yaml, built at the top level with the
@@ -231,10 +232,11 @@ if(REMORA_BUILD_PYTHON)
 endif()
 
 # --- bad input, hostile but fair (docs/bad-input.md): the remora and remora-gen command lines ---
-remora_add_test(test_bad_input SOURCES test_bad_input.cpp LIBS remora_app nlohmann_json::nlohmann_json)
-target_compile_definitions(test_bad_input PRIVATE REMORA_EXE="$<TARGET_FILE:remora>"
-                           REMORA_GEN="$<TARGET_FILE:remora-gen>")
-add_dependencies(test_bad_input remora remora-gen)
+# Each probe is in the tests of the component whose input it is; test_bad_input checks the table.
+remora_add_test(test_bad_input SOURCES test_bad_input.cpp)
+remora_add_test(test_output_folder SOURCES test_output_folder.cpp
+                LIBS remora_app nlohmann_json::nlohmann_json RUNS remora)
+remora_add_test(test_run_plot SOURCES test_run_plot.cpp LIBS remora_app RUNS remora)
 
 # --- the fuzz targets' inputs: every seed of tests/fuzz/corpus/ and every input a fuzzer found
 # (tests/fuzz/regressions/), through the same functions as the libFuzzer targets ---

@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "oracle/pseudo_inverse.h"
+#include "random_pose.h"
 #include "bluerov2_heavy/model.hpp"
 #include "remora/control/controller.h"
 #include "remora/app/runner.h"
@@ -42,16 +43,10 @@ const std::string kScenarios = std::string(REMORA_SOURCE_DIR) + "/runtime/app/sc
 /// Two algorithms for the same pseudo-inverse in double, S of condition ~10 (singular values
 /// 2 … 0.24 at q = 0, down to ~0.1 at |theta| < 1.2): ~1e-15 expected; 1e-10 as test_controller.
 constexpr double kPseudoInverseTolerance = 1e-10;
-constexpr double kPi = 3.14159265358979323846;
 
 RovPinv svd_pseudo_inverse(const Rov::InputMatrix& S) { return oracle::svd_pseudo_inverse(S); }
 
-Vector6 random_pose(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> position(-5.0, 5.0), angle(-kPi, kPi), pitch(-1.2, 1.2);
-  Vector6 q;
-  q << position(rng), position(rng), position(rng), angle(rng), pitch(rng), angle(rng);
-  return q;
-}
+using test::random_pose;
 
 TEST(BlueRov2Heavy, StructuredPseudoInverseIsTheMinimumNormOne) {
   static_assert(Rov::num_thrusters == 8, "S is 6x8");

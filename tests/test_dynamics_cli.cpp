@@ -2,6 +2,7 @@
 // hand-written Newton–Euler oracle; malformed lines are named by number and do not disturb the
 // others; --vehicle evaluates another file's values.
 #include <gtest/gtest.h>
+#include <cstdlib>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -14,7 +15,9 @@
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using remora::test::quoted;
 using remora::test::read_file;
+using remora::test::remora_cmd;
 using remora::test::run_command;
 using remora::test::ScratchDir;
 using remora::test::write_file;
@@ -50,7 +53,6 @@ double max_rel(const json& rows, const Eigen::MatrixXd& expected) {
   return worst;
 }
 
-std::string remora_cmd(const std::string& args) { return std::string("'") + REMORA_EXE + "' " + args; }
 
 TEST(DynamicsCli, EvaluatesEachLineAndNamesMalformedOnes) {
   ScratchDir dir("dynamics");
@@ -119,6 +121,62 @@ TEST(DynamicsCli, VehicleFileOfAnotherStructureIsRefused) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("tilted_auv.yaml"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("thrusters"), std::string::npos) << r.err;
+}
+
+// ---------------------------------------------------------------------------------------------
+// remora dynamics
+
+const std::string kGoodLine =
+    R"({"q":[0,0,0,0,0,0],"qdot":[0,0,0,0,0,0],"tau":[0,0,0,0,0,0]})";
+
+std::vector<json> json_lines(const std::string& text) {
+  std::vector<json> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(json::parse(line));
+  return out;
+}
+
+TEST(DynamicsBadInput, InvalidUtf8LineIsAnErrorLineAndTheNextLineIsAnswered) {
+  ScratchDir dir("dyn-utf8");
+  write_file(dir.path() / "in.jsonl",
+             std::string(R"({"q":[0,0,0,0,0,0],"qdot":[0,0,0,0,0,0],"tau":[0,0,0,0,0,0],"x":")") +
+                 "\xff" + "\"}\n" + kGoodLine + "\n");
+  const auto r = run_command(remora_cmd("dynamics"), dir.path(), (dir.path() / "in.jsonl").string());
+  EXPECT_EQ(r.status, 1) << r.err;
+  const auto out = json_lines(r.out);  // every line is valid JSON (UTF-8)
+  ASSERT_EQ(out.size(), 2u) << r.out;
+  EXPECT_EQ(out[0].at("line"), 1);
+  EXPECT_TRUE(out[0].at("error").is_string());
+  EXPECT_TRUE(out[1].contains("qddot")) << out[1].dump();
+  EXPECT_NE(r.err.find("line 1:"), std::string::npos) << r.err;
+}
+
+TEST(DynamicsBadInput, NonFiniteResultIsAnErrorLineNotAnAnswer) {
+  ScratchDir dir("dyn-finite");
+  write_file(dir.path() / "in.jsonl",
+             R"({"q":[0,0,0,0,0,0],"qdot":[1e200,0,0,0,0,0],"tau":[0,0,0,0,0,0]})"
+             "\n" + kGoodLine + "\n");
+  const auto r = run_command(remora_cmd("dynamics"), dir.path(), (dir.path() / "in.jsonl").string());
+  EXPECT_EQ(r.status, 1);
+  const auto out = json_lines(r.out);
+  ASSERT_EQ(out.size(), 2u) << r.out;
+  EXPECT_EQ(out[0].at("line"), 1);
+  EXPECT_NE(out[0].at("error").get<std::string>().find("not finite"), std::string::npos);
+  EXPECT_FALSE(out[0].contains("H"));
+  EXPECT_TRUE(out[1].contains("H"));
+  EXPECT_EQ(r.out.find("null"), std::string::npos) << r.out;
+}
+
+TEST(DynamicsBadInput, OutputThatCannotBeWrittenExitsNonZeroWithAMessage) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  ScratchDir dir("dyn-full");
+  write_file(dir.path() / "in.jsonl", kGoodLine + "\n");
+  const int raw = std::system((remora_cmd("dynamics") + " < " + quoted(dir.path() / "in.jsonl") +
+                               " > /dev/full 2> " + quoted(dir.path() / "err.txt"))
+                                  .c_str());
+  EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) != 0);
+  EXPECT_NE(read_file(dir.path() / "err.txt").find("cannot write the output"), std::string::npos)
+      << read_file(dir.path() / "err.txt");
 }
 
 }  // namespace

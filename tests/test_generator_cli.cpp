@@ -2,6 +2,11 @@
 // vehicle files refused with a message naming the file, the line and the field, a non-zero exit
 // status, and no output file written or truncated.
 #include <gtest/gtest.h>
+#include "remora/vehicle_file/yaml_reader.h"
+#include <cstring>
+#include <chrono>
+#include <cerrno>
+#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,7 +25,11 @@
 #include "cli/run_command.h"
 
 namespace fs = std::filesystem;
+using remora::test::gen_cmd;
+using remora::test::line_at;
+using remora::test::quoted;
 using remora::test::read_file;
+using remora::test::replace_first;
 using remora::test::run_command;
 using remora::test::ScratchDir;
 using remora::test::write_file;
@@ -510,19 +519,6 @@ struct BadCase {
   int line_offset = 0;  // the error's line, relative to the line of the replaced text
 };
 
-std::string replace_first(std::string s, const std::string& from, const std::string& to) {
-  const auto pos = s.find(from);
-  if (pos == std::string::npos) return s;
-  return s.replace(pos, from.size(), to);
-}
-
-int line_at(const std::string& text, std::size_t pos) {
-  int line = 1;
-  for (std::size_t i = 0; i < pos && i < text.size(); ++i)
-    if (text[i] == '\n') ++line;
-  return line;
-}
-
 class GeneratorBadInput : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(GeneratorBadInput, RefusedWithFileLineAndFieldAndNothingWritten) {
@@ -657,6 +653,133 @@ TEST(GeneratorCli, TemporariesOfAKilledRunAreRemovedByTheNextRun) {
   EXPECT_EQ(hidden_files(folder), std::vector<std::string>{live});
   for (std::size_t i = 0; i < kFiles.size(); ++i)
     EXPECT_TRUE(read_file(folder / kFiles[i]) == first[i]) << kFiles[i];
+}
+
+// ---------------------------------------------------------------------------------------------
+// remora-gen: adversarial vehicle files; whatever is accepted compiles
+
+struct AdversarialVehicle {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> edits;  // (from, to) on the seed file
+  bool accepted;
+  std::string vehicle;  // the `name:` of the accepted file (its output folder)
+};
+
+void PrintTo(const AdversarialVehicle& c, std::ostream* os) { *os << c.name; }
+
+class GeneratorAdversarial : public ::testing::TestWithParam<AdversarialVehicle> {};
+
+TEST_P(GeneratorAdversarial, RefusedWithFileLineOrAcceptedAndCompiles) {
+  const AdversarialVehicle& c = GetParam();
+  ScratchDir dir("adversarial-" + c.name);
+  std::string text = read_file(kSeedVehicle);
+  for (const auto& [from, to] : c.edits) {
+    ASSERT_NE(text.find(from), std::string::npos) << from;
+    text = replace_first(text, from, to);
+  }
+  const fs::path file = dir.path() / "v.yaml";
+  write_file(file, text);
+  const fs::path out = dir.path() / "out";
+  const auto r = run_command(gen_cmd(file, out), dir.path());
+  if (!c.accepted) {
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("v.yaml:" + std::to_string(line_at(text, "\nname:") + 1) +
+                         ": field 'name'"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(out));
+    return;
+  }
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto compiled = run_command("g++ -std=gnu++17 -fsyntax-only -Wall -Werror -I " +
+                                        quoted(out) + " -I /usr/include/eigen3 " +
+                                        quoted(out / c.vehicle / "model.cpp"),
+                                    dir.path());
+  EXPECT_EQ(compiled.status, 0) << compiled.err;
+}
+
+const std::string kMassSource = R"(source: "Table 1: m_1")";
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, GeneratorAdversarial,
+    ::testing::Values(
+        AdversarialVehicle{"source_ending_in_backslash",
+                           {{kMassSource, R"(source: "Table 1: m_1\\")"}}, true, "micro_auv"},
+        AdversarialVehicle{"source_with_newlines_and_comment_ends",
+                           {{kMassSource, R"(source: "a\nb */ /* c\r\nd ??/")"}}, true,
+                           "micro_auv"},
+        AdversarialVehicle{"source_with_trigraph_at_the_end",
+                           {{kMassSource, R"(source: "m_1 ??/")"}}, true, "micro_auv"},
+        AdversarialVehicle{"name_Params", {{"name: micro_auv", "name: Params"}}, true, "Params"},
+        AdversarialVehicle{"name_Model", {{"name: micro_auv", "name: Model"}}, true, "Model"},
+        AdversarialVehicle{"name_Scalar", {{"name: micro_auv", "name: Scalar"}}, true, "Scalar"},
+        AdversarialVehicle{"name_sin", {{"name: micro_auv", "name: sin"}}, true, "sin"},
+        AdversarialVehicle{"name_128_characters",
+                           {{"name: micro_auv", "name: " + std::string(128, 'v')}}, true,
+                           std::string(128, 'v')},
+        AdversarialVehicle{"name_std", {{"name: micro_auv", "name: std"}}, false, ""},
+        AdversarialVehicle{"name_Eigen", {{"name: micro_auv", "name: Eigen"}}, false, ""},
+        AdversarialVehicle{"name_remora", {{"name: micro_auv", "name: remora"}}, false, ""},
+        AdversarialVehicle{"name_NAN", {{"name: micro_auv", "name: NAN"}}, false, ""},
+        AdversarialVehicle{"name_errno", {{"name: micro_auv", "name: errno"}}, false, ""},
+        AdversarialVehicle{"name_EIGEN_STRONG_INLINE",
+                           {{"name: micro_auv", "name: EIGEN_STRONG_INLINE"}}, false, ""},
+        AdversarialVehicle{"name_EDOM", {{"name: micro_auv", "name: EDOM"}}, false, ""},
+        AdversarialVehicle{"name_linux", {{"name: micro_auv", "name: linux"}}, false, ""},
+        AdversarialVehicle{"name_over_255_characters",
+                           {{"name: micro_auv", "name: " + std::string(300, 'v')}}, false, ""}),
+    [](const ::testing::TestParamInfo<AdversarialVehicle>& info) { return info.param.name; });
+
+TEST(GeneratorBadFile, DevZeroIsRefusedQuicklyWithExitStatus2) {
+  ScratchDir dir("gen-dev-zero");
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = run_command("timeout 60 " + gen_cmd("/dev/zero", dir.path() / "out"), dir.path());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("/dev/zero:"), std::string::npos) << r.err;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10);
+}
+
+TEST(GeneratorBadFile, HugeFileIsRefusedWithExitStatus2) {
+  ScratchDir dir("gen-huge");
+  write_file(dir.path() / "huge.yaml", read_file(kSeedVehicle) + "# " +
+                                           std::string(remora::kMaxInputFileBytes, 'x') + "\n");
+  const auto r = run_command(gen_cmd(dir.path() / "huge.yaml", dir.path() / "out"), dir.path());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("limit"), std::string::npos) << r.err;
+}
+
+TEST(GeneratorOutput, FullDiskLeavesNoTemporaryAndNoTruncatedFile) {
+  ScratchDir dir("gen-full-disk");
+  const fs::path small = dir.path() / "small";
+  fs::create_directories(small);
+  if (::mount("tmpfs", small.c_str(), "tmpfs", 0, "size=64k") != 0)
+    GTEST_SKIP() << "cannot mount a small tmpfs (needs root): " << std::strerror(errno);
+  const auto r = run_command(gen_cmd(kSeedVehicle, small), dir.path());
+  std::vector<std::string> left;
+  for (const auto& e : fs::recursive_directory_iterator(small))
+    if (e.is_regular_file()) left.push_back(e.path().string());
+  ::umount(small.c_str());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_TRUE(left.empty()) << left.front();
+}
+
+TEST(GeneratorOutput, RenameThatCannotSucceedReplacesNoFile) {
+  ScratchDir dir("gen-rename");
+  const fs::path out = dir.path() / "out";
+  ASSERT_EQ(run_command(gen_cmd(kSeedVehicle, out), dir.path()).status, 0);
+  write_file(out / "micro_auv/params.hpp", "old params\n");
+  write_file(out / "micro_auv/model.hpp", "old model\n");
+  fs::remove(out / "micro_auv/model.cpp");
+  fs::create_directories(out / "micro_auv/model.cpp");  // the last rename would fail
+  const auto r = run_command(gen_cmd(kSeedVehicle, out), dir.path());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("model.cpp"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(out / "micro_auv/params.hpp"), "old params\n");
+  EXPECT_EQ(read_file(out / "micro_auv/model.hpp"), "old model\n");
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(out / "micro_auv")) files += e.is_regular_file();
+  EXPECT_EQ(files, 2u) << "no temporary is left";
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // Scenario files (equations.md §6): the four shipped ones read; bad input is refused with the file,
 // the line and the field named; `remora run` exits non-zero and leaves no half-written file.
 #include <gtest/gtest.h>
+#include <cmath>
+#include <chrono>
 
 #include <cstdint>
 #include <filesystem>
@@ -13,7 +15,11 @@
 #include "remora/app/scenario.h"
 
 namespace fs = std::filesystem;
+using remora::test::line_at;
+using remora::test::quoted;
 using remora::test::read_file;
+using remora::test::remora_cmd;
+using remora::test::replace_first;
 using remora::test::run_command;
 using remora::test::ScratchDir;
 using remora::test::write_file;
@@ -21,6 +27,7 @@ using remora::test::write_file;
 namespace {
 
 const fs::path kScenarios = fs::path(REMORA_SOURCE_DIR) / "runtime/app/scenarios";
+const fs::path kSeedVehicle = fs::path(REMORA_SOURCE_DIR) / "generator/vehicles/micro_auv.yaml";
 
 // The one reader of integer options and fields (integer_text.h): decimal digits that fit the
 // type, a '-' for a signed type only, and the bounds, with the option's name in the message.
@@ -68,11 +75,6 @@ struct BadScenario {
   std::string name, from, to, field;
   int line_offset = 0;
 };
-
-std::string replace_first(std::string s, const std::string& from, const std::string& to) {
-  const auto pos = s.find(from);
-  return pos == std::string::npos ? s : s.replace(pos, from.size(), to);
-}
 
 // controller.damping_feedforward takes each form by its name, damping_saturation_margin the
 // saturated form's delta (default kDefaultDampingSaturationMargin); anything else is refused at
@@ -149,12 +151,6 @@ TEST(ScenarioFile, FixedStepSolverCurrentCouplingAndCurrentFeedforwardAreRead) {
       EXPECT_NE(std::string(e.what()).find(bad.message), std::string::npos) << e.what();
     }
   }
-}
-
-int line_at(const std::string& text, std::size_t pos) {
-  int line = 1;
-  for (std::size_t i = 0; i < pos; ++i) line += text[i] == '\n';
-  return line;
 }
 
 class ScenarioBadInput : public ::testing::TestWithParam<BadScenario> {};
@@ -300,6 +296,206 @@ TEST(RunCli, SameSeedGivesByteIdenticalCsvAndControllersSeeTheSameCurrent) {
   ASSERT_GT(vc_asmc.size(), 100u);
   EXPECT_EQ(vc_asmc, vc_smc);
   EXPECT_NE(vc_asmc.back(), "0");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scenario files: ratios, bounds, singular angles, names, documents — refused at read time
+
+struct RefusedScenario {
+  std::string name;
+  std::string base;  // file in runtime/app/scenarios
+  std::string from, to;
+  std::string field;    // expected in the message ("" when the message names no field)
+  std::string at_line;  // text of the bad file whose line the message must name
+};
+
+void PrintTo(const RefusedScenario& c, std::ostream* os) { *os << c.name; }
+
+class ScenarioRefused : public ::testing::TestWithParam<RefusedScenario> {};
+
+TEST_P(ScenarioRefused, WithFileLineAndExitStatus2AndNothingWritten) {
+  const RefusedScenario& c = GetParam();
+  ScratchDir dir("scenario-" + c.name);
+  const std::string base = read_file(kScenarios / c.base);
+  ASSERT_NE(base.find(c.from), std::string::npos) << "the case no longer matches " << c.base;
+  const std::string bad = replace_first(base, c.from, c.to);
+  write_file(dir.path() / "bad.yaml", bad);
+  const auto r = run_command(
+      remora_cmd("run " + quoted(dir.path() / "bad.yaml") + " --out " + quoted(dir.path() / "out")),
+      dir.path());
+  EXPECT_EQ(r.status, 2) << r.err;
+  const int line = line_at(bad, c.at_line);
+  EXPECT_NE(r.err.find("bad.yaml:" + std::to_string(line) + ":"), std::string::npos)
+      << "expected line " << line << ": " << r.err;
+  if (!c.field.empty()) {
+    EXPECT_NE(r.err.find("field '" + c.field + "'"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "out")) << "nothing is written for bad input";
+}
+
+const std::string kLongName(300, 'a');
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, ScenarioRefused,
+    ::testing::Values(
+        RefusedScenario{"step_1e_300", "S1a.yaml", "step: 0.001", "step: 1e-300", "step", "step:"},
+        RefusedScenario{"duration_1e300", "S1a.yaml", "duration: 10", "duration: 1e300", "duration",
+                    "duration:"},
+        RefusedScenario{"duration_1e9", "S1a.yaml", "duration: 10", "duration: 1e9", "duration",
+                    "duration:"},
+        RefusedScenario{"step_1e_9", "S1a.yaml", "step: 0.001", "step: 1e-9", "step", "step:"},
+        RefusedScenario{"sample_period_1e300", "S1b.yaml", "sample_period: 0.01",
+                    "sample_period: 1e300", "sample_period", "sample_period:"},
+        RefusedScenario{"failure_time_1e300", "S3.yaml", "seed: 2019",
+                    "seed: 2019\nthrusters: {failures: [{thruster: s3, time: 1e300}]}",
+                    "thrusters.failures[0].time", "thrusters:"},
+        RefusedScenario{"max_steps_not_an_integer", "S1a.yaml", "seed: 2019",
+                    "seed: 2019\nmax_steps: 1.5", "max_steps", "max_steps:"},
+        RefusedScenario{"pitch_margin_half_pi", "S1a.yaml", "seed: 2019",
+                    "seed: 2019\npitch_margin: 1.5707963267948966", "pitch_margin",
+                    "pitch_margin:"},
+        RefusedScenario{"theta_plus_half_pi", "S1a.yaml", "seed: 2019",
+                    "seed: 2019\ninitial_state: {q: [0, 0, 0, 0, 1.5707963267948966, 0]}",
+                    "initial_state.q", "initial_state:"},
+        RefusedScenario{"theta_minus_half_pi", "S1a.yaml", "seed: 2019",
+                    "seed: 2019\ninitial_state:\n  q: [0, 0, 0, 0, -1.5707963267948966, 0]",
+                    "initial_state.q", "  q: [0, 0, 0, 0, -1.57"},
+        RefusedScenario{"seed_1e300", "S1a.yaml", "seed: 2019", "seed: 1e300", "seed", "seed:"},
+        RefusedScenario{"unknown_vehicle", "S1a.yaml", "vehicle: micro_auv", "vehicle: nautilus",
+                    "vehicle", "vehicle:"},
+        RefusedScenario{"name_over_255_characters", "S1a.yaml", "name: S1a", "name: " + kLongName,
+                    "name", "name:"},
+        RefusedScenario{"empty_value_on_its_own_line", "S1a.yaml", "duration: 10", "duration:",
+                    "duration", "duration:"},
+        RefusedScenario{"second_yaml_document", "S1a.yaml", "seed: 2019",
+                    "seed: 2019\n---\ngarbage: [1, 2]", "", "garbage:"}),
+    [](const ::testing::TestParamInfo<RefusedScenario>& info) { return info.param.name; });
+
+TEST(ScenarioFile, MaxStepsRaisesTheBoundOnSteps) {
+  const std::string base = read_file(kScenarios / "S1a.yaml");
+  const std::string longer = replace_first(base, "duration: 10", "duration: 2e6");
+  EXPECT_THROW(remora::parse_scenario(longer, "long.yaml"), remora::ScenarioFileError);
+  const remora::Scenario s =
+      remora::parse_scenario(replace_first(longer, "seed: 2019", "seed: 2019\nmax_steps: 3e9"),
+                             "long.yaml");
+  EXPECT_EQ(s.max_steps, 3e9);
+}
+
+TEST(ScenarioFile, CurrentDirectionOfHugeEntriesIsNormalisedWithoutOverflow) {
+  const std::string base = read_file(kScenarios / "S1b.yaml");
+  const remora::Scenario s = remora::parse_scenario(
+      replace_first(base, "direction: [1, 1, 0]", "direction: [1e200, 1e200, 0]"), "big.yaml");
+  EXPECT_NEAR(s.current.direction_w.x(), std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(s.current.direction_w.y(), std::sqrt(0.5), 1e-15);
+  EXPECT_EQ(s.current.direction_w.z(), 0.0);
+}
+
+TEST(ScenarioFile, MissingScenarioFileIsAnErrorNamingIt) {
+  ScratchDir dir("scenario-missing");
+  const auto r = run_command(remora_cmd("run " + quoted(dir.path() / "no_such.yaml") + " --out " +
+                                        quoted(dir.path() / "out")),
+                             dir.path());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no_such.yaml: cannot open the file: No such file or directory"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find(":0"), std::string::npos) << "no line for a file that cannot be opened";
+  EXPECT_FALSE(fs::exists(dir.path() / "out"));
+}
+
+TEST(ScenarioFile, FolderGivenAsTheScenarioSaysItIsADirectory) {
+  ScratchDir dir("scenario-folder");
+  const auto r = run_command(remora_cmd("run " + quoted(dir.path()) + " --out " +
+                                        quoted(dir.path() / "out")),
+                             dir.path());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+}
+
+TEST(ScenarioFile, DeviceGivenAsTheScenarioIsRefusedWithoutReadingIt) {
+  ScratchDir dir("scenario-zero");
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = run_command(remora_cmd("run /dev/zero --out " + quoted(dir.path() / "out")),
+                             dir.path());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << r.err;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10);
+}
+
+TEST(RunCli, SeedBeyondSixtyFourBitsIsRefusedNotClamped) {
+  ScratchDir dir("seed-big");
+  const auto r = run_command(remora_cmd("run " + quoted(kScenarios / "S1a.yaml") +
+                                        " --seed 99999999999999999999 --out " +
+                                        quoted(dir.path() / "out")),
+                             dir.path());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--seed"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "out"));
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// vehicle_file in a scenario: the scenario's folder, the vehicle file's lines
+
+struct VehicleFileCase {
+  fs::path scenario;
+  std::string vehicle_text;
+};
+
+VehicleFileCase vehicle_file_case(const fs::path& root, const std::string& vehicle_text) {
+  fs::create_directories(root / "scenarios");
+  const fs::path scenario = root / "scenarios/with_file.yaml";
+  write_file(scenario, replace_first(read_file(kScenarios / "S1a.yaml"), "vehicle: micro_auv",
+                                     "vehicle: micro_auv\nvehicle_file: v.yaml"));
+  write_file(root / "scenarios/v.yaml", vehicle_text);
+  return {scenario, vehicle_text};
+}
+
+TEST(ScenarioVehicleFile, IsResolvedAgainstTheScenarioFolder) {
+  ScratchDir dir("vehicle-file-folder");
+  const auto c = vehicle_file_case(dir.path(), read_file(kSeedVehicle));
+  fs::create_directories(dir.path() / "elsewhere");
+  const auto r = run_command("cd " + quoted(dir.path() / "elsewhere") + " && " +
+                                 remora_cmd("run ../scenarios/with_file.yaml --quiet --out out"),
+                             dir.path());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.path() / "elsewhere/out/S1a_asmc.json"));
+}
+
+TEST(ScenarioVehicleFile, ErrorsNameTheVehicleFileAndARealLine) {
+  ScratchDir dir("vehicle-file-line");
+  const std::string seed = read_file(kSeedVehicle);
+  const std::string renamed = replace_first(seed, "- name: d3", "- name: d4");
+  const auto c = vehicle_file_case(dir.path(), renamed);
+  const auto r = run_command(remora_cmd("run " + quoted(c.scenario) + " --out " +
+                                        quoted(dir.path() / "out")),
+                             dir.path());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("v.yaml:" + std::to_string(line_at(renamed, "- name: d4")) + ":"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("v.yaml:0:"), std::string::npos) << r.err;
+}
+
+TEST(ScenarioVehicleFile, ThrustersThatCannotProduceAllSixAxesAreRefusedAtTheirLine) {
+  ScratchDir dir("vehicle-file-rank");
+  std::string text = read_file(kSeedVehicle);
+  // Every thruster pushes along body +x: no sway, heave, roll, pitch or yaw... only 3 axes.
+  for (const std::string from :
+       {R"({azimuth_deg: -40, dip_deg: 0,)", R"({azimuth_deg: 40, dip_deg: 0,)",
+        R"({azimuth_deg: 90, dip_deg: 0,)"})
+    text = replace_first(text, from, "{value: [1, 0, 0],");
+  for (int i = 0; i < 3; ++i) text = replace_first(text, "{value: [0, 0, 1],", "{value: [1, 0, 0],");
+  const auto c = vehicle_file_case(dir.path(), text);
+  const auto r = run_command(remora_cmd("run " + quoted(c.scenario) + " --out " +
+                                        quoted(dir.path() / "out")),
+                             dir.path());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("v.yaml:" + std::to_string(line_at(text, "\nthrusters:") + 1) +
+                       ": field 'thrusters'"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("six"), std::string::npos) << r.err;
 }
 
 }  // namespace

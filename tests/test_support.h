@@ -381,53 +381,28 @@ oracle::Vehicle ToOracleVehicle(const ParamsT& params,
 // ---------------------------------------------------------------------------------------------
 // The generated vehicles, as types for typed tests.
 
-struct MicroAuv {
-  using Model = remora::micro_auv::Model;
-  using Params = remora::micro_auv::Params<double>;
-  static constexpr int kNumThrusters = remora::micro_auv::kNumThrusters;
-  using ThrustVector = remora::micro_auv::ThrustVector<double>;
-  using InputMatrix = remora::micro_auv::InputMatrix<double>;
-  static constexpr const auto& kThrusterNames = remora::micro_auv::kThrusterNames;
-  static constexpr const char* kName = "micro_auv";
+/// A generated vehicle's Model, with the names the typed tests read (its thrusters, its name) and
+/// its oracle::Vehicle.
+template <class GeneratedModel>
+struct GeneratedVehicle {
+  using Model = GeneratedModel;
+  using Params = typename Model::Params;
+  static constexpr int kNumThrusters = Model::num_thrusters;
+  using ThrustVector = typename Model::ThrustVector;
+  using InputMatrix = typename Model::InputMatrix;
+  static constexpr const auto& kThrusterNames = Model::thruster_names;
+  static constexpr const char* kName = Model::name.data();  // a literal: NUL-terminated
   static oracle::Vehicle Oracle(const Params& p) { return ToOracleVehicle(p, kThrusterNames); }
 };
 
-struct TiltedAuv {
-  using Model = remora::tilted_auv::Model;
-  using Params = remora::tilted_auv::Params<double>;
-  static constexpr int kNumThrusters = remora::tilted_auv::kNumThrusters;
-  using ThrustVector = remora::tilted_auv::ThrustVector<double>;
-  using InputMatrix = remora::tilted_auv::InputMatrix<double>;
-  static constexpr const auto& kThrusterNames = remora::tilted_auv::kThrusterNames;
-  static constexpr const char* kName = "tilted_auv";
-  static oracle::Vehicle Oracle(const Params& p) { return ToOracleVehicle(p, kThrusterNames); }
-};
-
+using MicroAuv = GeneratedVehicle<remora::micro_auv::Model>;
+using TiltedAuv = GeneratedVehicle<remora::tilted_auv::Model>;
 /// The seed vehicle emitted in Lagrange's expanded form (remora-gen --form expanded; the build
 /// renames it micro_auv_expanded): every test of the generated model runs on both forms.
-struct MicroAuvExpanded {
-  using Model = remora::micro_auv_expanded::Model;
-  using Params = remora::micro_auv_expanded::Params<double>;
-  static constexpr int kNumThrusters = remora::micro_auv_expanded::kNumThrusters;
-  using ThrustVector = remora::micro_auv_expanded::ThrustVector<double>;
-  using InputMatrix = remora::micro_auv_expanded::InputMatrix<double>;
-  static constexpr const auto& kThrusterNames = remora::micro_auv_expanded::kThrusterNames;
-  static constexpr const char* kName = "micro_auv_expanded";
-  static oracle::Vehicle Oracle(const Params& p) { return ToOracleVehicle(p, kThrusterNames); }
-};
-
+using MicroAuvExpanded = GeneratedVehicle<remora::micro_auv_expanded::Model>;
 /// The BlueROV2 Heavy of generator/vehicles/bluerov2_heavy.yaml: a real vehicle, about
 /// five times heavier than the seed, eight thrusters (S is 6x8, over-actuated).
-struct BlueRov2Heavy {
-  using Model = remora::bluerov2_heavy::Model;
-  using Params = remora::bluerov2_heavy::Params<double>;
-  static constexpr int kNumThrusters = remora::bluerov2_heavy::kNumThrusters;
-  using ThrustVector = remora::bluerov2_heavy::ThrustVector<double>;
-  using InputMatrix = remora::bluerov2_heavy::InputMatrix<double>;
-  static constexpr const auto& kThrusterNames = remora::bluerov2_heavy::kThrusterNames;
-  static constexpr const char* kName = "bluerov2_heavy";
-  static oracle::Vehicle Oracle(const Params& p) { return ToOracleVehicle(p, kThrusterNames); }
-};
+using BlueRov2Heavy = GeneratedVehicle<remora::bluerov2_heavy::Model>;
 
 using BothVehicles = ::testing::Types<MicroAuv, TiltedAuv>;
 /// Every generated vehicle: the tests of the generated model run for each (the seed in both

@@ -3,6 +3,7 @@
 
 #include <sys/wait.h>
 
+#include <cstddef>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -43,6 +44,40 @@ inline CommandResult run_command(const std::string& command, const std::filesyst
   r.err = read_file(err);
   return r;
 }
+
+/// `p` in single quotes, for a shell command line (p holds no single quote).
+inline std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+/// s with the first `from` replaced by `to` (s unchanged when it has none).
+inline std::string replace_first(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  if (pos == std::string::npos) return s;
+  return s.replace(pos, from.size(), to);
+}
+
+/// The 1-based line of `text` that holds the character at `pos` (the last line past the end).
+inline int line_at(const std::string& text, std::size_t pos) {
+  int line = 1;
+  for (std::size_t i = 0; i < pos && i < text.size(); ++i) line += text[i] == '\n';
+  return line;
+}
+
+/// The 1-based line of `text` on which `what` first appears.
+inline int line_at(const std::string& text, const std::string& what) {
+  return line_at(text, text.find(what));
+}
+
+#ifdef REMORA_EXE
+/// The `remora` program of this build with `args` (a test target declared with RUNS remora).
+inline std::string remora_cmd(const std::string& args) { return quoted(REMORA_EXE) + " " + args; }
+#endif
+#ifdef REMORA_GEN
+/// `remora-gen VEHICLE --out OUT --quiet` of this build (a test target with RUNS remora-gen).
+inline std::string gen_cmd(const std::filesystem::path& vehicle,
+                           const std::filesystem::path& out) {
+  return quoted(REMORA_GEN) + " " + quoted(vehicle) + " --out " + quoted(out) + " --quiet";
+}
+#endif
 
 /// A fresh, empty temporary folder for one test, removed at destruction.
 class ScratchDir {
