@@ -1,10 +1,12 @@
 # The targets, from the bottom up:
 #   vehicle_file/  remora_vehicle_file  the vehicle-file and YAML readers (yaml-cpp only)
+#   io/            remora_io            the CSV codec (fmt only)
 #   control/       remora_control       the control library a user links (Eigen and fmt only;
 #                                       Remora::control, the only installed headers)
 #   app/           remora_app, remora   the application: scenarios, runs, the paper, figures
 #   python/        remora_python        the Python module `remora` (pybind11, NumPy) on the app
 add_subdirectory(vehicle_file)
+add_subdirectory(io)
 add_subdirectory(control)
 add_subdirectory(app)
 option(REMORA_BUILD_PYTHON "Build the Python module (pybind11)" ON)

@@ -27,6 +27,7 @@
 #include "remora/app/progress.h"
 #include "remora/app/report.h"
 #include "remora/app/scenario.h"
+#include "remora/io/csv.h"
 
 namespace fs = std::filesystem;
 using remora::test::read_file;
@@ -576,26 +577,6 @@ TEST_F(PaperFigures, TheRepairedLawRunsTheSameDrawsAndTheReportShowsIt) {
   }
 }
 
-// The fields of a CSV line: commas inside double quotes stay, "" is a quote.
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (c == '"' && quoted && i + 1 < line.size() && line[i + 1] == '"') {
-      fields.back() += '"';
-      ++i;
-    } else if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      fields.emplace_back();
-    } else {
-      fields.back() += c;
-    }
-  }
-  return fields;
-}
-
 // The predictor's tables count the campaign's own runs: per controller, the predicted
 // `diverges` that failed / completed, read here from runs.csv.
 TEST_F(PaperFigures, ThePredictorTablesCountTheCampaignsRuns) {
@@ -609,13 +590,13 @@ TEST_F(PaperFigures, ThePredictorTablesCountTheCampaignsRuns) {
   std::istringstream csv(read_file(out_ / "campaign" / "S1b" / "per_parameter" / "runs.csv"));
   std::string line;
   std::getline(csv, line);
-  const auto header = split_csv(line);
+  const auto header = remora::csv::split(line);
   const auto col = [&](const char* name) {
     return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   };
   std::map<std::string, std::array<long, 2>> counts;
   for (; std::getline(csv, line);) {
-    const auto f = split_csv(line);
+    const auto f = remora::csv::split(line);
     if (f.at(col("prediction")) != "diverges") continue;
     ++counts[f.at(col("controller"))][f.at(col("outcome")) == "completed" ? 1 : 0];
   }
@@ -651,11 +632,11 @@ TEST_F(PaperFigures, TheExplanationsTableCountsEachExplanationsOwnRuns) {
       std::istringstream csv(read_file(dir / "runs.csv"));
       std::string line;
       std::getline(csv, line);
-      const auto header = split_csv(line);
+      const auto header = remora::csv::split(line);
       const auto outcome = std::find(header.begin(), header.end(), "outcome") - header.begin();
       for (; std::getline(csv, line);) {
         ++runs;
-        completed += split_csv(line).at(static_cast<std::size_t>(outcome)) == "completed";
+        completed += remora::csv::split(line).at(static_cast<std::size_t>(outcome)) == "completed";
       }
     }
     EXPECT_EQ(runs, 3L * 3L * kDraws * (e.reading.mode == remora::UncertaintyParams::Mode::uniform ? 2 : 1))

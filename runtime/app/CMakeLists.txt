@@ -8,13 +8,13 @@ pkg_check_modules(MD4C_HTML REQUIRED IMPORTED_TARGET md4c-html)
 add_library(remora_app STATIC
   src/vehicle_registry.cpp src/scenario.cpp src/shortest_decimal.cpp src/time_series.cpp src/runner.cpp src/paper.cpp src/paper_explanations.cpp
   src/figures.cpp src/report.cpp src/progress.cpp src/dynamics_command.cpp src/mat_file.cpp
-  src/statistics.cpp src/campaign.cpp src/campaign_figures.cpp)
+  src/statistics.cpp src/campaign.cpp src/campaign_figures.cpp src/indicators.cpp src/reading.cpp)
 # The Python module (runtime/python) links it into a shared library.
 set_target_properties(remora_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(remora_app PRIVATE REMORA_VERSION="${PROJECT_VERSION}")
 target_include_directories(remora_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)
-target_link_libraries(remora_app PUBLIC remora_control remora_vehicle_file
+target_link_libraries(remora_app PUBLIC remora_control remora_vehicle_file remora_io
                                         nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE ${REMORA_BUILT_IN_VEHICLES} remora_warnings PkgConfig::MATIO
                               PkgConfig::MD4C_HTML)

@@ -14,6 +14,7 @@
 
 #include "remora/app/campaign.h"
 #include "remora/app/dynamics_command.h"
+#include "remora/app/enum_names.h"
 #include "remora/app/integer_text.h"
 #include "remora/app/mat_file.h"
 #include "remora/app/runner.h"
@@ -249,12 +250,13 @@ py::dict campaign(const std::string& scenario_file, const std::string& runs,
   o.controllers.clear();
   for (const std::string& c : controllers)
     o.controllers.push_back(remora::controller_kind_from_string(c));
-  if (mode == "per_parameter") o.mode = remora::UncertaintyParams::Mode::per_parameter;
-  else if (mode == "uniform") o.mode = remora::UncertaintyParams::Mode::uniform;
-  else if (mode == "uniform_range") o.mode = remora::UncertaintyParams::Mode::uniform_range;
-  else if (!mode.empty())
-    throw std::invalid_argument("uncertainty: expected per_parameter, uniform or uniform_range, "
-                                "got '" + mode + "'");
+  if (!mode.empty()) {
+    o.mode = remora::from_name(mode, remora::kUncertaintyModes);
+    if (!o.mode)
+      throw std::invalid_argument("uncertainty: expected " +
+                                  remora::names_or(remora::kUncertaintyModes) + ", got '" + mode +
+                                  "'");
+  }
   if (!seed.empty()) o.seed = remora::parse_seed(seed, "seed");  // the CLI's rule
   o.jobs = remora::parse_integer<int>(jobs, "jobs", 0, remora::kMaxCampaignJobs);  // 0: all
   const std::optional<remora::Shard> slice = remora::parse_shard(shard);

@@ -31,6 +31,7 @@
 
 #include "remora/app/campaign.h"
 #include "remora/app/campaign_figures.h"
+#include "remora/app/enum_names.h"
 #include "remora/app/figures.h"
 #include "remora/app/integer_text.h"
 #include "remora/app/mat_file.h"
@@ -77,11 +78,10 @@ void print_figures(const remora::FigureReport& f, const std::string& where) {
   if (!f.skipped_reason.empty()) std::cerr << "remora: " << f.skipped_reason << "\n";
 }
 
-// "per_parameter", "uniform", "uniform_range": --uncertainty (checked by CLI11 already).
+// --uncertainty's mode (checked by CLI11 already).
 remora::UncertaintyParams::Mode parse_mode(const std::string& text) {
-  if (text == "uniform") return remora::UncertaintyParams::Mode::uniform;
-  if (text == "uniform_range") return remora::UncertaintyParams::Mode::uniform_range;
-  return remora::UncertaintyParams::Mode::per_parameter;
+  return remora::from_name(text, remora::kUncertaintyModes)
+      .value_or(remora::UncertaintyParams::Mode::per_parameter);
 }
 
 // The scenario a command line names: a file, or a built-in scenario by name (said on stdout).
@@ -285,13 +285,13 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
                   "scenario file (YAML), or a built-in scenario's name (S1a, S1b, S2, S3, ...)")
       ->required();
   run->add_option("--controller", run_overrides.controller, "override the scenario's controller")
-      ->check(CLI::IsMember({"asmc", "smc", "pd"}));
+      ->check(CLI::IsMember(remora::names(remora::kControllerKinds)));
   run->add_option("--seed", run_overrides.seed,
                   "override the scenario's seed (an integer in [0, 2^64 - 1])");
   run->add_option("--uncertainty", run_overrides.mode,
                   "override the scenario's reading of the ±15 %: per_parameter, uniform or "
                   "uniform_range")
-      ->check(CLI::IsMember({"per_parameter", "uniform", "uniform_range"}));
+      ->check(CLI::IsMember(remora::names(remora::kUncertaintyModes)));
   run->add_option("--sign", run_overrides.sign,
                   "the uniform reading's one sign for every parameter: 1 or -1");
   run->add_option("--out", out_dir, "output folder")->capture_default_str();
@@ -349,7 +349,7 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
   campaign->add_option("--uncertainty", campaign_mode,
                        "per_parameter, uniform (each run with s = +1 and s = -1) or "
                        "uniform_range (default: the scenario's)")
-      ->check(CLI::IsMember({"per_parameter", "uniform", "uniform_range"}));
+      ->check(CLI::IsMember(remora::names(remora::kUncertaintyModes)));
   CLI::Option* campaign_seed_option =
       campaign->add_option("--seed", campaign_seed,
                            "campaign seed, an integer in [0, 2^64 - 1] (default: the scenario's)");

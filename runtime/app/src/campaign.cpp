@@ -21,11 +21,13 @@
 #include <thread>
 #include <tuple>
 
+#include "remora/app/indicators.h"
 #include "remora/app/json.h"
 #include "remora/app/runner.h"
 #include "remora/app/statistics.h"
 #include "remora/app/time_series.h"
 #include "remora/app/vehicle_registry.h"
+#include "remora/io/csv.h"
 
 #ifndef REMORA_VERSION
 #define REMORA_VERSION "unknown"
@@ -37,47 +39,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-// The indicators of equations.md §7 as the run's JSON names them, then the errors and
-// the perturbation.
-struct IndicatorColumn {
-  const char* name;
-  double (*get)(const RunResult&);
-};
-const std::array<IndicatorColumn, 18> kIndicatorColumns = {{
-    {"int_tau_norm_dt", [](const RunResult& r) { return r.indicators.tau_norm_integral; }},
-    {"int_tau_norm_squared_dt",
-     [](const RunResult& r) { return r.indicators.tau_norm_squared_integral; }},
-    {"int_sigma_norm_dt", [](const RunResult& r) { return r.indicators.sigma_norm_integral; }},
-    {"rms_sigma_norm", [](const RunResult& r) { return r.indicators.sigma_norm_rms; }},
-    {"kurtosis_tau_norm_plain",
-     [](const RunResult& r) { return r.indicators.tau_norm_kurtosis_pearson; }},
-    {"kurtosis_tau_norm_excess",
-     [](const RunResult& r) { return r.indicators.tau_norm_kurtosis_excess; }},
-    {"tau_total_variation_per_second",
-     [](const RunResult& r) { return r.indicators.tau_total_variation_rate; }},
-    {"max_cross_track_error",
-     [](const RunResult& r) { return r.indicators.max_cross_track_error; }},
-    {"final_position_error", [](const RunResult& r) { return r.final_position_error; }},
-    {"max_position_error", [](const RunResult& r) { return r.max_position_error; }},
-    {"delta_max", [](const RunResult& r) { return r.delta_max; }},
-    {"K11_peak", [](const RunResult& r) { return r.K11_peak; }},
-    {"K11_peak_time", [](const RunResult& r) { return r.K11_peak_time; }},
-    {"delta_max_time", [](const RunResult& r) { return r.delta_max_time; }},
-    {"sigma_settle_time", [](const RunResult& r) { return r.sigma_settle_time; }},
-    {"final_x", [](const RunResult& r) { return r.final_q(0); }},
-    {"final_y", [](const RunResult& r) { return r.final_q(1); }},
-    {"final_z", [](const RunResult& r) { return r.final_q(2); }},
-}};
-
-// The indicators summarised per controller and mode, and those compared pairwise.
-constexpr std::array<const char*, 11> kSummarised = {
-    "int_sigma_norm_dt",       "int_tau_norm_dt",        "kurtosis_tau_norm_plain",
-    "int_tau_norm_squared_dt", "rms_sigma_norm",         "tau_total_variation_per_second",
-    "max_cross_track_error",   "final_position_error",   "max_position_error",
-    "delta_max",               "K11_peak"};
-constexpr std::array<const char*, 3> kPaired = {"int_sigma_norm_dt", "int_tau_norm_dt",
-                                                "kurtosis_tau_norm_plain"};
 
 // One simulation of the campaign.
 struct Task {
@@ -91,59 +52,11 @@ std::tuple<long, int, int> key_of(const Task& t) {
   return {t.run, -t.sign, static_cast<int>(t.controller)};
 }
 
-std::string format_number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return fmt::format("{}", v);  // shortest representation that reads back exactly
-}
-
-// RFC 4180: quote a field that holds a comma, a quote or a line break.
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"') out += '"';
-    out += (c == '\n' || c == '\r') ? ' ' : c;
-  }
-  return out + "\"";
-}
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        field += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        field += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.push_back(field);
-      field.clear();
-    } else {
-      field += c;
-    }
-  }
-  fields.push_back(field);
-  return fields;
-}
-
+// A number of runs.csv, or std::invalid_argument.
 double parse_number(const std::string& text) {
-  if (text == "nan") return std::nan("");
-  if (text == "inf") return HUGE_VAL;
-  if (text == "-inf") return -HUGE_VAL;
-  std::size_t used = 0;
-  const double v = std::stod(text, &used);
-  if (used != text.size()) throw std::invalid_argument("not a number: '" + text + "'");
-  return v;
+  const std::optional<double> value = csv::parse_number(text);
+  if (!value) throw std::invalid_argument("not a number: '" + text + "'");
+  return *value;
 }
 
 std::uint64_t fnv1a(const std::string& text) {
@@ -172,18 +85,15 @@ std::vector<std::string> campaign_columns(const DrawPreview& draw) {
   c.emplace_back("prediction");
   c.emplace_back("prediction_axis");
   c.emplace_back("early_warning");
-  for (const IndicatorColumn& ind : kIndicatorColumns) c.emplace_back(ind.name);
+  for (const Indicator* ind : kIndicators)
+    if (ind->in_runs_csv) c.emplace_back(ind->key);
   for (int i = 1; i <= 6; ++i) c.push_back("K_peak_" + std::to_string(i));
   for (const ParameterDraw& p : draw.parameters) c.push_back("factor_" + p.name);
   for (const AngleDraw& a : draw.angles) c.push_back("angle_factor_" + a.thruster);
   return c;
 }
 
-std::string header_line(const std::vector<std::string>& columns) {
-  std::string line;
-  for (std::size_t i = 0; i < columns.size(); ++i) line += (i ? "," : "") + columns[i];
-  return line + "\n";
-}
+std::string header_line(const std::vector<std::string>& columns) { return csv::line(columns); }
 
 std::string row_line(const Task& t, const Scenario& s, const RunResult& r) {
   std::vector<std::string> f = {std::to_string(t.run),
@@ -194,27 +104,26 @@ std::string row_line(const Task& t, const Scenario& s, const RunResult& r) {
                                 std::to_string(s.current.seed),
                                 std::to_string(s.uncertainty.seed),
                                 to_string(r.outcome),
-                                format_number(r.end_time),
-                                csv_field(r.failure),
-                                format_number(r.margin.min),
+                                csv::number(r.end_time),
+                                csv::field(r.failure),
+                                csv::number(r.margin.min),
                                 r.margin.worst_axis >= 0
                                     ? kWrenchAxisNames[static_cast<std::size_t>(
                                           r.margin.worst_axis)]
                                     : ""};
-  for (int a = 0; a < 6; ++a) f.push_back(format_number(r.margin.margin(a)));
+  for (int a = 0; a < 6; ++a) f.push_back(csv::number(r.margin.margin(a)));
   f.emplace_back(r.margin.predicts_divergence() ? "1" : "0");
   f.emplace_back(to_string(r.prediction.verdict));
   f.emplace_back(r.prediction.worst_axis >= 0
                      ? kWrenchAxisNames[static_cast<std::size_t>(r.prediction.worst_axis)]
                      : "");
-  f.push_back(r.early_warning ? format_number(*r.early_warning) : std::string());
-  for (const IndicatorColumn& ind : kIndicatorColumns) f.push_back(format_number(ind.get(r)));
-  for (int i = 0; i < 6; ++i) f.push_back(format_number(r.K_peak(i)));
-  for (const ParameterDraw& p : r.draw) f.push_back(format_number(p.factor));
-  for (const AngleDraw& a : r.angles) f.push_back(format_number(a.factor));
-  std::string line;
-  for (std::size_t i = 0; i < f.size(); ++i) line += (i ? "," : "") + f[i];
-  return line + "\n";
+  f.push_back(r.early_warning ? csv::number(*r.early_warning) : std::string());
+  for (const Indicator* ind : kIndicators)
+    if (ind->in_runs_csv) f.push_back(csv::number(ind->of(r)));
+  for (int i = 0; i < 6; ++i) f.push_back(csv::number(r.K_peak(i)));
+  for (const ParameterDraw& p : r.draw) f.push_back(csv::number(p.factor));
+  for (const AngleDraw& a : r.angles) f.push_back(csv::number(a.factor));
+  return csv::line(f);
 }
 
 }  // namespace
@@ -340,8 +249,9 @@ struct RowPlan {
 // read, so that a bad value is refused before anything is written.
 bool is_number_column(const std::string& name) {
   if (name == "margin_min") return true;
-  return std::find_if(std::begin(kSummarised), std::end(kSummarised),
-                      [&](const char* s) { return name == s; }) != std::end(kSummarised);
+  return std::any_of(kIndicators.begin(), kIndicators.end(), [&](const Indicator* ind) {
+    return ind->summarised && name == ind->key;
+  });
 }
 
 // The whole rows of a runs.csv text (header checked), by task key; `where` names the file.
@@ -369,14 +279,15 @@ std::map<std::tuple<long, int, int>, std::string> rows_of(const std::string& tex
       throw std::invalid_argument(fmt::format("{}:1: the header names column '{}' twice", where,
                                               columns[i]));
   std::vector<std::string> needed = {"outcome", "predicted_divergence", "margin_min"};
-  needed.insert(needed.end(), std::begin(kSummarised), std::end(kSummarised));
+  for (const Indicator* ind : kIndicators)
+    if (ind->summarised) needed.emplace_back(ind->key);
   for (const std::string& name : needed)
     if (std::find(columns.begin(), columns.end(), name) == columns.end())
       throw std::invalid_argument(fmt::format("{}:1: the header has no column '{}'", where, name));
   for (long number = 2; std::getline(in, line); ++number) {
     if (in.eof() && text.back() != '\n') break;  // a row cut short by a kill: run it again
     const std::string at = fmt::format("{}:{}: ", where, number);
-    const std::vector<std::string> fields = split_csv_line(line);
+    const std::vector<std::string> fields = csv::split(line);
     if (fields.size() != columns.size())
       throw std::invalid_argument(at + fmt::format("{} fields, expected {}", fields.size(),
                                                    columns.size()));
@@ -551,11 +462,6 @@ long execute(const Campaign& c, const TaskPlan& plan,
 
 }  // namespace
 
-std::string campaign_mode_label(const std::string& mode, int sign) {
-  if (mode == "uniform") return sign > 0 ? "uniform+" : "uniform-";
-  return mode;
-}
-
 std::uint64_t campaign_run_seed(std::uint64_t campaign_seed, long run) {
   return derived_seed(derived_seed(campaign_seed, 3), static_cast<std::uint64_t>(run));
 }
@@ -716,7 +622,7 @@ CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::
     const std::string first = text.substr(0, text.find('\n'));
     if (header.empty()) {
       header = first;
-      columns = split_csv_line(first);
+      columns = csv::split(first);
     }
     const RowPlan plan = plan_of(identity, k, n, id_path);
     const auto shard_rows = rows_of(text, columns, dir + "/runs.csv", plan);
@@ -767,7 +673,7 @@ std::size_t check_campaign_folder_text(const std::string& campaign_json,
   const RowPlan plan = plan_of(identity, shard->k, shard->n, id_path);
   const auto seed = campaign_field<std::uint64_t>(identity, "seed", id_path);
   if (runs_csv.empty()) return 0;  // no runs.csv yet: killed before its first row
-  const std::vector<std::string> columns = split_csv_line(runs_csv.substr(0, runs_csv.find('\n')));
+  const std::vector<std::string> columns = csv::split(runs_csv.substr(0, runs_csv.find('\n')));
   const auto rows = rows_of(runs_csv, columns, dir + "/runs.csv", plan);
   static_cast<void>(campaign_summary_json(sorted_csv(columns, rows), seed));
   return rows.size();
@@ -777,7 +683,7 @@ std::string campaign_summary_json(const std::string& text, std::uint64_t seed) {
   std::istringstream in(text);
   std::string line;
   std::getline(in, line);
-  const std::vector<std::string> columns = split_csv_line(line);
+  const std::vector<std::string> columns = csv::split(line);
   std::map<std::string, std::size_t> at;
   for (std::size_t i = 0; i < columns.size(); ++i) at[columns[i]] = i;
   struct Row {
@@ -790,7 +696,7 @@ std::string campaign_summary_json(const std::string& text, std::uint64_t seed) {
   };
   std::vector<Row> rows;
   while (std::getline(in, line)) {
-    const auto f = split_csv_line(line);
+    const auto f = csv::split(line);
     Row r;
     r.run = std::stol(f[at.at("run")]);
     r.sign = std::stoi(f[at.at("sign")]);
@@ -798,7 +704,8 @@ std::string campaign_summary_json(const std::string& text, std::uint64_t seed) {
     r.mode = f[at.at("mode")];
     r.completed = f[at.at("outcome")] == "completed";
     r.predicted = f[at.at("predicted_divergence")] == "1";
-    for (const char* name : kSummarised) r.values[name] = parse_number(f[at.at(name)]);
+    for (const Indicator* ind : kIndicators)
+      if (ind->summarised) r.values[ind->key] = parse_number(f[at.at(ind->key)]);
     r.values["margin_min"] = parse_number(f[at.at("margin_min")]);
     rows.push_back(std::move(r));
   }
@@ -827,15 +734,16 @@ std::string campaign_summary_json(const std::string& text, std::uint64_t seed) {
       }
       const auto [low, high] = wilson_interval(completed, n);
       json indicators = json::object();
-      for (const char* name : kSummarised) {
-        const Distribution d = describe(values[name]);
-        indicators[name] = {{"n", d.n},
-                            {"mean", json_number(d.mean)},
-                            {"std", json_number(d.std)},
-                            {"median", json_number(d.median)},
-                            {"p5", json_number(d.p5)},
-                            {"p95", json_number(d.p95)},
-                            {"worst", json_number(d.worst)}};
+      for (const Indicator* ind : kIndicators) {
+        if (!ind->summarised) continue;
+        const Distribution d = describe(values[ind->key]);
+        indicators[ind->key] = {{"n", d.n},
+                                {"mean", json_number(d.mean)},
+                                {"std", json_number(d.std)},
+                                {"median", json_number(d.median)},
+                                {"p5", json_number(d.p5)},
+                                {"p95", json_number(d.p95)},
+                                {"worst", json_number(d.worst)}};
       }
       groups.push_back(
           {{"controller", ctl},
@@ -866,7 +774,8 @@ std::string campaign_summary_json(const std::string& text, std::uint64_t seed) {
         if (label(r) == m) by_run[{r.run, r.sign}][r.controller] = &r;
       json differences = json::object();
       long pairs = 0;
-      for (const char* name : kPaired) {
+      for (const Indicator* ind : kCampaignHeadlineIndicators) {
+        const char* name = ind->key;
         std::vector<double> d;
         for (const auto& [run, by_controller] : by_run) {
           bool all = by_controller.size() == controllers.size();
@@ -912,12 +821,13 @@ std::string campaign_summary_table(const std::string& summary_text) {
                        g.at("mode").get<std::string>(), g.at("controller").get<std::string>(),
                        g.at("runs").get<long>(), 100.0 * g.at("completion_rate").get<double>(),
                        100.0 * ci[0].get<double>(), 100.0 * ci[1].get<double>(),
-                       median("int_sigma_norm_dt"), median("int_tau_norm_dt"),
-                       median("kurtosis_tau_norm_plain"),
+                       median(kCampaignHeadlineIndicators[0]->key),
+                       median(kCampaignHeadlineIndicators[1]->key),
+                       median(kCampaignHeadlineIndicators[2]->key),
                        100.0 * g.at("margin_prediction").at("accuracy").get<double>());
   }
   for (const json& p : s.at("paired")) {
-    const json& d = p.at("indicators").at("int_sigma_norm_dt");
+    const json& d = p.at("indicators").at(kSigmaNormIntegral.key);
     const auto num = [](const json& v) {
       return v.is_null() ? std::string("–") : fmt::format("{:.4g}", v.get<double>());
     };

@@ -17,9 +17,12 @@
 #include <stdexcept>
 #include <utility>
 
+#include "remora/app/enum_names.h"
+#include "remora/app/indicators.h"
 #include "remora/app/scenario.h"
 #include "remora/app/statistics.h"
 #include "remora/app/time_series.h"
+#include "remora/io/csv.h"
 
 namespace remora {
 
@@ -28,59 +31,20 @@ using nlohmann::json;
 
 namespace {
 
-// The outcomes of runs.csv, in the order of the scatter's legend.
-constexpr std::array<const char*, 5> kOutcomes = {"completed", "diverged", "singular", "too_stiff",
-                                                  "warned"};
-// Their legends in the scatter.
+// The outcomes of runs.csv (kRunOutcomes) as the scatter's legend names them, in that order.
 constexpr std::array<const char*, 5> kOutcomeLegends = {
     "completed", "diverged (non-finite state)", "singular (θ at ±π/2)", "too stiff",
     "stopped at its early warning"};
-
-// What each box plot shows: the axis label.
-constexpr std::array<const char*, kCampaignBoxIndicators.size()> kBoxLabels = {
-    "∫‖σ‖ dt over the run (σ in m/s and rad/s)", "∫‖τ‖ dt over the run [N s]",
-    "kurtosis of ‖τ‖ (Pearson; 3 for a normal distribution)"};
-constexpr std::array<const char*, kCampaignBoxIndicators.size()> kBoxWhat = {"∫‖σ‖ dt", "∫‖τ‖ dt",
-                                                                             "kurtosis of ‖τ‖"};
 
 [[noreturn]] void fail(const std::string& where, const std::string& what) {
   throw std::invalid_argument(where + ": " + what);
 }
 
-// RFC 4180 fields (as campaign.cpp writes them: a field with a comma or a quote is quoted).
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-      fields.back() += '"';
-      ++i;
-    } else if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      fields.emplace_back();
-    } else {
-      fields.back() += c;
-    }
-  }
-  return fields;
-}
-
-// A number as campaign.cpp writes it: the shortest form, or nan, inf, -inf.
+// A number of runs.csv into `value`; false when the field is not one.
 bool parse_double(const std::string& text, double& value) {
-  if (text == "nan")
-    value = std::numeric_limits<double>::quiet_NaN();
-  else if (text == "inf")
-    value = std::numeric_limits<double>::infinity();
-  else if (text == "-inf")
-    value = -std::numeric_limits<double>::infinity();
-  else {
-    const char* end = text.data() + text.size();
-    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-    return !text.empty() && ec == std::errc() && ptr == end;
-  }
-  return true;
+  const std::optional<double> read = csv::parse_number(text);
+  if (read) value = *read;
+  return read.has_value();
 }
 
 template <class Int>
@@ -88,12 +52,6 @@ bool parse_int(const std::string& text, Int& value) {
   const std::optional<Int> read = read_integer<Int>(text);
   if (read) value = *read;
   return read.has_value();
-}
-
-std::string number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return fmt::format("{}", v);  // shortest form that reads back exactly
 }
 
 json read_json(const std::string& path) {
@@ -133,7 +91,7 @@ std::vector<CampaignRow> parse_campaign_rows(const std::string& text, const std:
   std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line) || line.empty()) fail(path + ":1", "empty: no header row");
-  const std::vector<std::string> header = split_csv(line);
+  const std::vector<std::string> header = csv::split(line);
   std::map<std::string, std::size_t> at;
   for (std::size_t i = 0; i < header.size(); ++i) at.emplace(header[i], i);
   std::vector<std::string> needed = {"run",        "controller", "mode",
@@ -146,7 +104,7 @@ std::vector<CampaignRow> parse_campaign_rows(const std::string& text, const std:
   std::vector<CampaignRow> rows;
   for (int n = 2; std::getline(in, line); ++n) {
     const std::string where = fmt::format("{}:{}", path, n);
-    const std::vector<std::string> f = split_csv(line);
+    const std::vector<std::string> f = csv::split(line);
     if (f.size() != header.size())
       fail(where,
            fmt::format("{} fields, the header has {} (a row cut short?)", f.size(), header.size()));
@@ -167,8 +125,7 @@ std::vector<CampaignRow> parse_campaign_rows(const std::string& text, const std:
     r.mode = field("mode");
     if (r.mode.empty()) bad("mode", "a mode");
     r.outcome = field("outcome");
-    if (std::find(kOutcomes.begin(), kOutcomes.end(), r.outcome) == kOutcomes.end())
-      bad("outcome", "completed, diverged, singular, too_stiff or warned");
+    if (!from_name(r.outcome, kRunOutcomes)) bad("outcome", names_or(kRunOutcomes));
     if (!parse_double(field("end_time"), r.end_time)) bad("end_time", "a number");
     if (!parse_double(field("margin_min"), r.margin_min)) bad("margin_min", "a number");
     if (!parse_double(field("margin_yaw"), r.margin_yaw)) bad("margin_yaw", "a number");
@@ -177,8 +134,8 @@ std::vector<CampaignRow> parse_campaign_rows(const std::string& text, const std:
     r.predicted_divergence = predicted == "1";
     if (at.count("prediction")) {
       r.prediction = field("prediction");
-      if (r.prediction != "diverges" && r.prediction != "survives" && r.prediction != "marginal")
-        bad("prediction", "diverges, survives or marginal");
+      if (!from_name(r.prediction, kDivergenceVerdicts))
+        bad("prediction", names_or(kDivergenceVerdicts));
     }
     if (at.count("early_warning") && !field("early_warning").empty() &&
         !parse_double(field("early_warning"), r.early_warning))
@@ -307,8 +264,9 @@ CampaignFigurePlan plan_campaign_figures(const std::string& dir) {
       }
       text +=
           fmt::format("{},{},{},{},{},{},{},{},{}\n", g.x, g.kind, g.controller, g.label, runs,
-                      completed, number(static_cast<double>(completed) / static_cast<double>(runs)),
-                      number(low), number(high));
+                      completed,
+                      csv::number(static_cast<double>(completed) / static_cast<double>(runs)),
+                      csv::number(low), csv::number(high));
     }
     const std::string stem = "campaign_completion";
     plan.data.emplace_back(stem + ".dat", text);
@@ -355,8 +313,9 @@ CampaignFigurePlan plan_campaign_figures(const std::string& dir) {
         hi = std::max(hi, v.back());
       }
       text += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", g.x, g.kind, g.controller,
-                          g.label, v.size(), number(q(0.0)), number(q(0.05)), number(q(0.25)),
-                          number(q(0.5)), number(q(0.75)), number(q(0.95)), number(q(1.0)));
+                          g.label, v.size(), csv::number(q(0.0)), csv::number(q(0.05)),
+                          csv::number(q(0.25)), csv::number(q(0.5)), csv::number(q(0.75)),
+                          csv::number(q(0.95)), csv::number(q(1.0)));
     }
     std::string edge_labels;  // gnuplot commands: the extremes beyond the y range, at its edge
     if (any) {
@@ -394,7 +353,7 @@ CampaignFigurePlan plan_campaign_figures(const std::string& dir) {
                             "the third quartile, line at the median, whiskers at p5 and p95, "
                             "points at the smallest and largest value (written at the edge when "
                             "beyond the axis).",
-                            kBoxWhat[i], several_modes ? " and mode" : ""),
+                            kCampaignHeadlineIndicators[i]->name, several_modes ? " and mode" : ""),
                 ""};
     f.script = "campaign_box.gp";
     // The completed runs of each group, from the data just written.
@@ -403,12 +362,12 @@ CampaignFigurePlan plan_campaign_figures(const std::string& dir) {
       for (const CampaignRow* r : g.rows)
         completed[g.x] += r->outcome == "completed" && std::isfinite(r->indicators[i]);
     f.strings = {
-        {"figtitle", campaign + " — " + kBoxWhat[i] + " (completed runs)"},
+        {"figtitle", campaign + " — " + kCampaignHeadlineIndicators[i]->name + " (completed runs)"},
         {"datafile", dir + "/" + stem + ".dat"},
         {"ticks", ticks([&](const Group& g) { return fmt::format("n = {}", completed[g.x]); })},
         {"kinds", kind_list},
         {"names", names},
-        {"ylabeltext", kBoxLabels[i]},
+        {"ylabeltext", kCampaignHeadlineIndicators[i]->axis},
         {"edgelabels", edge_labels}};
     f.numbers = {{"xmax", x_max},
                  {"ticklines", tick_lines(true)},
@@ -432,22 +391,22 @@ CampaignFigurePlan plan_campaign_figures(const std::string& dir) {
         data_header("runs.csv", "outcome against the damping margin margin_min, " + controller);
     text +=
         "run,sign,mode,outcome,outcome_code,margin_min,margin_yaw,predicted_divergence,end_time\n";
-    std::array<long, kOutcomes.size()> count{};
+    std::array<long, kRunOutcomes.size()> count{};
     long right = 0, n = 0;
     for (const CampaignRow& r : rows) {
       if (r.controller != controller) continue;
-      const auto code = static_cast<std::size_t>(
-          std::find(kOutcomes.begin(), kOutcomes.end(), r.outcome) - kOutcomes.begin());
+      std::size_t code = 0;  // the outcome's place in kRunOutcomes (checked when read)
+      while (code + 1 < kRunOutcomes.size() && r.outcome != to_string(kRunOutcomes[code])) ++code;
       ++count[code];
       ++n;
       right += r.predicted_divergence == (r.outcome != "completed");
       text += fmt::format("{},{},{},{},{},{},{},{},{}\n", r.run, r.sign, r.mode_label(), r.outcome,
-                          code, number(r.margin_min), number(r.margin_yaw),
-                          r.predicted_divergence ? 1 : 0, number(r.end_time));
+                          code, csv::number(r.margin_min), csv::number(r.margin_yaw),
+                          r.predicted_divergence ? 1 : 0, csv::number(r.end_time));
     }
     std::string outcomes;
     std::vector<std::pair<std::string, std::string>> outcome_titles;
-    for (std::size_t c = 0; c < kOutcomes.size(); ++c)
+    for (std::size_t c = 0; c < kRunOutcomes.size(); ++c)
       if (count[c] > 0) {
         outcomes += (outcomes.empty() ? "" : " ") + std::to_string(c);
         outcome_titles.emplace_back(fmt::format("outcometitle{}", c),

@@ -15,19 +15,11 @@
 #include <stdexcept>
 
 #include "remora/app/runner.h"
+#include "remora/io/csv.h"
 
 namespace remora {
 
 namespace {
-
-std::vector<std::string> split_commas(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
 
 bool starts_with(const std::string& s, const char* prefix) {
   return s.rfind(prefix, 0) == 0;
@@ -90,10 +82,10 @@ TimeSeriesTable read_time_series_csv(const std::string& path) {
   TimeSeriesTable table;
   std::string line;
   if (!std::getline(in, line)) throw std::runtime_error(path + ": no header line");
-  table.columns = split_commas(line);
+  if (!line.empty()) table.columns = csv::split(line);
   for (long number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
-    const std::vector<std::string> cells = split_commas(line);
+    const std::vector<std::string> cells = csv::split(line);
     if (cells.size() != table.columns.size())
       throw std::runtime_error(path + ":" + std::to_string(number) + ": " +
                                std::to_string(cells.size()) + " values for " +

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "remora/app/campaign_figures.h"
+#include "remora/app/indicators.h"
 #include "remora/app/statistics.h"
 #include "remora/app/time_series.h"
 
@@ -29,18 +30,16 @@ constexpr const std::array<ControllerKind, 3>& kControllers = kControllerKinds;
 }  // namespace
 
 const std::array<Table3Indicator, 3> kPaperTable3 = {{
-    {"∫‖τ‖ dt [N s]", [](const IndicatorSummary& x) { return x.tau_norm_integral; },
+    {kTable3Indicators[0]->name,
+     [](const IndicatorSummary& x) { return x.*kTable3Indicators[0]->summary_field; },
      {5.67e8, 5.58e8, 5.4e8}},
-    {"∫‖σ‖ dt", [](const IndicatorSummary& x) { return x.sigma_norm_integral; },
+    {kTable3Indicators[1]->name,
+     [](const IndicatorSummary& x) { return x.*kTable3Indicators[1]->summary_field; },
      {4.0e6, 4.83e6, 16.7e6}},
-    {"kurtosis of ‖τ‖", [](const IndicatorSummary& x) { return x.tau_norm_kurtosis_pearson; },
+    {kTable3Indicators[2]->name,
+     [](const IndicatorSummary& x) { return x.*kTable3Indicators[2]->summary_field; },
      {3.01, 10.87, 5.03}},
 }};
-
-std::string reading_label(const Reading& reading) {
-  if (reading.mode != UncertaintyParams::Mode::uniform) return to_string(reading.mode);
-  return reading.sign > 0 ? "uniform, s = +1" : "uniform, s = −1";
-}
 
 Reading reading_of(const PaperRun& run) {
   const UncertaintyParams::Mode mode = run.scenario.uncertainty.mode;
@@ -251,9 +250,8 @@ std::vector<std::array<IndicatorSummary, 3>> completed_triples(
       continue;
     std::array<IndicatorSummary, 3> ind{};
     for (std::size_t i = 0; i < 3; ++i) {
-      ind[i].tau_norm_integral = triple[i]->number("int_tau_norm_dt");
-      ind[i].sigma_norm_integral = triple[i]->number("int_sigma_norm_dt");
-      ind[i].tau_norm_kurtosis_pearson = triple[i]->number("kurtosis_tau_norm_plain");
+      for (const Indicator* t : kTable3Indicators)
+        ind[i].*t->summary_field = triple[i]->number(t->key);
     }
     triples.push_back(ind);
   }
@@ -298,28 +296,23 @@ std::string short_outcome(const RunResult& r) {
                      : fmt::format("– (diverged at t = {:.3g} s)", r.end_time);
 }
 
-struct Indicator {
-  const char* label;
-  double (*get)(const IndicatorSummary&);
+// The rows of the report's Table 3: the paper's three (kPaperTable3, with its published
+// values), then the other indicators of the run's JSON.
+struct Table3Row {
+  const Indicator* indicator;
   const std::array<double, 3>* paper;
 };
 
-const std::array<Indicator, 9> kIndicators = {{
-    {"∫‖τ‖ dt [N s]", [](const IndicatorSummary& x) { return x.tau_norm_integral; }, &kPaperTable3[0].paper},
-    {"∫‖σ‖ dt", [](const IndicatorSummary& x) { return x.sigma_norm_integral; }, &kPaperTable3[1].paper},
-    {"kurtosis of ‖τ‖ (plain, normal = 3)",
-     [](const IndicatorSummary& x) { return x.tau_norm_kurtosis_pearson; }, &kPaperTable3[2].paper},
-    {"excess kurtosis of ‖τ‖", [](const IndicatorSummary& x) { return x.tau_norm_kurtosis_excess; },
-     nullptr},
-    {"∫‖τ‖² dt [N² s]", [](const IndicatorSummary& x) { return x.tau_norm_squared_integral; },
-     nullptr},
-    {"RMS ‖σ‖", [](const IndicatorSummary& x) { return x.sigma_norm_rms; }, nullptr},
-    {"total variation of τ [N/s]",
-     [](const IndicatorSummary& x) { return x.tau_total_variation_rate; }, nullptr},
-    {"max cross-track error (to the route) [m]",
-     [](const IndicatorSummary& x) { return x.max_cross_track_error; }, nullptr},
-    {"max distance to the active segment's line [m]",
-     [](const IndicatorSummary& x) { return x.max_active_line_distance; }, nullptr},
+const std::array<Table3Row, 9> kTable3Rows = {{
+    {&kTauNormIntegral, &kPaperTable3[0].paper},
+    {&kSigmaNormIntegral, &kPaperTable3[1].paper},
+    {&kTauNormKurtosis, &kPaperTable3[2].paper},
+    {&kTauNormExcessKurtosis, nullptr},
+    {&kTauNormSquaredIntegral, nullptr},
+    {&kSigmaNormRms, nullptr},
+    {&kTauTotalVariation, nullptr},
+    {&kMaxCrossTrackError, nullptr},
+    {&kMaxActiveLineDistance, nullptr},
 }};
 
 // Table 3 under every reading: per indicator one row per reading, our three values (a diverged
@@ -334,15 +327,15 @@ std::string table3(const PaperResults& results) {
       out += "| " + short_outcome(results.get("S3", k, reading).result) + " ";
     out += "| completed | completed | completed |\n";
   }
-  for (const Indicator& ind : kIndicators)
+  for (const Table3Row& row : kTable3Rows)
     for (const Reading& reading : results.readings()) {
-      out += fmt::format("| {} | {} ", ind.label, reading_label(reading));
+      out += fmt::format("| {} | {} ", row.indicator->labelled(), reading_label(reading));
       for (ControllerKind k : kControllers) {
         const RunResult& r = results.get("S3", k, reading).result;
-        out += r.completed ? fmt::format("| {:.4g} ", ind.get(r.indicators)) : std::string("| – ");
+        out += r.completed ? fmt::format("| {:.4g} ", row.indicator->of(r)) : std::string("| – ");
       }
       for (std::size_t i = 0; i < 3; ++i)
-        out += ind.paper ? fmt::format("| {:.3g} ", (*ind.paper)[i]) : std::string("| – ");
+        out += row.paper ? fmt::format("| {:.3g} ", (*row.paper)[i]) : std::string("| – ");
       out += "|\n";
     }
   return out;
@@ -394,13 +387,6 @@ std::string spread_cell(const json& indicator) {
                      summary_number(indicator.at("p5")), summary_number(indicator.at("p95")));
 }
 
-// summary.json's mode label ("per_parameter", "uniform+", "uniform-") as a reading.
-std::string summary_reading(const std::string& mode) {
-  if (mode == "uniform+") return reading_label({UncertaintyParams::Mode::uniform, 1});
-  if (mode == "uniform-") return reading_label({UncertaintyParams::Mode::uniform, -1});
-  return mode;
-}
-
 std::string campaign_section(const PaperResults& results) {
   const std::string heading =
       results.draws == results.uniform_draws
@@ -442,12 +428,13 @@ std::string campaign_section(const PaperResults& results) {
       const json& ind = g.at("indicators");
       out += fmt::format(
           "| {} | {} | {} | {}/{} = {:.1f} % [{:.1f}, {:.1f}] | {} | {} | {} | {:.1f} % |\n",
-          c.scenario, summary_reading(g.at("mode").get<std::string>()),
+          c.scenario, reading_label_of_mode_label(g.at("mode").get<std::string>()),
           display_name(controller_kind_from_string(g.at("controller").get<std::string>())),
           g.at("completed").get<long>(), g.at("runs").get<long>(),
           100.0 * g.at("completion_rate").get<double>(), 100.0 * ci[0].get<double>(),
-          100.0 * ci[1].get<double>(), spread_cell(ind.at("int_sigma_norm_dt")),
-          spread_cell(ind.at("int_tau_norm_dt")), spread_cell(ind.at("kurtosis_tau_norm_plain")),
+          100.0 * ci[1].get<double>(), spread_cell(ind.at(kCampaignHeadlineIndicators[0]->key)),
+          spread_cell(ind.at(kCampaignHeadlineIndicators[1]->key)),
+          spread_cell(ind.at(kCampaignHeadlineIndicators[2]->key)),
           100.0 * g.at("margin_prediction").at("accuracy").get<double>());
     }
     for (const json& p : summary.at("paired")) {
@@ -460,10 +447,11 @@ std::string campaign_section(const PaperResults& results) {
       };
       const std::string other = p.at("difference").get<std::string>().substr(5);
       paired += fmt::format("| {} | {} | ASMC − {} | {} | {} | {} | {} |\n", c.scenario,
-                            summary_reading(p.at("mode").get<std::string>()),
+                            reading_label_of_mode_label(p.at("mode").get<std::string>()),
                             display_name(controller_kind_from_string(other)),
-                            p.at("pairs").get<long>(), cell("int_sigma_norm_dt"),
-                            cell("int_tau_norm_dt"), cell("kurtosis_tau_norm_plain"));
+                            p.at("pairs").get<long>(), cell(kCampaignHeadlineIndicators[0]->key),
+                            cell(kCampaignHeadlineIndicators[1]->key),
+                            cell(kCampaignHeadlineIndicators[2]->key));
     }
   }
   return out + paired;
@@ -499,7 +487,7 @@ std::string repaired_law_section(const PaperResults& results) {
             before = fmt::format("{}/{} = {:.1f} %", o.at("completed").get<long>(),
                                  o.at("runs").get<long>(),
                                  100.0 * o.at("completion_rate").get<double>());
-            before_sigma = spread_cell(o.at("indicators").at("int_sigma_norm_dt"));
+            before_sigma = spread_cell(o.at("indicators").at(kSigmaNormIntegral.key));
           }
       const json& ci = g.at("completion_rate_wilson95");
       out += fmt::format("| {} | {} | {} | {}/{} = {:.1f} % [{:.1f}, {:.1f}] | {} | {} |\n",
@@ -507,7 +495,7 @@ std::string repaired_law_section(const PaperResults& results) {
                          before, g.at("completed").get<long>(), g.at("runs").get<long>(),
                          100.0 * g.at("completion_rate").get<double>(),
                          100.0 * ci[0].get<double>(), 100.0 * ci[1].get<double>(), before_sigma,
-                         spread_cell(g.at("indicators").at("int_sigma_norm_dt")));
+                         spread_cell(g.at("indicators").at(kSigmaNormIntegral.key)));
     }
   }
   return out;
@@ -583,7 +571,7 @@ std::string predictor_section(const PaperResults& results) {
         modes.push_back(r.mode_label());
     for (const std::string& mode : modes) {
       out += fmt::format("\n**{}, {}** (runs failed / completed)\n\n| |", c.scenario,
-                         summary_reading(mode));
+                         reading_label_of_mode_label(mode));
       for (ControllerKind k : kControllers) out += fmt::format(" {} |", display_name(k));
       out += "\n|---|";
       for (std::size_t i = 0; i < kControllers.size(); ++i) out += "---|";
@@ -782,30 +770,31 @@ std::string summary_section(const PaperResults& results) {
       "S1b", " m",
       [&](const RunResult& r) { return (r.final_q.head<2>() - s1a.final_q.head<2>()).norm(); },
       [&](const CampaignRow& r) {
-        return std::hypot(r.number("final_x") - s1a.final_q(0), r.number("final_y") - s1a.final_q(1));
+        return std::hypot(r.number(kFinalX.key) - s1a.final_q(0),
+                          r.number(kFinalY.key) - s1a.final_q(1));
       },
       [](double v) { return v >= 0.5 * kPaperS1bDeviation && v <= 2 * kPaperS1bDeviation; }};
   add_row("S1b: deviation from S1a", "the xy trajectories with and without disturbance deviate by "
           "≈ 0.2 m", "xy distance of the end points within [0.1, 0.4] m",
           [&](const Reading& r) { return quantity_cell(results, campaigns, deviation, r); });
   const QuantityClaim settle{
-      "S2", " s", [](const RunResult& r) { return r.sigma_settle_time; },
-      [](const CampaignRow& r) { return r.number("sigma_settle_time"); },
+      "S2", " s", [](const RunResult& r) { return kSigmaSettleTime.of(r); },
+      [](const CampaignRow& r) { return r.number(kSigmaSettleTime.key); },
       [](double v) { return v <= 1.2 * kPaperS2SettleTime; }};
   add_row("S2: settling", "steady state again by t ≈ 5 s after the current starts at 1 s",
           "max_i \\|σ_i\\| below 10 μ from t ≤ 6 s on",
           [&](const Reading& r) { return quantity_cell(results, campaigns, settle, r); });
   const QuantityClaim final_error{
-      "S2", " m", [](const RunResult& r) { return r.final_position_error; },
-      [](const CampaignRow& r) { return r.number("final_position_error"); },
+      "S2", " m", [](const RunResult& r) { return kFinalPositionError.of(r); },
+      [](const CampaignRow& r) { return r.number(kFinalPositionError.key); },
       [](double v) { return v <= 2 * kPaperS2AxisError * std::sqrt(3.0); }};
   add_row("S2: final error", "final position error ≈ 1e-2 m in each direction",
           "‖e(end)‖ ≤ 2e-2 √3 m", [&](const Reading& r) {
             return quantity_cell(results, campaigns, final_error, r);
           });
   const QuantityClaim tracking{
-      "S3", " m", [](const RunResult& r) { return r.indicators.max_cross_track_error; },
-      [](const CampaignRow& r) { return r.number("max_cross_track_error"); },
+      "S3", " m", [](const RunResult& r) { return kMaxCrossTrackError.of(r); },
+      [](const CampaignRow& r) { return r.number(kMaxCrossTrackError.key); },
       [R](double v) { return v <= R; }};
   add_row("S3: tracking", "ASMC keeps the AUV on the route at constant speed despite the current",
           fmt::format("max distance to the route ≤ R = {:g} m", R),

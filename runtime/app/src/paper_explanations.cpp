@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "remora/app/campaign_figures.h"
+#include "remora/app/indicators.h"
 #include "remora/app/paper.h"
 #include "remora/app/statistics.h"
 #include "remora/app/time_series.h"
@@ -306,13 +307,13 @@ std::string paper_explanations_section(const PaperResults& results) {
             e, rows, "S1b", " m",
             [&](const RunResult& r) { return (r.final_q.head<2>() - s1a.final_q.head<2>()).norm(); },
             [&](const CampaignRow& r) {
-              return std::hypot(r.number("final_x") - s1a.final_q(0),
-                                r.number("final_y") - s1a.final_q(1));
+              return std::hypot(r.number(kFinalX.key) - s1a.final_q(0),
+                                r.number(kFinalY.key) - s1a.final_q(1));
             },
             [](double v) { return v >= 0.5 * kPaperS1bDeviation && v <= 2 * kPaperS1bDeviation; }),
         asmc_quantity(
-            e, rows, "S2", " m", [](const RunResult& r) { return r.final_position_error; },
-            [](const CampaignRow& r) { return r.number("final_position_error"); },
+            e, rows, "S2", " m", [](const RunResult& r) { return kFinalPositionError.of(r); },
+            [](const CampaignRow& r) { return r.number(kFinalPositionError.key); },
             [](double v) { return v <= 2 * kPaperS2AxisError * std::sqrt(3.0); }),
         ordering(triples, has_draws,
                  [](const Table3Claims& c) { return c.asmc_smallest_sigma_integral; }),

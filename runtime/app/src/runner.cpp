@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "remora/app/indicators.h"
 #include "remora/app/json.h"
 #include "remora/app/vehicle_registry.h"
 
@@ -113,7 +114,6 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
 
 std::string summary_json(const RunResult& r, const Scenario& s) {
   using nlohmann::json;
-  const IndicatorSummary& i = r.indicators;
   json j;
   j["scenario"] = r.scenario;
   j["scenario_file"] = s.file;
@@ -128,17 +128,10 @@ std::string summary_json(const RunResult& r, const Scenario& s) {
   j["peak_stiffness"] = json_number(r.peak_stiffness);
   j["warnings"] = r.warnings;
   j["end_time"] = r.end_time;
-  j["indicators"] = {
-      {"int_tau_norm_dt", json_number(i.tau_norm_integral)},
-      {"int_tau_norm_squared_dt", json_number(i.tau_norm_squared_integral)},
-      {"int_sigma_norm_dt", json_number(i.sigma_norm_integral)},
-      {"rms_sigma_norm", json_number(i.sigma_norm_rms)},
-      {"kurtosis_tau_norm_plain", json_number(i.tau_norm_kurtosis_pearson)},
-      {"kurtosis_tau_norm_excess", json_number(i.tau_norm_kurtosis_excess)},
-      {"tau_total_variation_per_second", json_number(i.tau_total_variation_rate)},
-      {"max_cross_track_error", json_number(i.max_cross_track_error)},
-      {"max_active_line_distance", json_number(i.max_active_line_distance)},
-  };
+  json indicators = json::object();
+  for (const Indicator* ind : kIndicators)
+    if (ind->summary_field != nullptr) indicators[ind->key] = json_number(ind->of(r));
+  j["indicators"] = indicators;
   j["final"] = {{"q", json_list(r.final_q)},
                 {"qdot", json_list(r.final_qdot)},
                 {"error", json_list(r.final_error)},

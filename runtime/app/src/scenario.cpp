@@ -2,8 +2,10 @@
 #include "remora/app/integer_text.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -11,7 +13,9 @@
 #include <utility>
 #include <vector>
 
+#include "remora/app/enum_names.h"
 #include "remora/app/vehicle_registry.h"
+#include "remora/control/kinematics.h"
 #include "remora/vehicle_file/vehicle_file.h"
 
 namespace remora {
@@ -28,7 +32,15 @@ using yaml::Field;
 using Reader = yaml::YamlReader<ScenarioFileError>;
 
 constexpr const char* kSchema = "remora-scenario/1";
-constexpr double kHalfPi = 1.57079632679489661923;
+
+// The value of `Enum` the field names (its to_string), or the file's error listing them.
+template <class Enum, std::size_t N>
+Enum read_enum(const Reader& r, const Field& f, const std::array<Enum, N>& values) {
+  const std::string name = r.string(f);
+  const std::optional<Enum> value = from_name(name, values);
+  if (!value) r.fail(f, "must be " + names_or(values) + ", got '" + name + "'");
+  return *value;
+}
 
 double positive(const Reader& r, const Field& f) {
   const double v = r.number(f);
@@ -82,26 +94,10 @@ void read_controller(const Reader& r, const Field& f, Scenario& s) {
   r.expect_map(f, {"kind", "gains", "damping_feedforward", "damping_saturation_margin",
                    "current_feedforward"});
   if (auto x = r.optional_child(f, "current_feedforward")) {
-    const std::string c = r.string(*x);
-    if (c == to_string(CurrentFeedforward::none))
-      s.current_feedforward = CurrentFeedforward::none;
-    else if (c == to_string(CurrentFeedforward::measured))
-      s.current_feedforward = CurrentFeedforward::measured;
-    else
-      r.fail(*x, "must be none or measured, got '" + c + "'");
+    s.current_feedforward = read_enum(r, *x, kCurrentFeedforwards);
   }
   if (auto x = r.optional_child(f, "damping_feedforward")) {
-    const std::string d = r.string(*x);
-    bool known = false;
-    for (const DampingFeedforward form :
-         {DampingFeedforward::nominal, DampingFeedforward::guaranteed, DampingFeedforward::passive,
-          DampingFeedforward::reference, DampingFeedforward::saturated})
-      if (d == to_string(form)) {
-        s.damping_feedforward = form;
-        known = true;
-      }
-    if (!known)
-      r.fail(*x, "must be nominal, guaranteed, passive, reference or saturated, got '" + d + "'");
+    s.damping_feedforward = read_enum(r, *x, kDampingFeedforwards);
   }
   if (auto x = r.optional_child(f, "damping_saturation_margin")) {
     s.damping_saturation_margin = r.number(*x);
@@ -126,13 +122,7 @@ void read_current(const Reader& r, const Field& f, CurrentParams& c) {
   r.expect_map(f, {"enabled", "mu_c", "w_mean", "w_std", "direction", "initial_speed",
                    "switch_on_time", "noise", "coupling"});
   if (auto x = r.optional_child(f, "coupling")) {
-    const std::string coupling = r.string(*x);
-    if (coupling == to_string(CurrentCoupling::relative))
-      c.coupling = CurrentCoupling::relative;
-    else if (coupling == to_string(CurrentCoupling::damping_only))
-      c.coupling = CurrentCoupling::damping_only;
-    else
-      r.fail(*x, "must be relative or damping_only, got '" + coupling + "'");
+    c.coupling = read_enum(r, *x, kCurrentCouplings);
   }
   c.enabled = boolean(r, r.child(f, "enabled"));
   if (auto x = r.optional_child(f, "mu_c")) c.mu_c = positive(r, *x);
@@ -168,17 +158,7 @@ void read_uncertainty(const Reader& r, const Field& f, UncertaintyParams& u) {
     if (!(u.relative < 1)) r.fail(*x, "must be < 1 (a factor must stay positive)");
   }
   const auto mode = r.optional_child(f, "mode");
-  if (mode) {
-    const std::string m = r.string(*mode);
-    if (m == "per_parameter")
-      u.mode = UncertaintyParams::Mode::per_parameter;
-    else if (m == "uniform")
-      u.mode = UncertaintyParams::Mode::uniform;
-    else if (m == "uniform_range")
-      u.mode = UncertaintyParams::Mode::uniform_range;
-    else
-      r.fail(*mode, "must be per_parameter, uniform or uniform_range, got '" + m + "'");
-  }
+  if (mode) u.mode = read_enum(r, *mode, kUncertaintyModes);
   // The former field: draw: sign (= mode: per_parameter) or uniform (= mode: uniform_range).
   if (auto x = r.optional_child(f, "draw")) {
     if (mode) r.fail(*x, "give mode or draw, not both (draw is the former name)");
@@ -322,15 +302,7 @@ Scenario read_document(const Reader& r, const Field& root) {
     s.plant_substeps = static_cast<int>(n);
   }
   if (auto x = r.optional_child(root, "plant_integrator")) {
-    const std::string name = r.string(*x);
-    if (name == "rk4")
-      s.plant_integrator = Integrator::rk4;
-    else if (name == "exponential")
-      s.plant_integrator = Integrator::exponential;
-    else if (name == "fixed_rk4")
-      s.plant_integrator = Integrator::fixed_rk4;
-    else
-      r.fail(*x, "must be rk4, exponential or fixed_rk4, got '" + name + "'");
+    s.plant_integrator = read_enum(r, *x, kIntegrators);
     if (s.plant_integrator == Integrator::fixed_rk4 && s.plant_substeps != 1)
       if (auto substeps = r.optional_child(root, "plant_substeps"))
         r.fail(*substeps, "must be 1 with plant_integrator: fixed_rk4 (one RK4 step per step), "
@@ -409,10 +381,9 @@ const char* display_name(ControllerKind kind) {
 }
 
 ControllerKind controller_kind_from_string(const std::string& name) {
-  if (name == "asmc") return ControllerKind::asmc;
-  if (name == "smc") return ControllerKind::smc;
-  if (name == "pd") return ControllerKind::pd;
-  throw std::invalid_argument("unknown controller '" + name + "': expected asmc, smc or pd");
+  if (const std::optional<ControllerKind> kind = from_name(name, kControllerKinds)) return *kind;
+  throw std::invalid_argument("unknown controller '" + name + "': expected " +
+                              names_or(kControllerKinds));
 }
 
 const SlidingModeGains& Scenario::gains() const {

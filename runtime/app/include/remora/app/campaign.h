@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "remora/app/reading.h"
 #include "remora/app/scenario.h"
 
 namespace remora {
@@ -110,10 +111,6 @@ std::size_t check_campaign_folder_text(const std::string& campaign_json,
 /// naming the folder when they are of different campaigns, a shard is missing or repeated, or
 /// a row is missing or duplicated.
 CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::string& out_dir);
-
-/// The group label of a campaign row's reading, as summary.json names it: "uniform+" and
-/// "uniform-" by sign for the uniform mode, else the mode ("per_parameter", "uniform_range").
-std::string campaign_mode_label(const std::string& mode, int sign);
 
 /// The summary of a campaign's runs.csv text (what summary.json holds), and its printed table.
 std::string campaign_summary_json(const std::string& runs_csv_text, std::uint64_t seed);

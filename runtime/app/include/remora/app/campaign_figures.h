@@ -21,12 +21,14 @@
 #include <vector>
 
 #include "remora/app/figures.h"
+#include "remora/app/indicators.h"
 
 namespace remora {
 
-/// The indicators drawn as box plots (runs.csv column names).
-inline constexpr std::array<const char*, 3> kCampaignBoxIndicators = {
-    "int_sigma_norm_dt", "int_tau_norm_dt", "kurtosis_tau_norm_plain"};
+/// The indicators drawn as box plots (runs.csv column names): kCampaignHeadlineIndicators.
+inline constexpr std::array<const char*, kCampaignHeadlineIndicators.size()> kCampaignBoxIndicators =
+    {kCampaignHeadlineIndicators[0]->key, kCampaignHeadlineIndicators[1]->key,
+     kCampaignHeadlineIndicators[2]->key};
 
 /// What the figures need of one row of runs.csv.
 struct CampaignRow {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "remora/app/campaign.h"
+#include "remora/app/reading.h"
 #include "remora/app/runner.h"
 
 namespace remora {
@@ -21,20 +22,11 @@ struct PaperRun {
   RunResult result;
 };
 
-/// One reading of the paper's "increased or decreased arbitrarily by 15 %" (scenario.h,
-/// `uncertainty.mode`): the scenario files' own, `per_parameter` (sign = 0), or `uniform` with
-/// one sign s = +1 or s = -1 for every parameter.
-struct Reading {
-  UncertaintyParams::Mode mode = UncertaintyParams::Mode::per_parameter;
-  int sign = 0;
-};
 /// per_parameter, uniform s = +1, uniform s = -1: the readings `remora paper` shows side by side.
 inline constexpr std::array<Reading, 3> kPaperReadings = {
     {{UncertaintyParams::Mode::per_parameter, 0},
      {UncertaintyParams::Mode::uniform, 1},
      {UncertaintyParams::Mode::uniform, -1}}};
-/// "per_parameter", "uniform, s = +1", "uniform, s = −1".
-std::string reading_label(const Reading& reading);
 
 /// One campaign of `remora paper` (campaign.h): a scenario file's draws under one reading
 /// (per_parameter; uniform runs each draw with s = +1 and s = -1), at the file's seed.
