@@ -8,7 +8,7 @@ add_library(remora_symbolic STATIC
 target_include_directories(remora_symbolic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            PRIVATE ${MUSTACHE_INCLUDE_DIR})
 target_link_libraries(remora_symbolic PUBLIC remora_vehicle_file PkgConfig::GINAC fmt::fmt
-                      PRIVATE OpenSSL::Crypto remora_warnings)
+                      PRIVATE remora_io OpenSSL::Crypto remora_warnings)
 
 add_executable(remora-gen main.cpp)
 target_link_libraries(remora-gen PRIVATE remora_symbolic CLI11::CLI11 remora_warnings)

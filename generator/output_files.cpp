@@ -1,14 +1,13 @@
 #include "output_files.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
+#include "remora/io/file_set.h"
+
 #include <fmt/format.h>
 #include <openssl/evp.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <csignal>
-#include <cstring>
 #include <fstream>
 #include <memory>
 #include <set>
@@ -40,10 +39,6 @@ std::string sha256_of_file(const std::string& path) {
 
 namespace {
 
-std::string system_error(const std::string& what, const fs::path& path) {
-  return fmt::format("cannot {} {}: {}", what, path.string(), std::strerror(errno));
-}
-
 fs::path folder_of(const fs::path& file) {
   return file.parent_path().empty() ? fs::path(".") : file.parent_path();
 }
@@ -72,39 +67,14 @@ pid_t writer_of(const std::string& name, const std::string& file) {
   return pid;
 }
 
-// A new temporary file beside `destination` holding `text`, flushed to disk; its path.
-fs::path stage(const OutputFile& file) {
-  const fs::path folder = folder_of(file.path);
-  std::string name = temporary_template(file.path, false);
-  const int fd = ::mkstemp(name.data());
-  if (fd < 0) throw std::runtime_error(system_error("create a temporary file in", folder));
-  fs::path tmp = name;
-  const char* data = file.text.data();
-  std::size_t left = file.text.size();
-  bool ok = true;
-  while (ok && left > 0) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0 && errno == EINTR) continue;
-    ok = n > 0;
-    if (ok) {
-      data += n;
-      left -= static_cast<std::size_t>(n);
-    }
-  }
-  // mkstemp creates the file 0600; give it the mode a plain create would (0666 less the umask).
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ok = ok && ::fchmod(fd, 0666 & ~mask) == 0 && ::fsync(fd) == 0;
-  const std::string error = ok ? "" : system_error("write", tmp);
-  if (::close(fd) != 0 && ok) {
-    fs::remove(tmp);
-    throw std::runtime_error(system_error("write", tmp));
-  }
-  if (!ok) {
-    fs::remove(tmp);
-    throw std::runtime_error(error);
-  }
-  return tmp;
+// The generator's way with a file set: temporaries named by the writer's pid (a later writer
+// removes those of one no longer running), the old versions kept in place as hard links, every
+// text on disk before the first rename.
+io::FileSetStyle generator_style() {
+  return {[](const fs::path& destination, bool old_version) {
+            return io::create_unique_file(temporary_template(destination, old_version));
+          },
+          /*keep_in_place=*/true, /*sync=*/true};
 }
 
 }  // namespace
@@ -135,67 +105,9 @@ std::vector<fs::path> remove_stale_temporaries(const std::vector<OutputFile>& fi
 void write_files_atomically(const std::vector<OutputFile>& files,
                             const std::function<void()>& before_renames) {
   remove_stale_temporaries(files);
-  std::vector<fs::path> staged;
-  auto remove_staged = [&staged](std::size_t from) {
-    std::error_code ignored;
-    for (std::size_t i = from; i < staged.size(); ++i) fs::remove(staged[i], ignored);
-  };
-  // A folder in the way of a destination would fail its rename after others succeeded.
-  for (const OutputFile& f : files) {
-    std::error_code ec;
-    if (fs::is_directory(fs::symlink_status(f.path, ec)))
-      throw std::runtime_error(
-          fmt::format("cannot write {}: a directory is in the way (nothing was written)",
-                      f.path.string()));
-  }
-  try {
-    for (const OutputFile& f : files) staged.push_back(stage(f));
-  } catch (...) {
-    remove_staged(0);
-    throw;
-  }
-  // Each replaced file is kept under a temporary name (a hard link) until every rename has
-  // succeeded: when one fails, the renamed ones are put back as they were, so a new params.hpp
-  // never sits beside an old model.cpp.
-  std::vector<std::pair<fs::path, fs::path>> kept;  // (destination, its old version)
-  auto drop_kept = [&kept] {
-    std::error_code ignored;
-    for (const auto& k : kept) fs::remove(k.second, ignored);
-  };
-  for (const OutputFile& f : files) {
-    std::error_code ec;
-    if (!fs::exists(fs::symlink_status(f.path, ec))) continue;
-    std::string name = temporary_template(f.path, true);
-    const int fd = ::mkstemp(name.data());
-    if (fd >= 0) ::close(fd);
-    if (fd < 0 || ::unlink(name.c_str()) != 0 || ::link(f.path.c_str(), name.c_str()) != 0) {
-      const std::string message = system_error("keep the old version of", f.path);
-      drop_kept();
-      remove_staged(0);
-      throw std::runtime_error(message);
-    }
-    kept.emplace_back(f.path, name);
-  }
-  if (before_renames) before_renames();
-  for (std::size_t i = 0; i < staged.size(); ++i) {
-    std::error_code ec;
-    fs::rename(staged[i], files[i].path, ec);
-    if (ec) {
-      std::error_code ignored;
-      for (std::size_t j = 0; j < i; ++j) {  // undo the renames done
-        bool restored = false;
-        for (const auto& k : kept)
-          if (k.first == files[j].path) restored = (fs::rename(k.second, k.first, ignored), true);
-        if (!restored) fs::remove(files[j].path, ignored);
-      }
-      drop_kept();
-      remove_staged(i);
-      throw std::runtime_error(fmt::format("cannot rename {} to {}: {} (no file was replaced)",
-                                           staged[i].string(), files[i].path.string(),
-                                           ec.message()));
-    }
-  }
-  drop_kept();
+  io::FileSet set(generator_style());
+  for (const OutputFile& f : files) set.write(f.path, f.text);
+  set.commit(before_renames);
 }
 
 }  // namespace remora::gen

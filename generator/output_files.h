@@ -19,8 +19,9 @@ struct OutputFile {
   std::string text;
 };
 
-/// Writes every file or none: each text goes first to a fresh temporary file in its destination
-/// folder (flushed to disk), and only when all of them are complete are they renamed over their
+/// Writes every file or none, as one io::FileSet (remora/io/file_set.h) kept in place: each text
+/// goes first to a fresh temporary file in its destination folder (flushed to disk), and only
+/// when all of them are complete are they renamed over their
 /// destinations. On any failure the temporary files are removed and an exception names the file;
 /// a destination is never left half-written or truncated, and when a rename fails (a folder in
 /// the way is refused before any), the files already renamed are restored to their old versions

@@ -1,6 +1,7 @@
 # The targets, from the bottom up:
 #   vehicle_file/  remora_vehicle_file  the vehicle-file and YAML readers (yaml-cpp only)
-#   io/            remora_io            the CSV codec (fmt only)
+#   io/            remora_io            the CSV codec and the atomic file set (fmt only), shared
+#                                       by the generator and the application
 #   control/       remora_control       the control library a user links (Eigen and fmt only;
 #                                       Remora::control, the only installed headers)
 #   app/           remora_app, remora   the application: scenarios, runs, the paper, figures

@@ -48,8 +48,8 @@ remora_add_vehicle(micro_auv_expanded ${CMAKE_CURRENT_BINARY_DIR}/vehicles/micro
                    FORM expanded)
 
 remora_add_test(test_vehicle_file SOURCES test_vehicle_file.cpp LIBS remora_vehicle_file)
-# The CSV codec of runtime/io.
-remora_add_test(test_io SOURCES io/test_csv.cpp LIBS remora_io)
+# The CSV codec and the atomic file set that the generator and the application share.
+remora_add_test(test_io SOURCES io/test_csv.cpp io/test_file_set.cpp LIBS remora_io)
 remora_add_test(test_oracle_self SOURCES test_oracle_self.cpp LIBS remora_oracle)
 
 # --- generated model against the oracles (tests of the generated code) ---

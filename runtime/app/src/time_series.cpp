@@ -36,13 +36,6 @@ std::string folder_of(const std::string& path) {
   return parent.empty() ? std::string(".") : parent.string();
 }
 
-bool exists_no_follow(const std::string& path, bool* is_directory = nullptr) {
-  struct stat info {};
-  if (::lstat(path.c_str(), &info) != 0) return false;
-  if (is_directory) *is_directory = S_ISDIR(info.st_mode);
-  return true;
-}
-
 }  // namespace
 
 bool is_remora_temporary(const std::string& file_name) {
@@ -50,16 +43,10 @@ bool is_remora_temporary(const std::string& file_name) {
 }
 
 std::string make_temporary(const std::string& dir, const std::string& suffix) {
-  std::string name = (dir.empty() ? std::string(".") : dir) + "/" + kTemporaryPrefix + "XXXXXX" +
-                     suffix;
-  const int fd = ::mkstemps(name.data(), static_cast<int>(suffix.size()));
-  if (fd < 0) io_error("cannot create a temporary file in", dir.empty() ? "." : dir);
-  // mkstemp creates the file 0600; give it the mode a plain create would (0666 less the umask).
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  static_cast<void>(::fchmod(fd, 0666 & ~mask));
-  ::close(fd);
-  return name;
+  return io::create_unique_file((dir.empty() ? std::string(".") : dir) + "/" + kTemporaryPrefix +
+                                    "XXXXXX" + suffix,
+                                static_cast<int>(suffix.size()))
+      .string();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -117,102 +104,43 @@ OutputFolderLock::~OutputFolderLock() {
 // ---------------------------------------------------------------------------------------------
 // OutputTransaction
 
-OutputTransaction::OutputTransaction(std::string dir) : dir_(std::move(dir)) {}
+namespace {
 
-OutputTransaction::~OutputTransaction() {
-  if (committed_) return;
-  for (const Entry& e : entries_) ::unlink(e.temporary.c_str());
+// The application's way with a file set: kTemporaryPrefix temporaries in the destination's
+// folder (an OutputFolderLock removes those of a killed run), what is replaced moved aside.
+io::FileSetStyle output_folder_style() {
+  return {[](const fs::path& destination, bool) {
+            return fs::path(make_temporary(folder_of(destination.string())));
+          },
+          /*keep_in_place=*/false, /*sync=*/false};
 }
+
+}  // namespace
+
+OutputTransaction::OutputTransaction(std::string dir)
+    : dir_(std::move(dir)), files_(output_folder_style()) {}
 
 std::string OutputTransaction::add(const std::string& name, bool marker) {
-  std::string tmp = make_temporary(dir_);
-  entries_.push_back({name, tmp, marker});
-  return tmp;
-}
-
-void OutputTransaction::adopt(const std::string& temporary, const std::string& name) {
-  entries_.push_back({name, temporary, false});
-}
-
-void OutputTransaction::remove_at_commit(const std::string& name) { removals_.push_back(name); }
-
-std::string OutputTransaction::temporary(const std::string& name) const {
-  for (const Entry& e : entries_)
-    if (e.name == name) return e.temporary;
-  return {};
+  return files_.add(path_of(name), marker).string();
 }
 
 void OutputTransaction::write(const std::string& name, const std::string& text, bool marker) {
-  const std::string tmp = add(name, marker);
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) io_error("cannot write", tmp);
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) io_error("cannot write", tmp);  // the destructor removes it
+  files_.write(path_of(name), text, marker);
 }
 
-void OutputTransaction::commit() {
-  if (committed_) throw std::logic_error("output transaction committed twice");
-  // The data files first, the markers last.
-  std::vector<const Entry*> order;
-  for (const Entry& e : entries_)
-    if (!e.marker) order.push_back(&e);
-  for (const Entry& e : entries_)
-    if (e.marker) order.push_back(&e);
-  auto destination = [&](const std::string& name) { return dir_ + "/" + name; };
-  for (const Entry* e : order) {
-    bool is_directory = false;
-    if (exists_no_follow(destination(e->name), &is_directory) && is_directory)
-      throw std::runtime_error("cannot write " + destination(e->name) +
-                               ": a directory is in the way (nothing was written)");
-  }
-  // Move aside what is replaced or removed, the old markers first: from now on until the new
-  // markers are in place, no marker describes the folder.
-  std::vector<std::string> aside;  // destinations that exist, markers first
-  for (const Entry* e : order)
-    if (e->marker && exists_no_follow(destination(e->name))) aside.push_back(destination(e->name));
-  for (const Entry* e : order)
-    if (!e->marker && exists_no_follow(destination(e->name))) aside.push_back(destination(e->name));
-  for (const std::string& name : removals_) {
-    bool is_directory = false;
-    const std::string path = destination(name);
-    if (exists_no_follow(path, &is_directory) && !is_directory &&
-        std::find(aside.begin(), aside.end(), path) == aside.end())
-      aside.push_back(path);
-  }
-  std::vector<std::pair<std::string, std::string>> moved;  // (destination, backup)
-  std::vector<std::string> placed;
-  auto roll_back = [&](const std::string& message) {
-    const int error = errno;
-    for (auto p = placed.rbegin(); p != placed.rend(); ++p) ::unlink(p->c_str());
-    for (auto m = moved.rbegin(); m != moved.rend(); ++m)
-      static_cast<void>(::rename(m->second.c_str(), m->first.c_str()));
-    throw std::runtime_error(message + ": " + std::strerror(error) +
-                             " (the folder was left as it was)");
-  };
-  for (const std::string& path : aside) {
-    std::string backup;
-    try {
-      backup = make_temporary(dir_);
-    } catch (const std::exception& e) {
-      errno = EIO;
-      roll_back(e.what());
-    }
-    if (::rename(path.c_str(), backup.c_str()) != 0) {
-      const int error = errno;
-      ::unlink(backup.c_str());
-      errno = error;
-      roll_back("cannot move " + path + " aside");
-    }
-    moved.emplace_back(path, backup);
-  }
-  for (const Entry* e : order) {
-    if (::rename(e->temporary.c_str(), destination(e->name).c_str()) != 0)
-      roll_back("cannot rename " + e->temporary + " to " + destination(e->name));
-    placed.push_back(destination(e->name));
-  }
-  for (const auto& m : moved) ::unlink(m.second.c_str());
-  committed_ = true;
+void OutputTransaction::adopt(const std::string& temporary, const std::string& name) {
+  files_.adopt(temporary, path_of(name));
 }
+
+void OutputTransaction::remove_at_commit(const std::string& name) {
+  files_.remove_at_commit(path_of(name));
+}
+
+std::string OutputTransaction::temporary(const std::string& name) const {
+  return files_.temporary(path_of(name)).string();
+}
+
+void OutputTransaction::commit() { files_.commit(); }
 
 // ---------------------------------------------------------------------------------------------
 // TimeSeriesWriter
@@ -421,27 +349,9 @@ std::string read_text_file(const std::string& path) {
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string temporary = make_temporary(folder_of(path));
-  std::FILE* f = std::fopen(temporary.c_str(), "wb");
-  if (f == nullptr) {
-    const int error = errno;
-    std::remove(temporary.c_str());
-    errno = error;
-    io_error("cannot write", temporary);
-  }
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) {
-    const int error = errno;
-    std::remove(temporary.c_str());
-    errno = error;
-    io_error("cannot write", path);
-  }
-  if (::rename(temporary.c_str(), path.c_str()) != 0) {
-    const int error = errno;
-    std::remove(temporary.c_str());
-    errno = error;
-    io_error("cannot rename " + temporary + " to", path);
-  }
+  io::FileSet file(output_folder_style());
+  file.write(path, text);
+  file.commit();
 }
 
 }  // namespace remora

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "remora/io/file_set.h"
+
 namespace remora {
 
 /// The prefix of every temporary file name Remora creates in an output folder.
@@ -45,19 +47,18 @@ class OutputFolderLock {
   std::string path_;
 };
 
-/// A set of files of one folder written as a unit. Each file is staged under a temporary name;
-/// commit() renames them all into place, the markers (the run's JSON summary) last, after moving
-/// every file it replaces aside: on any failure (a destination that is a folder, a rename that
-/// fails) the files already renamed are taken back, the replaced ones restored and the temporaries
-/// removed, so the folder holds the old set or the new set, never a mix. Without commit() the
-/// destructor removes every temporary. A process killed midway leaves only temporaries
-/// (removed by the next OutputFolderLock) and, at worst, data files without their marker.
+/// A set of files of one folder written as a unit: an io::FileSet (remora/io/file_set.h) of
+/// kTemporaryPrefix temporaries that moves aside what it replaces. Each file is staged under a
+/// temporary name; commit() renames them all into place, the markers (the run's JSON summary)
+/// last, after moving every file it replaces aside: on any failure (a destination that is a
+/// folder, a rename that fails) the files already renamed are taken back, the replaced ones
+/// restored and the temporaries removed, so the folder holds the old set or the new set, never a
+/// mix. Without commit() the destructor removes every temporary. A process killed midway leaves
+/// only temporaries (removed by the next OutputFolderLock) and, at worst, data files without
+/// their marker.
 class OutputTransaction {
  public:
   explicit OutputTransaction(std::string dir);
-  ~OutputTransaction();
-  OutputTransaction(const OutputTransaction&) = delete;
-  OutputTransaction& operator=(const OutputTransaction&) = delete;
 
   const std::string& dir() const { return dir_; }
   /// A new empty temporary for DIR/name; returns its path (write it, then commit()).
@@ -74,14 +75,9 @@ class OutputTransaction {
   void commit();
 
  private:
-  struct Entry {
-    std::string name, temporary;
-    bool marker = false;
-  };
+  std::string path_of(const std::string& name) const { return dir_ + "/" + name; }
   std::string dir_;
-  std::vector<Entry> entries_;
-  std::vector<std::string> removals_;
-  bool committed_ = false;
+  io::FileSet files_;
 };
 
 /// A time-series CSV, written off the simulation's path: row() copies the values into a block,
@@ -118,8 +114,8 @@ class TimeSeriesWriter {
   std::unique_ptr<Formatter> formatter_;
 };
 
-/// Writes `text` to a new temporary beside PATH and renames it to PATH; the temporary is removed
-/// on any failure. Throws std::runtime_error naming the path.
+/// Writes `text` to a new temporary beside PATH and renames it to PATH (an OutputTransaction of
+/// one file); the temporary is removed on any failure. Throws std::runtime_error naming the path.
 void write_file_atomically(const std::string& path, const std::string& text);
 
 /// The bytes of the file at PATH. Throws std::runtime_error "PATH: cannot be read".
