@@ -93,8 +93,6 @@ std::vector<std::string> campaign_columns(const DrawPreview& draw) {
   return c;
 }
 
-std::string header_line(const std::vector<std::string>& columns) { return csv::line(columns); }
-
 std::string row_line(const Task& t, const Scenario& s, const RunResult& r) {
   std::vector<std::string> f = {std::to_string(t.run),
                                 to_string(t.controller),
@@ -264,7 +262,7 @@ std::map<std::tuple<long, int, int>, std::string> rows_of(const std::string& tex
   std::map<std::tuple<long, int, int>, std::string> rows;
   std::istringstream in(text);
   std::string line;
-  if (!std::getline(in, line) || line + "\n" != header_line(columns))
+  if (!std::getline(in, line) || line + "\n" != csv::line(columns))
     throw std::invalid_argument(where + ":1: the header is not this campaign's");
   // The columns a row is read by and the summary is made of, where they are written.
   const char* const leading[] = {"run", "controller", "mode", "sign"};
@@ -396,7 +394,7 @@ RowPlan plan_of(const json& identity, int shard, int shards, const std::string& 
 
 std::string sorted_csv(const std::vector<std::string>& columns,
                        const std::map<std::tuple<long, int, int>, std::string>& rows) {
-  std::string text = header_line(columns);
+  std::string text = csv::line(columns);
   for (const auto& [key, line] : rows) text += line;
   return text;
 }

@@ -32,7 +32,7 @@ using nlohmann::json;
 namespace {
 
 // The outcomes of runs.csv (kRunOutcomes) as the scatter's legend names them, in that order.
-constexpr std::array<const char*, 5> kOutcomeLegends = {
+constexpr std::array<const char*, kRunOutcomes.size()> kOutcomeLegends = {
     "completed", "diverged (non-finite state)", "singular (θ at ±π/2)", "too stiff",
     "stopped at its early warning"};
 
@@ -120,7 +120,7 @@ std::vector<CampaignRow> parse_campaign_rows(const std::string& text, const std:
     try {
       controller_kind_from_string(r.controller);
     } catch (const std::invalid_argument&) {
-      bad("controller", "asmc, smc or pd");
+      bad("controller", names_or(kControllerKinds));
     }
     r.mode = field("mode");
     if (r.mode.empty()) bad("mode", "a mode");

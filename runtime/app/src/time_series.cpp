@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "remora/app/shortest_decimal.h"
+#include "remora/io/csv.h"
 
 namespace remora {
 
@@ -281,11 +282,8 @@ TimeSeriesWriter::TimeSeriesWriter(std::string path, const std::vector<std::stri
     errno = error;
     io_error("cannot write", temporary_);
   }
-  std::string header;
-  for (std::size_t i = 0; i < columns.size(); ++i) {
-    header += columns[i];
-    header += i + 1 < columns.size() ? ',' : '\n';
-  }
+  // No columns, no header line (and no rows).
+  std::string header = columns.empty() ? std::string() : csv::line(columns);
   const std::size_t rows_per_block =
       std::max<std::size_t>(1, kBlockValues / std::max<std::size_t>(1, columns_));
   block_.reserve(rows_per_block * columns_);
