@@ -103,13 +103,14 @@ inline constexpr Indicator kFinalY{"final_y", "final y", "final y", "m", "", nul
 inline constexpr Indicator kFinalZ{"final_z", "final z", "final z", "m", "", nullptr,
                                    [](const RunResult& r) { return r.final_q(2); }, true, false};
 
-/// Every indicator, in the order of runs.csv (those in_runs_csv).
+/// Every indicator, in the order of runs.csv's columns (those in_runs_csv) and of the run's
+/// JSON (those with a summary_field).
 inline constexpr std::array<const Indicator*, 19> kIndicators = {
-    &kTauNormIntegral,    &kTauNormSquaredIntegral, &kSigmaNormIntegral, &kSigmaNormRms,
-    &kTauNormKurtosis,    &kTauNormExcessKurtosis,  &kTauTotalVariation, &kMaxCrossTrackError,
-    &kMaxActiveLineDistance, &kFinalPositionError,  &kMaxPositionError,  &kDeltaMax,
-    &kK11Peak,            &kK11PeakTime,            &kDeltaMaxTime,      &kSigmaSettleTime,
-    &kFinalX,             &kFinalY,                 &kFinalZ};
+    &kTauNormIntegral,   &kTauNormSquaredIntegral, &kSigmaNormIntegral,     &kSigmaNormRms,
+    &kTauNormKurtosis,   &kTauNormExcessKurtosis,  &kTauTotalVariation,     &kMaxCrossTrackError,
+    &kMaxActiveLineDistance,                       &kFinalPositionError,    &kMaxPositionError,
+    &kDeltaMax,          &kK11Peak,                &kK11PeakTime,           &kDeltaMaxTime,
+    &kSigmaSettleTime,   &kFinalX,                 &kFinalY,                &kFinalZ};
 
 /// The paper's Table 3 (S3), in its order: ∫‖τ‖ dt, ∫‖σ‖ dt, kurtosis of ‖τ‖.
 inline constexpr std::array<const Indicator*, 3> kTable3Indicators = {
