@@ -56,9 +56,9 @@ EmittedOutputs body_frame_form(const ModelSymbols& s, const Kinematics& k, const
       W(i, j) = bind("W_" + ij, k.W(i, j));
       W_inv(i, j) = bind("W_inv_" + ij, k.W_inv(i, j));
     }
-  const matrix J = block_diagonal(A, W);                          // nu = J qdot (eqs. 4, 7)
-  const matrix J_inv = block_diagonal(A.transpose(), W_inv);      // qdot = J^{-1} nu
-  const matrix J_inv_T = block_diagonal(A, W_inv.transpose());    // J^{-T}
+  const matrix J = block_diagonal(A, W);                        // nu = J qdot (eqs. 4, 7)
+  const matrix J_inv = block_diagonal(A.transpose(), W_inv);    // qdot = J^{-1} nu
+  const matrix J_inv_T = block_diagonal(A, W_inv.transpose());  // J^{-T}
 
   matrix qdot(6, 1), qddot(6, 1), tau(static_cast<unsigned>(s.tau.size()), 1);
   for (unsigned i = 0; i < 6; ++i) {
@@ -79,8 +79,7 @@ EmittedOutputs body_frame_form(const ModelSymbols& s, const Kinematics& k, const
     for (unsigned j = 0; j < 3; ++j) sum += time_derivative(k.W(i, j), s) * s.qdot[3 + j];
     Wdot_rates(i, 0) = sum;
   }
-  const matrix Jdot_qdot =
-      stack(cross(w, v).mul_scalar(-1), bind.vector("Wdot_rates", Wdot_rates));
+  const matrix Jdot_qdot = stack(cross(w, v).mul_scalar(-1), bind.vector("Wdot_rates", Wdot_rates));
 
   // Kirchhoff's equations (the Boltzmann–Hamel form of eqs. 24–25 for a body in a fluid): with
   // the momenta dT/dv and dT/dw of eq. (11) in body velocities, C_b(nu) nu =

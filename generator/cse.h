@@ -14,8 +14,8 @@
 namespace remora::gen {
 
 struct CsePlan {
-  std::vector<int> temporaries;                // node ids, in definition order (_tmp0, _tmp1, ...)
-  std::unordered_map<int, int> temporary_of;   // node id -> temporary number
+  std::vector<int> temporaries;               // node ids, in definition order (_tmp0, _tmp1, ...)
+  std::unordered_map<int, int> temporary_of;  // node id -> temporary number
   bool is_temporary(int id) const { return temporary_of.count(id) != 0; }
 };
 

@@ -46,13 +46,15 @@ DerivedModel derive_model(const VehicleDescription& vehicle, const DerivationOpt
   d.emitted = expanded_outputs(d);
   if (options.form == EmittedForm::factored) {
     const EmittedOutputs expanded = d.emitted;
-    d.emitted = body_frame_form(d.symbols, d.kinematics, d.energies, d.forces, d.eom,
-                                options.perturbation);
+    d.emitted =
+        body_frame_form(d.symbols, d.kinematics, d.energies, d.forces, d.eom, options.perturbation);
     d.proof = prove_against_lagrange(d.symbols, d.eom, d.emitted, options.proof_points);
     // Where the proof fails, the output falls back to Lagrange's expanded expressions.
     const std::pair<const char*, GiNaC::matrix EmittedOutputs::*> outputs[] = {
-        {"M", &EmittedOutputs::M},         {"H", &EmittedOutputs::H},
-        {"S", &EmittedOutputs::S},         {"qddot", &EmittedOutputs::qddot},
+        {"M", &EmittedOutputs::M},
+        {"H", &EmittedOutputs::H},
+        {"S", &EmittedOutputs::S},
+        {"qddot", &EmittedOutputs::qddot},
         {"tau_gen", &EmittedOutputs::tau_gen}};
     for (const auto& [name, member] : outputs) {
       const OutputProof& p = d.proof.of(name);

@@ -36,11 +36,11 @@ struct DerivedModel {
   Kinematics kinematics;
   Energies energies;
   GeneralizedForces forces;
-  EquationsOfMotion eom;  // Lagrange's: the source of truth
-  GiNaC::matrix qddot;    // structured forward dynamics of Lagrange's M, H, S (forward_dynamics.h)
+  EquationsOfMotion eom;   // Lagrange's: the source of truth
+  GiNaC::matrix qddot;     // structured forward dynamics of Lagrange's M, H, S (forward_dynamics.h)
   EmittedOutputs emitted;  // what the functions compute
   EmittedForm form = EmittedForm::factored;
-  FormProof proof;         // of the body-frame form (factored only)
+  FormProof proof;  // of the body-frame form (factored only)
   /// One line per output emitted expanded although the factored form was asked for.
   std::vector<std::string> notes;
 };

@@ -32,8 +32,8 @@ std::string proof_description(const DerivedModel& model) {
 EmitReport emit_model(const VehicleDescription& vehicle, const DerivedModel& model,
                       const EmitOptions& options) {
   const std::vector<FunctionSpec> functions = model_functions(model);
-  const ModelBodies bodies = print_function_bodies(model.symbols, functions, model.emitted.bindings,
-                                                   options.factor_sums);
+  const ModelBodies bodies =
+      print_function_bodies(model.symbols, functions, model.emitted.bindings, options.factor_sums);
 
   RenderInput input;
   input.vehicle = &vehicle;
@@ -59,7 +59,8 @@ EmitReport emit_model(const VehicleDescription& vehicle, const DerivedModel& mod
   EmitReport report;
   for (std::size_t i = 0; i < functions.size(); ++i)
     report.functions.push_back({functions[i].name, bodies.functions[i].ops_before_cse,
-                                bodies.functions[i].ops_after_cse, bodies.functions[i].temporaries});
+                                bodies.functions[i].ops_after_cse,
+                                bodies.functions[i].temporaries});
   report.functions.push_back({"prepare", bodies.prepare.ops_before_cse,
                               bodies.prepare.ops_after_cse, bodies.prepare.temporaries});
   for (const OutputFile& f : files) report.files.push_back(f.path.string());

@@ -28,8 +28,8 @@ ex kinetic(const ModelSymbols& s, const ex& r_dot2, const matrix& v_b, const mat
 
 Energies make_energies(const ModelSymbols& s, const Kinematics& k) {
   Energies e;
-  const ex r_dot2 = k.r_dot(0, 0) * k.r_dot(0, 0) + k.r_dot(1, 0) * k.r_dot(1, 0) +
-                    k.r_dot(2, 0) * k.r_dot(2, 0);
+  const ex r_dot2 =
+      k.r_dot(0, 0) * k.r_dot(0, 0) + k.r_dot(1, 0) * k.r_dot(1, 0) + k.r_dot(2, 0) * k.r_dot(2, 0);
   e.T = kinetic(s, r_dot2, k.v_b, k.omega);
 
   // V_g = -m g z (eq. 12, NED: gravity along +z); V_b = rho Vol g (z + (A^T r_B)_z) (eq. 14).

@@ -153,8 +153,7 @@ int ExpressionGraph::substitute(int id, const std::unordered_map<std::string, in
 int ExpressionGraph::negate(int id) {
   const Node n = nodes_[static_cast<std::size_t>(id)];
   switch (n.kind) {
-    case NodeKind::number:
-      return number(-n.value, negated_text(n.name));
+    case NodeKind::number: return number(-n.value, negated_text(n.name));
     case NodeKind::mul: {
       double c = 1.0;
       std::string exact = "1";
@@ -176,8 +175,7 @@ int ExpressionGraph::negate(int id) {
       for (int ch : n.children) m.children.push_back(negate(ch));
       return intern(std::move(m));
     }
-    default:
-      return product(-1.0, "-1", {id});
+    default: return product(-1.0, "-1", {id});
   }
 }
 
@@ -191,8 +189,8 @@ namespace {
 double as_double(const GiNaC::numeric& v) {
   const double d = v.to_double();
   if (!std::isfinite(d) || (d == 0.0 && !v.is_zero()))
-    throw UnsupportedExpression("a constant beyond the range of double: " +
-                                std::to_string(d) + " (from fixed values too large or small)");
+    throw UnsupportedExpression("a constant beyond the range of double: " + std::to_string(d) +
+                                " (from fixed values too large or small)");
   return d;
 }
 }  // namespace

@@ -22,12 +22,12 @@ enum class NodeKind { symbol, number, add, mul, power, function };
 
 struct Node {
   NodeKind kind;
-  std::string name;          // symbol name, function name, or the exact number ("1/2")
-  double value = 0.0;        // numbers only
-  long exp_num = 1;          // powers only: exponent exp_num/exp_den
+  std::string name;    // symbol name, function name, or the exact number ("1/2")
+  double value = 0.0;  // numbers only
+  long exp_num = 1;    // powers only: exponent exp_num/exp_den
   long exp_den = 1;
-  std::vector<int> children; // add/mul: operands in key order; power: {base}; function: args
-  std::uint64_t key = 0;     // canonical structural key
+  std::vector<int> children;  // add/mul: operands in key order; power: {base}; function: args
+  std::uint64_t key = 0;      // canonical structural key
 };
 
 /// Thrown when an expression holds something the printer cannot turn into C++; the message

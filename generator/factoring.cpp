@@ -119,8 +119,7 @@ int Factoring::factor(int id) {
   int result = id;
   switch (n.kind) {
     case NodeKind::symbol:
-    case NodeKind::number:
-      break;
+    case NodeKind::number: break;
     case NodeKind::add: {
       std::vector<Monomial> terms;
       terms.reserve(n.children.size());

@@ -61,7 +61,8 @@ FormProof prove_against_lagrange(const ModelSymbols& s, const EquationsOfMotion&
                                  const EmittedOutputs& candidate, int points) {
   FormProof proof;
   proof.points = points;
-  for (const char* name : {"M", "H", "S", "qddot", "tau_gen"}) proof.outputs.push_back({name, true, ""});
+  for (const char* name : {"M", "H", "S", "qddot", "tau_gen"})
+    proof.outputs.push_back({name, true, ""});
   auto record = [&proof](const std::string& output, const std::string& entry, int point) {
     for (OutputProof& p : proof.outputs)
       if (p.output == output && p.equal) {
@@ -115,8 +116,7 @@ FormProof prove_against_lagrange(const ModelSymbols& s, const EquationsOfMotion&
       for (unsigned j = 0; j < 6; ++j)
         if (differs(value(candidate.M, i, j, "M"), M(i, j)))
           record("M", fmt::format("M({}, {})", i, j), k);
-      if (differs(value(candidate.H, i, 0, "H"), H(i, 0)))
-        record("H", fmt::format("H({})", i), k);
+      if (differs(value(candidate.H, i, 0, "H"), H(i, 0))) record("H", fmt::format("H({})", i), k);
       for (unsigned j = 0; j < n; ++j)
         if (differs(value(candidate.S, i, j, "S"), S(i, j)))
           record("S", fmt::format("S({}, {})", i, j), k);

@@ -19,8 +19,8 @@ double to_double(const ex& e) {
 
 }  // namespace
 
-void check_mass_matrix_factorisation(const ModelSymbols& s, const Kinematics& k,
-                                     const Energies& e, const EquationsOfMotion& eom) {
+void check_mass_matrix_factorisation(const ModelSymbols& s, const Kinematics& k, const Energies& e,
+                                     const EquationsOfMotion& eom) {
   const matrix J = block_diagonal(k.A, k.W);
   const matrix JtMbJ = J.transpose().mul(e.M_body).mul(J);
   std::mt19937_64 rng(20191204);
@@ -45,9 +45,9 @@ matrix structured_forward_dynamics(const ModelSymbols& s, const Kinematics& k, c
                                    const EquationsOfMotion& eom) {
   matrix tau(static_cast<unsigned>(s.tau.size()), 1);
   for (std::size_t i = 0; i < s.tau.size(); ++i) tau(static_cast<unsigned>(i), 0) = s.tau[i];
-  const matrix f = eom.S.mul(tau).sub(eom.H);                           // S tau - H
-  const matrix J_inv_T = block_diagonal(k.A, k.W_inv.transpose());      // (J^{-1})^T
-  const matrix J_inv = block_diagonal(k.A.transpose(), k.W_inv);        // J^{-1}
+  const matrix f = eom.S.mul(tau).sub(eom.H);                       // S tau - H
+  const matrix J_inv_T = block_diagonal(k.A, k.W_inv.transpose());  // (J^{-1})^T
+  const matrix J_inv = block_diagonal(k.A.transpose(), k.W_inv);    // J^{-1}
   const matrix M_b_inv = e.M_body.inverse();
   return J_inv.mul(M_b_inv.mul(J_inv_T.mul(f)));
 }

@@ -15,8 +15,8 @@
 namespace remora::gen {
 
 /// Throws std::runtime_error when M differs from J^T M_b J at any of a few random points.
-void check_mass_matrix_factorisation(const ModelSymbols& s, const Kinematics& k,
-                                     const Energies& e, const EquationsOfMotion& eom);
+void check_mass_matrix_factorisation(const ModelSymbols& s, const Kinematics& k, const Energies& e,
+                                     const EquationsOfMotion& eom);
 
 /// qddot (6x1) in terms of q, qdot (relative), tau and the parameters.
 GiNaC::matrix structured_forward_dynamics(const ModelSymbols& s, const Kinematics& k,

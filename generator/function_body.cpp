@@ -96,8 +96,8 @@ SymbolText symbol_text_of(const ModelSymbols& s, const FunctionSpec& f) {
   };
 }
 
-FunctionBody print_body(const ExpressionGraph& graph, const ModelSymbols& s,
-                        const FunctionSpec& f, const std::vector<Entry>& entries) {
+FunctionBody print_body(const ExpressionGraph& graph, const ModelSymbols& s, const FunctionSpec& f,
+                        const std::vector<Entry>& entries) {
   std::vector<int> roots;
   std::vector<Assignment> assignments;
   for (const Entry& e : entries) {
@@ -119,8 +119,7 @@ FunctionBody print_body(const ExpressionGraph& graph, const ModelSymbols& s,
         }
       return std::string();
     };
-  const PrintedBlock block =
-      print_block(graph, plan, assignments, symbol_text_of(s, f), trig_text);
+  const PrintedBlock block = print_block(graph, plan, assignments, symbol_text_of(s, f), trig_text);
 
   std::string out;
   auto line = [&out](std::size_t indent, const std::string& text) {
@@ -245,8 +244,8 @@ void print_prepare(const ExpressionGraph& graph, const DerivedValues& derived, M
   for (const auto& t : block.temporaries) text += break_statement(2, t) + "\n";
   for (const auto& a : block.assignments) text += break_statement(2, a) + "\n";
   text += "  return d;";
-  out->prepare = FunctionBody{text, block.ops_before_cse, block.ops_after_cse,
-                              block.temporaries.size()};
+  out->prepare =
+      FunctionBody{text, block.ops_before_cse, block.ops_after_cse, block.temporaries.size()};
   for (const std::string& a : full.assignments) {
     // "d.cN = expression;" -> "expression"
     const std::size_t eq = a.find(" = ");

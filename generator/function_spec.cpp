@@ -66,8 +66,8 @@ FunctionSpec function(std::string name, std::string doc, std::vector<Argument> i
   FunctionSpec f{std::move(name), std::move(doc), std::move(inputs), std::move(outputs)};
   for (const OutputShape& o : f.outputs) {
     if (o.values.rows() != o.rows || o.values.cols() != o.cols)
-      throw std::logic_error(f.name + ": output " + o.name + " is not " +
-                             std::to_string(o.rows) + "x" + std::to_string(o.cols));
+      throw std::logic_error(f.name + ": output " + o.name + " is not " + std::to_string(o.rows) +
+                             "x" + std::to_string(o.cols));
     if (!o.returned) f.arguments.push_back({o.type, o.name, ArgumentRole::output});
   }
   return f;
@@ -80,10 +80,11 @@ std::vector<FunctionSpec> model_functions(const DerivedModel& d) {
   const GiNaC::matrix& H = d.emitted.H;
   const GiNaC::matrix& S = d.emitted.S;
   std::vector<FunctionSpec> f;
-  f.push_back(function("mass_matrix",
-                       "M(q) = d2T/dqdot2 [kg, kg m, kg m^2] (equations.md §2; full, not diagonal — "
-                       "erratum).",
-                       {kParams, kQ}, {mass_matrix_output(M)}));
+  f.push_back(
+      function("mass_matrix",
+               "M(q) = d2T/dqdot2 [kg, kg m, kg m^2] (equations.md §2; full, not diagonal — "
+               "erratum).",
+               {kParams, kQ}, {mass_matrix_output(M)}));
   f.push_back(function("bias_vector",
                        "H(q, qdot_r): Coriolis/centripetal, damping at relative velocity, gravity "
                        "and buoyancy [N, N m] (equations.md §2–3).",

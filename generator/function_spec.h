@@ -34,14 +34,14 @@ bool is_vehicle_type(ValueType type);
 
 /// What an argument carries, hence how the body reads it (equations.md §1–§3).
 enum class ArgumentRole {
-  parameters,   // the prepared parameters: p.<name> and the derived d.cN
-  coordinates,  // q = [x y z phi theta psi]
-  velocities,   // qdot; the body works at the relative velocity qdot_r (equations.md §3, eq. 28)
-  current,      // v_c_w, the world-frame water current
+  parameters,     // the prepared parameters: p.<name> and the derived d.cN
+  coordinates,    // q = [x y z phi theta psi]
+  velocities,     // qdot; the body works at the relative velocity qdot_r (equations.md §3, eq. 28)
+  current,        // v_c_w, the world-frame water current
   accelerations,  // qddot, the generalized accelerations (inverse dynamics' input)
-  thrusts,      // tau, in kThrusterNames order
-  trig,         // sin and cos of phi, theta, psi, given by the caller (euler_trig(q))
-  output,       // an output written through a pointer that may be null
+  thrusts,        // tau, in kThrusterNames order
+  trig,           // sin and cos of phi, theta, psi, given by the caller (euler_trig(q))
+  output,         // an output written through a pointer that may be null
 };
 
 struct Argument {
@@ -64,8 +64,8 @@ struct OutputShape {
 
 struct FunctionSpec {
   std::string name;
-  std::string doc;  // one paragraph, without comment markers
-  std::vector<Argument> arguments;  // in signature order, the output pointers last
+  std::string doc;                   // one paragraph, without comment markers
+  std::vector<Argument> arguments;   // in signature order, the output pointers last
   std::vector<OutputShape> outputs;  // in the order the body computes them
 
   /// The output the function returns; nullptr when it returns void.

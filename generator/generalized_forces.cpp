@@ -41,10 +41,10 @@ GeneralizedForces make_generalized_forces(const ModelSymbols& s, const Kinematic
   const std::size_t n = s.tau.size();
   for (std::size_t i = 0; i < n; ++i) {
     const std::string prefix = s.thruster_names[i] + "_";
-    const matrix b = vector3(s.param(prefix + "b_x"), s.param(prefix + "b_y"),
-                             s.param(prefix + "b_z"));
-    const matrix d = vector3(s.param(prefix + "d_x"), s.param(prefix + "d_y"),
-                             s.param(prefix + "d_z"));
+    const matrix b =
+        vector3(s.param(prefix + "b_x"), s.param(prefix + "b_y"), s.param(prefix + "b_z"));
+    const matrix d =
+        vector3(s.param(prefix + "d_x"), s.param(prefix + "d_y"), s.param(prefix + "d_z"));
     const matrix F = d.mul_scalar(s.tau[i]);
     f.thrusters.push_back(generalized_force_at_point(s, k, b, F));
   }

@@ -15,7 +15,7 @@
 namespace remora::gen {
 
 struct GeneralizedForces {
-  GiNaC::matrix thrust;   // 6x1, linear in tau (paper eq. 22): the sum of thrusters' columns
+  GiNaC::matrix thrust;  // 6x1, linear in tau (paper eq. 22): the sum of thrusters' columns
   std::vector<GiNaC::matrix> thrusters;  // 6x1 each: thruster j's term, linear in tau_j alone
   GiNaC::matrix damping;  // 6x1, from the body damping of eq. (19) at relative velocity (eq. 23)
 };

@@ -17,9 +17,9 @@ inline constexpr std::size_t kMaxColumns = 100;
 std::size_t columns(const std::string& text);
 
 struct CodeLayout {
-  std::size_t indent = 0;        // columns before the first line
+  std::size_t indent = 0;          // columns before the first line
   std::size_t breakable_from = 0;  // no break before this byte of the text (e.g. past "M_(0, 1) =")
-  std::size_t continuation = 0;  // column of continuation lines; 0: aligned as below
+  std::size_t continuation = 0;    // column of continuation lines; 0: aligned as below
 };
 
 /// One logical line of code, indented and broken into lines of at most kMaxColumns where the

@@ -26,8 +26,9 @@
 
 int main(int argc, char** argv) try {  // the try: nothing escapes main, even from the set-up
   namespace fs = std::filesystem;
-  CLI::App app{"remora-gen: derive a vehicle's equations of motion by Lagrange's equations and "
-               "emit optimized C++ (Remora " REMORA_VERSION ")"};
+  CLI::App app{
+      "remora-gen: derive a vehicle's equations of motion by Lagrange's equations and "
+      "emit optimized C++ (Remora " REMORA_VERSION ")"};
   std::string vehicle_path, out_dir, source_root;
   std::string templates_dir = remora::data_dir("templates", REMORA_TEMPLATES_DIR);
   bool quiet = false, no_factoring = false, stop_before_rename = false, perturb = false;
@@ -71,12 +72,12 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
     const auto start = std::chrono::steady_clock::now();
     const remora::VehicleDescription vehicle = remora::read_vehicle_file(vehicle_path);
     if (!expect_name.empty() && vehicle.name != expect_name)
-      throw remora::VehicleFileError(vehicle_path, vehicle.name_line, "name",
-                                     "is '" + vehicle.name + "' but the build names this vehicle '" +
-                                         expect_name + "'");
+      throw remora::VehicleFileError(
+          vehicle_path, vehicle.name_line, "name",
+          "is '" + vehicle.name + "' but the build names this vehicle '" + expect_name + "'");
     remora::gen::DerivationOptions derivation;
-    derivation.form =
-        form == "expanded" ? remora::gen::EmittedForm::expanded : remora::gen::EmittedForm::factored;
+    derivation.form = form == "expanded" ? remora::gen::EmittedForm::expanded
+                                         : remora::gen::EmittedForm::factored;
     if (perturb) derivation.perturbation = remora::gen::BodyFramePerturbation::drop_coriolis;
     const remora::gen::DerivedModel model = remora::gen::derive_model(vehicle, derivation);
     for (const std::string& note : model.notes)
@@ -99,10 +100,11 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
 
     if (!quiet) {
       using ms = std::chrono::duration<double, std::milli>;
-      fmt::print("remora-gen: {} ({} thrusters, {} parameters): derived in {:.0f} ms, emitted in "
-                 "{:.0f} ms\n",
-                 vehicle.name, vehicle.thrusters.size(), model.symbols.table.size(),
-                 ms(derived - start).count(), ms(end - derived).count());
+      fmt::print(
+          "remora-gen: {} ({} thrusters, {} parameters): derived in {:.0f} ms, emitted in "
+          "{:.0f} ms\n",
+          vehicle.name, vehicle.thrusters.size(), model.symbols.table.size(),
+          ms(derived - start).count(), ms(end - derived).count());
       fmt::print("  {:<18} {:>12} {:>11} {:>12}\n", "function", "ops (tree)", "ops (CSE)",
                  "temporaries");
       fmt::print("  form: {}\n", remora::gen::form_description(model));

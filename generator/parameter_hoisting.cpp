@@ -56,10 +56,10 @@ std::vector<int> hoist_parameters(ExpressionGraph& g, std::vector<int> outputs,
     if (parameter_only(id)) {
       // A bare -p.x stays inline: the printer writes it as a subtraction, at no cost.
       const Node& n = g.node(id);
-      const bool negated_atom = n.kind == NodeKind::mul && n.children.size() == 2 &&
-                                is_atomic(n.children[0]) && is_atomic(n.children[1]) &&
-                                (g.node(n.children[0]).value == -1.0 ||
-                                 g.node(n.children[1]).value == -1.0);
+      const bool negated_atom =
+          n.kind == NodeKind::mul && n.children.size() == 2 && is_atomic(n.children[0]) &&
+          is_atomic(n.children[1]) &&
+          (g.node(n.children[0]).value == -1.0 || g.node(n.children[1]).value == -1.0);
       result = is_atomic(id) || negated_atom ? id : hoist(id);
     } else {
       const Node n = g.node(id);

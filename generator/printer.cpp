@@ -16,7 +16,8 @@ namespace {
 bool natural_less(const std::string& a, const std::string& b) {
   std::size_t i = 0, j = 0;
   while (i < a.size() && j < b.size()) {
-    if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+    if (std::isdigit(static_cast<unsigned char>(a[i])) &&
+        std::isdigit(static_cast<unsigned char>(b[j]))) {
       std::size_t i2 = i, j2 = j;
       while (i2 < a.size() && std::isdigit(static_cast<unsigned char>(a[i2]))) ++i2;
       while (j2 < b.size() && std::isdigit(static_cast<unsigned char>(b[j2]))) ++j2;
@@ -51,17 +52,11 @@ class Printer {
     if (t != plan_.temporary_of.end() && !define) return {"_tmp" + std::to_string(t->second), 0};
     const Node& n = g_.node(id);
     switch (n.kind) {
-      case NodeKind::symbol:
-        used_.insert(n.name);
-        return {symbol_text_(n.name), 0};
-      case NodeKind::number:
-        return {scalar_literal(n.value), 0};
-      case NodeKind::add:
-        return print_add(n);
-      case NodeKind::mul:
-        return print_mul(n, /*absorb_sign=*/false).text;
-      case NodeKind::power:
-        return print_power(n);
+      case NodeKind::symbol: used_.insert(n.name); return {symbol_text_(n.name), 0};
+      case NodeKind::number: return {scalar_literal(n.value), 0};
+      case NodeKind::add: return print_add(n);
+      case NodeKind::mul: return print_mul(n, /*absorb_sign=*/false).text;
+      case NodeKind::power: return print_power(n);
       case NodeKind::function: {
         const Node& operand = g_.node(n.children.at(0));
         if (function_text_ && operand.kind == NodeKind::symbol) {
@@ -178,7 +173,8 @@ class Printer {
   // base^(num/den) for num > 0, den in {1, 2}: products and std::sqrt.
   Text power_text(const Node& n, long num, long den) {
     Text base = print(n.children.at(0));
-    const bool compound = inline_node(n.children[0]) && g_.node(n.children[0]).kind != NodeKind::symbol &&
+    const bool compound = inline_node(n.children[0]) &&
+                          g_.node(n.children[0]).kind != NodeKind::symbol &&
                           g_.node(n.children[0]).kind != NodeKind::number &&
                           g_.node(n.children[0]).kind != NodeKind::function;
     const std::string b = compound ? "(" + base.s + ")" : base.s;
@@ -217,20 +213,15 @@ long tree_ops(const ExpressionGraph& g, int id, std::unordered_map<int, long>& m
   long ops = 0;
   switch (n.kind) {
     case NodeKind::symbol:
-    case NodeKind::number:
-      break;
+    case NodeKind::number: break;
     case NodeKind::add:
-    case NodeKind::mul:
-      ops = static_cast<long>(n.children.size()) - 1;
-      break;
+    case NodeKind::mul: ops = static_cast<long>(n.children.size()) - 1; break;
     case NodeKind::power: {
       const long k = n.exp_num < 0 ? -n.exp_num : n.exp_num;
       ops = (n.exp_den == 1 ? k - 1 : (k - 1) / 2 + 1) + (n.exp_num < 0 ? 1 : 0);
       break;
     }
-    case NodeKind::function:
-      ops = 1;
-      break;
+    case NodeKind::function: ops = 1; break;
   }
   for (int c : n.children) ops += tree_ops(g, c, memo);
   memo.emplace(id, ops);

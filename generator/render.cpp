@@ -80,9 +80,9 @@ mu::data lines_data(const std::vector<std::string>& lines) {
 std::string type_text(ValueType type, SignatureForm form, const std::string& vehicle) {
   std::string scalar = form == SignatureForm::definition ? "Scalar" : "double";
   if (type == ValueType::scalar) return scalar;
-  const std::string qualifier =
-      form == SignatureForm::model_member && is_vehicle_type(type) ? "remora::" + vehicle + "::"
-                                                                   : "";
+  const std::string qualifier = form == SignatureForm::model_member && is_vehicle_type(type)
+                                    ? "remora::" + vehicle + "::"
+                                    : "";
   return qualifier + type_name(type) + "<" + scalar + ">";
 }
 
@@ -147,14 +147,14 @@ std::vector<RenderedFile> render_model(const RenderInput& in) {
       fd.set(prefix + "definition",
              break_call(0, signature(form, SignatureForm::definition, v) + " noexcept {"));
       fd.set(prefix + "instantiation",
-             break_call(0, "template " + signature(form, SignatureForm::instantiation, v) +
-                               " noexcept;"));
+             break_call(
+                 0, "template " + signature(form, SignatureForm::instantiation, v) + " noexcept;"));
       fd.set(prefix + "extern_instantiation",
              break_call(0, "extern template " + signature(form, SignatureForm::instantiation, v) +
                                " noexcept;"));
       fd.set(prefix + "model_member",
-             break_call(2, "static " + signature(form, SignatureForm::model_member, v) +
-                               " noexcept {"));
+             break_call(
+                 2, "static " + signature(form, SignatureForm::model_member, v) + " noexcept {"));
       fd.set(prefix + "model_forward",
              break_call(4, "return remora::" + v + "::" + f.name + "<double>(" +
                                call_arguments(form, /*trig_from_q=*/false) + ");"));
@@ -182,8 +182,7 @@ std::vector<RenderedFile> render_model(const RenderInput& in) {
     const std::string comment =
         "[" + (p.unit.empty() ? std::string("-") : one_line(p.unit)) + "] " + one_line(p.meaning) +
         " — " + (p.source.empty() ? std::string("no source given") : one_line(p.source)) +
-        (p.fixed ? " — fixed: folded into the generated code, changing it here has no effect"
-                 : "");
+        (p.fixed ? " — fixed: folded into the generated code, changing it here has no effect" : "");
     mu::data pd;
     pd.set("name", p.name);
     pd.set("literal", scalar_literal(p.value));

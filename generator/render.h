@@ -30,12 +30,12 @@ struct RenderInput {
   const ModelSymbols* symbols = nullptr;
   const std::vector<FunctionSpec>* functions = nullptr;
   const ModelBodies* bodies = nullptr;  // one per function, and prepare
-  std::string templates_dir;   // holds *.mustache
-  std::string vehicle_label;   // the vehicle file's path as the banner shows it
+  std::string templates_dir;            // holds *.mustache
+  std::string vehicle_label;            // the vehicle file's path as the banner shows it
   std::string vehicle_sha256;
   std::string version;
-  std::string form;   // what the banner's "Form:" line says
-  std::string proof;  // its "Proved:" line; none when empty
+  std::string form;       // what the banner's "Form:" line says
+  std::string proof;      // its "Proved:" line; none when empty
   std::string form_flag;  // " --form expanded" for its "Regenerate:" line, or empty
 };
 

@@ -31,7 +31,7 @@ struct ModelSymbols {
   std::array<GiNaC::realsymbol, 6> qddot;  // accelerations, inputs of inverse dynamics
   std::vector<GiNaC::realsymbol> tau;
   std::vector<std::string> thruster_names;  // tau_i belongs to thruster_names[i]
-  std::vector<GiNaC::realsymbol> params;  // in parameter_table() order
+  std::vector<GiNaC::realsymbol> params;    // in parameter_table() order
   std::vector<Parameter> table;
 
   /// The parameter symbol of a given name; throws if the table has no such name.

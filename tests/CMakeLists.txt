@@ -121,6 +121,18 @@ add_test(NAME boundary_control_library
 add_test(NAME boundary_control_does_not_link_the_application
          COMMAND sh -c "! nm -C '$<TARGET_FILE:remora_control>' | grep -Eq 'YAML::|nlohmann|ScenarioFileError'")
 
+# --- every source laid out as .clang-format says (Debian's clang-format, version 14) ---
+find_program(REMORA_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(REMORA_CLANG_FORMAT)
+  add_test(NAME sources_are_formatted
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DCLANG_FORMAT=${REMORA_CLANG_FORMAT}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
+else()
+  add_test(NAME sources_are_formatted
+           COMMAND sh -c "echo 'clang-format (14) is not installed: .ci/install-deps installs it' >&2; exit 1")
+endif()
+
 # --- the control library ---
 # (each is its own executable: they replace global operator new to count allocations)
 remora_add_test(test_kinematics SOURCES test_kinematics.cpp LIBS remora_control)

@@ -78,9 +78,7 @@ std::size_t g_allocation_count = 0;
 [[gnu::noinline]] void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
   counted_free(p);
 }
-[[gnu::noinline]] void operator delete(void* p, const std::nothrow_t&) noexcept {
-  counted_free(p);
-}
+[[gnu::noinline]] void operator delete(void* p, const std::nothrow_t&) noexcept { counted_free(p); }
 [[gnu::noinline]] void operator delete[](void* p, const std::nothrow_t&) noexcept {
   counted_free(p);
 }

@@ -17,13 +17,12 @@ namespace {
 
 const fs::path kSource = REMORA_SOURCE_DIR;
 
-
 TEST(BadInputTable, HasEveryClassAndEveryTestItNamesExists) {
   const std::string doc = read_file(kSource / "docs/bad-input.md");
-  for (const char* cls : {"missing", "unreadable", "not YAML", "wrong type", "out of range",
-                          "unknown key", "non-finite", "overflow", "singular layout",
-                          "degenerate route", "singular state", "divergence", "full disk",
-                          "unwritable or shared output folder", "killed process"})
+  for (const char* cls :
+       {"missing", "unreadable", "not YAML", "wrong type", "out of range", "unknown key",
+        "non-finite", "overflow", "singular layout", "degenerate route", "singular state",
+        "divergence", "full disk", "unwritable or shared output folder", "killed process"})
     EXPECT_NE(doc.find(std::string("\n| ") + cls + " |"), std::string::npos) << cls;
   std::string sources;
   for (const auto& e : fs::directory_iterator(kSource / "tests"))

@@ -152,10 +152,11 @@ void expect_s3_completes_with_asmc(std::uint64_t first_seed, std::uint64_t last_
       if (d.name == "N_rr" && d.factor < 1.0 && r.completed) ++with_lower_yaw_damping;
   }
   const int seeds = static_cast<int>(last_seed - first_seed + 1);
-  std::printf("bluerov2_S3, ASMC, seeds %d-%d: %d completed, %d finished the route, %d of them "
-              "with N_rr -15 %%\n",
-              static_cast<int>(first_seed), static_cast<int>(last_seed), completed, finished,
-              with_lower_yaw_damping);
+  std::printf(
+      "bluerov2_S3, ASMC, seeds %d-%d: %d completed, %d finished the route, %d of them "
+      "with N_rr -15 %%\n",
+      static_cast<int>(first_seed), static_cast<int>(last_seed), completed, finished,
+      with_lower_yaw_damping);
   EXPECT_EQ(completed, seeds);
   EXPECT_EQ(finished, seeds);
   EXPECT_GT(with_lower_yaw_damping, 0) << "no draw with the lower yaw damping was exercised";
@@ -235,10 +236,10 @@ TEST(BlueRov2Heavy, S2HoldsPositionWithinTheStatedBound) {
     EXPECT_LT(r.final_position_error, kS2SettledBound);
   }
   std::filesystem::remove_all(dir);
-  std::printf("bluerov2_S2, ASMC, seeds 2019 and 1-16: max |p| %.4f m (bound %.2f), for "
-              "t >= %.0f s %.4f m (bound %.2f), at 10 s %.4f m\n",
-              worst_run, kS2WholeRunBound, kS2SettleTime, worst_settled, kS2SettledBound,
-              worst_final);
+  std::printf(
+      "bluerov2_S2, ASMC, seeds 2019 and 1-16: max |p| %.4f m (bound %.2f), for "
+      "t >= %.0f s %.4f m (bound %.2f), at 10 s %.4f m\n",
+      worst_run, kS2WholeRunBound, kS2SettleTime, worst_settled, kS2SettledBound, worst_final);
   EXPECT_LT(worst_run, kS2WholeRunBound);
   EXPECT_LT(worst_settled, kS2SettledBound);
   EXPECT_LT(worst_final, kS2SettledBound);

@@ -43,8 +43,8 @@ const std::string kScenarios = std::string(REMORA_SOURCE_DIR) + "/runtime/app/sc
 std::string campaign(const std::string& scenario, const std::string& args, const fs::path& out) {
   const std::string reading =
       args.find("--uncertainty") == std::string::npos ? " --uncertainty per_parameter" : "";
-  return std::string("'") + REMORA_EXE + "' campaign '" + kScenarios + scenario + ".yaml' " +
-         args + reading + " --quiet --out '" + out.string() + "'";
+  return std::string("'") + REMORA_EXE + "' campaign '" + kScenarios + scenario + ".yaml' " + args +
+         reading + " --quiet --out '" + out.string() + "'";
 }
 
 std::vector<std::string> lines_of(const std::string& text) {
@@ -67,9 +67,11 @@ std::size_t field_count(const std::string& line) {
 
 TEST(Campaign, SameRowsWithOneOrTwoJobs) {
   ScratchDir dir("campaign-jobs");
-  const auto one = run_command(campaign("S1b", "--runs 8 --jobs 1", dir.path() / "one"), dir.path());
+  const auto one =
+      run_command(campaign("S1b", "--runs 8 --jobs 1", dir.path() / "one"), dir.path());
   ASSERT_EQ(one.status, 0) << one.err;
-  const auto two = run_command(campaign("S1b", "--runs 8 --jobs 2", dir.path() / "two"), dir.path());
+  const auto two =
+      run_command(campaign("S1b", "--runs 8 --jobs 2", dir.path() / "two"), dir.path());
   ASSERT_EQ(two.status, 0) << two.err;
   const std::string a = read_file(dir.path() / "one/runs.csv");
   EXPECT_EQ(lines_of(a).size(), 1u + 8u * 3u) << "a header and one row per run and controller";
@@ -99,11 +101,11 @@ TEST(Campaign, ShardsMergedEqualTheUnshardedCampaign) {
                           dir.path())
                   .status,
               0);
-  const auto merged = run_command(std::string("'") + REMORA_EXE + "' campaign-merge '" +
-                                      (dir.path() / "shard2").string() + "' '" +
-                                      (dir.path() / "shard1").string() + "' --out '" +
-                                      (dir.path() / "merged").string() + "'",
-                                  dir.path());
+  const auto merged =
+      run_command(std::string("'") + REMORA_EXE + "' campaign-merge '" +
+                      (dir.path() / "shard2").string() + "' '" + (dir.path() / "shard1").string() +
+                      "' --out '" + (dir.path() / "merged").string() + "'",
+                  dir.path());
   ASSERT_EQ(merged.status, 0) << merged.err;
   for (const char* f : {"runs.csv", "summary.json", "campaign.json"})
     EXPECT_EQ(read_file(dir.path() / "all" / f), read_file(dir.path() / "merged" / f)) << f;
@@ -135,20 +137,20 @@ TEST(Campaign, ShardOutsideOneToNOrBeyondAnIntIsRefused) {
 TEST(Campaign, RefusedOptionsExitTwoAndSeedsAreWholeUnsignedIntegers) {
   ScratchDir dir("campaign-bad-options");
   const fs::path out = dir.path() / "out";
-  for (const char* bad : {"--runs 0", "--runs 100000001", "--seed -1", "--seed 1e3",
-                          "--seed 99999999999999999999", "--seed ''", "--jobs 0",
-                          "--jobs 1099511627776", "--runs +5", "--runs ' 5'", "--jobs 1e3", "--runs 5.0",
-                          "--controllers xyz", "--uncertainty sometimes"}) {
-    const auto r = run_command(campaign("S1b", std::string("--controllers asmc ") + bad, out),
-                               dir.path());
+  for (const char* bad :
+       {"--runs 0", "--runs 100000001", "--seed -1", "--seed 1e3", "--seed 99999999999999999999",
+        "--seed ''", "--jobs 0", "--jobs 1099511627776", "--runs +5", "--runs ' 5'", "--jobs 1e3",
+        "--runs 5.0", "--controllers xyz", "--uncertainty sometimes"}) {
+    const auto r =
+        run_command(campaign("S1b", std::string("--controllers asmc ") + bad, out), dir.path());
     EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
     EXPECT_FALSE(r.err.empty()) << bad;
     EXPECT_FALSE(fs::exists(out / "runs.csv")) << bad;
   }
-  const auto wrong_controller = run_command(
-      std::string("'") + REMORA_EXE + "' run S1a --controller xyz --quiet --out '" + out.string() +
-          "'",
-      dir.path());
+  const auto wrong_controller =
+      run_command(std::string("'") + REMORA_EXE + "' run S1a --controller xyz --quiet --out '" +
+                      out.string() + "'",
+                  dir.path());
   EXPECT_EQ(wrong_controller.status, 2) << wrong_controller.err;
   EXPECT_NE(wrong_controller.err.find("--controller"), std::string::npos) << wrong_controller.err;
   // The largest seed is a seed.
@@ -209,8 +211,8 @@ class EditedCampaignFolder : public ::testing::Test {
     return run_command(campaign("S1b", kArgs + std::string(" --resume"), folder_),
                        scratch_->path());
   }
-  void expect_refused_and_untouched(const remora::test::CommandResult& r,
-                                    const std::string& where, const std::string& what) const {
+  void expect_refused_and_untouched(const remora::test::CommandResult& r, const std::string& where,
+                                    const std::string& what) const {
     EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_NE(r.err.find(where), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
@@ -235,19 +237,19 @@ TEST_F(EditedCampaignFolder, AWordInANumberColumnIsRefusedWithTheLineAndTheColum
 
 TEST_F(EditedCampaignFolder, ARowOutsideThePlanIsRefusedOnResumeAndMerge) {
   write_rows({lines_[0], lines_[1], row_with(plain_, "run", "999")});
-  expect_refused_and_untouched(resume(), (folder_ / "runs.csv").string() + ":3:",
-                               "run 999 is not a run of shard 1/1");
+  expect_refused_and_untouched(
+      resume(), (folder_ / "runs.csv").string() + ":3:", "run 999 is not a run of shard 1/1");
   write_rows({lines_[0], lines_[1], row_with(plain_, "controller", "smc")});
-  expect_refused_and_untouched(resume(), (folder_ / "runs.csv").string() + ":3:",
-                               "column 'controller' is 'smc'");
+  expect_refused_and_untouched(
+      resume(), (folder_ / "runs.csv").string() + ":3:", "column 'controller' is 'smc'");
   // Merge: run 99 in place of the campaign's last run.
   std::vector<std::string> rows(lines_.begin(), lines_.end() - 1);
   rows.push_back(row_with(plain_, "run", "99"));
   write_rows(rows);
-  const auto merged = run_command(std::string("'") + REMORA_EXE + "' campaign-merge '" +
-                                      folder_.string() + "' --out '" +
-                                      (scratch_->path() / "m").string() + "'",
-                                  scratch_->path());
+  const auto merged =
+      run_command(std::string("'") + REMORA_EXE + "' campaign-merge '" + folder_.string() +
+                      "' --out '" + (scratch_->path() / "m").string() + "'",
+                  scratch_->path());
   EXPECT_EQ(merged.status, 2) << merged.err;
   EXPECT_NE(merged.err.find((folder_ / "runs.csv").string() + ":7:"), std::string::npos)
       << merged.err;
@@ -282,10 +284,10 @@ TEST_F(EditedCampaignFolder, ABrokenCampaignJsonIsRefusedWithTheFileAndTheField)
 
 TEST_F(EditedCampaignFolder, AnIncompleteShardIsNamed) {
   write_rows({lines_[0], lines_[1], lines_[2]});
-  const auto merged = run_command(std::string("'") + REMORA_EXE + "' campaign-merge '" +
-                                      folder_.string() + "' --out '" +
-                                      (scratch_->path() / "m").string() + "'",
-                                  scratch_->path());
+  const auto merged =
+      run_command(std::string("'") + REMORA_EXE + "' campaign-merge '" + folder_.string() +
+                      "' --out '" + (scratch_->path() / "m").string() + "'",
+                  scratch_->path());
   EXPECT_EQ(merged.status, 2) << merged.err;
   EXPECT_NE(merged.err.find("shard 1/1 has 2 of its 6 rows"), std::string::npos) << merged.err;
 }
@@ -315,8 +317,8 @@ TEST(Campaign, FullDiskStopsAtTheFirstFailedRowAndLeavesWholeRows) {
   EXPECT_EQ(partial.back(), '\n') << "no row cut short";
   for (const std::string& line : lines) EXPECT_EQ(field_count(line), field_count(lines[0]));
   // Resumed on a disk with room: the same rows as an uninterrupted campaign.
-  const auto resumed = run_command(campaign("S1b", args + " --resume", dir.path() / "c"),
-                                   dir.path());
+  const auto resumed =
+      run_command(campaign("S1b", args + " --resume", dir.path() / "c"), dir.path());
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   ASSERT_EQ(run_command(campaign("S1b", args, dir.path() / "whole"), dir.path()).status, 0);
   EXPECT_EQ(read_file(dir.path() / "c/runs.csv"), read_file(dir.path() / "whole/runs.csv"));
@@ -335,17 +337,17 @@ TEST(Campaign, MergeRefusesFoldersOfDifferentCampaignsAndMissingShards) {
                 .status,
             0);
   const std::string merge = std::string("'") + REMORA_EXE + "' campaign-merge ";
-  const auto mixed = run_command(merge + "'" + (dir.path() / "a").string() + "' '" +
-                                     (dir.path() / "b").string() + "' --out '" +
-                                     (dir.path() / "m").string() + "'",
-                                 dir.path());
+  const auto mixed =
+      run_command(merge + "'" + (dir.path() / "a").string() + "' '" + (dir.path() / "b").string() +
+                      "' --out '" + (dir.path() / "m").string() + "'",
+                  dir.path());
   EXPECT_EQ(mixed.status, 2);
   EXPECT_NE(mixed.err.find("another campaign"), std::string::npos) << mixed.err;
   EXPECT_NE(mixed.err.find((dir.path() / "b").string()), std::string::npos) << mixed.err;
   EXPECT_FALSE(fs::exists(dir.path() / "m/runs.csv"));
-  const auto missing = run_command(merge + "'" + (dir.path() / "a").string() + "' --out '" +
-                                       (dir.path() / "m").string() + "'",
-                                   dir.path());
+  const auto missing = run_command(
+      merge + "'" + (dir.path() / "a").string() + "' --out '" + (dir.path() / "m").string() + "'",
+      dir.path());
   EXPECT_EQ(missing.status, 2);
   EXPECT_NE(missing.err.find("shard 2/2 is missing"), std::string::npos) << missing.err;
 }
@@ -364,9 +366,9 @@ TEST(Campaign, KilledCampaignLeavesWholeRowsAndResumeCompletesIt) {
   if (pid == 0) {
     const std::string scenario = kScenarios + "S3.yaml";
     const std::string out = killed.string();
-    execl(REMORA_EXE, REMORA_EXE, "campaign", scenario.c_str(), "--runs", runs.c_str(), "--controllers",
-          "asmc,smc", "--seed", "5", "--jobs", "2", "--uncertainty", "per_parameter", "--quiet",
-          "--out", out.c_str(), static_cast<char*>(nullptr));
+    execl(REMORA_EXE, REMORA_EXE, "campaign", scenario.c_str(), "--runs", runs.c_str(),
+          "--controllers", "asmc,smc", "--seed", "5", "--jobs", "2", "--uncertainty",
+          "per_parameter", "--quiet", "--out", out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   // Wait (bounded) until some rows are on disk, then SIGKILL it mid-campaign.
@@ -387,8 +389,7 @@ TEST(Campaign, KilledCampaignLeavesWholeRowsAndResumeCompletesIt) {
   ASSERT_GE(lines.size(), 2u);
   ASSERT_LT(lines.size(), 1u + 2u * kKilledRuns) << "killed before the end";
   EXPECT_EQ(partial.back(), '\n') << "no row cut short";
-  for (const std::string& line : lines)
-    EXPECT_EQ(field_count(line), field_count(lines[0])) << line;
+  for (const std::string& line : lines) EXPECT_EQ(field_count(line), field_count(lines[0])) << line;
   // Resume: only what is missing runs, and the result equals an uninterrupted campaign.
   const auto resumed = run_command(campaign("S3", args + " --resume", killed), dir.path());
   ASSERT_EQ(resumed.status, 0) << resumed.err;
@@ -398,9 +399,9 @@ TEST(Campaign, KilledCampaignLeavesWholeRowsAndResumeCompletesIt) {
   EXPECT_EQ(read_file(killed / "runs.csv"), read_file(dir.path() / "whole/runs.csv"));
   EXPECT_EQ(read_file(killed / "summary.json"), read_file(dir.path() / "whole/summary.json"));
   // Resuming with another seed is refused.
-  const auto other = run_command(campaign("S3", "--runs " + runs + " --controllers asmc,smc --seed 6 --resume",
-                                          killed),
-                                 dir.path());
+  const auto other = run_command(
+      campaign("S3", "--runs " + runs + " --controllers asmc,smc --seed 6 --resume", killed),
+      dir.path());
   EXPECT_EQ(other.status, 2);
   EXPECT_NE(other.err.find("another campaign"), std::string::npos) << other.err;
 }
@@ -425,8 +426,8 @@ TEST(Campaign, AFolderInUseOrHoldingAnotherCampaignIsRefused) {
   while (std::chrono::steady_clock::now() < deadline &&
          lines_of(read_file(out / "runs.csv")).size() < 2)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  const auto second = run_command(campaign("S1b", "--runs 2 --controllers asmc --seed 7", out),
-                                  dir.path());
+  const auto second =
+      run_command(campaign("S1b", "--runs 2 --controllers asmc --seed 7", out), dir.path());
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
@@ -461,10 +462,10 @@ TEST(Campaign, AHundredMillionRunsStartInBoundedMemory) {
   if (REMORA_SANITIZER_BUILD) GTEST_SKIP() << "the sanitizers reserve more than the limit";
   ScratchDir dir("campaign-huge");
   const fs::path out = dir.path() / "huge";
-  const auto r = run_command(
-      "ulimit -v 1500000 && timeout -s KILL 4 " +
-          campaign("S1b", "--runs 100000000 --uncertainty uniform --jobs 1", out),
-      dir.path());
+  const auto r =
+      run_command("ulimit -v 1500000 && timeout -s KILL 4 " +
+                      campaign("S1b", "--runs 100000000 --uncertainty uniform --jobs 1", out),
+                  dir.path());
   EXPECT_EQ(r.status, 137) << "killed by the timeout, still running: " << r.err;
   EXPECT_EQ(r.err.find("bad_alloc"), std::string::npos) << r.err;
   EXPECT_NE(read_file(out / "campaign.json").find("\"runs\": 100000000"), std::string::npos);
@@ -477,9 +478,9 @@ TEST(Campaign, AHundredMillionRunsStartInBoundedMemory) {
 TEST(Campaign, NothingIsReplacedBeforeTheFirstRowIsReady) {
   ScratchDir dir("campaign-first-row");
   const fs::path out = dir.path() / "c";
-  ASSERT_EQ(run_command(campaign("S1b", "--runs 2 --controllers asmc --seed 7", out), dir.path())
-                .status,
-            0);
+  ASSERT_EQ(
+      run_command(campaign("S1b", "--runs 2 --controllers asmc --seed 7", out), dir.path()).status,
+      0);
   const std::string identity = read_file(out / "campaign.json");
   const std::string rows = read_file(out / "runs.csv");
   std::string slow = read_file(kScenarios + "S1a.yaml");
@@ -527,8 +528,10 @@ TEST(Campaign, TheRepairedDampingFeedforwardsCompleteEveryDrawOfS1b) {
     remora::test::write_file(file, text);
     const fs::path out = dir.path() / form;
     const auto r = run_command(std::string("'") + REMORA_EXE + "' campaign '" + file.string() +
-                                   "' --runs " + runs + " --seed 11 --uncertainty per_parameter "
-                                   "--quiet --out '" + out.string() + "'",
+                                   "' --runs " + runs +
+                                   " --seed 11 --uncertainty per_parameter "
+                                   "--quiet --out '" +
+                                   out.string() + "'",
                                dir.path());
     EXPECT_EQ(r.status, 0) << form << ": " << r.err;
     std::vector<double> rates;
@@ -559,7 +562,8 @@ TEST(Campaign, TheSolverTheCouplingAndTheCurrentFeedforwardEachChangeTheRuns) {
     const fs::path out = dir.path() / name;
     const auto r = run_command(std::string("'") + REMORA_EXE + "' campaign '" + file.string() +
                                    "' --runs 3 --seed 11 --controllers asmc,pd --uncertainty "
-                                   "per_parameter --quiet --out '" + out.string() + "'",
+                                   "per_parameter --quiet --out '" +
+                                   out.string() + "'",
                                dir.path());
     EXPECT_EQ(r.status, 0) << name << ": " << r.err;
     const std::string csv = read_file(out / "runs.csv");
@@ -586,9 +590,12 @@ std::vector<std::string> fields(const std::string& line) {
   std::vector<std::string> f(1);
   bool quoted = false;
   for (const char c : line) {
-    if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) f.emplace_back();
-    else f.back() += c;
+    if (c == '"')
+      quoted = !quoted;
+    else if (c == ',' && !quoted)
+      f.emplace_back();
+    else
+      f.back() += c;
   }
   return f;
 }
@@ -598,8 +605,8 @@ std::vector<std::string> fields(const std::string& line) {
 // draw warns at its first step, and every warning comes before the run's end.
 TEST(Campaign, EachRowHasThePredictionAndTheEarlyWarning) {
   ScratchDir dir("campaign-prediction");
-  const auto r = run_command(campaign("S1b", "--runs 6 --uncertainty per_parameter", dir.path() / "c"),
-                             dir.path());
+  const auto r = run_command(
+      campaign("S1b", "--runs 6 --uncertainty per_parameter", dir.path() / "c"), dir.path());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto lines = lines_of(read_file(dir.path() / "c/runs.csv"));
   ASSERT_EQ(lines.size(), 1u + 6u * 3u);
@@ -635,8 +642,8 @@ TEST(Campaign, StopOnWarningEndsTheWarnedRunsAndLeavesTheOthers) {
   ScratchDir dir("campaign-stop-on-warning");
   const std::string args = "--runs 6 --uncertainty per_parameter";
   ASSERT_EQ(run_command(campaign("S1b", args, dir.path() / "plain"), dir.path()).status, 0);
-  const auto r = run_command(campaign("S1b", args + " --stop-on-warning", dir.path() / "stop"),
-                             dir.path());
+  const auto r =
+      run_command(campaign("S1b", args + " --stop-on-warning", dir.path() / "stop"), dir.path());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto plain = lines_of(read_file(dir.path() / "plain/runs.csv"));
   const auto stop = lines_of(read_file(dir.path() / "stop/runs.csv"));
@@ -665,8 +672,9 @@ TEST(Campaign, StopOnWarningEndsTheWarnedRunsAndLeavesTheOthers) {
 TEST(Campaign, DivergentRunsAreRowsWithTheirCause) {
   // The paper's law under the per-parameter reading: the draws that lower N_rr diverge.
   ScratchDir dir("campaign-diverge");
-  const auto r = run_command(campaign("S1b", "--runs 16 --controllers asmc --uncertainty "
-                                             "per_parameter",
+  const auto r = run_command(campaign("S1b",
+                                      "--runs 16 --controllers asmc --uncertainty "
+                                      "per_parameter",
                                       dir.path() / "c"),
                              dir.path());
   ASSERT_EQ(r.status, 0) << r.err;

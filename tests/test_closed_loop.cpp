@@ -92,8 +92,8 @@ TEST(ClosedLoop, DrawsThatLowerTheYawDampingDivergeForEveryController) {
   // The files' seed (2019) draws N_rr -15 %: the controller's computed torque then feeds more yaw
   // damping forward than the plant dissipates, a perturbation growing as r|r| that no term of
   // eq. (46) can bound with the seed's 0.0045 kg m^2 of yaw inertia (README, "Reproduction").
-  for (auto kind : {remora::ControllerKind::asmc, remora::ControllerKind::smc,
-                    remora::ControllerKind::pd}) {
+  for (auto kind :
+       {remora::ControllerKind::asmc, remora::ControllerKind::smc, remora::ControllerKind::pd}) {
     const auto r = remora::run_scenario(scenario("S1b", 2019, kind), {});
     EXPECT_EQ(factor_of(r, "N_rr"), 0.85);
     EXPECT_FALSE(r.completed) << remora::to_string(kind);
@@ -216,8 +216,8 @@ TEST(Table3, EveryReadingRunsBesideTheFilesOneAndTheUniformCampaignsHaveTheirOwn
   ASSERT_EQ(results.campaigns.size(), 6u) << "S1b, S2, S3 x per_parameter, uniform";
   for (const remora::PaperCampaign& c : results.campaigns) {
     const bool uniform = c.mode == remora::UncertaintyParams::Mode::uniform;
-    const long rows = static_cast<long>(
-        std::count(c.result.runs_csv.begin(), c.result.runs_csv.end(), '\n') - 1);
+    const long rows =
+        static_cast<long>(std::count(c.result.runs_csv.begin(), c.result.runs_csv.end(), '\n') - 1);
     EXPECT_EQ(rows, uniform ? 1 * 2 * 3 : 2 * 3) << c.scenario << ": draws x signs x 3";
   }
   const std::string report = remora::paper_report(results);

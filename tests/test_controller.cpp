@@ -44,7 +44,7 @@ constexpr double kPseudoInverseTolerance = 1e-10;
 constexpr double kFiniteDifferenceTolerance = 1e-8;
 constexpr double kFiniteDifferenceStep = 1e-6;
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kStep = 1e-3;        // equations.md §6: 1 kHz
+constexpr double kStep = 1e-3;  // equations.md §6: 1 kHz
 
 /// The Moore–Penrose pseudo-inverse from a full SVD, V Sigma^+ U^T, for any 6 x m matrix
 /// (oracle/pseudo_inverse.h).
@@ -53,15 +53,13 @@ Eigen::Matrix<double, Cols, 6> svd_pseudo_inverse(const Eigen::Matrix<double, 6,
   return oracle::svd_pseudo_inverse(S);
 }
 
-
 // ------------------------------------------------------------------------------------------
 // S^+ = B^+ J^{-T}.
 
 template <class Model>
 double structured_pseudo_inverse_error(const char* name, bool check_minimum_norm) {
   const typename Model::Params params;
-  const SlidingModeController<Model> controller(params, SlidingModeGains::asmc(),
-                                                Vector6::Zero());
+  const SlidingModeController<Model> controller(params, SlidingModeGains::asmc(), Vector6::Zero());
   std::mt19937_64 rng(20190611);
   double worst = 0.0, worst_identity = 0.0, worst_row_space = 0.0;
   for (int k = 0; k < 100; ++k) {
@@ -72,8 +70,8 @@ double structured_pseudo_inverse_error(const char* name, bool check_minimum_norm
     const auto general = svd_pseudo_inverse<Model::num_thrusters>(S);
     worst = std::max(worst, (structured - general).cwiseAbs().maxCoeff());
     // S S^+ = I (S has full row rank).
-    worst_identity = std::max(worst_identity,
-                              (S * structured - Matrix6::Identity()).cwiseAbs().maxCoeff());
+    worst_identity =
+        std::max(worst_identity, (S * structured - Matrix6::Identity()).cwiseAbs().maxCoeff());
     if (check_minimum_norm) {
       // Minimum norm: S^+ b lies in the row space of S, i.e. (I - S^+ S) S^+ = 0, so no
       // null-space motion of the thrusters is added.
@@ -121,8 +119,8 @@ TEST(DampingFeedforward, EachFormHasTheSignAndTheGrowthItsDerivationGives) {
     EXPECT_GT(fed_forward_surge(DampingFeedforward::passive, d, -s), -1e-12)
         << "the sign of nu_r, not of nu";
     // reference: d(nu_r), whatever nu.
-    EXPECT_NEAR(fed_forward_surge(DampingFeedforward::reference, d, s),
-                (X_u + X_uu * 0.3) * 0.3, 1e-9 * s * s);
+    EXPECT_NEAR(fed_forward_surge(DampingFeedforward::reference, d, s), (X_u + X_uu * 0.3) * 0.3,
+                1e-9 * s * s);
     // saturated: d(clip(nu, 0.3 + 0.25)), bounded; nu itself while inside the clip.
     const double clipped = std::min(s, 0.55);
     EXPECT_NEAR(fed_forward_surge(DampingFeedforward::saturated, d, s),
@@ -155,16 +153,16 @@ TEST(DampingFeedforward, TheControllerAddsTheCorrectionToItsBodyWrench) {
   qdot << 0.6, -0.2, 0.1, 0.05, 0.02, -0.3;
   V_d << 0.3, 0.0, 0.0, 0.0, 0.0, 0.1;
   const AttitudeFrame frame = attitude_frame(q);
-  for (const DampingFeedforward form :
-       {DampingFeedforward::passive, DampingFeedforward::reference, DampingFeedforward::saturated}) {
+  for (const DampingFeedforward form : {DampingFeedforward::passive, DampingFeedforward::reference,
+                                        DampingFeedforward::saturated}) {
     SlidingModeController<Micro> paper(params, SlidingModeGains::asmc(), Vector6::Zero());
     SlidingModeController<Micro> repaired(params, SlidingModeGains::asmc(), Vector6::Zero());
     repaired.set_damping_feedforward(form, 0.1);
     EXPECT_EQ(repaired.damping_feedforward(), form);
     const auto& a = paper.update(q, qdot, V_d, kStep);
     const auto& b = repaired.update(q, qdot, V_d, kStep);
-    const Vector6 correction = body_damping_correction(form, d, frame.to_body(qdot),
-                                                       frame.to_body(a.sigma), V_d, 0.1);
+    const Vector6 correction =
+        body_damping_correction(form, d, frame.to_body(qdot), frame.to_body(a.sigma), V_d, 0.1);
     EXPECT_GT(correction.norm(), 1e-3) << to_string(form) << ": a state where the forms differ";
     const auto expected = (a.tau + paper.allocation_pseudo_inverse() * correction).eval();
     EXPECT_LT((b.tau - expected).cwiseAbs().maxCoeff(), 1e-12) << to_string(form);
@@ -203,8 +201,7 @@ TEST(CurrentFeedforward, MeasuredFeedsForwardTheBiasAtTheRelativeVelocity) {
   EXPECT_EQ(a.tau, b.tau) << "none ignores the measurement";
   const Vector6 difference = H_current - H_still;
   EXPECT_GT(difference.norm(), 1e-2) << "a current the bias sees";
-  const auto expected =
-      (a.tau + measuring.input_matrix_pseudo_inverse(q) * difference).eval();
+  const auto expected = (a.tau + measuring.input_matrix_pseudo_inverse(q) * difference).eval();
   EXPECT_LT((c.tau - expected).cwiseAbs().maxCoeff(), 1e-11);
   // With a damping form, the form replaces the damping at the relative velocity too.
   SlidingModeController<Micro> passive(params, SlidingModeGains::asmc(), Vector6::Zero());
@@ -215,10 +212,9 @@ TEST(CurrentFeedforward, MeasuredFeedsForwardTheBiasAtTheRelativeVelocity) {
   Vector6 qdot_r = qdot;
   qdot_r.head<3>() -= current;
   const AttitudeFrame frame = attitude_frame(q);
-  const Vector6 correction =
-      body_damping_correction(DampingFeedforward::passive, body_damping(params),
-                              frame.to_body(qdot_r), frame.to_body(c.sigma), V_d,
-                              kDefaultDampingSaturationMargin);
+  const Vector6 correction = body_damping_correction(
+      DampingFeedforward::passive, body_damping(params), frame.to_body(qdot_r),
+      frame.to_body(c.sigma), V_d, kDefaultDampingSaturationMargin);
   const auto with_form = (c.tau + passive.allocation_pseudo_inverse() * correction).eval();
   EXPECT_LT((d.tau - with_form).cwiseAbs().maxCoeff(), 1e-11);
   EXPECT_THROW(measuring.set_measured_current(Eigen::Vector3d(0.0, std::nan(""), 0.0)),
@@ -236,8 +232,7 @@ TEST(SlidingModeController, StructuredPseudoInverseEqualsGeneralOverActuated) {
             kPseudoInverseTolerance);
   // The minimum-norm solution is not just any right inverse: another right inverse of S differs.
   const Tilted::Params params;
-  const SlidingModeController<Tilted> controller(params, SlidingModeGains::asmc(),
-                                                 Vector6::Zero());
+  const SlidingModeController<Tilted> controller(params, SlidingModeGains::asmc(), Vector6::Zero());
   EXPECT_EQ(controller.allocation_pseudo_inverse().rows(), 7);
   Tilted::InputMatrix B;
   Tilted::input_matrix(params, Vector6::Zero(), &B);
@@ -371,21 +366,20 @@ TEST(SlidingModeController, AdaptiveGainRisesAndFallsAtKAlpha) {
   const SlidingModeGains gains = SlidingModeGains::asmc();
   const Vector6 q0 = Vector6::Zero();
   SlidingModeController<Micro> controller(Micro::Params{}, gains, q0);
-  const Vector6 large = Vector6::Constant(0.5);   // |sigma_i| = 0.5 > mu
-  const Vector6 small = Vector6::Constant(0.004); // |sigma_i| = 0.004 < mu
-  constexpr double kRateTolerance = 1e-9;  // (K_n+1 - K_n) / dt: round-off of K ~ 1 / 1e-3
+  const Vector6 large = Vector6::Constant(0.5);    // |sigma_i| = 0.5 > mu
+  const Vector6 small = Vector6::Constant(0.004);  // |sigma_i| = 0.004 < mu
+  constexpr double kRateTolerance = 1e-9;          // (K_n+1 - K_n) / dt: round-off of K ~ 1 / 1e-3
 
   // First step from the floor: K_i <= K_min, so Kdot = K_min (eq. 47, second branch).
   EXPECT_TRUE(controller.K().isApprox(Vector6::Constant(gains.K_min), 0.0));
   Vector6 previous = controller.K();
-  const ControllerOutput<Micro>& first = controller.update(q0 + large, Vector6::Zero(),
-                                                           Vector6::Zero(), kStep);
+  const ControllerOutput<Micro>& first =
+      controller.update(q0 + large, Vector6::Zero(), Vector6::Zero(), kStep);
   EXPECT_LT((first.sigma - large).cwiseAbs().maxCoeff(), 1e-15);
   EXPECT_EQ(first.K, previous);  // u_a used the K before adaptation
-  EXPECT_LT(((controller.K() - previous) / kStep - Vector6::Constant(gains.K_min))
-                .cwiseAbs()
-                .maxCoeff(),
-            kRateTolerance);
+  EXPECT_LT(
+      ((controller.K() - previous) / kStep - Vector6::Constant(gains.K_min)).cwiseAbs().maxCoeff(),
+      kRateTolerance);
   // Then above the floor: exactly +k_alpha per second.
   for (int n = 0; n < 500; ++n) {
     previous = controller.K();
@@ -415,11 +409,11 @@ TEST(SlidingModeController, AdaptiveGainRisesAndFallsAtKAlpha) {
       ASSERT_LE(K.maxCoeff(), gains.K_min * (1.0 + kStep) + 1e-15) << "step " << n;
     }
   }
-  EXPECT_EQ(falling_steps, static_cast<int>(std::floor((peak - gains.K_min) /
-                                                       (kStep * gains.k_alpha))));
+  EXPECT_EQ(falling_steps,
+            static_cast<int>(std::floor((peak - gains.K_min) / (kStep * gains.k_alpha))));
   // |sigma_i| == mu exactly: sign(0) = 0, K holds above the floor.
-  const Vector6 K_held = adaptation_step(Vector6::Constant(1.0), Vector6::Constant(gains.mu),
-                                         gains, kStep);
+  const Vector6 K_held =
+      adaptation_step(Vector6::Constant(1.0), Vector6::Constant(gains.mu), gains, kStep);
   EXPECT_EQ(K_held, Vector6::Constant(1.0));
 }
 
@@ -597,13 +591,15 @@ TEST(SlidingModeController, S1aSurgeStepOnTheExactModel) {
   while (back_to_floor < trace.K11.size() &&
          trace.K11[back_to_floor] > gains.K_min * (1.0 + kStep) + 1e-15)
     ++back_to_floor;
-  std::printf("S1a (exact model): K_11 peak %.4f at t = %.3f s; |sigma| < mu from t = %.3f s; "
-              "K_11 back at the floor at t = %.3f s\n",
-              trace.K11[peak], trace.t[peak], trace.t[first_sliding], trace.t[back_to_floor]);
-  std::printf("S1a at t = 10 s: |sigma| = %.3e, |u - 1| = %.3e m/s, max over the run of |v|, |w|, "
-              "|p|, |q|, |r| = %.3e; K_11(10 s) = %.6f\n",
-              trace.final_sigma.norm(), std::abs(trace.final_nu(0) - 1.0), trace.max_abs_other,
-              trace.K11.back());
+  std::printf(
+      "S1a (exact model): K_11 peak %.4f at t = %.3f s; |sigma| < mu from t = %.3f s; "
+      "K_11 back at the floor at t = %.3f s\n",
+      trace.K11[peak], trace.t[peak], trace.t[first_sliding], trace.t[back_to_floor]);
+  std::printf(
+      "S1a at t = 10 s: |sigma| = %.3e, |u - 1| = %.3e m/s, max over the run of |v|, |w|, "
+      "|p|, |q|, |r| = %.3e; K_11(10 s) = %.6f\n",
+      trace.final_sigma.norm(), std::abs(trace.final_nu(0) - 1.0), trace.max_abs_other,
+      trace.K11.back());
 
   EXPECT_LT(trace.final_sigma.norm(), 1e-3);
   EXPECT_LT(std::abs(trace.final_nu(0) - 1.0), 1e-3);

@@ -183,7 +183,7 @@ TEST(GaussMarkovCurrent, PerStepHoldStationaryStatistics) {
         << "small-h approximation";
     EXPECT_NEAR(stationary_speed_std(params, h), expected_std, 1e-15);
 
-    const long burn_in = 10000;                   // 10 s >> 1/(2 mu): the variance transient
+    const long burn_in = 10000;                     // 10 s >> 1/(2 mu): the variance transient
     const long n = mu == 1.0 ? 10000000 : 2000000;  // 10^4 s, 2000 s
     const SampleStats stats = run_stats(params, h, burn_in, n);
     std::printf("per-step hold, mu_c = %g, h = 1 ms: mean %.6f m/s, std %.6f m/s (theory %.6f)\n",
@@ -212,15 +212,14 @@ TEST(GaussMarkovCurrent, WhiteNoiseConsistentStdDoesNotDependOnStep) {
     const double a = std::exp(-params.mu_c * h);
     const long n = std::lround(duration / h);
     const SampleStats stats = run_stats(params, h, std::lround(10.0 / h), n);
-    std::printf("white-noise consistent, h = %g s: mean %.5f m/s, std %.5f m/s (theory %.5f)\n",
-                h, stats.mean, stats.std, expected_std);
+    std::printf("white-noise consistent, h = %g s: mean %.5f m/s, std %.5f m/s (theory %.5f)\n", h,
+                stats.mean, stats.std, expected_std);
     relative_error[k] = std_relative_standard_error(a, n);
     measured[k] = stats.std;
     EXPECT_NEAR(stats.mean, 1.0, kSigmas * mean_standard_error(expected_std, a, n));
     EXPECT_NEAR(stats.std, expected_std, kSigmas * relative_error[k] * expected_std);
   }
-  const double difference_error =
-      std::hypot(relative_error[0], relative_error[1]) * expected_std;
+  const double difference_error = std::hypot(relative_error[0], relative_error[1]) * expected_std;
   EXPECT_NEAR(measured[0], measured[1], kSigmas * difference_error);
 
   // Whereas the per-step hold's std grows like sqrt(h): at 10 ms it is sqrt(10) times larger.

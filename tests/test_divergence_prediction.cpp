@@ -16,8 +16,8 @@ using Model = micro_auv::Model;
 
 TEST(DivergencePrediction, TheNominalPlantHasNoRayAndSurvives) {
   const Model::Params nominal;
-  const DivergencePrediction p = predict_divergence<Model>(
-      nominal, nominal, SlidingModeGains::asmc(), Vector6::Unit(0));
+  const DivergencePrediction p =
+      predict_divergence<Model>(nominal, nominal, SlidingModeGains::asmc(), Vector6::Unit(0));
   EXPECT_TRUE(p.rays.empty());
   EXPECT_FALSE(p.frozen.escapes);
   EXPECT_EQ(p.verdict, DivergenceVerdict::survives);
@@ -66,8 +66,8 @@ TEST(DivergencePrediction, ACurrentKicksTheYawRay) {
   plant.m_ay *= 1.15;  // a Munk yaw moment (m_ay − m_ax) u_r v_r the controller does not cancel
   FrozenLoopSettings settings;
   settings.current = Eigen::Vector3d(1.0, 1.0, 0.0).normalized();
-  const DivergencePrediction p = predict_divergence<Model>(
-      nominal, plant, SlidingModeGains::asmc(), Vector6::Unit(0), settings);
+  const DivergencePrediction p = predict_divergence<Model>(nominal, plant, SlidingModeGains::asmc(),
+                                                           Vector6::Unit(0), settings);
   EXPECT_TRUE(p.frozen.escapes);
   EXPECT_EQ(p.verdict, DivergenceVerdict::diverges);
   EXPECT_EQ(p.worst_axis, 5);

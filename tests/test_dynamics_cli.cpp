@@ -45,26 +45,27 @@ double max_rel(const json& rows, const Eigen::MatrixXd& expected) {
   double worst = 0;
   for (int i = 0; i < expected.rows(); ++i)
     for (int j = 0; j < expected.cols(); ++j) {
-      const double got = expected.cols() == 1 && rows.at(0).is_number()
-                             ? rows.at(static_cast<std::size_t>(i)).get<double>()
-                             : rows.at(static_cast<std::size_t>(i)).at(static_cast<std::size_t>(j)).get<double>();
+      const double got =
+          expected.cols() == 1 && rows.at(0).is_number()
+              ? rows.at(static_cast<std::size_t>(i)).get<double>()
+              : rows.at(static_cast<std::size_t>(i)).at(static_cast<std::size_t>(j)).get<double>();
       worst = std::max(worst, std::abs(got - expected(i, j)) / (1.0 + expected.norm()));
     }
   return worst;
 }
 
-
 TEST(DynamicsCli, EvaluatesEachLineAndNamesMalformedOnes) {
   ScratchDir dir("dynamics");
   const fs::path input = dir.path() / "in.jsonl";
-  write_file(input,
-             R"({"q":[1,2,3,0.1,-0.4,2.0],"qdot":[0.3,-0.2,0.1,0.05,0.2,-0.3],"tau":[1,-2,0.5,3,1,-1],"vc":[0.4,-0.3,0.1]})"
-             "\n"
-             R"({"q":[1,2,3],"qdot":[0,0,0,0,0,0],"tau":[0,0,0,0,0,0]})"
-             "\n"
-             "this is not json\n"
-             R"({"q":[0,0,0,0,0,0],"qdot":[0,0,0,0,0,0],"tau":[0,0,0,0,0,0]})"
-             "\n");
+  write_file(
+      input,
+      R"({"q":[1,2,3,0.1,-0.4,2.0],"qdot":[0.3,-0.2,0.1,0.05,0.2,-0.3],"tau":[1,-2,0.5,3,1,-1],"vc":[0.4,-0.3,0.1]})"
+      "\n"
+      R"({"q":[1,2,3],"qdot":[0,0,0,0,0,0],"tau":[0,0,0,0,0,0]})"
+      "\n"
+      "this is not json\n"
+      R"({"q":[0,0,0,0,0,0],"qdot":[0,0,0,0,0,0],"tau":[0,0,0,0,0,0]})"
+      "\n");
   const auto r = run_command(remora_cmd("dynamics"), dir.path(), input.string());
   EXPECT_EQ(r.status, 1) << "a malformed line makes the exit status non-zero";
   const auto out = lines_of(r.out);
@@ -100,24 +101,27 @@ TEST(DynamicsCli, VehicleFileValuesReplaceTheBuiltInOnes) {
   text.replace(text.find(from), from.size(), "mass: {value: 5.0,");
   write_file(dir.path() / "heavy.yaml", text);
   const fs::path input = dir.path() / "in.jsonl";
-  write_file(input, R"({"q":[0,0,0,0.2,0.1,0.3],"qdot":[0.5,0,0,0,0,0],"tau":[1,1,1,1,1,1]})" "\n");
-  const auto r = run_command(remora_cmd("dynamics --vehicle '" + (dir.path() / "heavy.yaml").string() + "'"),
-                             dir.path(), input.string());
+  write_file(input, R"({"q":[0,0,0,0.2,0.1,0.3],"qdot":[0.5,0,0,0,0,0],"tau":[1,1,1,1,1,1]})"
+                    "\n");
+  const auto r =
+      run_command(remora_cmd("dynamics --vehicle '" + (dir.path() / "heavy.yaml").string() + "'"),
+                  dir.path(), input.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto out = lines_of(r.out);
   auto vehicle = remora::oracle::micro_auv_table1();
   vehicle.m = 5.0;
-  const auto g = remora::oracle::generalized_dynamics(vehicle, vec<6>(out[0].at("q")),
-                                                       vec<6>(out[0].at("qdot")), Eigen::Vector3d::Zero());
+  const auto g = remora::oracle::generalized_dynamics(
+      vehicle, vec<6>(out[0].at("q")), vec<6>(out[0].at("qdot")), Eigen::Vector3d::Zero());
   EXPECT_LT(max_rel(out[0].at("M"), g.M), kTolerance);
   EXPECT_LT(max_rel(out[0].at("H"), g.H), kTolerance);
 }
 
 TEST(DynamicsCli, VehicleFileOfAnotherStructureIsRefused) {
   ScratchDir dir("dynamics-structure");
-  const auto r = run_command(
-      remora_cmd("dynamics --vehicle '" + (kSource / "tests/vehicles/tilted_auv.yaml").string() + "'"),
-      dir.path());
+  const auto r =
+      run_command(remora_cmd("dynamics --vehicle '" +
+                             (kSource / "tests/vehicles/tilted_auv.yaml").string() + "'"),
+                  dir.path());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("tilted_auv.yaml"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("thrusters"), std::string::npos) << r.err;
@@ -126,8 +130,7 @@ TEST(DynamicsCli, VehicleFileOfAnotherStructureIsRefused) {
 // ---------------------------------------------------------------------------------------------
 // remora dynamics
 
-const std::string kGoodLine =
-    R"({"q":[0,0,0,0,0,0],"qdot":[0,0,0,0,0,0],"tau":[0,0,0,0,0,0]})";
+const std::string kGoodLine = R"({"q":[0,0,0,0,0,0],"qdot":[0,0,0,0,0,0],"tau":[0,0,0,0,0,0]})";
 
 std::vector<json> json_lines(const std::string& text) {
   std::vector<json> out;
@@ -141,7 +144,8 @@ TEST(DynamicsBadInput, InvalidUtf8LineIsAnErrorLineAndTheNextLineIsAnswered) {
   write_file(dir.path() / "in.jsonl",
              std::string(R"({"q":[0,0,0,0,0,0],"qdot":[0,0,0,0,0,0],"tau":[0,0,0,0,0,0],"x":")") +
                  "\xff" + "\"}\n" + kGoodLine + "\n");
-  const auto r = run_command(remora_cmd("dynamics"), dir.path(), (dir.path() / "in.jsonl").string());
+  const auto r =
+      run_command(remora_cmd("dynamics"), dir.path(), (dir.path() / "in.jsonl").string());
   EXPECT_EQ(r.status, 1) << r.err;
   const auto out = json_lines(r.out);  // every line is valid JSON (UTF-8)
   ASSERT_EQ(out.size(), 2u) << r.out;
@@ -155,8 +159,10 @@ TEST(DynamicsBadInput, NonFiniteResultIsAnErrorLineNotAnAnswer) {
   ScratchDir dir("dyn-finite");
   write_file(dir.path() / "in.jsonl",
              R"({"q":[0,0,0,0,0,0],"qdot":[1e200,0,0,0,0,0],"tau":[0,0,0,0,0,0]})"
-             "\n" + kGoodLine + "\n");
-  const auto r = run_command(remora_cmd("dynamics"), dir.path(), (dir.path() / "in.jsonl").string());
+             "\n" +
+                 kGoodLine + "\n");
+  const auto r =
+      run_command(remora_cmd("dynamics"), dir.path(), (dir.path() / "in.jsonl").string());
   EXPECT_EQ(r.status, 1);
   const auto out = json_lines(r.out);
   ASSERT_EQ(out.size(), 2u) << r.out;

@@ -39,8 +39,11 @@ namespace {
 const fs::path kScenarios = fs::path(REMORA_SOURCE_DIR) / "runtime/app/scenarios";
 const std::vector<std::string> kScenarioNames = {"S1a", "S1b", "S2", "S3"};
 const std::vector<std::string> kControllers = {"asmc", "smc", "pd"};
-const std::vector<std::string> kRunFigures = {"velocity_linear", "velocity_angular",
-                                              "thrusts_horizontal", "thrusts_vertical", "gains",
+const std::vector<std::string> kRunFigures = {"velocity_linear",
+                                              "velocity_angular",
+                                              "thrusts_horizontal",
+                                              "thrusts_vertical",
+                                              "gains",
                                               "sigma"};
 const std::vector<std::string> kComparisonFigures = {"S1_asmc_trajectory_3d", "S2_trajectory_xy",
                                                      "S3_trajectory_3d", "S3_tau_norm",
@@ -96,7 +99,8 @@ bool is_png(const fs::path& p) {
 
 bool is_svg(const fs::path& p) {
   const std::string s = read_file(p);
-  return (s.rfind("<?xml", 0) == 0 || s.rfind("<svg", 0) == 0) && s.find("</svg>") != std::string::npos;
+  return (s.rfind("<?xml", 0) == 0 || s.rfind("<svg", 0) == 0) &&
+         s.find("</svg>") != std::string::npos;
 }
 
 /// What the shared output of `remora paper` depends on: the program, the gnuplot scripts, the
@@ -165,18 +169,17 @@ TEST_F(PaperFigures, EveryFigureIsAValidSvgAndPngOfPlausibleSize) {
       for (const auto& f : kRunFigures) stems.push_back(s + "_" + c + "_" + f);
   ASSERT_EQ(stems.size(), 77u);
   // The disturbance beside ASMC's runs, the route from above, the heading against the LOS one.
-  for (const char* extra : {"S1b_asmc_current", "S2_asmc_current", "S3_asmc_current",
-                            "S3_asmc_heading", "S3_route_xy"})
+  for (const char* extra :
+       {"S1b_asmc_current", "S2_asmc_current", "S3_asmc_current", "S3_asmc_heading", "S3_route_xy"})
     stems.emplace_back(extra);
   stems.emplace_back("S1b_asmc_per_parameter_velocity_angular");  // the per_parameter finding
   // Each campaign's figures in its folder: completion, three box plots, a margin scatter per
   // controller.
   for (const char* scenario : {"S1b", "S2", "S3"})
     for (const char* mode : {"per_parameter", "uniform"})
-      for (const char* f :
-           {"campaign_completion", "campaign_box_int_sigma_norm_dt", "campaign_box_int_tau_norm_dt",
-            "campaign_box_kurtosis_tau_norm_plain", "campaign_margin_asmc", "campaign_margin_smc",
-            "campaign_margin_pd"})
+      for (const char* f : {"campaign_completion", "campaign_box_int_sigma_norm_dt",
+                            "campaign_box_int_tau_norm_dt", "campaign_box_kurtosis_tau_norm_plain",
+                            "campaign_margin_asmc", "campaign_margin_smc", "campaign_margin_pd"})
         stems.push_back(std::string("campaign/") + scenario + "/" + mode + "/" + f);
   ASSERT_EQ(stems.size(), 83u + 6u * 7u);
   for (const std::string& stem : stems) {
@@ -212,8 +215,8 @@ TEST_F(PaperFigures, TitlesNameScenarioControllerAndSeed) {
 TEST_F(PaperFigures, TheDisturbanceTheRouteFromAboveAndTheHeadingAreDrawn) {
   for (const char* s : {"S1b", "S2", "S3"}) {
     const std::string svg = read_file(out_ / (std::string(s) + "_asmc_current.svg"));
-    for (const char* text : {" · ASMC · seed 2019 — water current", "current speed",
-                             "current direction", "direction"})
+    for (const char* text :
+         {" · ASMC · seed 2019 — water current", "current speed", "current direction", "direction"})
       EXPECT_NE(svg.find(text), std::string::npos) << s << ": " << text;
   }
   EXPECT_FALSE(fs::exists(out_ / "S1a_asmc_current.svg")) << "S1a has no current";
@@ -254,7 +257,8 @@ TEST_F(PaperFigures, WaypointDataHoldTheRouteOfS3) {
   ASSERT_EQ(wp.rows.size(), 5u);
   for (std::size_t i = 0; i < wp.rows.size(); ++i) {
     for (int k = 0; k < 3; ++k)
-      EXPECT_DOUBLE_EQ(wp.rows[i][static_cast<std::size_t>(k)], s3.route.value().waypoints[i].position_w(k));
+      EXPECT_DOUBLE_EQ(wp.rows[i][static_cast<std::size_t>(k)],
+                       s3.route.value().waypoints[i].position_w(k));
     EXPECT_DOUBLE_EQ(wp.rows[i][3], s3.route.value().waypoints[i].speed);
   }
 }
@@ -277,13 +281,16 @@ TEST_F(PaperFigures, TrajectoryDataStartAtTheOriginAndEndWhereTheRunEnded) {
       const double end_time = summary["end_time"].get<double>();
       EXPECT_GE(csv.rows.back()[t], end_time - 0.01 - 1e-9) << "the data reach the run's end";
       if (s != "S3") continue;
-      const Eigen::Vector3d last(csv.rows.back()[x], csv.rows.back()[x + 1], csv.rows.back()[x + 2]);
+      const Eigen::Vector3d last(csv.rows.back()[x], csv.rows.back()[x + 1],
+                                 csv.rows.back()[x + 2]);
       const double to_go = (last - s3.route.value().waypoints.back().position_w).norm();
       if (summary["route"]["finished"].get<bool>())
         EXPECT_LT(to_go, s3.route.value().los.radius + 0.5) << c << " finished the route";
       else
-        std::printf("[ note ] S3 %s did not finish the route (ended at t = %.3g s, %.3g m from the "
-                    "last waypoint)\n", c.c_str(), end_time, to_go);
+        std::printf(
+            "[ note ] S3 %s did not finish the route (ended at t = %.3g s, %.3g m from the "
+            "last waypoint)\n",
+            c.c_str(), end_time, to_go);
       EXPECT_NEAR(to_go, summary["route"]["distance_to_last_waypoint"].get<double>(),
                   0.05 + kCsvTolerance)
           << "the figure's data end where the summary says the run ended";
@@ -473,14 +480,14 @@ TEST_F(PaperFigures, CampaignNumbersShownAreWhatSummaryJsonHolds) {
   const auto section = paper.find("## Campaign");
   ASSERT_NE(section, std::string::npos);
   const std::string md = paper.substr(section, paper.find("## Every run", section) - section);
-  const std::map<std::string, std::string> reading = {
-      {"per_parameter", "per_parameter"}, {"uniform+", "uniform, s = +1"},
-      {"uniform-", "uniform, s = −1"}};
+  const std::map<std::string, std::string> reading = {{"per_parameter", "per_parameter"},
+                                                      {"uniform+", "uniform, s = +1"},
+                                                      {"uniform-", "uniform, s = −1"}};
   int groups = 0, pairs = 0;
   for (const std::string& scenario : kCampaignScenarios)
     for (const std::string& mode : kCampaignModes) {
-      const auto summary = nlohmann::json::parse(
-          read_file(out_ / "campaign" / scenario / mode / "summary.json"));
+      const auto summary =
+          nlohmann::json::parse(read_file(out_ / "campaign" / scenario / mode / "summary.json"));
       for (const auto& g : summary.at("groups")) {
         const std::string name = controller_title(g.at("controller").get<std::string>());
         const auto rows = md_rows(md, {scenario, reading.at(g.at("mode")), name});
@@ -498,18 +505,17 @@ TEST_F(PaperFigures, CampaignNumbersShownAreWhatSummaryJsonHolds) {
         const char* names[] = {"int_sigma_norm_dt", "int_tau_norm_dt", "kurtosis_tau_norm_plain"};
         for (std::size_t k = 0; k < 3; ++k) {
           const auto& d = g.at("indicators").at(names[k]);
-          const std::string expected =
-              d.at("n").get<long>() == 0
-                  ? "–"
-                  : g4(d.at("median").get<double>()) + " [" + g4(d.at("p5").get<double>()) +
-                        ", " + g4(d.at("p95").get<double>()) + "]";
+          const std::string expected = d.at("n").get<long>() == 0
+                                           ? "–"
+                                           : g4(d.at("median").get<double>()) + " [" +
+                                                 g4(d.at("p5").get<double>()) + ", " +
+                                                 g4(d.at("p95").get<double>()) + "]";
           EXPECT_EQ(cells[4 + k], expected) << scenario << " " << name << " " << names[k];
         }
         ++groups;
       }
       for (const auto& p : summary.at("paired")) {
-        const std::string other =
-            controller_title(p.at("difference").get<std::string>().substr(5));
+        const std::string other = controller_title(p.at("difference").get<std::string>().substr(5));
         const auto rows = md_rows(md, {scenario, reading.at(p.at("mode")), "ASMC − " + other});
         ASSERT_EQ(rows.size(), 1u) << scenario << " " << p.at("mode") << " " << other;
         EXPECT_EQ(rows[0][3], std::to_string(p.at("pairs").get<long>()));
@@ -529,12 +535,11 @@ TEST_F(PaperFigures, CampaignNumbersShownAreWhatSummaryJsonHolds) {
 TEST_F(PaperFigures, CampaignFoldersAreWhatRemoraCampaignWrites) {
   ScratchDir scratch("figures-campaign-same");
   const fs::path dir = scratch.path() / "out";
-  const auto r = run_command(std::string("'") + REMORA_EXE + "' campaign '" +
-                                 (kScenarios / "S1b.yaml").string() + "' --runs " +
-                                 std::to_string(kDraws) +
-                                 " --uncertainty per_parameter --quiet --out '" + dir.string() +
-                                 "'",
-                             scratch.path());
+  const auto r =
+      run_command(std::string("'") + REMORA_EXE + "' campaign '" +
+                      (kScenarios / "S1b.yaml").string() + "' --runs " + std::to_string(kDraws) +
+                      " --uncertainty per_parameter --quiet --out '" + dir.string() + "'",
+                  scratch.path());
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* f : {"runs.csv", "summary.json", "campaign.json"})
     EXPECT_EQ(read_file(dir / f), read_file(out_ / "campaign" / "S1b" / "per_parameter" / f)) << f;
@@ -551,12 +556,11 @@ TEST_F(PaperFigures, TheRepairedLawRunsTheSameDrawsAndTheReportShowsIt) {
   s1b.replace(s1b.find(at), at.size(), at + "  damping_feedforward: reference\n");
   remora::test::write_file(scratch.path() / "S1b.yaml", s1b);
   const fs::path dir = scratch.path() / "out";
-  const auto r = run_command(std::string("'") + REMORA_EXE + "' campaign '" +
-                                 (scratch.path() / "S1b.yaml").string() + "' --runs " +
-                                 std::to_string(kDraws) +
-                                 " --uncertainty per_parameter --quiet --out '" + dir.string() +
-                                 "'",
-                             scratch.path());
+  const auto r = run_command(
+      std::string("'") + REMORA_EXE + "' campaign '" + (scratch.path() / "S1b.yaml").string() +
+          "' --runs " + std::to_string(kDraws) + " --uncertainty per_parameter --quiet --out '" +
+          dir.string() + "'",
+      scratch.path());
   ASSERT_EQ(r.status, 0) << r.err;
   const fs::path repaired = out_ / "campaign" / "S1b" / "per_parameter_reference";
   EXPECT_EQ(read_file(dir / "runs.csv"), read_file(repaired / "runs.csv"));
@@ -639,17 +643,20 @@ TEST_F(PaperFigures, TheExplanationsTableCountsEachExplanationsOwnRuns) {
         completed += remora::csv::split(line).at(static_cast<std::size_t>(outcome)) == "completed";
       }
     }
-    EXPECT_EQ(runs, 3L * 3L * kDraws * (e.reading.mode == remora::UncertaintyParams::Mode::uniform ? 2 : 1))
+    EXPECT_EQ(runs, 3L * 3L * kDraws *
+                        (e.reading.mode == remora::UncertaintyParams::Mode::uniform ? 2 : 1))
         << e.name;
-    EXPECT_EQ(unbold(rows[0][2]).rfind(std::to_string(completed) + "/" + std::to_string(runs) + " = ", 0), 0u)
+    EXPECT_EQ(
+        unbold(rows[0][2]).rfind(std::to_string(completed) + "/" + std::to_string(runs) + " = ", 0),
+        0u)
         << e.name << ": " << rows[0][2];
   }
   // One-sign alone is the files' reading (uniform, s = +1): its seed runs are the files' runs.
   long files_completed = 0;
   for (const char* scenario : {"S1b", "S2", "S3"})
     for (const char* controller : {"asmc", "smc", "pd"})
-      files_completed += nlohmann::json::parse(read_file(out_ / (std::string(scenario) + "_" +
-                                                                  controller + ".json")))
+      files_completed += nlohmann::json::parse(
+                             read_file(out_ / (std::string(scenario) + "_" + controller + ".json")))
                              .at("completed")
                              .get<bool>();
   const auto one_sign = md_rows(md, {"one-sign reading"});
@@ -665,12 +672,11 @@ TEST_F(PaperFigures, TheExplanationsTableCountsEachExplanationsOwnRuns) {
   s1b.replace(s1b.find(current), current.size(), "\n  coupling: damping_only" + current);
   remora::test::write_file(scratch.path() / "S1b.yaml", s1b);
   const fs::path dir = scratch.path() / "out";
-  const auto r = run_command(std::string("'") + REMORA_EXE + "' campaign '" +
-                                 (scratch.path() / "S1b.yaml").string() + "' --runs " +
-                                 std::to_string(kDraws) +
-                                 " --uncertainty per_parameter --quiet --out '" + dir.string() +
-                                 "'",
-                             scratch.path());
+  const auto r = run_command(
+      std::string("'") + REMORA_EXE + "' campaign '" + (scratch.path() / "S1b.yaml").string() +
+          "' --runs " + std::to_string(kDraws) + " --uncertainty per_parameter --quiet --out '" +
+          dir.string() + "'",
+      scratch.path());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(read_file(dir / "runs.csv"),
             read_file(out_ / "campaign" / "S1b" / "explained_damping_only" / "runs.csv"));
@@ -704,10 +710,10 @@ TEST(PaperDraws, BadValuesAreRefusedWithExitTwoAndNoOutput) {
   }
   for (const std::string bad : {"-1", "abc", "100000001"}) {
     const fs::path out = scratch.path() / "out";
-    const auto r = run_command(std::string("'") + REMORA_EXE +
-                                   "' paper --quiet --explanation-draws '" + bad + "' --out '" +
-                                   out.string() + "'",
-                               scratch.path());
+    const auto r =
+        run_command(std::string("'") + REMORA_EXE + "' paper --quiet --explanation-draws '" + bad +
+                        "' --out '" + out.string() + "'",
+                    scratch.path());
     EXPECT_EQ(r.status, 2) << "'" << bad << "': " << r.err;
     EXPECT_NE(r.err.find("--explanation-draws: must be an integer in [0, 100000000]"),
               std::string::npos)
@@ -775,13 +781,14 @@ TEST(PaperWithoutGnuplot, StillWritesTheDataAndSaysWhyFiguresAreMissing) {
 TEST(RunPlot, DrawsTheEightFiguresOfOneRun) {
   ScratchDir scratch("figures-run");
   if (remora::find_on_path("gnuplot").empty()) GTEST_SKIP() << "gnuplot is not installed";
-  const auto r = run_command(std::string("'") + REMORA_EXE + "' run '" +
-                                 (kScenarios / "S1a.yaml").string() + "' --plot --out '" +
-                                 scratch.path().string() + "'",
-                             scratch.path());
+  const auto r =
+      run_command(std::string("'") + REMORA_EXE + "' run '" + (kScenarios / "S1a.yaml").string() +
+                      "' --plot --out '" + scratch.path().string() + "'",
+                  scratch.path());
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const std::string f : {"velocity_linear", "velocity_angular", "thrusts_horizontal",
-                              "thrusts_vertical", "gains", "sigma", "trajectory_3d", "trajectory_xy"}) {
+  for (const std::string f :
+       {"velocity_linear", "velocity_angular", "thrusts_horizontal", "thrusts_vertical", "gains",
+        "sigma", "trajectory_3d", "trajectory_xy"}) {
     EXPECT_TRUE(is_png(scratch.path() / ("S1a_asmc_" + f + ".png"))) << f;
     EXPECT_TRUE(is_svg(scratch.path() / ("S1a_asmc_" + f + ".svg"))) << f;
   }
@@ -840,7 +847,8 @@ TEST(MarkdownToHtml, TablesHeadingsEscapedBarsAndRawHtml) {
   EXPECT_TRUE(has("<th>a</th>")) << html;
   EXPECT_TRUE(has("<th>b</th>")) << html;
   EXPECT_TRUE(has("<td>max |σ_i| below μ</td>")) << html;
-  EXPECT_TRUE(has("<p>text <code>code</code> <strong>bold</strong> &lt;script&gt;x&lt;/script&gt;</p>"))
+  EXPECT_TRUE(
+      has("<p>text <code>code</code> <strong>bold</strong> &lt;script&gt;x&lt;/script&gt;</p>"))
       << html;
   EXPECT_FALSE(has("<script>")) << "raw HTML stays text";
 }

@@ -14,9 +14,14 @@ namespace {
 
 TEST(AllFinite, IsEigensAllFiniteForEveryMixOfCoefficients) {
   using limits = std::numeric_limits<double>;
-  const std::array<double, 8> values = {0.0,           -0.0,          1.5,
-                                        limits::max(), -limits::max(), limits::denorm_min(),
-                                        limits::infinity(), limits::quiet_NaN()};
+  const std::array<double, 8> values = {0.0,
+                                        -0.0,
+                                        1.5,
+                                        limits::max(),
+                                        -limits::max(),
+                                        limits::denorm_min(),
+                                        limits::infinity(),
+                                        limits::quiet_NaN()};
   // Each coefficient of a 6-vector from the values, over every position of a non-finite one
   // and of the extreme finite ones (8^3 patterns on three coefficients, the rest 1.0).
   int non_finite = 0;

@@ -100,9 +100,10 @@ TEST(FloatModel, MatchesDoubleToTheStatedTolerance) {
     worst_energy = std::max({worst_energy, std::abs(Tf - T) / std::max(std::abs(T), 1e-300),
                              std::abs(Vf - V) / V_scale});
   }
-  std::printf("float vs double, worst normwise relative error over 2000 states: M %.2e, H %.2e, "
-              "S %.2e, qddot %.2e, tau_gen %.2e, T and V %.2e (tolerance %.0e)\n",
-              worst_M, worst_H, worst_S, worst_qddot, worst_tau_gen, worst_energy, kTolerance);
+  std::printf(
+      "float vs double, worst normwise relative error over 2000 states: M %.2e, H %.2e, "
+      "S %.2e, qddot %.2e, tau_gen %.2e, T and V %.2e (tolerance %.0e)\n",
+      worst_M, worst_H, worst_S, worst_qddot, worst_tau_gen, worst_energy, kTolerance);
   EXPECT_LE(worst_M, kTolerance);
   EXPECT_LE(worst_H, kTolerance);
   EXPECT_LE(worst_S, kTolerance);

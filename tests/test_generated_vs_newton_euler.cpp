@@ -46,8 +46,8 @@ TEST(ToOracleVehicle, SeedDefaultsEqualTable1TypedByHand) {
   ASSERT_EQ(from_params.thrusters.size(), table1.thrusters.size());
   for (std::size_t i = 0; i < table1.thrusters.size(); ++i) {
     SCOPED_TRACE(std::string(MicroAuv::kThrusterNames[i]));
-    EXPECT_TRUE(CompareMatrices(from_params.thrusters[i].position, table1.thrusters[i].position,
-                                0.0, 0.0));
+    EXPECT_TRUE(
+        CompareMatrices(from_params.thrusters[i].position, table1.thrusters[i].position, 0.0, 0.0));
     EXPECT_TRUE(CompareMatrices(from_params.thrusters[i].direction, table1.thrusters[i].direction,
                                 kTol, 0.0));
   }
@@ -64,16 +64,17 @@ TYPED_TEST(GeneratedVsNewtonEuler, MHSAndQddotAgreeAtRandomStates) {
       worst_S("S error/(|S|+floor)"), worst_qddot("qddot error/(|qddot|+floor)");
   for (int k = 0; k < kSamples; ++k) {
     const auto s = rng.template State<V::kNumThrusters>();
-    SCOPED_TRACE(::testing::Message() << V::kName << " sample " << k << ", q = "
-                                      << s.q.transpose() << ", qdot = " << s.qdot.transpose()
-                                      << ", v_c_w = " << s.v_c_w.transpose());
+    SCOPED_TRACE(::testing::Message()
+                 << V::kName << " sample " << k << ", q = " << s.q.transpose()
+                 << ", qdot = " << s.qdot.transpose() << ", v_c_w = " << s.v_c_w.transpose());
     Matrix6 M;
     Vector6 H, qddot;
     typename V::InputMatrix S;
     Model::dynamics(p, s.q, s.qdot, s.v_c_w, &M, &H, &S);
     Model::forward_dynamics(p, s.q, s.qdot, s.v_c_w, s.tau, &qddot);
 
-    const oracle::Generalized expected = oracle::generalized_dynamics(vehicle, s.q, s.qdot, s.v_c_w);
+    const oracle::Generalized expected =
+        oracle::generalized_dynamics(vehicle, s.q, s.qdot, s.v_c_w);
     const Vector6 expected_qddot =
         oracle::forward_dynamics(vehicle, s.q, s.qdot, s.v_c_w, Eigen::VectorXd(s.tau));
 
@@ -108,15 +109,15 @@ TYPED_TEST(GeneratedVsNewtonEuler, InverseDynamicsAgreesWithTheOracle) {
     const auto s = rng.template State<V::kNumThrusters>();
     Vector6 a;
     for (int i = 0; i < 6; ++i) a(i) = rng.Uniform(-5.0, 5.0);
-    SCOPED_TRACE(::testing::Message() << V::kName << " sample " << k << ", q = "
-                                      << s.q.transpose() << ", qdot = " << s.qdot.transpose()
-                                      << ", qddot = " << a.transpose());
+    SCOPED_TRACE(::testing::Message()
+                 << V::kName << " sample " << k << ", q = " << s.q.transpose()
+                 << ", qdot = " << s.qdot.transpose() << ", qddot = " << a.transpose());
     const oracle::Generalized o = oracle::generalized_dynamics(vehicle, s.q, s.qdot, s.v_c_w);
     Vector6 tau_gen;
     Model::inverse_dynamics(p, s.q, s.qdot, s.v_c_w, a, &tau_gen);
     ComparisonStats st;
-    ASSERT_TRUE(CompareMatrices(tau_gen, Vector6(o.M * a + o.H), kOracleTolerance,
-                                kAbsoluteFloor, &st))
+    ASSERT_TRUE(
+        CompareMatrices(tau_gen, Vector6(o.M * a + o.H), kOracleTolerance, kAbsoluteFloor, &st))
         << "M qddot + H";
     worst.Update(st.normalized_error, k);
 
@@ -148,9 +149,9 @@ TYPED_TEST(GeneratedVsNewtonEuler, TrigFormsReadTheAttitudeOnlyFromTheirTrig) {
     Vector6 q_other = s.q;
     q_other.template tail<3>() = other.q.template tail<3>();
     const typename Model::EulerTrig trig = Model::euler_trig(q_other);
-    SCOPED_TRACE(::testing::Message() << V::kName << " sample " << k << ", q = "
-                                      << s.q.transpose() << ", angles of trig = "
-                                      << q_other.template tail<3>().transpose());
+    SCOPED_TRACE(::testing::Message()
+                 << V::kName << " sample " << k << ", q = " << s.q.transpose()
+                 << ", angles of trig = " << q_other.template tail<3>().transpose());
     Matrix6 M;
     Vector6 H, qddot, tau_gen, a;
     for (int i = 0; i < 6; ++i) a(i) = rng.Uniform(-5.0, 5.0);
@@ -171,8 +172,8 @@ TYPED_TEST(GeneratedVsNewtonEuler, TrigFormsReadTheAttitudeOnlyFromTheirTrig) {
     ASSERT_TRUE(CompareMatrices(qddot, expected_qddot, kOracleTolerance, kAbsoluteFloor, &st))
         << "qddot";
     worst.Update(st.normalized_error, k);
-    ASSERT_TRUE(CompareMatrices(tau_gen, Vector6(o.M * a + o.H), kOracleTolerance,
-                                kAbsoluteFloor, &st))
+    ASSERT_TRUE(
+        CompareMatrices(tau_gen, Vector6(o.M * a + o.H), kOracleTolerance, kAbsoluteFloor, &st))
         << "M qddot + H";
     worst.Update(st.normalized_error, k);
   }
@@ -212,8 +213,8 @@ TYPED_TEST(GeneratedVsNewtonEuler, SeparateFunctionsEqualDynamicsOutputs) {
     bitwise_S += (S_alone.array() == S.array()).all() ? 1 : 0;
   }
   worst.Report(kSameCodeTolerance);
-  std::cout << "[ measured ] bitwise-equal samples of " << kSamples << ": M " << bitwise_M
-            << ", H " << bitwise_H << ", S " << bitwise_S << '\n';
+  std::cout << "[ measured ] bitwise-equal samples of " << kSamples << ": M " << bitwise_M << ", H "
+            << bitwise_H << ", S " << bitwise_S << '\n';
 }
 
 // Outputs are written through pointers that may be null (docs/model.md, "The generator"): asking

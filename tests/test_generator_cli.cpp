@@ -76,9 +76,9 @@ TEST(GeneratorCli, FixedValuesAreFoldedAndTheirZerosVanish) {
   std::string fixed = seed;
   fixed.replace(at, from.size(), "center_of_buoyancy: {value: [0, 0, 0], unit: m, fixed: true,");
   write_file(dir.path() / "micro_auv.yaml", fixed);
-  ASSERT_EQ(run_command(generate(dir.path() / "micro_auv.yaml", dir.path() / "fixed"), dir.path())
-                .status,
-            0);
+  ASSERT_EQ(
+      run_command(generate(dir.path() / "micro_auv.yaml", dir.path() / "fixed"), dir.path()).status,
+      0);
   ASSERT_EQ(run_command(generate(kSeedVehicle, dir.path() / "seed"), dir.path()).status, 0);
   const std::string folded = read_file(dir.path() / "fixed/micro_auv/model.hpp");
   const std::string seed_model = read_file(dir.path() / "seed/micro_auv/model.hpp");
@@ -139,10 +139,11 @@ TEST(GeneratorCli, AFixedValueBeyondTheFoldableRangeIsRefusedAtItsLine) {
     const std::string from = "center_of_buoyancy: {value: [0, 0, 0], unit: m,";
     const std::size_t at = vehicle.find(from);
     ASSERT_NE(at, std::string::npos);
-    vehicle.replace(at, from.size(), std::string("center_of_buoyancy: {value: [0, ") + value +
-                                         ", 0], unit: m, fixed: true,");
-    const int line = 1 + static_cast<int>(std::count(vehicle.begin(), vehicle.begin() +
-                                                     static_cast<long>(at), '\n'));
+    vehicle.replace(
+        at, from.size(),
+        std::string("center_of_buoyancy: {value: [0, ") + value + ", 0], unit: m, fixed: true,");
+    const int line = 1 + static_cast<int>(std::count(
+                             vehicle.begin(), vehicle.begin() + static_cast<long>(at), '\n'));
     write_file(dir.path() / "micro_auv.yaml", vehicle);
     const auto r =
         run_command(generate(dir.path() / "micro_auv.yaml", dir.path() / "out"), dir.path());
@@ -165,9 +166,8 @@ TEST(GeneratorCli, AThousandThrustersAreDerivedProvedAndEmitted) {
   ScratchDir dir("thousand-thrusters");
   write_file(dir.path() / "micro_auv.yaml",
              remora::test::many_thruster_vehicle(read_file(kSeedVehicle), 1000));
-  const auto r = run_command("timeout 300 " + generate(dir.path() / "micro_auv.yaml",
-                                                       dir.path() / "out"),
-                             dir.path());
+  const auto r = run_command(
+      "timeout 300 " + generate(dir.path() / "micro_auv.yaml", dir.path() / "out"), dir.path());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(read_file(dir.path() / "out/micro_auv/params.hpp").find("kNumThrusters = 1000;"),
             std::string::npos);
@@ -202,8 +202,7 @@ TEST(GeneratorCli, FactoredFormIsProvedAndCheaperThanTheExpandedForm) {
   EXPECT_NE(expanded.find("\n// Form:         expanded: Lagrange's equations as derived "
                           "(remora-gen --form)\n// Regenerate:"),
             std::string::npos);
-  EXPECT_NE(expanded.find("--out DIR --form expanded\n"),
-            std::string::npos);
+  EXPECT_NE(expanded.find("--out DIR --form expanded\n"), std::string::npos);
   for (const char* f : {"dynamics", "inverse_dynamics", "forward_dynamics", "input_matrix"}) {
     const long ops_factored = function_cost(factored, f).first;
     const long ops_expanded = function_cost(expanded, f).first;
@@ -223,15 +222,17 @@ TEST(GeneratorCli, WhereTheProofFailsTheExpandedFormIsEmittedWithAMessage) {
   for (const char* output : {"H", "qddot", "tau_gen"})
     EXPECT_NE(r.err.find(std::string("the body-frame form of ") + output + " is not Lagrange's"),
               std::string::npos)
-        << output << "\n" << r.err;
+        << output << "\n"
+        << r.err;
   for (const char* output : {"M", "S"})
     EXPECT_EQ(r.err.find(std::string("the body-frame form of ") + output + " is not"),
               std::string::npos)
-        << output << "\n" << r.err;
-  ASSERT_EQ(run_command(generate(kSeedVehicle, dir.path() / "expanded", "--form expanded"),
-                        dir.path())
-                .status,
-            0);
+        << output << "\n"
+        << r.err;
+  ASSERT_EQ(
+      run_command(generate(kSeedVehicle, dir.path() / "expanded", "--form expanded"), dir.path())
+          .status,
+      0);
   ASSERT_EQ(run_command(generate(kSeedVehicle, dir.path() / "factored"), dir.path()).status, 0);
   const std::string perturbed = read_file(dir.path() / "perturbed/micro_auv/model.hpp");
   const std::string expanded = read_file(dir.path() / "expanded/micro_auv/model.hpp");
@@ -251,8 +252,7 @@ TEST(GeneratorCli, WhereTheProofFailsTheExpandedFormIsEmittedWithAMessage) {
 
 TEST(GeneratorCli, AnUnknownFormIsRefused) {
   ScratchDir dir("unknown_form");
-  const auto r =
-      run_command(generate(kSeedVehicle, dir.path(), "--form kirchhoff"), dir.path());
+  const auto r = run_command(generate(kSeedVehicle, dir.path(), "--form kirchhoff"), dir.path());
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("--form"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.path() / "micro_auv"));
@@ -400,8 +400,9 @@ TEST_P(GeneratedCode, EachFunctionCommentsItsCostsOnce) {
   ASSERT_EQ(calls.size(), 9u);      // euler_trig and the eight forms with q alone
   for (const FunctionText& f : calls) {
     EXPECT_EQ(count_of(f.text, "Intermediate terms"), 0u) << f.name << ":\n" << f.text;
-    const bool a_model_function = std::any_of(functions.begin(), functions.end(),
-                                              [&f](const FunctionText& g) { return g.name == f.name; });
+    const bool a_model_function =
+        std::any_of(functions.begin(), functions.end(),
+                    [&f](const FunctionText& g) { return g.name == f.name; });
     EXPECT_TRUE(f.name == "euler_trig" || a_model_function) << f.name;
   }
   for (const FunctionText& f : functions) {
@@ -476,9 +477,9 @@ TEST_P(GeneratedCode, CommentsCiteNoIssueNumbers) {
 
 TEST_P(GeneratedCode, SameBytesWhateverTheSymbolSerials) {
   ScratchDir dir("determinism-" + GetParam().name);
-  ASSERT_EQ(run_command(generate(GetParam().file, dir.path(), "--dummy-symbols 313"), dir.path())
-                .status,
-            0);
+  ASSERT_EQ(
+      run_command(generate(GetParam().file, dir.path(), "--dummy-symbols 313"), dir.path()).status,
+      0);
   for (const auto& f : kFiles)
     EXPECT_TRUE(read_file(dir.path() / GetParam().name / f) == file(f))
         << GetParam().name << "/" << f << " differs between two runs";
@@ -486,10 +487,10 @@ TEST_P(GeneratedCode, SameBytesWhateverTheSymbolSerials) {
 
 INSTANTIATE_TEST_SUITE_P(
     Vehicles, GeneratedCode,
-    ::testing::Values(
-        VehicleCase{"micro_auv", kSource / "generator/vehicles/micro_auv.yaml"},
-        VehicleCase{"bluerov2_heavy", kSource / "generator/vehicles/bluerov2_heavy.yaml"},
-        VehicleCase{"tilted_auv", kSource / "tests/vehicles/tilted_auv.yaml"}),
+    ::testing::Values(VehicleCase{"micro_auv", kSource / "generator/vehicles/micro_auv.yaml"},
+                      VehicleCase{"bluerov2_heavy",
+                                  kSource / "generator/vehicles/bluerov2_heavy.yaml"},
+                      VehicleCase{"tilted_auv", kSource / "tests/vehicles/tilted_auv.yaml"}),
     [](const ::testing::TestParamInfo<VehicleCase>& info) { return info.param.name; });
 
 // Every source, script and document of the project (history belongs in git, not in the tree).
@@ -515,7 +516,7 @@ struct BadCase {
   std::string name;
   std::string from;  // text of the seed file to replace (first occurrence)
   std::string to;
-  std::string field;  // expected in the message
+  std::string field;    // expected in the message
   int line_offset = 0;  // the error's line, relative to the line of the replaced text
 };
 
@@ -553,25 +554,29 @@ TEST_P(GeneratorBadInput, RefusedWithFileLineAndFieldAndNothingWritten) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, GeneratorBadInput,
     ::testing::Values(
-        BadCase{"missing_field", "  volume: {value: 2.58e-3, unit: m^3,    source: \"Table 1: V (dry volume)\"}\n",
+        BadCase{"missing_field",
+                "  volume: {value: 2.58e-3, unit: m^3,    source: \"Table 1: V (dry volume)\"}\n",
                 "", "hydrostatics.volume"},
-        BadCase{"wrong_type", "mass: {value: 2.5,", "mass: {value: heavy,", "rigid_body.mass.value"},
+        BadCase{"wrong_type", "mass: {value: 2.5,", "mass: {value: heavy,",
+                "rigid_body.mass.value"},
         BadCase{"negative_mass", "mass: {value: 2.5,", "mass: {value: -2.5,", "rigid_body.mass"},
         BadCase{"negative_volume", "volume: {value: 2.58e-3,", "volume: {value: -2.58e-3,",
                 "hydrostatics.volume"},
-        BadCase{"zero_direction", "direction: {value: [0, 0, 1], source: \"eq. (18): vertical, body +z\"}",
+        BadCase{"zero_direction",
+                "direction: {value: [0, 0, 1], source: \"eq. (18): vertical, body +z\"}",
                 "direction: {value: [0, 0, 0], source: \"zero\"}", "thrusters[3].direction"},
         BadCase{"non_finite_direction",
                 "direction: {value: [0, 0, 1], source: \"eq. (18): vertical, body +z\"}",
                 "direction: {value: [0, .nan, 1], source: \"nan\"}", "thrusters[3].direction"},
         BadCase{"duplicate_thruster", "- name: s2", "- name: s1", "thrusters[1].name"},
-        BadCase{"unknown_key", "rigid_body:\n", "rigid_body:\n  colour: yellow\n", "rigid_body.colour", 1}),
+        BadCase{"unknown_key", "rigid_body:\n", "rigid_body:\n  colour: yellow\n",
+                "rigid_body.colour", 1}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });
 
 TEST(GeneratorCli, UnreadableVehicleFileIsAnError) {
   ScratchDir dir("unreadable");
-  const auto r = run_command(generate(dir.path() / "no_such_vehicle.yaml", dir.path() / "out"),
-                             dir.path());
+  const auto r =
+      run_command(generate(dir.path() / "no_such_vehicle.yaml", dir.path() / "out"), dir.path());
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("no_such_vehicle.yaml"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.path() / "out/micro_auv"));
@@ -683,18 +688,18 @@ TEST_P(GeneratorAdversarial, RefusedWithFileLineOrAcceptedAndCompiles) {
   const auto r = run_command(gen_cmd(file, out), dir.path());
   if (!c.accepted) {
     EXPECT_EQ(r.status, 2) << r.err;
-    EXPECT_NE(r.err.find("v.yaml:" + std::to_string(line_at(text, "\nname:") + 1) +
-                         ": field 'name'"),
-              std::string::npos)
+    EXPECT_NE(
+        r.err.find("v.yaml:" + std::to_string(line_at(text, "\nname:") + 1) + ": field 'name'"),
+        std::string::npos)
         << r.err;
     EXPECT_FALSE(fs::exists(out));
     return;
   }
   ASSERT_EQ(r.status, 0) << r.err;
-  const auto compiled = run_command("g++ -std=gnu++17 -fsyntax-only -Wall -Werror -I " +
-                                        quoted(out) + " -I /usr/include/eigen3 " +
-                                        quoted(out / c.vehicle / "model.cpp"),
-                                    dir.path());
+  const auto compiled =
+      run_command("g++ -std=gnu++17 -fsyntax-only -Wall -Werror -I " + quoted(out) +
+                      " -I /usr/include/eigen3 " + quoted(out / c.vehicle / "model.cpp"),
+                  dir.path());
   EXPECT_EQ(compiled.status, 0) << compiled.err;
 }
 
@@ -704,18 +709,24 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, GeneratorAdversarial,
     ::testing::Values(
         AdversarialVehicle{"source_ending_in_backslash",
-                           {{kMassSource, R"(source: "Table 1: m_1\\")"}}, true, "micro_auv"},
+                           {{kMassSource, R"(source: "Table 1: m_1\\")"}},
+                           true,
+                           "micro_auv"},
         AdversarialVehicle{"source_with_newlines_and_comment_ends",
-                           {{kMassSource, R"(source: "a\nb */ /* c\r\nd ??/")"}}, true,
+                           {{kMassSource, R"(source: "a\nb */ /* c\r\nd ??/")"}},
+                           true,
                            "micro_auv"},
         AdversarialVehicle{"source_with_trigraph_at_the_end",
-                           {{kMassSource, R"(source: "m_1 ??/")"}}, true, "micro_auv"},
+                           {{kMassSource, R"(source: "m_1 ??/")"}},
+                           true,
+                           "micro_auv"},
         AdversarialVehicle{"name_Params", {{"name: micro_auv", "name: Params"}}, true, "Params"},
         AdversarialVehicle{"name_Model", {{"name: micro_auv", "name: Model"}}, true, "Model"},
         AdversarialVehicle{"name_Scalar", {{"name: micro_auv", "name: Scalar"}}, true, "Scalar"},
         AdversarialVehicle{"name_sin", {{"name: micro_auv", "name: sin"}}, true, "sin"},
         AdversarialVehicle{"name_128_characters",
-                           {{"name: micro_auv", "name: " + std::string(128, 'v')}}, true,
+                           {{"name: micro_auv", "name: " + std::string(128, 'v')}},
+                           true,
                            std::string(128, 'v')},
         AdversarialVehicle{"name_std", {{"name: micro_auv", "name: std"}}, false, ""},
         AdversarialVehicle{"name_Eigen", {{"name: micro_auv", "name: Eigen"}}, false, ""},
@@ -723,11 +734,15 @@ INSTANTIATE_TEST_SUITE_P(
         AdversarialVehicle{"name_NAN", {{"name: micro_auv", "name: NAN"}}, false, ""},
         AdversarialVehicle{"name_errno", {{"name: micro_auv", "name: errno"}}, false, ""},
         AdversarialVehicle{"name_EIGEN_STRONG_INLINE",
-                           {{"name: micro_auv", "name: EIGEN_STRONG_INLINE"}}, false, ""},
+                           {{"name: micro_auv", "name: EIGEN_STRONG_INLINE"}},
+                           false,
+                           ""},
         AdversarialVehicle{"name_EDOM", {{"name: micro_auv", "name: EDOM"}}, false, ""},
         AdversarialVehicle{"name_linux", {{"name: micro_auv", "name: linux"}}, false, ""},
         AdversarialVehicle{"name_over_255_characters",
-                           {{"name: micro_auv", "name: " + std::string(300, 'v')}}, false, ""}),
+                           {{"name: micro_auv", "name: " + std::string(300, 'v')}},
+                           false,
+                           ""}),
     [](const ::testing::TestParamInfo<AdversarialVehicle>& info) { return info.param.name; });
 
 TEST(GeneratorBadFile, DevZeroIsRefusedQuicklyWithExitStatus2) {
@@ -741,8 +756,8 @@ TEST(GeneratorBadFile, DevZeroIsRefusedQuicklyWithExitStatus2) {
 
 TEST(GeneratorBadFile, HugeFileIsRefusedWithExitStatus2) {
   ScratchDir dir("gen-huge");
-  write_file(dir.path() / "huge.yaml", read_file(kSeedVehicle) + "# " +
-                                           std::string(remora::kMaxInputFileBytes, 'x') + "\n");
+  write_file(dir.path() / "huge.yaml",
+             read_file(kSeedVehicle) + "# " + std::string(remora::kMaxInputFileBytes, 'x') + "\n");
   const auto r = run_command(gen_cmd(dir.path() / "huge.yaml", dir.path() / "out"), dir.path());
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("limit"), std::string::npos) << r.err;

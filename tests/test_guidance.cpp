@@ -99,7 +99,8 @@ TEST(LosTarget, DegenerateSegmentReturnsNextWaypointWithoutNaN) {
 // r_d = 2 atan2(-0.3, 0.4) = 2 * (-0.6435011087932844).
 TEST(LosGuidance, NormalCaseCommand) {
   LosGuidance guidance({1.0, 2.0}, {wp(0, 0, 0, 0.5), wp(10, 0, 0, 0.5)});
-  const LosCommand cmd = guidance.update(Eigen::Vector3d(5.0, 0.6, 0.0), Eigen::Matrix3d::Identity());
+  const LosCommand cmd =
+      guidance.update(Eigen::Vector3d(5.0, 0.6, 0.0), Eigen::Matrix3d::Identity());
   EXPECT_EQ(cmd.los_case, LosCase::intersection);
   EXPECT_FALSE(cmd.finished);
   EXPECT_EQ(cmd.active_waypoint, 1);
@@ -125,7 +126,8 @@ TEST(LosGuidance, NormalCaseYawedVehicle) {
 // V = 1: u_d = 0.8, w_d = -0.6 (rise), r_d = 0.
 TEST(LosGuidance, DepthOffsetCommandsRise) {
   LosGuidance guidance({1.0, 1.0}, {wp(0, 0, 0, 1.0), wp(10, 0, 0, 1.0)});
-  const LosCommand cmd = guidance.update(Eigen::Vector3d(5.0, 0.0, 0.6), Eigen::Matrix3d::Identity());
+  const LosCommand cmd =
+      guidance.update(Eigen::Vector3d(5.0, 0.0, 0.6), Eigen::Matrix3d::Identity());
   EXPECT_EQ(cmd.los_case, LosCase::intersection);
   EXPECT_NEAR(cmd.velocity_b[0], 0.8, kTol);
   EXPECT_NEAR(cmd.velocity_b[2], -0.6, kTol);
@@ -135,7 +137,8 @@ TEST(LosGuidance, DepthOffsetCommandsRise) {
 // Through the class, no intersection: p = (5,3,0), u_LOS = (5,-3,0)/sqrt(34), V = 1, K = 1.
 TEST(LosGuidance, NoIntersectionCommand) {
   LosGuidance guidance({1.0, 1.0}, {wp(0, 0, 0, 1.0), wp(10, 0, 0, 1.0)});
-  const LosCommand cmd = guidance.update(Eigen::Vector3d(5.0, 3.0, 0.0), Eigen::Matrix3d::Identity());
+  const LosCommand cmd =
+      guidance.update(Eigen::Vector3d(5.0, 3.0, 0.0), Eigen::Matrix3d::Identity());
   EXPECT_EQ(cmd.los_case, LosCase::no_intersection);
   expect_vec_near(cmd.los_target_w, kPk1, 0.0);
   EXPECT_NEAR(cmd.velocity_b[0], 1.0, kTol);  // unit LOS even though the target is 5.83 m away
@@ -145,7 +148,8 @@ TEST(LosGuidance, NoIntersectionCommand) {
 // Past p_k+1 (but outside its sphere): aim back at it. p = (13,0.6,0): u_LOS = (-3,-0.6,0)/|.|.
 TEST(LosGuidance, BeyondNextWaypointTurnsBack) {
   LosGuidance guidance({1.0, 1.0}, {wp(0, 0, 0, 1.0), wp(10, 0, 0, 1.0), wp(10, 10, 0, 1.0)});
-  const LosCommand cmd = guidance.update(Eigen::Vector3d(13.0, 0.6, 0.0), Eigen::Matrix3d::Identity());
+  const LosCommand cmd =
+      guidance.update(Eigen::Vector3d(13.0, 0.6, 0.0), Eigen::Matrix3d::Identity());
   EXPECT_EQ(cmd.los_case, LosCase::beyond_next_waypoint);
   EXPECT_EQ(cmd.active_waypoint, 1);
   EXPECT_NEAR(cmd.velocity_b[0], 1.0, kTol);
@@ -172,18 +176,21 @@ TEST(LosGuidance, HeadingSignNed) {
 // p = (9.5,0.2,0) is within R of (10,0,0): switch to (10,0,0) -> (10,10,0). There: b = 19.6,
 // c = 0.25 + 96.04 - 1 = 95.29, D = 3, gamma = (-19.6 + sqrt 3)/2, target y = 0.2 + sqrt(3)/2.
 TEST(LosGuidance, SwitchesWithinRadius) {
-  LosGuidance guidance({1.0, 1.0},
-                       {wp(0, 0, 0, 1.0), wp(10, 0, 0, 1.0), wp(10, 10, 0, 1.0), wp(0, 10, 0, 1.0)});
-  const LosCommand before = guidance.update(Eigen::Vector3d(8.9, 0.0, 0.0), Eigen::Matrix3d::Identity());
+  LosGuidance guidance(
+      {1.0, 1.0}, {wp(0, 0, 0, 1.0), wp(10, 0, 0, 1.0), wp(10, 10, 0, 1.0), wp(0, 10, 0, 1.0)});
+  const LosCommand before =
+      guidance.update(Eigen::Vector3d(8.9, 0.0, 0.0), Eigen::Matrix3d::Identity());
   EXPECT_EQ(before.active_waypoint, 1);  // 1.1 m away: not yet
   EXPECT_EQ(guidance.active_segment(), 0u);
-  const LosCommand cmd = guidance.update(Eigen::Vector3d(9.5, 0.2, 0.0), Eigen::Matrix3d::Identity());
+  const LosCommand cmd =
+      guidance.update(Eigen::Vector3d(9.5, 0.2, 0.0), Eigen::Matrix3d::Identity());
   EXPECT_EQ(cmd.active_waypoint, 2);
   EXPECT_EQ(guidance.active_segment(), 1u);
   EXPECT_EQ(cmd.los_case, LosCase::intersection);
   expect_vec_near(cmd.los_target_w, Eigen::Vector3d(10.0, 0.2 + std::sqrt(3.0) / 2.0, 0.0), kTol);
   // The index never goes back, even if the vehicle does.
-  const LosCommand back = guidance.update(Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Matrix3d::Identity());
+  const LosCommand back =
+      guidance.update(Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Matrix3d::Identity());
   EXPECT_EQ(back.active_waypoint, 2);
 }
 
@@ -191,7 +198,8 @@ TEST(LosGuidance, SwitchesWithinRadius) {
 TEST(LosGuidance, SkipsSeveralWaypointsInOneUpdate) {
   LosGuidance guidance({1.0, 1.0}, {wp(0, 0, 0, 1.0), wp(1, 0, 0, 1.0), wp(1.5, 0, 0, 1.0),
                                     wp(1.5, 0.5, 0, 1.0), wp(10, 0, 0, 1.0)});
-  const LosCommand cmd = guidance.update(Eigen::Vector3d(1.2, 0.1, 0.0), Eigen::Matrix3d::Identity());
+  const LosCommand cmd =
+      guidance.update(Eigen::Vector3d(1.2, 0.1, 0.0), Eigen::Matrix3d::Identity());
   EXPECT_EQ(cmd.active_waypoint, 4);
   EXPECT_EQ(guidance.active_segment(), 3u);
   EXPECT_FALSE(cmd.finished);
@@ -213,7 +221,8 @@ TEST(LosGuidance, HoldsAfterTheLastWaypoint) {
   // reset() restarts the route.
   guidance.reset();
   EXPECT_EQ(guidance.active_segment(), 0u);
-  const LosCommand again = guidance.update(Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Matrix3d::Identity());
+  const LosCommand again =
+      guidance.update(Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Matrix3d::Identity());
   EXPECT_FALSE(again.finished);
   EXPECT_NEAR(again.velocity_b[0], 1.0, kTol);
 }
@@ -222,7 +231,8 @@ TEST(LosGuidance, ZeroLengthSegmentIsSkipped) {
   // A repeated waypoint in the middle: (0,0,0) -> (0,0,0) is skipped, the command follows
   // (0,0,0) -> (10,0,0): target (1,0,0), straight ahead.
   LosGuidance guidance({1.0, 1.0}, {wp(0, 0, 0, 1.0), wp(0, 0, 0, 1.0), wp(10, 0, 0, 1.0)});
-  const LosCommand cmd = guidance.update(Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Matrix3d::Identity());
+  const LosCommand cmd =
+      guidance.update(Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Matrix3d::Identity());
   EXPECT_TRUE(cmd.velocity_b.allFinite());
   EXPECT_EQ(cmd.active_waypoint, 2);
   EXPECT_EQ(cmd.los_case, LosCase::intersection);
@@ -230,7 +240,8 @@ TEST(LosGuidance, ZeroLengthSegmentIsSkipped) {
 
   // A route made of one repeated point, the vehicle far away: reached by definition, hold.
   LosGuidance point({1.0, 1.0}, {wp(3, 3, 3, 1.0), wp(3, 3, 3, 1.0)});
-  const LosCommand hold = point.update(Eigen::Vector3d(20.0, 0.0, 0.0), Eigen::Matrix3d::Identity());
+  const LosCommand hold =
+      point.update(Eigen::Vector3d(20.0, 0.0, 0.0), Eigen::Matrix3d::Identity());
   EXPECT_TRUE(hold.finished);
   EXPECT_TRUE(hold.velocity_b.isZero(0.0));
   EXPECT_DOUBLE_EQ(point.cross_track_error(Eigen::Vector3d(3.0, 7.0, 3.0)), 4.0);
@@ -311,8 +322,7 @@ TEST(LosGuidance, InvalidRoutesThrowWithIndex) {
 TEST(LosGuidance, InvalidParamsThrowNamingTheField) {
   const std::vector<Waypoint> route = {wp(0, 0, 0, 1), wp(1, 0, 0, 1)};
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(message_of({-1.0, 1.0}, route),
-            "los guidance: radius must be finite and > 0, got -1");
+  EXPECT_EQ(message_of({-1.0, 1.0}, route), "los guidance: radius must be finite and > 0, got -1");
   EXPECT_NE(message_of({0.0, 1.0}, route).find("radius"), std::string::npos);
   EXPECT_NE(message_of({nan, 1.0}, route).find("radius"), std::string::npos);
   const std::string yaw = message_of({1.0, -0.5}, route);
@@ -322,10 +332,10 @@ TEST(LosGuidance, InvalidParamsThrowNamingTheField) {
 }
 
 TEST(LosGuidance, UpdateDoesNotAllocate) {
-  LosGuidance guidance({1.0, 1.0},
-                       {wp(0, 0, 0, 1.0), wp(10, 0, 0, 1.0), wp(10, 10, 0, 1.0), wp(0, 10, 1, 1.0)});
+  LosGuidance guidance(
+      {1.0, 1.0}, {wp(0, 0, 0, 1.0), wp(10, 0, 0, 1.0), wp(10, 10, 0, 1.0), wp(0, 10, 1, 1.0)});
   // Every branch: intersection, switch, beyond, no intersection, switch, finish, hold.
-  const Eigen::Vector3d points[] = {{5.0, 0.6, 0.0},  {9.5, 0.2, 0.0},  {13.0, 5.0, 0.0},
+  const Eigen::Vector3d points[] = {{5.0, 0.6, 0.0},   {9.5, 0.2, 0.0},  {13.0, 5.0, 0.0},
                                     {12.0, 12.0, 0.0}, {10.0, 9.5, 0.0}, {0.2, 10.0, 1.0},
                                     {0.0, 0.0, 0.0}};
   double sum = 0.0;

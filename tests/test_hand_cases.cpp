@@ -34,9 +34,9 @@ TEST(HandCases, SeedAtRestAndLevelRisesByNetBuoyancy) {
   using Model = MicroAuv::Model;
   const MicroAuv::Params p{};
   const double expected_z = NetBuoyancyHeaveAcceleration(p);
-  std::cout << "[ measured ] micro_auv: m g = " << p.m * p.g << " N, rho Vol g = "
-            << p.rho * p.volume * p.g << " N, expected qddot_z = " << expected_z << " m/s^2"
-            << '\n';
+  std::cout << "[ measured ] micro_auv: m g = " << p.m * p.g
+            << " N, rho Vol g = " << p.rho * p.volume * p.g
+            << " N, expected qddot_z = " << expected_z << " m/s^2" << '\n';
   ASSERT_LT(expected_z, 0.0) << "the seed vehicle is positively buoyant (equations.md §8)";
 
   RandomStateGenerator rng;
@@ -67,7 +67,8 @@ TEST(HandCases, TiltedAuvAtRestAndLevelHeaveByNetBuoyancy) {
   Model::forward_dynamics(p, Vector6::Zero(), Vector6::Zero(), Vector3::Zero(),
                           TiltedAuv::ThrustVector::Zero(), &qddot);
   const double expected_z = NetBuoyancyHeaveAcceleration(p);
-  EXPECT_TRUE(CompareScalars(qddot(2), expected_z, std::abs(expected_z), kClosedFormTolerance, 0.0));
+  EXPECT_TRUE(
+      CompareScalars(qddot(2), expected_z, std::abs(expected_z), kClosedFormTolerance, 0.0));
   EXPECT_EQ(std::signbit(qddot(2)), std::signbit(p.m - p.rho * p.volume));
   EXPECT_LT(std::abs(qddot(0)) + std::abs(qddot(1)), kClosedFormTolerance * std::abs(expected_z));
   std::cout << "[ measured ] tilted_auv: qddot at rest, level = " << qddot.transpose()
@@ -116,7 +117,8 @@ void CheckPureSurge(const typename V::Params& p, const typename V::ThrustVector&
   const double expected_surge = force / (p.m + p.m_ax);
   std::cout << "[ measured ] " << V::kName << ": tau = " << tau.transpose()
             << ", qddot(tau) - qddot(0) = " << thrust_part.transpose() << '\n';
-  EXPECT_TRUE(CompareScalars(thrust_part(0), expected_surge, expected_surge, kClosedFormTolerance, 0.0));
+  EXPECT_TRUE(
+      CompareScalars(thrust_part(0), expected_surge, expected_surge, kClosedFormTolerance, 0.0));
   // Sway, heave, roll, pitch and yaw: |.| < 1e-12 relative to the surge acceleration.
   for (int i = 1; i < 6; ++i) {
     EXPECT_LT(std::abs(thrust_part(i)), kClosedFormTolerance * expected_surge)
@@ -132,7 +134,8 @@ typename V::ThrustVector SurgeAllocation(const typename V::Params& p, double for
   wrench(0) = force;
   // Minimum-norm solution = S^+ wrench (S has full row rank, checked below).
   const Eigen::MatrixXd S_dyn = S;
-  typename V::ThrustVector tau = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(S_dyn).solve(wrench);
+  typename V::ThrustVector tau =
+      Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(S_dyn).solve(wrench);
   EXPECT_TRUE(CompareMatrices(Vector6(S * tau), wrench, kClosedFormTolerance, 0.0))
       << "S S^+ w != w";
   return tau;

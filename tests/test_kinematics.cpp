@@ -21,7 +21,6 @@ using test::random_pose;
 constexpr double kFiniteDifferenceTolerance = 1e-8;
 constexpr double kFiniteDifferenceStep = 1e-6;
 
-
 TEST(Kinematics, RotationAndRateMapsMatchTheirDefinitions) {
   std::mt19937_64 rng(7);
   for (int k = 0; k < 50; ++k) {
@@ -57,10 +56,9 @@ TEST(Kinematics, RotationAndRateMapsMatchTheirDefinitions) {
                   .maxCoeff(),
               1e-14);
     const Matrix6 J = jacobian(q);
-    EXPECT_LT((jacobian_inverse_transpose(q) * J.transpose() - Matrix6::Identity())
-                  .cwiseAbs()
-                  .maxCoeff(),
-              1e-14);
+    EXPECT_LT(
+        (jacobian_inverse_transpose(q) * J.transpose() - Matrix6::Identity()).cwiseAbs().maxCoeff(),
+        1e-14);
   }
 }
 
@@ -80,8 +78,7 @@ TEST(Kinematics, DerivativesMatchCentralDifferences) {
     const Eigen::Matrix3d dWinv_fd = (angular_rate_map_inverse(plus(1), plus(2)) -
                                       angular_rate_map_inverse(minus(1), minus(2))) /
                                      (2.0 * h);
-    EXPECT_LT((rotation_body_to_world_derivative(angles(0), angles(1), angles(2), eta_dot) -
-               dAT_fd)
+    EXPECT_LT((rotation_body_to_world_derivative(angles(0), angles(1), angles(2), eta_dot) - dAT_fd)
                   .cwiseAbs()
                   .maxCoeff(),
               kFiniteDifferenceTolerance);

@@ -50,14 +50,17 @@ TYPED_TEST(LagrangeFromEnergies, MassMatrixIsTheHessianOfTInQdot) {
     const Vector6 q = rng.Configuration();
     const Vector6 qdot = rng.Rate();
     SCOPED_TRACE(::testing::Message() << V::kName << " sample " << k << ", q = " << q.transpose());
-    const auto T = [&](const Vector6& rate) { return Model::kinetic_energy(p, q, rate, no_current); };
+    const auto T = [&](const Vector6& rate) {
+      return Model::kinetic_energy(p, q, rate, no_current);
+    };
 
     Matrix6 M_fd;
     for (int i = 0; i < 6; ++i) {
       for (int j = 0; j < 6; ++j) {
         const Vector6 ei = Vector6::Unit(i) * h, ej = Vector6::Unit(j) * h;
-        M_fd(i, j) = (T(qdot + ei + ej) - T(qdot + ei - ej) - T(qdot - ei + ej) + T(qdot - ei - ej)) /
-                     (4.0 * h * h);
+        M_fd(i, j) =
+            (T(qdot + ei + ej) - T(qdot + ei - ej) - T(qdot - ei + ej) + T(qdot - ei - ej)) /
+            (4.0 * h * h);
       }
     }
     Matrix6 M;
@@ -96,8 +99,7 @@ TYPED_TEST(LagrangeFromEnergies, BiasVectorFollowsFromTAndV) {
     Vector6 H_fd;
     for (int i = 0; i < 6; ++i) {
       // sum_j d(p_i)/dq_j qdot_j = directional derivative of p_i along qdot in q.
-      const double dp_dq_qdot =
-          (momentum(q + c * qdot, i) - momentum(q - c * qdot, i)) / (2.0 * c);
+      const double dp_dq_qdot = (momentum(q + c * qdot, i) - momentum(q - c * qdot, i)) / (2.0 * c);
       const Vector6 e = Vector6::Unit(i) * c;
       const double dT_dq = (T(q + e, qdot) - T(q - e, qdot)) / (2.0 * c);
       const double dV_dq = (Vpot(q + e) - Vpot(q - e)) / (2.0 * c);

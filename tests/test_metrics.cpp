@@ -83,7 +83,8 @@ TEST(Indicators, KurtosisOfASmallSample) {
 
   // Numerically sound: the same sample offset by 1e9 (raw-moment formulas lose every digit).
   Indicators offset(1);
-  for (int i = 0; i < 5; ++i) offset.add(i * 0.1, 0.1, vec({1e9 + values[i]}), Vector6d::Zero(), 0.0);
+  for (int i = 0; i < 5; ++i)
+    offset.add(i * 0.1, 0.1, vec({1e9 + values[i]}), Vector6d::Zero(), 0.0);
   EXPECT_NEAR(offset.summary().tau_norm_kurtosis_pearson, kPearson, 1e-6);
 }
 
@@ -197,9 +198,9 @@ TEST(Indicators, Validation) {
   }
   const Eigen::VectorXd tau = Eigen::VectorXd::Zero(6);
   EXPECT_THROW(indicators.add(0.0, 0.0, tau, Vector6d::Zero(), 0.0), std::invalid_argument);
-  EXPECT_THROW(indicators.add(0.0, std::numeric_limits<double>::quiet_NaN(), tau,
-                              Vector6d::Zero(), 0.0),
-               std::invalid_argument);
+  EXPECT_THROW(
+      indicators.add(0.0, std::numeric_limits<double>::quiet_NaN(), tau, Vector6d::Zero(), 0.0),
+      std::invalid_argument);
   EXPECT_EQ(indicators.sample_count(), 0u);
 }
 

@@ -10,9 +10,9 @@
 //
 // The generated functions are noexcept: an allocation inside one of them would throw through
 // noexcept and std::terminate the test binary — a loud failure (ctest reports it), not a pass.
-#define eigen_assert(x)                       \
-  do {                                        \
-    if (!(x)) throw std::runtime_error(#x);   \
+#define eigen_assert(x)                     \
+  do {                                      \
+    if (!(x)) throw std::runtime_error(#x); \
   } while (false)
 
 #include <limits>
@@ -89,7 +89,8 @@ TYPED_TEST(NoAllocation, GeneratedFunctionsDoNotAllocate) {
       Model::dynamics(p, s.q, s.qdot, s.v_c_w, nullptr, &H, nullptr);
       Model::forward_dynamics(p, s.q, s.qdot, s.v_c_w, tau, &qddot);
       energy = Model::kinetic_energy(p, s.q, s.qdot, s.v_c_w) + Model::potential_energy(p, s.q);
-    }) << V::kName << " sample " << k;
+    }) << V::kName
+       << " sample " << k;
     EXPECT_TRUE(M.allFinite() && H.allFinite() && S.allFinite() && qddot.allFinite() &&
                 std::isfinite(energy));
   }

@@ -358,7 +358,8 @@ TEST(OracleGeneralized, ForwardDynamicsRejectsWrongTauSize) {
 TEST(OracleGeneralized, HeaveAtRestLevel) {
   const Vehicle v = micro_auv_table1();
   const double expected_zddot = (v.m * v.g - v.rho * v.volume * v.g) / (v.m + v.added_mass.z());
-  EXPECT_LT(expected_zddot, 0.0);  // equations.md §8: the seed vehicle is positively buoyant (rises)
+  EXPECT_LT(expected_zddot,
+            0.0);  // equations.md §8: the seed vehicle is positively buoyant (rises)
   Sampler s(10);
   for (int i = 0; i < 100; ++i) {
     Vector6 q = s.q();

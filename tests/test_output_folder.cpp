@@ -25,16 +25,16 @@
 extern char** environ;
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 using remora::test::line_at;
 using remora::test::quoted;
 using remora::test::read_file;
+using remora::test::remora_cmd;
 using remora::test::replace_first;
 using remora::test::run_command;
 using remora::test::ScratchDir;
-using remora::test::write_file;
-using nlohmann::json;
-using remora::test::remora_cmd;
 using remora::test::temporaries_in;
+using remora::test::write_file;
 
 namespace {
 
@@ -92,14 +92,15 @@ TEST(OutputFolder, SecondRunIntoTheSameFolderIsRefusedAndTheFirstRunsFilesMatch)
   ScratchDir dir("output-race");
   const fs::path scenario = long_scenario(dir.path());
   const fs::path out = dir.path() / "out";
-  const pid_t first = spawn({REMORA_EXE, "run", scenario.string(), "--quiet", "--out", out.string()},
-                            dir.path() / "first.out", dir.path() / "first.err");
+  const pid_t first =
+      spawn({REMORA_EXE, "run", scenario.string(), "--quiet", "--out", out.string()},
+            dir.path() / "first.out", dir.path() / "first.err");
   ASSERT_GT(first, 0);
   // Running: it holds the lock and writes its CSV under a temporary name.
   ASSERT_TRUE(wait_until([&] { return !temporaries_in(out).empty(); }));
-  const auto second = run_command(remora_cmd("run " + quoted(scenario) +
-                                             " --controller smc --quiet --out " + quoted(out)),
-                                  dir.path());
+  const auto second = run_command(
+      remora_cmd("run " + quoted(scenario) + " --controller smc --quiet --out " + quoted(out)),
+      dir.path());
   EXPECT_EQ(second.status, 2);
   EXPECT_NE(second.err.find("is in use by another remora process"), std::string::npos)
       << second.err;
@@ -141,9 +142,9 @@ TEST(OutputFolder, KilledRunLeavesNoFinalFileAndTheNextRunRemovesItsTemporaries)
   EXPECT_FALSE(fs::exists(out / "S1a_asmc.csv"));
   EXPECT_FALSE(fs::exists(out / "S1a_asmc.json"));
   EXPECT_FALSE(temporaries_in(out).empty()) << "the killed run's temporary is still there";
-  const auto next = run_command(remora_cmd("run " + quoted(kScenarios / "S2.yaml") +
-                                           " --quiet --out " + quoted(out)),
-                                dir.path());
+  const auto next = run_command(
+      remora_cmd("run " + quoted(kScenarios / "S2.yaml") + " --quiet --out " + quoted(out)),
+      dir.path());
   EXPECT_NE(next.status, 2) << next.err;
   EXPECT_TRUE(temporaries_in(out).empty()) << temporaries_in(out).front();
 }
@@ -160,9 +161,8 @@ TEST(OutputFolder, KilledPaperLeavesTemporariesThatTheNextRunRemoves) {
                             dir.path() / "paper.out", dir.path() / "paper.err");
   ASSERT_GT(paper, 0);
   // Killed in the middle of S1a with SMC, the first run's pair in place.
-  ASSERT_TRUE(wait_until([&] {
-    return fs::exists(out / "S1a_asmc.json") && !temporaries_in(out).empty();
-  }));
+  ASSERT_TRUE(wait_until(
+      [&] { return fs::exists(out / "S1a_asmc.json") && !temporaries_in(out).empty(); }));
   ::kill(paper, SIGKILL);
   EXPECT_EQ(wait_exit(paper), -1) << "killed, not finished";
   EXPECT_FALSE(temporaries_in(out).empty());
@@ -171,9 +171,9 @@ TEST(OutputFolder, KilledPaperLeavesTemporariesThatTheNextRunRemoves) {
       EXPECT_TRUE(fs::exists(fs::path(e.path()).replace_extension(".json"))) << e.path();
     }
   }
-  const auto next = run_command(remora_cmd("run " + quoted(kScenarios / "S1a.yaml") +
-                                           " --quiet --out " + quoted(out)),
-                                dir.path());
+  const auto next = run_command(
+      remora_cmd("run " + quoted(kScenarios / "S1a.yaml") + " --quiet --out " + quoted(out)),
+      dir.path());
   EXPECT_EQ(next.status, 0) << next.err;
   EXPECT_TRUE(temporaries_in(out).empty());
 }
@@ -182,9 +182,9 @@ TEST(OutputFolder, JsonDestinationThatIsAFolderKeepsNoNewCsvAndNoTemporary) {
   ScratchDir dir("output-json-dir");
   const fs::path out = dir.path() / "out";
   fs::create_directories(out / "S1a_asmc.json");
-  const auto r = run_command(remora_cmd("run " + quoted(kScenarios / "S1a.yaml") +
-                                        " --quiet --out " + quoted(out)),
-                             dir.path());
+  const auto r = run_command(
+      remora_cmd("run " + quoted(kScenarios / "S1a.yaml") + " --quiet --out " + quoted(out)),
+      dir.path());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("S1a_asmc.json"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out / "S1a_asmc.csv"));
@@ -197,9 +197,9 @@ TEST(OutputFolder, MatDestinationThatIsAFolderCommitsNothingAndLeavesNoTemporary
   ScratchDir dir("output-mat-dir");
   const fs::path out = dir.path() / "out";
   fs::create_directories(out / "S1a_asmc.mat");
-  const auto r = run_command(remora_cmd("run " + quoted(kScenarios / "S1a.yaml") +
-                                        " --mat --quiet --out " + quoted(out)),
-                             dir.path());
+  const auto r = run_command(
+      remora_cmd("run " + quoted(kScenarios / "S1a.yaml") + " --mat --quiet --out " + quoted(out)),
+      dir.path());
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("S1a_asmc.mat"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out / "S1a_asmc.csv"));
@@ -208,18 +208,18 @@ TEST(OutputFolder, MatDestinationThatIsAFolderCommitsNothingAndLeavesNoTemporary
   // The paper: S1a with ASMC is its first run; nothing of it is committed.
   const fs::path paper_out = dir.path() / "paper";
   fs::create_directories(paper_out / "S1a_asmc.mat");
-  const auto p = run_command(remora_cmd("paper --mat --no-figures --draws 0 --quiet --out " +
-                                        quoted(paper_out)),
-                             dir.path());
+  const auto p = run_command(
+      remora_cmd("paper --mat --no-figures --draws 0 --quiet --out " + quoted(paper_out)),
+      dir.path());
   EXPECT_EQ(p.status, 2) << p.err;
   EXPECT_FALSE(fs::exists(paper_out / "S1a_asmc.csv"));
   EXPECT_FALSE(fs::exists(paper_out / "S1a_asmc.json"));
   EXPECT_TRUE(temporaries_in(paper_out).empty()) << temporaries_in(paper_out).front();
   // And with the destination free, the three are there.
   fs::remove(out / "S1a_asmc.mat");
-  const auto again = run_command(remora_cmd("run " + quoted(kScenarios / "S1a.yaml") +
-                                            " --mat --quiet --out " + quoted(out)),
-                                 dir.path());
+  const auto again = run_command(
+      remora_cmd("run " + quoted(kScenarios / "S1a.yaml") + " --mat --quiet --out " + quoted(out)),
+      dir.path());
   EXPECT_EQ(again.status, 0) << again.err;
   for (const char* f : {"S1a_asmc.csv", "S1a_asmc.json", "S1a_asmc.mat"})
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;

@@ -28,8 +28,8 @@ constexpr double kAlpha = 1e-8;
 constexpr double kSkewTolerance = 1e-4;  // = sqrt(kAlpha)
 
 // Energy run (brief): 10 s of RK4 at dt = 1 ms.
-constexpr double kDt = 1e-3;       // [s]
-constexpr int kSteps = 10000;      // 10 s
+constexpr double kDt = 1e-3;   // [s]
+constexpr int kSteps = 10000;  // 10 s
 // |E(t) - E(0)| / max_t T(t) over the run. Measured at dt = 1 ms: 1.1e-11 (micro_auv,
 // r_B_z = -0.01), 7.6e-12 (tilted_auv) and 2.1e-12 (bluerov2_heavy); it is RK4 truncation, not
 // roundoff: it scales as dt^4 (2.8e-9, 1.7e-10, 1.1e-11, 6.9e-13 for dt = 4, 2, 1, 0.5 ms on
@@ -153,11 +153,11 @@ void CheckEnergyConserved(const typename V::Params& p, const char* label) {
   const double relative_drift = max_drift / max_T;
   EXPECT_LE(relative_drift, kEnergyDriftBound)
       << label << ": max |E - E0| = " << max_drift << " J, max T = " << max_T << " J";
-  std::cout << "[ measured ] " << label << ": 10 s RK4 dt = 1 ms, E0 = " << E0
-            << " J, T0 = " << T0 << " J, max T = " << max_T << " J, max |T - T0| = "
-            << max_exchange << " J, max |E - E0| = " << max_drift
-            << " J, relative to max T = " << relative_drift << " (bound " << kEnergyDriftBound
-            << "), max |theta| = " << max_abs_theta << " rad" << '\n';
+  std::cout << "[ measured ] " << label << ": 10 s RK4 dt = 1 ms, E0 = " << E0 << " J, T0 = " << T0
+            << " J, max T = " << max_T << " J, max |T - T0| = " << max_exchange
+            << " J, max |E - E0| = " << max_drift << " J, relative to max T = " << relative_drift
+            << " (bound " << kEnergyDriftBound << "), max |theta| = " << max_abs_theta << " rad"
+            << '\n';
   ::testing::Test::RecordProperty(std::string(label) + "_relative_energy_drift",
                                   std::to_string(relative_drift));
 }
@@ -202,11 +202,13 @@ TYPED_TEST(PhysicsIdentities, PowerBalanceWithDampingAndThrust) {
     for (int i = 0; i < 6; ++i) {
       const Vector6 ec = Vector6::Unit(i) * kPowerConfigStep;
       const Vector6 er = Vector6::Unit(i) * kPowerQdotStep;
-      dT_dq_qdot += (T(s.q + ec, s.qdot) - T(s.q - ec, s.qdot)) / (2.0 * kPowerConfigStep) * s.qdot(i);
+      dT_dq_qdot +=
+          (T(s.q + ec, s.qdot) - T(s.q - ec, s.qdot)) / (2.0 * kPowerConfigStep) * s.qdot(i);
       dV_dq_qdot += (Model::potential_energy(p, Vector6(s.q + ec)) -
                      Model::potential_energy(p, Vector6(s.q - ec))) /
                     (2.0 * kPowerConfigStep) * s.qdot(i);
-      dT_dqdot_qddot += (T(s.q, s.qdot + er) - T(s.q, s.qdot - er)) / (2.0 * kPowerQdotStep) * qddot(i);
+      dT_dqdot_qddot +=
+          (T(s.q, s.qdot + er) - T(s.q, s.qdot - er)) / (2.0 * kPowerQdotStep) * qddot(i);
     }
     const double dE_dt = dT_dq_qdot + dV_dq_qdot + dT_dqdot_qddot;
 
@@ -242,10 +244,10 @@ TYPED_TEST(PhysicsIdentities, DriftingWithUniformCurrentFeelsOnlyRestoringForces
     EXPECT_TRUE(CompareMatrices(H_drift, H_restoring, kSameCodeTolerance, 0.0));
     bitwise += (H_drift.array() == H_restoring.array()).all() ? 1 : 0;
     // The pure restoring part is J^T g(q) (Fossen's g(eta)).
-    EXPECT_TRUE(CompareMatrices(H_restoring,
-                                Vector6(oracle::jacobian(q).transpose() *
-                                        oracle::restoring_vector(vehicle, q)),
-                                kOracleTolerance));
+    EXPECT_TRUE(CompareMatrices(
+        H_restoring,
+        Vector6(oracle::jacobian(q).transpose() * oracle::restoring_vector(vehicle, q)),
+        kOracleTolerance));
     // Non-trivial: held still in the same current, the water drags on the vehicle.
     EXPECT_GT((H_held - H_restoring).norm(), 1e-3 * H_restoring.norm() + 1e-3)
         << "the current has no effect on a vehicle held still";

@@ -76,8 +76,8 @@ void check_fourth_order(Integrator integrator, const char* name) {
   const double ratio = error_h / error_h2;
   // error(h) / error(h/2) -> 2^4 = 16 for a fourth-order method (Euler would give 2, a
   // second-order method 4); the h/8 reference's own error (8^-4 of error(h)) shifts it by < 0.5 %.
-  std::printf("%s %s free drift, 1 s: error(h = %g) = %.3e, error(h/2) = %.3e, ratio %.2f\n",
-              name, to_string(integrator), h, error_h, error_h2, ratio);
+  std::printf("%s %s free drift, 1 s: error(h = %g) = %.3e, error(h/2) = %.3e, ratio %.2f\n", name,
+              to_string(integrator), h, error_h, error_h2, ratio);
   EXPECT_GT(error_h2, 1e-12) << "errors at the round-off level say nothing about the order";
   EXPECT_GT(ratio, 12.0);
   EXPECT_LT(ratio, 20.0);
@@ -119,8 +119,8 @@ TEST(Plant, PhiFunctionsMatchTheirDefinitions) {
     }
     return sum;
   };
-  for (const double x : {-0.0, -1e-12, -1e-5, -0.01, -0.3, -0.7, -0.999999, -1.0, -1.000001,
-                         -1.5, -2.785, -4.0, -9.5, -40.0, -700.0, -1e5}) {
+  for (const double x : {-0.0, -1e-12, -1e-5, -0.01, -0.3, -0.7, -0.999999, -1.0, -1.000001, -1.5,
+                         -2.785, -4.0, -9.5, -40.0, -700.0, -1e5}) {
     const detail::PhiFunctions f = detail::phi_functions(x);
     const double got[4] = {f.exp, f.phi1, f.phi2, f.phi3};
     for (int k = 0; k < 4; ++k) {
@@ -342,10 +342,11 @@ TEST(Plant, ExponentialRk4TakesTheStiffYawWithFewerSubsteps) {
   const double e_rk4 = run(Integrator::rk4, 0.0, &first_rk4, &n_rk4);
   const double e_exp = run(Integrator::exponential, 0.0, &first_exp, &n_exp);
   const double e_one = run(Integrator::exponential, 1000.0, &first_one, &n_one);
-  std::printf("free yaw spin, 200 steps: relative error rk4 %.3e (%lld substeps), exponential "
-              "%.3e (%lld), exponential at one substep %.3e (%lld)\n",
-              e_rk4, static_cast<long long>(n_rk4), e_exp, static_cast<long long>(n_exp), e_one,
-              static_cast<long long>(n_one));
+  std::printf(
+      "free yaw spin, 200 steps: relative error rk4 %.3e (%lld substeps), exponential "
+      "%.3e (%lld), exponential at one substep %.3e (%lld)\n",
+      e_rk4, static_cast<long long>(n_rk4), e_exp, static_cast<long long>(n_exp), e_one,
+      static_cast<long long>(n_one));
   EXPECT_EQ(first_rk4, 9);  // ceil(1e-3 * 9679 * 0.9 / 1)
   EXPECT_EQ(first_exp, 3);  // ceil(1e-3 * 9679 * 0.9 / 4)
   EXPECT_EQ(first_one, 1);
@@ -560,9 +561,8 @@ TEST(Plant, InvalidSettingsThrowNamingTheField) {
             std::string::npos);
   s = PlantSettings{};
   s.current_coupling = static_cast<CurrentCoupling>(5);
-  EXPECT_NE(
-      settings_message(s).find("settings.current_coupling must be relative or damping_only"),
-      std::string::npos);
+  EXPECT_NE(settings_message(s).find("settings.current_coupling must be relative or damping_only"),
+            std::string::npos);
   for (const double margin : {0.0, -0.1, kHalfPi, 2.0, nan}) {
     s = PlantSettings{};
     s.pitch_margin = margin;

@@ -13,12 +13,12 @@ namespace fs = std::filesystem;
 using remora::test::line_at;
 using remora::test::quoted;
 using remora::test::read_file;
+using remora::test::remora_cmd;
 using remora::test::replace_first;
 using remora::test::run_command;
 using remora::test::ScratchDir;
-using remora::test::write_file;
-using remora::test::remora_cmd;
 using remora::test::temporaries_in;
+using remora::test::write_file;
 
 namespace {
 

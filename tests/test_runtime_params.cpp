@@ -50,8 +50,7 @@ TYPED_TEST(RuntimeParams, DoublingMassChangesMHQddotAsTheOracleSays) {
     EXPECT_TRUE(CompareMatrices(M, expected.M, kOracleTolerance)) << "M";
     EXPECT_TRUE(CompareMatrices(H, expected.H, kOracleTolerance)) << "H";
     EXPECT_TRUE(CompareMatrices(
-        qddot,
-        oracle::forward_dynamics(heavy_oracle, s.q, s.qdot, s.v_c_w, Eigen::VectorXd(s.tau)),
+        qddot, oracle::forward_dynamics(heavy_oracle, s.q, s.qdot, s.v_c_w, Eigen::VectorXd(s.tau)),
         kOracleTolerance))
         << "qddot";
 
@@ -66,8 +65,8 @@ TYPED_TEST(RuntimeParams, DoublingMassChangesMHQddotAsTheOracleSays) {
     EXPECT_GT(change_M, kMinChange);
     EXPECT_GT(change_H, kMinChange);
     EXPECT_GT(change_qddot, kMinChange) << "translational qddot";
-    EXPECT_TRUE(CompareMatrices(qddot.template tail<3>(), qddot0.template tail<3>(),
-                                kOracleTolerance))
+    EXPECT_TRUE(
+        CompareMatrices(qddot.template tail<3>(), qddot0.template tail<3>(), kOracleTolerance))
         << "m changed the rotational accelerations";
     min_change_M = std::min(min_change_M, change_M);
     min_change_H = std::min(min_change_H, change_H);
@@ -75,8 +74,7 @@ TYPED_TEST(RuntimeParams, DoublingMassChangesMHQddotAsTheOracleSays) {
   }
   std::cout << "[ measured ] " << V::kName << ": smallest relative change from doubling m: M "
             << min_change_M << ", H " << min_change_H << ", translational qddot "
-            << min_change_qddot
-            << std::endl;
+            << min_change_qddot << std::endl;
 }
 
 /// Moves thruster `index` (by name) and turns it to a new unit direction.
@@ -196,8 +194,8 @@ void CheckDefaultsEqualFile(const std::string& path) {
     EXPECT_EQ(seen[name], 1) << "file value '" << name << "' = " << value
                              << " appears this many times in Params";
   }
-  std::cout << "[ measured ] " << V::kName << ": " << fields << " Params defaults equal "
-            << path << std::endl;
+  std::cout << "[ measured ] " << V::kName << ": " << fields << " Params defaults equal " << path
+            << std::endl;
 }
 
 TEST(RuntimeParamsDefaults, SeedParamsEqualVehicleFile) {

@@ -36,7 +36,8 @@ TEST(IntegerText, DigitsOnlyWithinTheTypeAndTheBounds) {
   EXPECT_EQ(remora::read_integer<int>("-3"), -3);
   EXPECT_EQ(remora::read_integer<std::uint64_t>("18446744073709551615"),
             std::numeric_limits<std::uint64_t>::max());
-  for (const char* bad : {"", "+5", " 5", "5 ", "1e3", "5.0", "0x10", "-", "five", "18446744073709551616"})
+  for (const char* bad :
+       {"", "+5", " 5", "5 ", "1e3", "5.0", "0x10", "-", "five", "18446744073709551616"})
     EXPECT_FALSE(remora::read_integer<std::uint64_t>(bad).has_value()) << "'" << bad << "'";
   EXPECT_FALSE(remora::read_integer<std::uint64_t>("-1").has_value());
   EXPECT_FALSE(remora::read_integer<int>("2147483648").has_value());
@@ -52,7 +53,8 @@ TEST(IntegerText, DigitsOnlyWithinTheTypeAndTheBounds) {
 
 TEST(ScenarioFile, TheFourPaperScenariosRead) {
   for (const char* name : {"S1a", "S1b", "S2", "S3"}) {
-    const remora::Scenario s = remora::read_scenario_file((kScenarios / (std::string(name) + ".yaml")).string());
+    const remora::Scenario s =
+        remora::read_scenario_file((kScenarios / (std::string(name) + ".yaml")).string());
     EXPECT_EQ(s.name, name);
     EXPECT_EQ(s.step, 1e-3) << "equations.md §6: 1 kHz";
     EXPECT_EQ(s.vehicle, "micro_auv");
@@ -87,8 +89,8 @@ TEST(ScenarioFile, DampingFeedforwardFormsAndTheSaturationMarginAreRead) {
        {remora::DampingFeedforward::nominal, remora::DampingFeedforward::guaranteed,
         remora::DampingFeedforward::passive, remora::DampingFeedforward::reference,
         remora::DampingFeedforward::saturated}) {
-    const std::string text = replace_first(
-        s1b, at, at + "  damping_feedforward: " + remora::to_string(form) + "\n");
+    const std::string text =
+        replace_first(s1b, at, at + "  damping_feedforward: " + remora::to_string(form) + "\n");
     const remora::Scenario s = remora::parse_scenario(text, "S1b.yaml");
     EXPECT_EQ(s.damping_feedforward, form);
     EXPECT_EQ(s.damping_saturation_margin, remora::kDefaultDampingSaturationMargin);
@@ -98,8 +100,8 @@ TEST(ScenarioFile, DampingFeedforwardFormsAndTheSaturationMarginAreRead) {
                     at + "  damping_feedforward: saturated\n  damping_saturation_margin: 0.4\n"),
       "S1b.yaml");
   EXPECT_EQ(with_margin.damping_saturation_margin, 0.4);
-  for (const char* bad : {"  damping_feedforward: passivity\n",
-                          "  damping_saturation_margin: -0.1\n"}) {
+  for (const char* bad :
+       {"  damping_feedforward: passivity\n", "  damping_saturation_margin: -0.1\n"}) {
     try {
       (void)remora::parse_scenario(replace_first(s1b, at, at + bad), "S1b.yaml");
       ADD_FAILURE() << bad << " accepted";
@@ -157,7 +159,8 @@ class ScenarioBadInput : public ::testing::TestWithParam<BadScenario> {};
 
 TEST_P(ScenarioBadInput, RefusedWithFileLineAndField) {
   const BadScenario& c = GetParam();
-  const std::string base = read_file(kScenarios / (c.name.rfind("route", 0) == 0 ? "S3.yaml" : "S1b.yaml"));
+  const std::string base =
+      read_file(kScenarios / (c.name.rfind("route", 0) == 0 ? "S3.yaml" : "S1b.yaml"));
   ASSERT_NE(base.find(c.from), std::string::npos) << "test case no longer matches the shipped file";
   const std::string bad = replace_first(base, c.from, c.to);
   try {
@@ -165,7 +168,8 @@ TEST_P(ScenarioBadInput, RefusedWithFileLineAndField) {
     FAIL() << "accepted";
   } catch (const remora::ScenarioFileError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("bad.yaml:" + std::to_string(line_at(base, base.find(c.from)) + c.line_offset) + ":"),
+    EXPECT_NE(what.find("bad.yaml:" +
+                        std::to_string(line_at(base, base.find(c.from)) + c.line_offset) + ":"),
               std::string::npos)
         << what;
     EXPECT_NE(what.find("field '" + c.field), std::string::npos) << what;
@@ -175,15 +179,22 @@ TEST_P(ScenarioBadInput, RefusedWithFileLineAndField) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, ScenarioBadInput,
     ::testing::Values(
-        BadScenario{"unknown_key", "duration: 10\n", "duration: 10\nspeed_of_light: 3e8\n", "speed_of_light", 1},
+        BadScenario{"unknown_key", "duration: 10\n", "duration: 10\nspeed_of_light: 3e8\n",
+                    "speed_of_light", 1},
         BadScenario{"unknown_controller", "kind: asmc", "kind: lqr", "controller.kind"},
         BadScenario{"negative_duration", "duration: 10", "duration: -10", "duration"},
         BadScenario{"negative_step", "step: 0.001", "step: -0.001", "step"},
         BadScenario{"nan_gain", "kind: asmc\n", "kind: asmc\n  gains: {asmc: {k_alpha: .nan}}\n",
                     "controller.gains.asmc.k_alpha", 1},
-        BadScenario{"route_empty", "  waypoints:       # [x, y, z, V] (eq. 60), NED [m], speed [m/s]\n    - [0, 0, 0, 0.5]\n    - [8, 0, 1, 0.5]\n    - [8, 8, 1, 0.5]\n    - [0, 8, 2, 0.5]\n    - [0, 0, 2, 0.5]\n",
+        BadScenario{"route_empty",
+                    "  waypoints:       # [x, y, z, V] (eq. 60), NED [m], speed [m/s]\n    - [0, "
+                    "0, 0, 0.5]\n    - [8, 0, 1, 0.5]\n    - [8, 8, 1, 0.5]\n    - [0, 8, 2, "
+                    "0.5]\n    - [0, 0, 2, 0.5]\n",
                     "  waypoints: []\n", "route.waypoints"},
-        BadScenario{"route_one_point", "  waypoints:       # [x, y, z, V] (eq. 60), NED [m], speed [m/s]\n    - [0, 0, 0, 0.5]\n    - [8, 0, 1, 0.5]\n    - [8, 8, 1, 0.5]\n    - [0, 8, 2, 0.5]\n    - [0, 0, 2, 0.5]\n",
+        BadScenario{"route_one_point",
+                    "  waypoints:       # [x, y, z, V] (eq. 60), NED [m], speed [m/s]\n    - [0, "
+                    "0, 0, 0.5]\n    - [8, 0, 1, 0.5]\n    - [8, 8, 1, 0.5]\n    - [0, 8, 2, "
+                    "0.5]\n    - [0, 0, 2, 0.5]\n",
                     "  waypoints: [[0, 0, 0, 0.5]]\n", "route.waypoints"},
         BadScenario{"wrong_type", "seed: 2019", "seed: many", "seed"},
         BadScenario{"unknown_integrator", "step: 0.001\n", "step: 0.001\nplant_integrator: euler\n",
@@ -196,7 +207,8 @@ TEST(ScenarioFile, PlantIntegratorIsReadAndReported) {
   const std::string base = read_file(kScenarios / "S1a.yaml");
   const remora::Scenario exponential = remora::parse_scenario(base, "S1a.yaml");
   EXPECT_EQ(exponential.plant_integrator, remora::Integrator::exponential);
-  const std::string with_rk4 = replace_first(base, "step: 0.001", "plant_integrator: rk4\nstep: 0.001");
+  const std::string with_rk4 =
+      replace_first(base, "step: 0.001", "plant_integrator: rk4\nstep: 0.001");
   ASSERT_NE(with_rk4, base);
   const remora::Scenario rk4 = remora::parse_scenario(with_rk4, "S1a.yaml");
   EXPECT_EQ(rk4.plant_integrator, remora::Integrator::rk4);
@@ -221,11 +233,14 @@ TEST(ScenarioFile, UnknownVehicleIsAnError) {
   }
 }
 
-std::string remora_cmd(const std::string& args) { return std::string("'") + REMORA_EXE + "' " + args; }
+std::string remora_cmd(const std::string& args) {
+  return std::string("'") + REMORA_EXE + "' " + args;
+}
 
 TEST(RunCli, BadScenarioExitsNonZeroAndWritesNothing) {
   ScratchDir dir("run-bad");
-  write_file(dir.path() / "bad.yaml", replace_first(read_file(kScenarios / "S1a.yaml"), "duration: 10", "duration: -1"));
+  write_file(dir.path() / "bad.yaml",
+             replace_first(read_file(kScenarios / "S1a.yaml"), "duration: 10", "duration: -1"));
   const auto r = run_command(remora_cmd("run '" + (dir.path() / "bad.yaml").string() + "' --out '" +
                                         (dir.path() / "out").string() + "'"),
                              dir.path());
@@ -241,8 +256,8 @@ TEST(RunCli, DivergenceMidRunStopsWithAMessageAndLeavesReadableOutput) {
   std::string text = read_file(kScenarios / "S1a.yaml");
   text = replace_first(text, "velocity: [1, 0, 0, 0, 0, 0]", "velocity: [0, 0, 0, 0, 3, 0]");
   write_file(dir.path() / "pitch.yaml", text);
-  const auto r = run_command(remora_cmd("run '" + (dir.path() / "pitch.yaml").string() + "' --out '" +
-                                        (dir.path() / "out").string() + "'"),
+  const auto r = run_command(remora_cmd("run '" + (dir.path() / "pitch.yaml").string() +
+                                        "' --out '" + (dir.path() / "out").string() + "'"),
                              dir.path());
   EXPECT_EQ(r.status, 3);
   EXPECT_NE(r.err.find("plant diverged at t = "), std::string::npos) << r.err;
@@ -260,8 +275,8 @@ TEST(RunCli, SameSeedGivesByteIdenticalCsvAndControllersSeeTheSameCurrent) {
   const std::string scenario = (kScenarios / "S1b.yaml").string();
   auto run = [&](const std::string& controller, const std::string& out) {
     // Seed 1 draws N_rr +15 %: the run completes (at the files' seed it diverges; README).
-    return run_command(remora_cmd("run '" + scenario + "' --seed 1 --controller " + controller + " --out '" +
-                                  (dir.path() / out).string() + "'"),
+    return run_command(remora_cmd("run '" + scenario + "' --seed 1 --controller " + controller +
+                                  " --out '" + (dir.path() / out).string() + "'"),
                        dir.path());
   };
   ASSERT_EQ(run("asmc", "a").status, 0);
@@ -340,44 +355,43 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         RefusedScenario{"step_1e_300", "S1a.yaml", "step: 0.001", "step: 1e-300", "step", "step:"},
         RefusedScenario{"duration_1e300", "S1a.yaml", "duration: 10", "duration: 1e300", "duration",
-                    "duration:"},
+                        "duration:"},
         RefusedScenario{"duration_1e9", "S1a.yaml", "duration: 10", "duration: 1e9", "duration",
-                    "duration:"},
+                        "duration:"},
         RefusedScenario{"step_1e_9", "S1a.yaml", "step: 0.001", "step: 1e-9", "step", "step:"},
         RefusedScenario{"sample_period_1e300", "S1b.yaml", "sample_period: 0.01",
-                    "sample_period: 1e300", "sample_period", "sample_period:"},
+                        "sample_period: 1e300", "sample_period", "sample_period:"},
         RefusedScenario{"failure_time_1e300", "S3.yaml", "seed: 2019",
-                    "seed: 2019\nthrusters: {failures: [{thruster: s3, time: 1e300}]}",
-                    "thrusters.failures[0].time", "thrusters:"},
+                        "seed: 2019\nthrusters: {failures: [{thruster: s3, time: 1e300}]}",
+                        "thrusters.failures[0].time", "thrusters:"},
         RefusedScenario{"max_steps_not_an_integer", "S1a.yaml", "seed: 2019",
-                    "seed: 2019\nmax_steps: 1.5", "max_steps", "max_steps:"},
+                        "seed: 2019\nmax_steps: 1.5", "max_steps", "max_steps:"},
         RefusedScenario{"pitch_margin_half_pi", "S1a.yaml", "seed: 2019",
-                    "seed: 2019\npitch_margin: 1.5707963267948966", "pitch_margin",
-                    "pitch_margin:"},
+                        "seed: 2019\npitch_margin: 1.5707963267948966", "pitch_margin",
+                        "pitch_margin:"},
         RefusedScenario{"theta_plus_half_pi", "S1a.yaml", "seed: 2019",
-                    "seed: 2019\ninitial_state: {q: [0, 0, 0, 0, 1.5707963267948966, 0]}",
-                    "initial_state.q", "initial_state:"},
+                        "seed: 2019\ninitial_state: {q: [0, 0, 0, 0, 1.5707963267948966, 0]}",
+                        "initial_state.q", "initial_state:"},
         RefusedScenario{"theta_minus_half_pi", "S1a.yaml", "seed: 2019",
-                    "seed: 2019\ninitial_state:\n  q: [0, 0, 0, 0, -1.5707963267948966, 0]",
-                    "initial_state.q", "  q: [0, 0, 0, 0, -1.57"},
+                        "seed: 2019\ninitial_state:\n  q: [0, 0, 0, 0, -1.5707963267948966, 0]",
+                        "initial_state.q", "  q: [0, 0, 0, 0, -1.57"},
         RefusedScenario{"seed_1e300", "S1a.yaml", "seed: 2019", "seed: 1e300", "seed", "seed:"},
         RefusedScenario{"unknown_vehicle", "S1a.yaml", "vehicle: micro_auv", "vehicle: nautilus",
-                    "vehicle", "vehicle:"},
+                        "vehicle", "vehicle:"},
         RefusedScenario{"name_over_255_characters", "S1a.yaml", "name: S1a", "name: " + kLongName,
-                    "name", "name:"},
-        RefusedScenario{"empty_value_on_its_own_line", "S1a.yaml", "duration: 10", "duration:",
-                    "duration", "duration:"},
+                        "name", "name:"},
+        RefusedScenario{"empty_value_on_its_own_line", "S1a.yaml", "duration: 10",
+                        "duration:", "duration", "duration:"},
         RefusedScenario{"second_yaml_document", "S1a.yaml", "seed: 2019",
-                    "seed: 2019\n---\ngarbage: [1, 2]", "", "garbage:"}),
+                        "seed: 2019\n---\ngarbage: [1, 2]", "", "garbage:"}),
     [](const ::testing::TestParamInfo<RefusedScenario>& info) { return info.param.name; });
 
 TEST(ScenarioFile, MaxStepsRaisesTheBoundOnSteps) {
   const std::string base = read_file(kScenarios / "S1a.yaml");
   const std::string longer = replace_first(base, "duration: 10", "duration: 2e6");
   EXPECT_THROW(remora::parse_scenario(longer, "long.yaml"), remora::ScenarioFileError);
-  const remora::Scenario s =
-      remora::parse_scenario(replace_first(longer, "seed: 2019", "seed: 2019\nmax_steps: 3e9"),
-                             "long.yaml");
+  const remora::Scenario s = remora::parse_scenario(
+      replace_first(longer, "seed: 2019", "seed: 2019\nmax_steps: 3e9"), "long.yaml");
   EXPECT_EQ(s.max_steps, 3e9);
 }
 
@@ -405,9 +419,8 @@ TEST(ScenarioFile, MissingScenarioFileIsAnErrorNamingIt) {
 
 TEST(ScenarioFile, FolderGivenAsTheScenarioSaysItIsADirectory) {
   ScratchDir dir("scenario-folder");
-  const auto r = run_command(remora_cmd("run " + quoted(dir.path()) + " --out " +
-                                        quoted(dir.path() / "out")),
-                             dir.path());
+  const auto r = run_command(
+      remora_cmd("run " + quoted(dir.path()) + " --out " + quoted(dir.path() / "out")), dir.path());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
 }
@@ -415,8 +428,8 @@ TEST(ScenarioFile, FolderGivenAsTheScenarioSaysItIsADirectory) {
 TEST(ScenarioFile, DeviceGivenAsTheScenarioIsRefusedWithoutReadingIt) {
   ScratchDir dir("scenario-zero");
   const auto start = std::chrono::steady_clock::now();
-  const auto r = run_command(remora_cmd("run /dev/zero --out " + quoted(dir.path() / "out")),
-                             dir.path());
+  const auto r =
+      run_command(remora_cmd("run /dev/zero --out " + quoted(dir.path() / "out")), dir.path());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << r.err;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10);
@@ -424,15 +437,14 @@ TEST(ScenarioFile, DeviceGivenAsTheScenarioIsRefusedWithoutReadingIt) {
 
 TEST(RunCli, SeedBeyondSixtyFourBitsIsRefusedNotClamped) {
   ScratchDir dir("seed-big");
-  const auto r = run_command(remora_cmd("run " + quoted(kScenarios / "S1a.yaml") +
-                                        " --seed 99999999999999999999 --out " +
-                                        quoted(dir.path() / "out")),
-                             dir.path());
+  const auto r =
+      run_command(remora_cmd("run " + quoted(kScenarios / "S1a.yaml") +
+                             " --seed 99999999999999999999 --out " + quoted(dir.path() / "out")),
+                  dir.path());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--seed"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.path() / "out"));
 }
-
 
 // ---------------------------------------------------------------------------------------------
 // vehicle_file in a scenario: the scenario's folder, the vehicle file's lines
@@ -467,9 +479,8 @@ TEST(ScenarioVehicleFile, ErrorsNameTheVehicleFileAndARealLine) {
   const std::string seed = read_file(kSeedVehicle);
   const std::string renamed = replace_first(seed, "- name: d3", "- name: d4");
   const auto c = vehicle_file_case(dir.path(), renamed);
-  const auto r = run_command(remora_cmd("run " + quoted(c.scenario) + " --out " +
-                                        quoted(dir.path() / "out")),
-                             dir.path());
+  const auto r = run_command(
+      remora_cmd("run " + quoted(c.scenario) + " --out " + quoted(dir.path() / "out")), dir.path());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("v.yaml:" + std::to_string(line_at(renamed, "- name: d4")) + ":"),
             std::string::npos)
@@ -485,11 +496,11 @@ TEST(ScenarioVehicleFile, ThrustersThatCannotProduceAllSixAxesAreRefusedAtTheirL
        {R"({azimuth_deg: -40, dip_deg: 0,)", R"({azimuth_deg: 40, dip_deg: 0,)",
         R"({azimuth_deg: 90, dip_deg: 0,)"})
     text = replace_first(text, from, "{value: [1, 0, 0],");
-  for (int i = 0; i < 3; ++i) text = replace_first(text, "{value: [0, 0, 1],", "{value: [1, 0, 0],");
+  for (int i = 0; i < 3; ++i)
+    text = replace_first(text, "{value: [0, 0, 1],", "{value: [1, 0, 0],");
   const auto c = vehicle_file_case(dir.path(), text);
-  const auto r = run_command(remora_cmd("run " + quoted(c.scenario) + " --out " +
-                                        quoted(dir.path() / "out")),
-                             dir.path());
+  const auto r = run_command(
+      remora_cmd("run " + quoted(c.scenario) + " --out " + quoted(dir.path() / "out")), dir.path());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("v.yaml:" + std::to_string(line_at(text, "\nthrusters:") + 1) +
                        ": field 'thrusters'"),

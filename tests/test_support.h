@@ -66,11 +66,11 @@ constexpr double kRankThreshold = 1e-3;
 /// at ±pi/2 (1/cos(1.2) ≈ 2.8); the other angles anywhere in ±pi.
 constexpr double kMaxAbsTheta = 1.2;
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kMaxAbsPosition = 5.0;        // [m]: H does not depend on it, V does linearly
-constexpr double kMaxAbsLinearRate = 1.5;      // [m/s]
-constexpr double kMaxAbsAngularRate = 2.0;     // [rad/s]
-constexpr double kMaxAbsThrust = 10.0;         // [N]
-constexpr double kMaxAbsCurrent = 1.0;         // [m/s], per world axis
+constexpr double kMaxAbsPosition = 5.0;     // [m]: H does not depend on it, V does linearly
+constexpr double kMaxAbsLinearRate = 1.5;   // [m/s]
+constexpr double kMaxAbsAngularRate = 2.0;  // [rad/s]
+constexpr double kMaxAbsThrust = 10.0;      // [N]
+constexpr double kMaxAbsCurrent = 1.0;      // [m/s], per world axis
 
 /// Fixed seed: every run draws the same states, so a failure is reproducible by its index.
 constexpr std::uint64_t kSeed = 20190611;
@@ -80,8 +80,8 @@ constexpr std::uint64_t kSeed = 20190611;
 
 /// Outcome of a comparison, kept so that tests can print the worst error they measured.
 struct ComparisonStats {
-  double max_abs_error = 0.0;   ///< max_ij |a_ij - e_ij|
-  double norm_expected = 0.0;   ///< ||e||_F
+  double max_abs_error = 0.0;  ///< max_ij |a_ij - e_ij|
+  double norm_expected = 0.0;  ///< ||e||_F
   /// max_ij |a_ij - e_ij| / (||e||_F + abs_floor): the quantity bounded by rel_tolerance.
   double normalized_error = 0.0;
 };
@@ -96,9 +96,9 @@ template <typename DerivedA, typename DerivedB>
                                            double rel_tolerance, double abs_floor = kAbsoluteFloor,
                                            ComparisonStats* stats = nullptr) {
   if (actual.rows() != expected.rows() || actual.cols() != expected.cols()) {
-    return ::testing::AssertionFailure() << "size mismatch: " << actual.rows() << "x"
-                                         << actual.cols() << " vs " << expected.rows() << "x"
-                                         << expected.cols();
+    return ::testing::AssertionFailure()
+           << "size mismatch: " << actual.rows() << "x" << actual.cols() << " vs "
+           << expected.rows() << "x" << expected.cols();
   }
   for (Eigen::Index i = 0; i < expected.rows(); ++i) {
     for (Eigen::Index j = 0; j < expected.cols(); ++j) {
@@ -134,7 +134,8 @@ template <typename DerivedA, typename DerivedB>
   std::ostringstream os;
   os << std::setprecision(17) << "worst entry (" << wi << "," << wj << "): actual " << a
      << ", expected " << e << ", |error| " << std::setprecision(3) << worst
-     << ", entry-relative error " << (e != 0.0 ? worst / std::abs(e) : std::numeric_limits<double>::infinity())
+     << ", entry-relative error "
+     << (e != 0.0 ? worst / std::abs(e) : std::numeric_limits<double>::infinity())
      << ", error / (||expected|| + floor) " << worst / (norm + abs_floor) << "; bound "
      << rel_tolerance << " * ||expected|| (" << norm << ") + " << abs_floor << " = " << bound;
   return ::testing::AssertionFailure() << os.str();
@@ -145,16 +146,16 @@ inline ::testing::AssertionResult CompareScalars(double actual, double expected,
                                                  double rel_tolerance,
                                                  double abs_floor = kAbsoluteFloor) {
   if (!std::isfinite(actual) || !std::isfinite(expected)) {
-    return ::testing::AssertionFailure() << "non-finite: actual " << actual << ", expected "
-                                         << expected;
+    return ::testing::AssertionFailure()
+           << "non-finite: actual " << actual << ", expected " << expected;
   }
   const double err = std::abs(actual - expected);
   const double bound = rel_tolerance * scale + abs_floor;
   if (err <= bound) return ::testing::AssertionSuccess();
   std::ostringstream os;
   os << std::setprecision(17) << "actual " << actual << ", expected " << expected
-     << std::setprecision(3) << ", |error| " << err << ", error/scale " << err / scale
-     << "; bound " << rel_tolerance << " * " << scale << " + " << abs_floor << " = " << bound;
+     << std::setprecision(3) << ", |error| " << err << ", error/scale " << err / scale << "; bound "
+     << rel_tolerance << " * " << scale << " + " << abs_floor << " = " << bound;
   return ::testing::AssertionFailure() << os.str();
 }
 
@@ -194,9 +195,9 @@ class WorstError {
 
 template <int NumThrusters>
 struct RandomState {
-  Vector6 q;        ///< [x y z phi theta psi], |theta| < kMaxAbsTheta
-  Vector6 qdot;     ///< [m/s, rad/s]
-  Vector3 v_c_w;    ///< world-frame current [m/s]
+  Vector6 q;                                   ///< [x y z phi theta psi], |theta| < kMaxAbsTheta
+  Vector6 qdot;                                ///< [m/s, rad/s]
+  Vector3 v_c_w;                               ///< world-frame current [m/s]
   Eigen::Matrix<double, NumThrusters, 1> tau;  ///< thrusts [N]
 };
 
@@ -206,7 +207,9 @@ class RandomStateGenerator {
  public:
   explicit RandomStateGenerator(std::uint64_t seed = kSeed) : engine_(seed) {}
 
-  double Uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(engine_); }
+  double Uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(engine_);
+  }
 
   Vector6 Configuration() {
     Vector6 q;
@@ -361,7 +364,8 @@ oracle::Vehicle ToOracleVehicle(const ParamsT& params,
       ++thruster_count[i];
       return;
     }
-    throw std::invalid_argument("ToOracleVehicle: unrecognised Params field '" + std::string(name) + "'");
+    throw std::invalid_argument("ToOracleVehicle: unrecognised Params field '" + std::string(name) +
+                                "'");
   });
   for (std::size_t k = 0; k < fixed.size(); ++k) {
     if (fixed_count[k] != 1) {

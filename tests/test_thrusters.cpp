@@ -106,8 +106,8 @@ TEST(ThrusterBank, AppliedThrustNeverExceedsALimitForwardOrReverse) {
       ASSERT_GE(applied(1), -7.0) << k;
       ASSERT_GE(applied(2), -1.0) << k;
       // Saturated exactly when some command is beyond its thruster's range.
-      const bool clipped = cmd(0) > 5.0 || cmd(0) < -4.0 || cmd(1) > 2.0 || cmd(1) < -7.0 ||
-                           cmd(2) < -1.0;
+      const bool clipped =
+          cmd(0) > 5.0 || cmd(0) < -4.0 || cmd(1) > 2.0 || cmd(1) < -7.0 || cmd(2) < -1.0;
       ASSERT_EQ(bank.saturated(), clipped) << k;
     }
     // Both limits are reached (so the bounds above are not vacuous): a sustained command far
@@ -290,9 +290,9 @@ TEST(Reconfiguration, TheExactlyActuatedSeedVehicleNamesItsLostDofs) {
   SlidingModeController<Micro>::ThrusterMask vertical;
   vertical.set(3).set(4).set(5);
   EXPECT_EQ(c.set_failed_thrusters(vertical, names).rank, 3);
-  EXPECT_NE(c.allocation_status().message.find(
-                "cannot produce heave (1.00), roll (1.00), pitch (1.00)"),
-            std::string::npos)
+  EXPECT_NE(
+      c.allocation_status().message.find("cannot produce heave (1.00), roll (1.00), pitch (1.00)"),
+      std::string::npos)
       << c.allocation_status().message;
   // No failure: the construction's B^+ again, and the controller still runs.
   const auto original = SlidingModeController<Micro>(p, SlidingModeGains::asmc(), Vector6::Zero())
@@ -405,10 +405,11 @@ const TightRun& tight_s1b() {
 TEST(ThrusterLimitsClosedLoop, TightLimitsReportTheAllocationError) {
   const RunResult& r = tight_s1b().with_anti_windup;
   ASSERT_TRUE(r.completed) << r.failure;
-  std::printf("S1b seed 1, +-2 N: allocation error max %.4g (t = %.3f s), integral %.4g, "
-              "saturated %.3f s of 10\n",
-              r.allocation_error_max, r.allocation_error_max_time, r.allocation_error_integral,
-              r.saturated_time);
+  std::printf(
+      "S1b seed 1, +-2 N: allocation error max %.4g (t = %.3f s), integral %.4g, "
+      "saturated %.3f s of 10\n",
+      r.allocation_error_max, r.allocation_error_max_time, r.allocation_error_integral,
+      r.saturated_time);
   EXPECT_GT(r.allocation_error_max, 0.1);
   EXPECT_GT(r.allocation_error_integral, 0.0);
   EXPECT_GT(r.saturated_time, 1.0);
@@ -423,10 +424,10 @@ TEST(ThrusterLimitsClosedLoop, WithTheAntiWindupNoGainWindsUp) {
   const RunResult& with = tight_s1b().with_anti_windup;
   const RunResult& without = tight_s1b().without;
   ASSERT_TRUE(with.completed) << with.failure;
-  std::printf("S1b seed 1, +-2 N: max_i K_i peak %.4g with the anti-windup, %.4g without; "
-              "final K_11 %.4g / %.4g\n",
-              with.K_peak.maxCoeff(), without.K_peak.maxCoeff(), with.final_K(0),
-              without.final_K(0));
+  std::printf(
+      "S1b seed 1, +-2 N: max_i K_i peak %.4g with the anti-windup, %.4g without; "
+      "final K_11 %.4g / %.4g\n",
+      with.K_peak.maxCoeff(), without.K_peak.maxCoeff(), with.final_K(0), without.final_K(0));
   // At +-2 N the seed vehicle is saturated for the whole run (its seed-1 draw alone makes it
   // 14.5 N buoyant, against 3 x 2 N of vertical thrust). With the anti-windup every K_i stays
   // below kBound = 10 K_min over the whole run (measured: 0.01001 = K_min (1 + h), the one free
@@ -445,18 +446,19 @@ TEST(ThrusterLimitsClosedLoop, WithTheAntiWindupNoGainWindsUp) {
 TEST(ThrusterLimitsClosedLoop, S3WithRealisticLimitsCompletesButLosesTheRoute) {
   const Scenario s = read_scenario_file(kScenarios + "S3_limited.yaml");
   const RunResult r = run_scenario(s, {});
-  std::printf("S3_limited: %s, saturated %.3g s, max cross-track %.4g m, %.4g m from the last "
-              "waypoint, allocation error max %.4g / integral %.4g, K peak %.4g\n",
-              r.completed ? "completed" : "stopped", r.saturated_time,
-              r.indicators.max_cross_track_error, r.distance_to_last_waypoint,
-              r.allocation_error_max, r.allocation_error_integral, r.K_peak.maxCoeff());
+  std::printf(
+      "S3_limited: %s, saturated %.3g s, max cross-track %.4g m, %.4g m from the last "
+      "waypoint, allocation error max %.4g / integral %.4g, K peak %.4g\n",
+      r.completed ? "completed" : "stopped", r.saturated_time, r.indicators.max_cross_track_error,
+      r.distance_to_last_waypoint, r.allocation_error_max, r.allocation_error_integral,
+      r.K_peak.maxCoeff());
   ASSERT_TRUE(r.completed) << r.failure;
   for (const ThrusterLimits& l : r.thruster_limits) {
     EXPECT_EQ(l.max_forward, 5.0);
     EXPECT_EQ(l.max_reverse, 4.0);
     EXPECT_EQ(l.time_constant, 0.05);
   }
-  EXPECT_GT(r.saturated_time, 50.0);                   // measured 59.8 s of 60
+  EXPECT_GT(r.saturated_time, 50.0);                    // measured 59.8 s of 60
   EXPECT_GT(r.indicators.max_cross_track_error, 10.0);  // measured 37.3 m (ideal: 1.00 m)
   EXPECT_GT(r.distance_to_last_waypoint, 10.0);         // measured 47.8 m (ideal: 1.42 m)
   EXPECT_GT(r.allocation_error_integral, 100.0);        // measured 2369
@@ -574,11 +576,11 @@ TEST_P(OverActuatedFailure, HoldsPositionWithAnyOneThrusterFailed) {
     s.thrusters.failures.push_back({"", j, 3.0, 0, "thrusters.failures[0].thruster"});
     const RunResult r = c.run(s);
     ASSERT_EQ(r.failures.size(), 1u);
-    std::printf("%s S2 seed 1, %s failed at 3 s: %s, final position error %.4g m, max|sigma| "
-                "%.3g, rank %d\n",
-                c.vehicle, r.failures[0].name.c_str(), r.completed ? "completed" : "STOPPED",
-                r.final_position_error, r.final_sigma.cwiseAbs().maxCoeff(),
-                r.failures[0].allocation_rank);
+    std::printf(
+        "%s S2 seed 1, %s failed at 3 s: %s, final position error %.4g m, max|sigma| "
+        "%.3g, rank %d\n",
+        c.vehicle, r.failures[0].name.c_str(), r.completed ? "completed" : "STOPPED",
+        r.final_position_error, r.final_sigma.cwiseAbs().maxCoeff(), r.failures[0].allocation_rank);
     EXPECT_TRUE(r.completed) << r.failures[0].name << ": " << r.failure;
     EXPECT_EQ(r.failures[0].allocation_rank, 6) << r.failures[0].name;
     EXPECT_TRUE(r.failures[0].lost_dofs.empty()) << r.failures[0].message;
@@ -646,8 +648,8 @@ testing::AssertionResult refused(const std::string& section, int line_in_section
 }
 
 TEST(ScenarioThrusters, BadInputIsRefusedWithFileLineAndField) {
-  EXPECT_TRUE(refused("thrusters:\n  limit: {max_forward: 5}\n", 2, "thrusters.limit",
-                      "unknown key"));
+  EXPECT_TRUE(
+      refused("thrusters:\n  limit: {max_forward: 5}\n", 2, "thrusters.limit", "unknown key"));
   EXPECT_TRUE(refused("thrusters:\n  limits: {max_forward: 5, peak: 9}\n", 2,
                       "thrusters.limits.peak", "unknown key"));
   EXPECT_TRUE(refused("thrusters:\n  limits:\n    max_forward: -5\n", 3,
@@ -666,14 +668,14 @@ TEST(ScenarioThrusters, BadInputIsRefusedWithFileLineAndField) {
                       "thrusters.failures[0].thruster", "integer >= 0"));
   EXPECT_TRUE(refused("thrusters:\n  failures:\n    - {thruster: 1.5, time: 1}\n", 3,
                       "thrusters.failures[0].thruster", "integer >= 0"));
-  EXPECT_TRUE(refused("thrusters:\n  anti_windup: maybe\n", 2, "thrusters.anti_windup",
-                      "true or false"));
+  EXPECT_TRUE(
+      refused("thrusters:\n  anti_windup: maybe\n", 2, "thrusters.anti_windup", "true or false"));
 }
 
 TEST(ScenarioThrusters, AnUnknownThrusterIsRefusedWhenTheRunStarts) {
   for (const std::string& which : {std::string("s9"), std::string("6")}) {
-    const std::string text = s1b_text() + "thrusters:\n  failures:\n    - {thruster: " + which +
-                             ", time: 1}\n";
+    const std::string text =
+        s1b_text() + "thrusters:\n  failures:\n    - {thruster: " + which + ", time: 1}\n";
     const Scenario s = parse_scenario(text, "bad.yaml");
     try {
       (void)run_scenario(s, {});

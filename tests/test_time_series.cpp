@@ -35,12 +35,22 @@ std::uint64_t bits_of(double x) {
 TEST(TimeSeriesWriter, EveryFiniteValueReadsBackBitForBit) {
   constexpr std::size_t kColumns = 7;
   const std::vector<std::string> columns = {"a", "b", "c", "d", "e", "f", "g"};
-  std::vector<double> values = {0.0, -0.0, 1.0, -1.0, 0.1, 1.0 / 3.0, 0.001, 6.0, 1e-5, 123456789.0,
+  std::vector<double> values = {0.0,
+                                -0.0,
+                                1.0,
+                                -1.0,
+                                0.1,
+                                1.0 / 3.0,
+                                0.001,
+                                6.0,
+                                1e-5,
+                                123456789.0,
                                 std::numeric_limits<double>::max(),
                                 std::numeric_limits<double>::lowest(),
                                 std::numeric_limits<double>::min(),
                                 std::numeric_limits<double>::denorm_min(),
-                                std::numeric_limits<double>::epsilon(), 2.2176868690778795,
+                                std::numeric_limits<double>::epsilon(),
+                                2.2176868690778795,
                                 2.217686869077879};
   std::mt19937_64 random(20191015);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -49,7 +59,7 @@ TEST(TimeSeriesWriter, EveryFiniteValueReadsBackBitForBit) {
     const std::uint64_t b = random();
     std::memcpy(&x, &b, sizeof x);
     if (std::isfinite(x)) values.push_back(x);
-    values.push_back(unit(random));  // values of the kind a run writes
+    values.push_back(unit(random));               // values of the kind a run writes
     values.push_back(values[values.size() / 2]);  // repeated values (the writer caches texts)
   }
   while (values.size() % kColumns) values.push_back(0.5);
@@ -77,8 +87,9 @@ TEST(TimeSeriesWriter, EveryFiniteValueReadsBackBitForBit) {
       ASSERT_EQ(*end, c + 1 < kColumns ? ',' : '\0') << line;
       ASSERT_LT(i, values.size());
       if (bits_of(x) != bits_of(values[i])) ++mismatches;
-      EXPECT_EQ(bits_of(x), bits_of(values[i])) << "value " << i << " read back from '"
-                                               << std::string(p, static_cast<std::size_t>(end - p)) << "'";
+      EXPECT_EQ(bits_of(x), bits_of(values[i]))
+          << "value " << i << " read back from '"
+          << std::string(p, static_cast<std::size_t>(end - p)) << "'";
       if (mismatches > 10) FAIL() << "more mismatches";
       ++i;
       p = end + 1;
@@ -93,8 +104,16 @@ TEST(TimeSeriesWriter, EveryFiniteValueReadsBackBitForBit) {
 // run writes, powers of ten with their neighbours, and the switch between fixed and exponent
 // notation (first digit at 10^-5 / 10^-4 and 10^15 / 10^16). It writes nothing past its room.
 TEST(ShortestDecimal, IsFmtsTextByteForByte) {
-  std::vector<double> values = {0.0, -0.0, 1e-5, 1e-4, 9.9999999999999991e-5, 1e15, 1e16,
-                                9999999999999998.0, 1.5e16, 123456789012345680.0,
+  std::vector<double> values = {0.0,
+                                -0.0,
+                                1e-5,
+                                1e-4,
+                                9.9999999999999991e-5,
+                                1e15,
+                                1e16,
+                                9999999999999998.0,
+                                1.5e16,
+                                123456789012345680.0,
                                 std::numeric_limits<double>::max(),
                                 std::numeric_limits<double>::min(),
                                 std::numeric_limits<double>::denorm_min(),
@@ -103,8 +122,8 @@ TEST(ShortestDecimal, IsFmtsTextByteForByte) {
                                 std::numeric_limits<double>::quiet_NaN()};
   for (int p = -324; p <= 308; ++p) {
     const double x = std::pow(10.0, p);
-    for (const double y : {x, std::nextafter(x, 0.0), std::nextafter(x, HUGE_VAL), 3 * x,
-                           0.5 * x, -7.25 * x})
+    for (const double y :
+         {x, std::nextafter(x, 0.0), std::nextafter(x, HUGE_VAL), 3 * x, 0.5 * x, -7.25 * x})
       values.push_back(y);
   }
   std::mt19937_64 random(17);
@@ -126,7 +145,8 @@ TEST(ShortestDecimal, IsFmtsTextByteForByte) {
     text.fill('#');
     const char* end = remora::write_shortest_decimal(x, text.data());
     const auto size = static_cast<std::size_t>(end - text.data());
-    ASSERT_LE(size, static_cast<std::size_t>(remora::kShortestDecimalWidest)) << fmt::format("{}", x);
+    ASSERT_LE(size, static_cast<std::size_t>(remora::kShortestDecimalWidest))
+        << fmt::format("{}", x);
     for (std::size_t i = remora::kShortestDecimalRoom; i < text.size(); ++i)
       ASSERT_EQ(text[i], '#') << "wrote past its room for " << fmt::format("{}", x);
     const std::string expected = fmt::format("{}", x);

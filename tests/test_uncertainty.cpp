@@ -42,7 +42,8 @@ std::string message_of(const UncertaintyParams& params) {
 }
 
 TEST(Uncertainty, SameSeedSameDrawDifferentSeedDifferent) {
-  for (const auto kind : {UncertaintyParams::Mode::per_parameter, UncertaintyParams::Mode::uniform_range}) {
+  for (const auto kind :
+       {UncertaintyParams::Mode::per_parameter, UncertaintyParams::Mode::uniform_range}) {
     UncertaintyParams u;
     u.mode = kind;
     u.seed = 2024;
@@ -141,9 +142,9 @@ TEST(Uncertainty, ThrusterAnglesArePerturbedAsAnglesAndVerticalThrustersKeepThei
   // The horizontal thrusters s1, s2, s3 (Table 1's alpha_i): azimuth times its factor, |d| and
   // d_z kept; the factor is the one drawn in the <thruster>_d_x slot.
   ASSERT_EQ(result.angles.size(), 3u);
-  const std::array<std::array<double, 2>, 3> nominal_d = {
-      {{nominal.s1_d_x, nominal.s1_d_y}, {nominal.s2_d_x, nominal.s2_d_y},
-       {nominal.s3_d_x, nominal.s3_d_y}}};
+  const std::array<std::array<double, 2>, 3> nominal_d = {{{nominal.s1_d_x, nominal.s1_d_y},
+                                                           {nominal.s2_d_x, nominal.s2_d_y},
+                                                           {nominal.s3_d_x, nominal.s3_d_y}}};
   const std::array<std::array<double, 3>, 3> perturbed_d = {
       {{result.params.s1_d_x, result.params.s1_d_y, result.params.s1_d_z},
        {result.params.s2_d_x, result.params.s2_d_y, result.params.s2_d_z},

@@ -577,12 +577,12 @@ TEST(VehicleFile, ThrusterLimitsAreOptionalAndRead) {
 TEST(VehicleFile, ThrusterLimitsAreNotModelParameters) {
   // The generated model does not change: the parameter table is the same with and without them.
   const auto plain = parameter_table(parse_vehicle(kMinimal, kFile));
-  const auto limited = parameter_table(parse_vehicle(
-      with_t2_limits("    max_forward: {value: 5, unit: N}\n"
-                     "    max_reverse: {value: 4, unit: N}\n"
-                     "    dead_zone: {value: 0.1, unit: N}\n"
-                     "    time_constant: {value: 0.05, unit: s}\n"),
-      kFile));
+  const auto limited =
+      parameter_table(parse_vehicle(with_t2_limits("    max_forward: {value: 5, unit: N}\n"
+                                                   "    max_reverse: {value: 4, unit: N}\n"
+                                                   "    dead_zone: {value: 0.1, unit: N}\n"
+                                                   "    time_constant: {value: 0.05, unit: s}\n"),
+                                    kFile));
   ASSERT_EQ(plain.size(), limited.size());
   for (std::size_t i = 0; i < plain.size(); ++i) {
     EXPECT_EQ(plain[i].name, limited[i].name);
@@ -599,14 +599,14 @@ TEST(VehicleFileError, ThrusterLimitOutOfRange) {
   EXPECT_TRUE(fails_with(text, line_of(text, "max_reverse"), "thrusters[1].max_reverse.value",
                          "must be > 0"));
   text = with_t2_limits("    dead_zone: {value: -0.1, unit: N}\n");
-  EXPECT_TRUE(fails_with(text, line_of(text, "dead_zone"), "thrusters[1].dead_zone.value",
-                         "must be >= 0"));
+  EXPECT_TRUE(
+      fails_with(text, line_of(text, "dead_zone"), "thrusters[1].dead_zone.value", "must be >= 0"));
   text = with_t2_limits("    time_constant: {value: -0.05, unit: s}\n");
-  EXPECT_TRUE(fails_with(text, line_of(text, "time_constant"),
-                         "thrusters[1].time_constant.value", "must be >= 0"));
+  EXPECT_TRUE(fails_with(text, line_of(text, "time_constant"), "thrusters[1].time_constant.value",
+                         "must be >= 0"));
   text = with_t2_limits("    time_constant: {value: .inf, unit: s}\n");
-  EXPECT_TRUE(fails_with(text, line_of(text, "time_constant"),
-                         "thrusters[1].time_constant.value", "must be finite"));
+  EXPECT_TRUE(fails_with(text, line_of(text, "time_constant"), "thrusters[1].time_constant.value",
+                         "must be finite"));
 }
 
 TEST(VehicleFileError, ThrusterDeadZoneNotBelowTheMaximum) {
@@ -615,8 +615,8 @@ TEST(VehicleFileError, ThrusterDeadZoneNotBelowTheMaximum) {
       "    dead_zone: {value: 0.5, unit: N}\n");
   EXPECT_TRUE(fails_with(text, line_of(text, "dead_zone"), "thrusters[1].dead_zone.value",
                          "must be below max_reverse (0.5 N), got 0.5"));
-  text = with_t2_limits(
-      "    dead_zone: {value: 6, unit: N}\n    max_forward: {value: 5, unit: N}\n");
+  text =
+      with_t2_limits("    dead_zone: {value: 6, unit: N}\n    max_forward: {value: 5, unit: N}\n");
   EXPECT_TRUE(fails_with(text, line_of(text, "dead_zone"), "thrusters[1].dead_zone.value",
                          "must be below max_forward (5 N)"));
 }
@@ -626,17 +626,17 @@ TEST(VehicleFileError, ThrusterLimitWrongUnit) {
   EXPECT_TRUE(fails_with(text, line_of(text, "max_forward"), "thrusters[1].max_forward.unit",
                          "unit must be 'N', got 'kgf'"));
   text = with_t2_limits("    time_constant: {value: 50, unit: ms}\n");
-  EXPECT_TRUE(fails_with(text, line_of(text, "time_constant"),
-                         "thrusters[1].time_constant.unit", "unit must be 's', got 'ms'"));
+  EXPECT_TRUE(fails_with(text, line_of(text, "time_constant"), "thrusters[1].time_constant.unit",
+                         "unit must be 's', got 'ms'"));
   text = with_t2_limits("    dead_zone: {value: 0.1}\n");
-  EXPECT_TRUE(fails_with(text, line_of(text, "dead_zone"), "thrusters[1].dead_zone.unit",
-                         "missing"));
+  EXPECT_TRUE(
+      fails_with(text, line_of(text, "dead_zone"), "thrusters[1].dead_zone.unit", "missing"));
 }
 
 TEST(VehicleFileError, ThrusterLimitNotAQuantityOrUnknown) {
   std::string text = with_t2_limits("    max_forward: 5\n");
-  EXPECT_TRUE(fails_with(text, line_of(text, "max_forward"), "thrusters[1].max_forward",
-                         "expected a map"));
+  EXPECT_TRUE(
+      fails_with(text, line_of(text, "max_forward"), "thrusters[1].max_forward", "expected a map"));
   text = with_t2_limits("    max_forward: {value: 5, unit: N, peak: 7}\n");
   EXPECT_TRUE(fails_with(text, line_of(text, "max_forward"), "thrusters[1].max_forward.peak",
                          "unknown key; expected one of: value, unit, source"));

@@ -16,12 +16,12 @@
 
 int main() {
   using Model = remora::my_rov::Model;
-  constexpr double kCommand = 0.3;    // [m/s] commanded surge speed
-  constexpr double kDuration = 5.0;   // [s]
-  constexpr double kTolerance = 0.01; // [m/s]
+  constexpr double kCommand = 0.3;     // [m/s] commanded surge speed
+  constexpr double kDuration = 5.0;    // [s]
+  constexpr double kTolerance = 0.01;  // [m/s]
   try {
-    const Model::Params params{};  // the vehicle file's values
-    remora::PlantSettings settings;  // h = 1 ms
+    const Model::Params params{};                  // the vehicle file's values
+    remora::PlantSettings settings;                // h = 1 ms
     remora::Plant<Model> plant(params, settings);  // at rest at the origin
     remora::SlidingModeController<Model> controller(params, remora::SlidingModeGains::asmc(),
                                                     plant.state().q);

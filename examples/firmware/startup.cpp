@@ -27,8 +27,7 @@ extern void (*__init_array_end[])();
 
 // Initial stack pointer and the reset vector; the other exceptions of a real board would follow.
 [[gnu::section(".isr_vector"), gnu::used]] const void* const g_vectors[] = {
-    &_estack,
-    reinterpret_cast<const void*>(&Reset_Handler),
+    &_estack, reinterpret_cast<const void*>(&Reset_Handler),
     reinterpret_cast<const void*>(&Default_Handler),  // NMI
     reinterpret_cast<const void*>(&Default_Handler),  // HardFault
 };

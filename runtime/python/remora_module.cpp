@@ -67,8 +67,9 @@ typename Model::Params params_from(const Array& values) {
         norm += value * value;
     });
     if (!(norm > 0.0))
-      throw std::invalid_argument("params: thruster " + std::string(thruster) +
-                                  "'s direction (" + std::string(thruster) + "_d_x, _d_y, _d_z) "
+      throw std::invalid_argument("params: thruster " + std::string(thruster) + "'s direction (" +
+                                  std::string(thruster) +
+                                  "_d_x, _d_y, _d_z) "
                                   "is zero");
   }
   return p;
@@ -257,7 +258,7 @@ py::dict campaign(const std::string& scenario_file, const std::string& runs,
                                   remora::names_or(remora::kUncertaintyModes) + ", got '" + mode +
                                   "'");
   }
-  if (!seed.empty()) o.seed = remora::parse_seed(seed, "seed");  // the CLI's rule
+  if (!seed.empty()) o.seed = remora::parse_seed(seed, "seed");                    // the CLI's rule
   o.jobs = remora::parse_integer<int>(jobs, "jobs", 0, remora::kMaxCampaignJobs);  // 0: all
   const std::optional<remora::Shard> slice = remora::parse_shard(shard);
   if (!slice)
@@ -297,13 +298,14 @@ PYBIND11_MODULE(_remora, m) {
   // Bad input files are the caller's fault: ValueError, with the file, line and field.
   py::register_exception<remora::InputFileError>(m, "InputFileError", PyExc_ValueError);
   // pybind11 takes a void(*)(std::exception_ptr): the parameter is by value.
-  py::register_exception_translator([](std::exception_ptr e) {  // NOLINT(performance-unnecessary-value-param)
-    try {
-      if (e) std::rethrow_exception(e);
-    } catch (const YAML::Exception& x) {
-      PyErr_SetString(PyExc_ValueError, (std::string("scenario: ") + x.what()).c_str());
-    }
-  });
+  py::register_exception_translator(
+      [](std::exception_ptr e) {  // NOLINT(performance-unnecessary-value-param)
+        try {
+          if (e) std::rethrow_exception(e);
+        } catch (const YAML::Exception& x) {
+          PyErr_SetString(PyExc_ValueError, (std::string("scenario: ") + x.what()).c_str());
+        }
+      });
   py::dict models;
 #define REMORA_BIND(MODEL) bind_model<MODEL>(models, m);
   REMORA_PYTHON_VEHICLES(REMORA_BIND)
@@ -313,12 +315,14 @@ PYBIND11_MODULE(_remora, m) {
         py::arg("controller"), py::arg("seed"), py::arg("out_dir"), py::arg("mat"));
   m.def("read_csv", &read_csv, py::arg("path"));
   m.def("campaign", &campaign, py::arg("scenario_file"), py::arg("runs"), py::arg("controllers"),
-        py::arg("mode"), py::arg("seed"), py::arg("jobs"), py::arg("shard"), py::arg("resume"), py::arg("out_dir"));
-  m.def("find_scenario_file",
-        [](const std::string& name_or_path, const std::string& built_in_dir) {
-          return remora::find_scenario_file(name_or_path, built_in_dir);
-        },
-        py::arg("name_or_path"), py::arg("built_in_dir"));
+        py::arg("mode"), py::arg("seed"), py::arg("jobs"), py::arg("shard"), py::arg("resume"),
+        py::arg("out_dir"));
+  m.def(
+      "find_scenario_file",
+      [](const std::string& name_or_path, const std::string& built_in_dir) {
+        return remora::find_scenario_file(name_or_path, built_in_dir);
+      },
+      py::arg("name_or_path"), py::arg("built_in_dir"));
   m.def("parameter_problem", &remora::parameter_value_problem, py::arg("name"), py::arg("value"));
   m.def("column_unit", &remora::time_series_column_unit, py::arg("column"));
   m.def("built_in_vehicle_names", &remora::built_in_vehicle_names);

@@ -60,8 +60,8 @@ Error error_of(const Trajectory& a, const Trajectory& ref, std::size_t steps) {
   for (std::size_t k = 0; k < steps; ++k) {
     e.position = std::max(e.position, (a.q[k].head<3>() - ref.q[k].head<3>()).norm());
     for (int i = 3; i < 6; ++i)
-      e.attitude = std::max(e.attitude, std::abs(std::remainder(a.q[k](i) - ref.q[k](i),
-                                                                2.0 * M_PI)));
+      e.attitude =
+          std::max(e.attitude, std::abs(std::remainder(a.q[k](i) - ref.q[k](i), 2.0 * M_PI)));
   }
   return e;
 }
@@ -92,12 +92,15 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "substep_accuracy: --integrator must be rk4 or exponential\n");
         return 2;
       }
-      defaults.integrator = name == "rk4" ? remora::Integrator::rk4 : remora::Integrator::exponential;
+      defaults.integrator =
+          name == "rk4" ? remora::Integrator::rk4 : remora::Integrator::exponential;
     } else if (a == "--scenarios" && i + 1 < argc) {
       dir = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: substep_accuracy [--scenarios DIR] [--quick] [--integrator rk4|exponential] "
-                   "[--bound B]\n");
+      std::fprintf(
+          stderr,
+          "usage: substep_accuracy [--scenarios DIR] [--quick] [--integrator rk4|exponential] "
+          "[--bound B]\n");
       return 2;
     }
   }
@@ -113,11 +116,13 @@ int main(int argc, char** argv) {
       for (const std::uint64_t seed : {1, 2, 3, 4, 5, 2019}) cases.push_back({name, seed});
   }
   defaults.stiffness_bound = new_bound;
-  std::printf("new rule: %s, |lambda h_sub| <= %g; old rule: rk4, |lambda h_sub| <= 1; "
-              "reference: rk4 at 1/64 of the step\n\n",
-              remora::to_string(defaults.integrator), remora::effective_stiffness_bound(defaults));
-  std::printf("| scenario | seed | outcome | compared [s] | old error (m, rad) | new error (m, rad) "
-              "| substeps per step old / new | forward_dynamics calls old / new |\n");
+  std::printf(
+      "new rule: %s, |lambda h_sub| <= %g; old rule: rk4, |lambda h_sub| <= 1; "
+      "reference: rk4 at 1/64 of the step\n\n",
+      remora::to_string(defaults.integrator), remora::effective_stiffness_bound(defaults));
+  std::printf(
+      "| scenario | seed | outcome | compared [s] | old error (m, rad) | new error (m, rad) "
+      "| substeps per step old / new | forward_dynamics calls old / new |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   int failures = 0;
   for (const Case& c : cases) {
@@ -138,22 +143,23 @@ int main(int argc, char** argv) {
     const Error e_old = error_of(old_rule, ref, steps);
     const Error e_new = error_of(new_rule, ref, steps);
     const auto per_step = [](const Trajectory& t) {
-      return static_cast<double>(t.result.rk4_substeps) / static_cast<double>(std::max<std::size_t>(1, t.q.size()));
+      return static_cast<double>(t.result.rk4_substeps) /
+             static_cast<double>(std::max<std::size_t>(1, t.q.size()));
     };
     const bool same_outcome = ref.result.outcome == old_rule.result.outcome &&
                               ref.result.outcome == new_rule.result.outcome;
     const bool no_worse = e_new.position <= e_old.position && e_new.attitude <= e_old.attitude;
     if (!same_outcome || !no_worse) ++failures;
-    std::printf("| %s | %llu | %s%s | %.3f | %.2e, %.2e | %.2e, %.2e | %.3f / %.3f | %lld / %lld |%s\n",
-                c.scenario, static_cast<unsigned long long>(c.seed),
-                remora::to_string(ref.result.outcome),
-                same_outcome ? "" : " (old or new ends otherwise)",
-                static_cast<double>(steps) * s.step, e_old.position, e_old.attitude,
-                e_new.position, e_new.attitude, per_step(old_rule), per_step(new_rule),
-                4LL * old_rule.result.rk4_substeps, 4LL * new_rule.result.rk4_substeps,
-                no_worse ? "" : " **worse**");
+    std::printf(
+        "| %s | %llu | %s%s | %.3f | %.2e, %.2e | %.2e, %.2e | %.3f / %.3f | %lld / %lld |%s\n",
+        c.scenario, static_cast<unsigned long long>(c.seed), remora::to_string(ref.result.outcome),
+        same_outcome ? "" : " (old or new ends otherwise)", static_cast<double>(steps) * s.step,
+        e_old.position, e_old.attitude, e_new.position, e_new.attitude, per_step(old_rule),
+        per_step(new_rule), 4LL * old_rule.result.rk4_substeps, 4LL * new_rule.result.rk4_substeps,
+        no_worse ? "" : " **worse**");
     std::fflush(stdout);
   }
-  if (failures) std::printf("\n%d row(s) fail: the new rule is worse or ends otherwise\n", failures);
+  if (failures)
+    std::printf("\n%d row(s) fail: the new rule is worse or ends otherwise\n", failures);
   return failures ? 1 : 0;
 }

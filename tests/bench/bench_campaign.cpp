@@ -28,7 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr long kDraws = 1000;  // the campaign
-constexpr int kShards = 20;     // of which shard 1 is run
+constexpr int kShards = 20;    // of which shard 1 is run
 
 double process_cpu_seconds() {
   timespec t{};
@@ -50,9 +50,9 @@ double completed_share(const std::string& runs_csv) {
 }
 
 void s3_campaign(benchmark::State& st, int jobs) {
-  const fs::path out = fs::temp_directory_path() /
-                       ("remora_bench_campaign_" + std::to_string(::getpid()) + "_" +
-                        std::to_string(jobs));
+  const fs::path out =
+      fs::temp_directory_path() /
+      ("remora_bench_campaign_" + std::to_string(::getpid()) + "_" + std::to_string(jobs));
   remora::CampaignOptions o;
   o.scenario_file = std::string(REMORA_SOURCE_DIR) + "/runtime/app/scenarios/S3.yaml";
   o.runs = kDraws;
@@ -77,8 +77,8 @@ void s3_campaign(benchmark::State& st, int jobs) {
     st.ResumeTiming();
   }
   fs::remove_all(out);
-  st.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(rows),
-                                                 benchmark::Counter::kIsRate);
+  st.counters["runs_per_s"] =
+      benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsRate);
   st.counters["runs_per_cpu_s"] = cpu > 0 ? static_cast<double>(rows) / cpu : 0.0;
   st.counters["completed"] = completed;
 }
@@ -109,9 +109,15 @@ void s3_campaign_2_threads(benchmark::State& st) { s3_campaign(st, 2); }
 
 // One campaign per iteration; the CPU column is the whole process's (every worker thread).
 BENCHMARK(s3_campaign_1_thread)
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->Iterations(1);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Iterations(1);
 BENCHMARK(s3_campaign_2_threads)
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->Iterations(1);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Iterations(1);
 BENCHMARK(s3_campaign_summary)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -47,9 +47,9 @@ struct NewtonEuler {
   };
   using ThrustVector = Generated::ThrustVector;
   using InputMatrix = Generated::InputMatrix;
-  static void forward_dynamics(const Params& p, const remora::Vector6& q, const remora::Vector6& qdot,
-                               const Eigen::Vector3d& v_c_w, const ThrustVector& tau,
-                               remora::Vector6* qddot) {
+  static void forward_dynamics(const Params& p, const remora::Vector6& q,
+                               const remora::Vector6& qdot, const Eigen::Vector3d& v_c_w,
+                               const ThrustVector& tau, remora::Vector6* qddot) {
     *qddot = remora::oracle::forward_dynamics(p.vehicle, q, qdot, v_c_w, tau);
   }
   static void dynamics(const Params& p, const remora::Vector6& q, const remora::Vector6& qdot,
@@ -119,21 +119,21 @@ void newton_euler_closed_loop_step(benchmark::State& st) { closed_loop_step<Newt
 template <class Model>
 void s3_wall_time(benchmark::State& st, bool with_csv = false,
                   remora::Integrator integrator = remora::Integrator::exponential) {
-  remora::Scenario s = remora::read_scenario_file(std::string(REMORA_SOURCE_DIR) +
-                                                  "/runtime/app/scenarios/S3.yaml");
+  remora::Scenario s =
+      remora::read_scenario_file(std::string(REMORA_SOURCE_DIR) + "/runtime/app/scenarios/S3.yaml");
   s.plant_integrator = integrator;
   s.set_seed(1);  // a draw that completes S3 (README)
   const typename Model::Params nominal;
   remora::RunOptions options;
   if (with_csv) {
-    options.out_dir = (std::filesystem::temp_directory_path() /
-                       ("remora_bench_s3_" + std::to_string(::getpid())))
-                          .string();
+    options.out_dir =
+        (std::filesystem::temp_directory_path() / ("remora_bench_s3_" + std::to_string(::getpid())))
+            .string();
     std::filesystem::create_directories(options.out_dir);
   }
   for (auto _ : st) {
-    const auto r = remora::run_closed_loop<Model>(s, nominal, {"s1", "s2", "s3", "d1", "d2", "d3"},
-                                                  options);
+    const auto r =
+        remora::run_closed_loop<Model>(s, nominal, {"s1", "s2", "s3", "d1", "d2", "d3"}, options);
     if (!r.completed) st.SkipWithError("S3 did not complete");
     benchmark::DoNotOptimize(r.final_q.data());
     st.counters["forward_dynamics_calls"] = static_cast<double>(4 * r.rk4_substeps);

@@ -140,10 +140,9 @@ void generator_thrusters(benchmark::State& st, int thrusters) {
   std::filesystem::create_directories(dir);
   std::ifstream seed(std::string(REMORA_SOURCE_DIR) + "/generator/vehicles/micro_auv.yaml");
   const std::string text((std::istreambuf_iterator<char>(seed)), std::istreambuf_iterator<char>());
-  std::ofstream(dir + "/many.yaml")
-      << remora::test::many_thruster_vehicle(text, thrusters);
-  const std::string cmd = std::string("'") + REMORA_GEN + "' '" + dir + "/many.yaml' --out '" +
-                          dir + "/out' --quiet";
+  std::ofstream(dir + "/many.yaml") << remora::test::many_thruster_vehicle(text, thrusters);
+  const std::string cmd =
+      std::string("'") + REMORA_GEN + "' '" + dir + "/many.yaml' --out '" + dir + "/out' --quiet";
   for (auto _ : st)
     if (std::system(cmd.c_str()) != 0) st.SkipWithError("remora-gen failed");
 }
@@ -158,26 +157,32 @@ BENCHMARK(expanded_forward_dynamics);
 BENCHMARK(newton_euler_forward_dynamics);
 BENCHMARK(generator_wall_time)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(generator_thrusters, 100, 100)
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 BENCHMARK_CAPTURE(generator_thrusters, 1000, 1000)
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  remora::bench::run_with_ratios(&argc, argv, {{"generated_dynamics", "expanded_dynamics"},
-                                    {"generated_forward_dynamics", "expanded_forward_dynamics"},
-                                    {"generated_dynamics", "newton_euler_dynamics"},
-                                    {"generated_forward_dynamics", "newton_euler_forward_dynamics"},
-                                    {"generated_dynamics_float", "generated_dynamics"},
-                                    {"generated_forward_dynamics_float",
-                                     "generated_forward_dynamics"},
-                                    {"generator_thrusters/100", "generator_thrusters/1000"}});
+  remora::bench::run_with_ratios(
+      &argc, argv,
+      {{"generated_dynamics", "expanded_dynamics"},
+       {"generated_forward_dynamics", "expanded_forward_dynamics"},
+       {"generated_dynamics", "newton_euler_dynamics"},
+       {"generated_forward_dynamics", "newton_euler_forward_dynamics"},
+       {"generated_dynamics_float", "generated_dynamics"},
+       {"generated_forward_dynamics_float", "generated_forward_dynamics"},
+       {"generator_thrusters/100", "generator_thrusters/1000"}});
   for (std::size_t i = 0; i < remora::micro_auv::kFunctionCosts.size(); ++i) {
     const auto& f = remora::micro_auv::kFunctionCosts[i];
     const auto& e = remora::micro_auv_expanded::kFunctionCosts[i];
-    std::printf("ops %-18s %5d factored, %5d expanded (after factoring+CSE; %6d and %6d as trees)\n",
-                std::string(f.name).c_str(), f.ops, e.ops, f.ops_before_cse, e.ops_before_cse);
+    std::printf(
+        "ops %-18s %5d factored, %5d expanded (after factoring+CSE; %6d and %6d as trees)\n",
+        std::string(f.name).c_str(), f.ops, e.ops, f.ops_before_cse, e.ops_before_cse);
   }
   benchmark::Shutdown();
   return 0;

@@ -35,8 +35,8 @@ static_assert(MICRO_AUV_SYMPY_NUM_THRUSTERS == remora::micro_auv::kNumThrusters,
 class RemoraModel {
  public:
   explicit RemoraModel(const Params& p) : p_(p) {}  // prepared once, as the plant holds it
-  void dynamics(const Vector6& q, const Vector6& qdot, const Vector3& v_c_w, Matrix6* M,
-                Vector6* H, InputMatrix* S) const noexcept {
+  void dynamics(const Vector6& q, const Vector6& qdot, const Vector3& v_c_w, Matrix6* M, Vector6* H,
+                InputMatrix* S) const noexcept {
     remora::micro_auv::dynamics(p_, q, qdot, v_c_w, M, H, S);
   }
   void forward_dynamics(const Vector6& q, const Vector6& qdot, const Vector3& v_c_w,
@@ -101,12 +101,12 @@ struct SympyOutputs {
 
 /// One of the SymPy C's dynamics functions.
 template <typename Struct>
-using SympyDynamics = void (*)(const Struct*, const double*, const double*, const double*,
-                               double*, double*, double*);
+using SympyDynamics = void (*)(const Struct*, const double*, const double*, const double*, double*,
+                               double*, double*);
 
 template <typename Struct>
-void sympy_dynamics(SympyDynamics<Struct> f, const Struct& p, const Vector6& q,
-                    const Vector6& qdot, const Vector3& v_c_w, SympyOutputs* out) noexcept {
+void sympy_dynamics(SympyDynamics<Struct> f, const Struct& p, const Vector6& q, const Vector6& qdot,
+                    const Vector3& v_c_w, SympyOutputs* out) noexcept {
   f(&p, q.data(), qdot.data(), v_c_w.data(), out->M.data(), out->H.data(), out->S.data());
 }
 

@@ -35,8 +35,8 @@ inline CommandResult run_command(const std::string& command, const std::filesyst
                                  const std::string& input_file = "/dev/null") {
   const auto out = scratch / "stdout.txt";
   const auto err = scratch / "stderr.txt";
-  const std::string full = command + " < '" + input_file + "' > '" + out.string() + "' 2> '" +
-                           err.string() + "'";
+  const std::string full =
+      command + " < '" + input_file + "' > '" + out.string() + "' 2> '" + err.string() + "'";
   const int raw = std::system(full.c_str());
   CommandResult r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -73,8 +73,7 @@ inline std::string remora_cmd(const std::string& args) { return quoted(REMORA_EX
 #endif
 #ifdef REMORA_GEN
 /// `remora-gen VEHICLE --out OUT --quiet` of this build (a test target with RUNS remora-gen).
-inline std::string gen_cmd(const std::filesystem::path& vehicle,
-                           const std::filesystem::path& out) {
+inline std::string gen_cmd(const std::filesystem::path& vehicle, const std::filesystem::path& out) {
   return quoted(REMORA_GEN) + " " + quoted(vehicle) + " --out " + quoted(out) + " --quiet";
 }
 #endif

@@ -46,8 +46,8 @@ TEST(Csv, SplitReadsEmptyFieldsAndAnEmptyLine) {
 }
 
 TEST(Csv, NumbersRoundTripExactly) {
-  const double values[] = {0.0, -0.0, 1.0, 0.1, -2.5e-7, 1e300, 4.9e-324, 5.67e8,
-                           std::numeric_limits<double>::max()};
+  const double values[] = {
+      0.0, -0.0, 1.0, 0.1, -2.5e-7, 1e300, 4.9e-324, 5.67e8, std::numeric_limits<double>::max()};
   for (double v : values) {
     const std::optional<double> back = parse_number(number(v));
     ASSERT_EQ(back, std::optional<double>(v)) << number(v);

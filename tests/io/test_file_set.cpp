@@ -33,12 +33,12 @@ struct Folder {
 
 // The temporaries of these tests are `.t.XXXXXX` (new) and `.t.old.XXXXXX` (kept).
 FileSetStyle style(bool keep_in_place) {
-  return {[](const fs::path& destination, bool old_version) {
-            return remora::io::create_unique_file(
-                (destination.parent_path() / (old_version ? ".t.old.XXXXXX" : ".t.XXXXXX"))
-                    .string());
-          },
-          keep_in_place, /*sync=*/keep_in_place};
+  return {
+      [](const fs::path& destination, bool old_version) {
+        return remora::io::create_unique_file(
+            (destination.parent_path() / (old_version ? ".t.old.XXXXXX" : ".t.XXXXXX")).string());
+      },
+      keep_in_place, /*sync=*/keep_in_place};
 }
 
 std::string read(const fs::path& path) {
@@ -175,8 +175,7 @@ TEST_P(FileSetTest, RemovalsHappenAtTheCommitAndComeBackWhenItFails) {
     FileSet set(style(GetParam()));
     set.write(dir.path / "b.csv", "new b");
     set.remove_at_commit(dir.path / "stale.svg");
-    EXPECT_THROW(set.commit([&] { fs::create_directory(dir.path / "b.csv"); }),
-                 std::runtime_error);
+    EXPECT_THROW(set.commit([&] { fs::create_directory(dir.path / "b.csv"); }), std::runtime_error);
   }
   EXPECT_EQ(read(dir.path / "stale.svg"), "old figure");
   EXPECT_EQ(names_in(dir.path), (std::vector<std::string>{"a.csv", "b.csv", "stale.svg"}));

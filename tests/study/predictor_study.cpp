@@ -51,7 +51,7 @@ struct Row {
   std::string outcome;
   double end_time = 0.0;
   double first_step = kInf;  // the time of the first state observed [s]
-  int runaway_axis = -1;  // of a failed run: argmax |ν_i| at its last finite state
+  int runaway_axis = -1;     // of a failed run: argmax |ν_i| at its last finite state
   remora::DivergencePrediction prediction;
   double damping_margin = 0.0;
   std::vector<double> first_crossing;  // per grid threshold, the first time the index >= it [s]
@@ -82,20 +82,19 @@ Row run_one(const remora::Scenario& base, remora::ControllerKind kind, long run,
       s.damping_feedforward == remora::DampingFeedforward::guaranteed;
   const Model::Params controller_params =
       s.damping_feedforward == remora::DampingFeedforward::guaranteed
-          ? remora::with_damping_scaled(
-                nominal, remora::guaranteed_damping_fraction(s.uncertainty.relative))
+          ? remora::with_damping_scaled(nominal,
+                                        remora::guaranteed_damping_fraction(s.uncertainty.relative))
           : nominal;
-  const Model::Params fed_forward =
-      quadratic_feedforward ? controller_params
-                            : remora::with_damping_scaled(controller_params, 0.0);
+  const Model::Params fed_forward = quadratic_feedforward
+                                        ? controller_params
+                                        : remora::with_damping_scaled(controller_params, 0.0);
 
   Row row;
   row.run = run;
   const auto t0 = std::chrono::steady_clock::now();
-  row.prediction =
-      remora::predict_divergence<Model>(fed_forward, perturbed.params, s.gains(),
-                                        remora::initial_command(s),
-                                        remora::frozen_loop_settings(s));
+  row.prediction = remora::predict_divergence<Model>(fed_forward, perturbed.params, s.gains(),
+                                                     remora::initial_command(s),
+                                                     remora::frozen_loop_settings(s));
   const auto t1 = std::chrono::steady_clock::now();
   row.predict_seconds = std::chrono::duration<double>(t1 - t0).count();
   {  // the two parts of the prediction's cost, again, separately
@@ -179,8 +178,8 @@ WarningScore score(const std::vector<const Row*>& rows, std::size_t threshold, d
 }
 
 // The threshold index with the best accuracy on the even runs: the middle of its plateau.
-std::size_t choose_threshold(const std::vector<const Row*>& rows, std::size_t grid_size,
-                             double by, bool on_verdict) {
+std::size_t choose_threshold(const std::vector<const Row*>& rows, std::size_t grid_size, double by,
+                             bool on_verdict) {
   double best = -1.0;
   for (std::size_t i = 0; i < grid_size; ++i)
     best = std::max(best, score(rows, i, by, 0, on_verdict).accuracy());
@@ -211,11 +210,12 @@ double percent(long a, long b) {
 }
 
 void print_verdicts(const std::vector<Group>& groups) {
-  fmt::print("\n## Pre-run verdict (all runs)\n\n"
-             "| scenario | controller | runs | failed | diverges: failed / completed | "
-             "survives: completed / failed | marginal: completed / failed | right (non-marginal) "
-             "| marginal | damping_margin's sign right |\n"
-             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  fmt::print(
+      "\n## Pre-run verdict (all runs)\n\n"
+      "| scenario | controller | runs | failed | diverges: failed / completed | "
+      "survives: completed / failed | marginal: completed / failed | right (non-marginal) "
+      "| marginal | damping_margin's sign right |\n"
+      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Group& g : groups) {
     long c[3][2] = {{0, 0}, {0, 0}, {0, 0}};  // verdict x (completed, failed)
     long margin_right = 0;
@@ -225,11 +225,12 @@ void print_verdicts(const std::vector<Group>& groups) {
     }
     const long n = static_cast<long>(g.rows.size());
     const long decided = c[0][0] + c[0][1] + c[1][0] + c[1][1];
-    fmt::print("| {} | {} | {} | {} | {} / {} | {} / {} | {} / {} | {:.1f} % | {:.1f} % | "
-               "{:.1f} % |\n",
-               g.scenario, g.controller, n, c[0][1] + c[1][1] + c[2][1], c[0][1], c[0][0],
-               c[1][0], c[1][1], c[2][0], c[2][1], percent(c[0][1] + c[1][0], decided),
-               percent(c[2][0] + c[2][1], n), percent(margin_right, n));
+    fmt::print(
+        "| {} | {} | {} | {} | {} / {} | {} / {} | {} / {} | {:.1f} % | {:.1f} % | "
+        "{:.1f} % |\n",
+        g.scenario, g.controller, n, c[0][1] + c[1][1] + c[2][1], c[0][1], c[0][0], c[1][0],
+        c[1][1], c[2][0], c[2][1], percent(c[0][1] + c[1][0], decided),
+        percent(c[2][0] + c[2][1], n), percent(margin_right, n));
   }
 }
 
@@ -239,13 +240,14 @@ void print_warnings(const std::vector<Group>& groups, const std::vector<double>&
   for (const Group& g : groups)
     for (const Row& r : g.rows) all.push_back(&r);
   const std::size_t pooled = choose_threshold(all, grid.size(), by, on_verdict);
-  fmt::print("\n## Early warning by t = {} s ({}); thresholds chosen on the even runs, measured "
-             "on the odd runs\n\npooled threshold {:.3g} (train {:.1f} %)\n\n"
-             "| scenario | controller | test runs | failed | own threshold | test right (own) | "
-             "fired: failed / completed | not fired: completed / failed | late | test right "
-             "(pooled) | median lead [s] |\n"
-             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
-             by, title, grid[pooled], 100.0 * score(all, pooled, by, 0, on_verdict).accuracy());
+  fmt::print(
+      "\n## Early warning by t = {} s ({}); thresholds chosen on the even runs, measured "
+      "on the odd runs\n\npooled threshold {:.3g} (train {:.1f} %)\n\n"
+      "| scenario | controller | test runs | failed | own threshold | test right (own) | "
+      "fired: failed / completed | not fired: completed / failed | late | test right "
+      "(pooled) | median lead [s] |\n"
+      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+      by, title, grid[pooled], 100.0 * score(all, pooled, by, 0, on_verdict).accuracy());
   for (const Group& g : groups) {
     const std::vector<const Row*> rows = pointers(g.rows);
     const std::size_t own = choose_threshold(rows, grid.size(), by, on_verdict);
@@ -253,25 +255,26 @@ void print_warnings(const std::vector<Group>& groups, const std::vector<double>&
     const WarningScore test_pooled = score(rows, pooled, by, 1, on_verdict);
     std::vector<double> lead;
     for (const Row* r : rows) {
-      const double t =
-          on_verdict && r->prediction.verdict == remora::DivergenceVerdict::diverges
-              ? r->first_step
-              : r->first_crossing[own];
+      const double t = on_verdict && r->prediction.verdict == remora::DivergenceVerdict::diverges
+                           ? r->first_step
+                           : r->first_crossing[own];
       if (r->run % 2 == 1 && !r->completed && t <= std::min(by, r->end_time))
         lead.push_back(r->end_time - t);
     }
-    fmt::print("| {} | {} | {} | {} | {:.3g} | {:.1f} % | {} / {} | {} / {} | {} | {:.1f} % | "
-               "{:.3f} |\n",
-               g.scenario, g.controller, test.total(), test.tp + test.fn, grid[own],
-               100.0 * test.accuracy(), test.tp, test.fp, test.tn, test.fn, test.late,
-               100.0 * test_pooled.accuracy(), median(lead));
+    fmt::print(
+        "| {} | {} | {} | {} | {:.3g} | {:.1f} % | {} / {} | {} / {} | {} | {:.1f} % | "
+        "{:.3f} |\n",
+        g.scenario, g.controller, test.total(), test.tp + test.fn, grid[own],
+        100.0 * test.accuracy(), test.tp, test.fp, test.tn, test.fn, test.late,
+        100.0 * test_pooled.accuracy(), median(lead));
   }
 }
 
 void print_costs(const std::vector<Group>& groups) {
-  fmt::print("\n## Cost (medians)\n\n| scenario | controller | prediction [us per draw] | "
-             "rays [us] | frozen loop [us] | warning [us per step] | run [ms] |\n"
-             "|---|---|---:|---:|---:|---:|---:|\n");
+  fmt::print(
+      "\n## Cost (medians)\n\n| scenario | controller | prediction [us per draw] | "
+      "rays [us] | frozen loop [us] | warning [us per step] | run [ms] |\n"
+      "|---|---|---:|---:|---:|---:|---:|\n");
   for (const Group& g : groups) {
     std::vector<double> predict, rays, frozen, warn_per_step, run;
     for (const Row& r : g.rows) {

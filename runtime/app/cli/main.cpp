@@ -137,15 +137,17 @@ int run_one(const std::string& file, const RunOverrides& overrides, const std::s
   const auto& i = r.indicators;
   fmt::print("{} with {} (seed {}): {} at t = {:.3f} s\n", r.scenario, r.controller, r.seed,
              r.completed ? "completed" : "STOPPED", r.end_time);
-  fmt::print("  final position error {:.4g} m, int|tau|dt {:.4g} N s, int|sigma|dt {:.4g}, "
-             "kurtosis |tau| {:.4g}\n",
-             r.final_position_error, i.tau_norm_integral, i.sigma_norm_integral,
-             i.tau_norm_kurtosis_pearson);
+  fmt::print(
+      "  final position error {:.4g} m, int|tau|dt {:.4g} N s, int|sigma|dt {:.4g}, "
+      "kurtosis |tau| {:.4g}\n",
+      r.final_position_error, i.tau_norm_integral, i.sigma_norm_integral,
+      i.tau_norm_kurtosis_pearson);
   if (r.saturated_time > 0.0)
-    fmt::print("  thrusters saturated {:.3g} s; allocation error |S(tau_applied - tau_cmd)| max "
-               "{:.4g} (t = {:.3f} s), integral {:.4g}\n",
-               r.saturated_time, r.allocation_error_max, r.allocation_error_max_time,
-               r.allocation_error_integral);
+    fmt::print(
+        "  thrusters saturated {:.3g} s; allocation error |S(tau_applied - tau_cmd)| max "
+        "{:.4g} (t = {:.3f} s), integral {:.4g}\n",
+        r.saturated_time, r.allocation_error_max, r.allocation_error_max_time,
+        r.allocation_error_integral);
   for (const auto& f : r.failures)
     fmt::print("  thruster {} failed at t = {:.3f} s: allocation rank {}{}\n", f.name, f.time,
                f.allocation_rank, f.message.empty() ? "" : "; " + f.message);
@@ -201,7 +203,8 @@ int run_paper(const std::string& scenarios_dir, const std::string& out_dir, long
   const remora::OutputFolderLock lock(out_dir);  // and the temporaries of a killed run go
   remora::Progress progress(quiet);
   std::function<void(const std::string&, double)> show;
-  if (progress.enabled()) show = [&](const std::string& label, double f) { progress.update(label, f); };
+  if (progress.enabled())
+    show = [&](const std::string& label, double f) { progress.update(label, f); };
   const remora::PaperResults results =
       remora::run_paper(scenarios, out_dir, show, draws, uniform_draws, mat, explanation_draws);
   progress.clear();
@@ -210,8 +213,8 @@ int run_paper(const std::string& scenarios_dir, const std::string& out_dir, long
   std::cout << report << "\nCSV, JSON and this report (paper.md) are in " << out_dir << "\n";
   if (!figures_too) return 0;
   // The figures and report.html / report.md.
-  const remora::FigureReport figures = remora::make_paper_figures(
-      results, out_dir, plots_dir(), show);
+  const remora::FigureReport figures =
+      remora::make_paper_figures(results, out_dir, plots_dir(), show);
   progress.clear();
   remora::write_paper_report(results, figures, out_dir, command);
   print_figures(figures, out_dir);
@@ -240,9 +243,9 @@ int run_campaign_command(remora::CampaignOptions options, bool quiet, bool plot)
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const double rate = seconds > 0 ? static_cast<double>(done) / seconds : 0.0;
       const double left = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
-      progress.update(fmt::format("campaign {}/{} runs, {:.1f} runs/s, {:.0f} s left", done,
-                                  total, rate, left),
-                      static_cast<double>(done) / static_cast<double>(total));
+      progress.update(
+          fmt::format("campaign {}/{} runs, {:.1f} runs/s, {:.0f} s left", done, total, rate, left),
+          static_cast<double>(done) / static_cast<double>(total));
     };
   const remora::CampaignReport r = remora::run_campaign(options);
   progress.clear();
@@ -264,11 +267,13 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
   std::string vehicle_file, model_name = "micro_auv";
   std::vector<std::string> models;
   for (const auto& v : remora::built_in_vehicles()) models.emplace_back(v.name);
-  CLI::App* model = app.add_subcommand("model", "show a built-in vehicle's generated model: op "
-                                                "counts and one evaluation");
+  CLI::App* model = app.add_subcommand("model",
+                                       "show a built-in vehicle's generated model: op "
+                                       "counts and one evaluation");
   CLI::App* dynamics = app.add_subcommand(
-      "dynamics", "read JSON lines {\"q\",\"qdot\",\"tau\",\"vc\"} on standard input and write M, "
-                  "H, S and qddot for each");
+      "dynamics",
+      "read JSON lines {\"q\",\"qdot\",\"tau\",\"vc\"} on standard input and write M, "
+      "H, S and qddot for each");
   for (CLI::App* command : {model, dynamics}) {
     command->add_option("--model", model_name, "the built-in generated model")
         ->capture_default_str()
@@ -276,8 +281,9 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
     command->add_option("--vehicle", vehicle_file,
                         "evaluate with this vehicle file's values (same structure as the model)");
   }
-  app.set_version_flag("--version", [] { return remora::version_report(); },
-                       "print the version and the built-in generated models' provenance");
+  app.set_version_flag(
+      "--version", [] { return remora::version_report(); },
+      "print the version and the built-in generated models' provenance");
   std::string scenario_file, out_dir = "out";
   RunOverrides run_overrides;
   CLI::App* run = app.add_subcommand("run", "run one scenario: CSV time series and JSON summary");
@@ -306,13 +312,15 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
   std::string scenarios_dir = remora::data_dir("scenarios", REMORA_SCENARIOS_DIR);
   std::string paper_out = "out/paper";
   CLI::App* paper = app.add_subcommand(
-      "paper", "run S1a, S1b, S2, S3 for ASMC, SMC and CTC-PD; print Table 3 and the paper's "
-               "observations beside ours");
+      "paper",
+      "run S1a, S1b, S2, S3 for ASMC, SMC and CTC-PD; print Table 3 and the paper's "
+      "observations beside ours");
   paper->add_option("--out", paper_out, "output folder")->capture_default_str();
   std::string paper_draws = "256";
-  paper->add_option("--draws", paper_draws,
-                    "campaign draws per perturbed scenario in the per_parameter reading; "
-                    "0: no campaign")
+  paper
+      ->add_option("--draws", paper_draws,
+                   "campaign draws per perturbed scenario in the per_parameter reading; "
+                   "0: no campaign")
       ->capture_default_str();
   std::string paper_uniform_draws;
   paper->add_option("--uniform-draws", paper_uniform_draws,
@@ -320,11 +328,12 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
                     "s = +1 and -1 (only the current differs between them); default 32, or "
                     "--draws if fewer; 0: none");
   std::string paper_explanation_draws;
-  paper->add_option("--explanation-draws", paper_explanation_draws,
-                    "campaign draws per perturbed scenario for each explanation of the paper's "
-                    "success (one-sign reading, fixed-step solver, damping-only current, and "
-                    "their combinations); default 32, or --draws if fewer (none with --draws 0); 0: "
-                    "the seed runs only");
+  paper->add_option(
+      "--explanation-draws", paper_explanation_draws,
+      "campaign draws per perturbed scenario for each explanation of the paper's "
+      "success (one-sign reading, fixed-step solver, damping-only current, and "
+      "their combinations); default 32, or --draws if fewer (none with --draws 0); 0: "
+      "the seed runs only");
   paper->add_option("--scenarios", scenarios_dir, "folder of S1a.yaml, S1b.yaml, S2.yaml, S3.yaml")
       ->capture_default_str();
   paper->add_flag("--quiet", quiet, "no progress display");
@@ -336,27 +345,31 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
   std::string campaign_controllers = "asmc,smc,pd", campaign_mode, campaign_shard = "1/1";
   std::string campaign_seed;
   CLI::App* campaign = app.add_subcommand(
-      "campaign", "a Monte-Carlo campaign: N parameter draws and currents for each controller, "
-                  "on all cores; runs.csv, summary.json");
-  campaign->add_option("scenario", campaign_options.scenario_file,
-                       "scenario file (YAML), or a built-in scenario's name")
+      "campaign",
+      "a Monte-Carlo campaign: N parameter draws and currents for each controller, "
+      "on all cores; runs.csv, summary.json");
+  campaign
+      ->add_option("scenario", campaign_options.scenario_file,
+                   "scenario file (YAML), or a built-in scenario's name")
       ->required();
   campaign->add_option("--runs", campaign_options.runs, "number of runs (draws)")
       ->capture_default_str()
       ->check(integer_in(1L, remora::kMaxCampaignRuns));
   campaign->add_option("--controllers", campaign_controllers, "comma-separated: asmc,smc,pd")
       ->capture_default_str();
-  campaign->add_option("--uncertainty", campaign_mode,
-                       "per_parameter, uniform (each run with s = +1 and s = -1) or "
-                       "uniform_range (default: the scenario's)")
+  campaign
+      ->add_option("--uncertainty", campaign_mode,
+                   "per_parameter, uniform (each run with s = +1 and s = -1) or "
+                   "uniform_range (default: the scenario's)")
       ->check(CLI::IsMember(remora::names(remora::kUncertaintyModes)));
   CLI::Option* campaign_seed_option =
       campaign->add_option("--seed", campaign_seed,
                            "campaign seed, an integer in [0, 2^64 - 1] (default: the scenario's)");
   campaign->add_option("--jobs", campaign_options.jobs, "worker threads (default: all cores)")
       ->check(integer_in(1, remora::kMaxCampaignJobs));
-  campaign->add_option("--shard", campaign_shard,
-                       "run only the K-th of N deterministic slices of the runs, K/N")
+  campaign
+      ->add_option("--shard", campaign_shard,
+                   "run only the K-th of N deterministic slices of the runs, K/N")
       ->capture_default_str();
   campaign->add_flag("--resume", campaign_options.resume,
                      "keep the whole rows of OUT/runs.csv and run only what is missing");
@@ -371,18 +384,20 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
                      "also draw the campaign's figures into OUT (SVG and PNG, with gnuplot)");
   std::vector<std::string> merge_dirs;
   std::string merge_out = "out/campaign";
-  CLI::App* merge = app.add_subcommand(
-      "campaign-merge", "combine the shard folders of one campaign into one runs.csv and "
-                        "summary.json (the same as the unsharded campaign)");
+  CLI::App* merge =
+      app.add_subcommand("campaign-merge",
+                         "combine the shard folders of one campaign into one runs.csv and "
+                         "summary.json (the same as the unsharded campaign)");
   merge->add_option("dirs", merge_dirs, "the shard folders")->required();
   merge->add_option("--out", merge_out, "output folder")->capture_default_str();
   merge->add_flag("--plot", campaign_plot,
                   "also draw the campaign's figures into OUT (SVG and PNG, with gnuplot)");
   merge->add_flag("--quiet", quiet, "no progress display");
   std::string figures_dir;
-  CLI::App* campaign_figures = app.add_subcommand(
-      "campaign-figures", "draw (again) the figures of a campaign folder from its runs.csv and "
-                          "summary.json");
+  CLI::App* campaign_figures =
+      app.add_subcommand("campaign-figures",
+                         "draw (again) the figures of a campaign folder from its runs.csv and "
+                         "summary.json");
   campaign_figures->add_option("dir", figures_dir, "the campaign folder")->required();
   campaign_figures->add_flag("--quiet", quiet, "no progress display");
   // A command line CLI11 refuses exits 2, as every other refusal does (CLI11's own codes are
@@ -431,15 +446,13 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
     }
     if (*campaign_figures) return draw_campaign_figures(figures_dir, quiet) ? 0 : 1;
     if (*paper)
-      return run_paper(scenarios_dir, paper_out, parse_draws(paper_draws),
-                       paper_uniform_draws.empty()
-                           ? -1
-                           : parse_draws(paper_uniform_draws, "--uniform-draws"),
-                       paper_explanation_draws.empty()
-                           ? -1
-                           : parse_draws(paper_explanation_draws, "--explanation-draws"),
-                       quiet, !no_figures, mat,
-                       reproduce_command(argc, argv));
+      return run_paper(
+          scenarios_dir, paper_out, parse_draws(paper_draws),
+          paper_uniform_draws.empty() ? -1 : parse_draws(paper_uniform_draws, "--uniform-draws"),
+          paper_explanation_draws.empty()
+              ? -1
+              : parse_draws(paper_explanation_draws, "--explanation-draws"),
+          quiet, !no_figures, mat, reproduce_command(argc, argv));
   } catch (const std::exception& e) {
     std::cerr << "remora: error: " << e.what() << "\n";
     return 2;

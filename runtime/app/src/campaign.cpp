@@ -72,14 +72,14 @@ struct Campaign {
   std::vector<int> signs;  // uniform: the scenario's sign, or +1 and -1; else {0}
   std::vector<ControllerKind> controllers;
   std::vector<std::string> columns;
-  json identity;  // campaign.json without the shard
+  json identity;           // campaign.json without the shard
   RunOptions run_options;  // each run's: stop_on_warning
 };
 
 std::vector<std::string> campaign_columns(const DrawPreview& draw) {
-  std::vector<std::string> c = {"run",     "controller", "mode",     "sign",
-                                "run_seed", "current_seed", "draw_seed", "outcome",
-                                "end_time", "cause",      "margin_min", "margin_axis"};
+  std::vector<std::string> c = {"run",      "controller",   "mode",       "sign",
+                                "run_seed", "current_seed", "draw_seed",  "outcome",
+                                "end_time", "cause",        "margin_min", "margin_axis"};
   for (const char* axis : kWrenchAxisNames) c.push_back(std::string("margin_") + axis);
   c.emplace_back("predicted_divergence");
   c.emplace_back("prediction");
@@ -94,21 +94,20 @@ std::vector<std::string> campaign_columns(const DrawPreview& draw) {
 }
 
 std::string row_line(const Task& t, const Scenario& s, const RunResult& r) {
-  std::vector<std::string> f = {std::to_string(t.run),
-                                to_string(t.controller),
-                                to_string(s.uncertainty.mode),
-                                std::to_string(t.sign),
-                                std::to_string(s.seed),
-                                std::to_string(s.current.seed),
-                                std::to_string(s.uncertainty.seed),
-                                to_string(r.outcome),
-                                csv::number(r.end_time),
-                                csv::field(r.failure),
-                                csv::number(r.margin.min),
-                                r.margin.worst_axis >= 0
-                                    ? kWrenchAxisNames[static_cast<std::size_t>(
-                                          r.margin.worst_axis)]
-                                    : ""};
+  std::vector<std::string> f = {
+      std::to_string(t.run),
+      to_string(t.controller),
+      to_string(s.uncertainty.mode),
+      std::to_string(t.sign),
+      std::to_string(s.seed),
+      std::to_string(s.current.seed),
+      std::to_string(s.uncertainty.seed),
+      to_string(r.outcome),
+      csv::number(r.end_time),
+      csv::field(r.failure),
+      csv::number(r.margin.min),
+      r.margin.worst_axis >= 0 ? kWrenchAxisNames[static_cast<std::size_t>(r.margin.worst_axis)]
+                               : ""};
   for (int a = 0; a < 6; ++a) f.push_back(csv::number(r.margin.margin(a)));
   f.emplace_back(r.margin.predicts_divergence() ? "1" : "0");
   f.emplace_back(to_string(r.prediction.verdict));
@@ -140,14 +139,16 @@ namespace {
 
 Campaign prepare(const CampaignOptions& o) {
   if (o.runs < 1 || o.runs > kMaxCampaignRuns)
-    throw std::invalid_argument(fmt::format("campaign: --runs must be in [1, {}], got {}",
-                                            kMaxCampaignRuns, o.runs));
+    throw std::invalid_argument(
+        fmt::format("campaign: --runs must be in [1, {}], got {}", kMaxCampaignRuns, o.runs));
   if (o.jobs < 0 || o.jobs > kMaxCampaignJobs)
-    throw std::invalid_argument(fmt::format("campaign: --jobs must be in [0, {}] (0: every "
-                                            "core), got {}", kMaxCampaignJobs, o.jobs));
+    throw std::invalid_argument(
+        fmt::format("campaign: --jobs must be in [0, {}] (0: every "
+                    "core), got {}",
+                    kMaxCampaignJobs, o.jobs));
   if (o.shards < 1 || o.shard < 1 || o.shard > o.shards)
-    throw std::invalid_argument(fmt::format("campaign: --shard K/N needs 1 <= K <= N, got {}/{}",
-                                            o.shard, o.shards));
+    throw std::invalid_argument(
+        fmt::format("campaign: --shard K/N needs 1 <= K <= N, got {}/{}", o.shard, o.shards));
   if (o.controllers.empty()) throw std::invalid_argument("campaign: no controller");
   Campaign c;
   c.scenario = read_scenario_file(o.scenario_file);  // bad input: FILE:LINE errors
@@ -193,8 +194,7 @@ Campaign prepare(const CampaignOptions& o) {
   if (o.damping_feedforward) c.identity["damping_feedforward"] = to_string(*o.damping_feedforward);
   if (o.plant_integrator) c.identity["plant_integrator"] = to_string(*o.plant_integrator);
   if (o.current_coupling) c.identity["current_coupling"] = to_string(*o.current_coupling);
-  if (o.current_feedforward)
-    c.identity["current_feedforward"] = to_string(*o.current_feedforward);
+  if (o.current_feedforward) c.identity["current_feedforward"] = to_string(*o.current_feedforward);
   if (o.stop_on_warning) c.identity["stop_on_warning"] = true;
   c.run_options.stop_on_warning = o.stop_on_warning;
   return c;
@@ -247,9 +247,8 @@ struct RowPlan {
 // read, so that a bad value is refused before anything is written.
 bool is_number_column(const std::string& name) {
   if (name == "margin_min") return true;
-  return std::any_of(kIndicators.begin(), kIndicators.end(), [&](const Indicator* ind) {
-    return ind->summarised && name == ind->key;
-  });
+  return std::any_of(kIndicators.begin(), kIndicators.end(),
+                     [&](const Indicator* ind) { return ind->summarised && name == ind->key; });
 }
 
 // The whole rows of a runs.csv text (header checked), by task key; `where` names the file.
@@ -268,14 +267,14 @@ std::map<std::tuple<long, int, int>, std::string> rows_of(const std::string& tex
   const char* const leading[] = {"run", "controller", "mode", "sign"};
   for (std::size_t i = 0; i < std::size(leading); ++i)
     if (columns.size() <= i || columns[i] != leading[i])
-      throw std::invalid_argument(fmt::format("{}:1: column {} of the header must be '{}'",
-                                              where, i + 1, leading[i]));
+      throw std::invalid_argument(
+          fmt::format("{}:1: column {} of the header must be '{}'", where, i + 1, leading[i]));
   // A column named twice would be read by name in one place and by position in another.
   for (std::size_t i = 0; i < columns.size(); ++i)
-    if (std::find(columns.begin(), columns.begin() + static_cast<std::ptrdiff_t>(i),
-                  columns[i]) != columns.begin() + static_cast<std::ptrdiff_t>(i))
-      throw std::invalid_argument(fmt::format("{}:1: the header names column '{}' twice", where,
-                                              columns[i]));
+    if (std::find(columns.begin(), columns.begin() + static_cast<std::ptrdiff_t>(i), columns[i]) !=
+        columns.begin() + static_cast<std::ptrdiff_t>(i))
+      throw std::invalid_argument(
+          fmt::format("{}:1: the header names column '{}' twice", where, columns[i]));
   std::vector<std::string> needed = {"outcome", "predicted_divergence", "margin_min"};
   for (const Indicator* ind : kIndicators)
     if (ind->summarised) needed.emplace_back(ind->key);
@@ -287,22 +286,22 @@ std::map<std::tuple<long, int, int>, std::string> rows_of(const std::string& tex
     const std::string at = fmt::format("{}:{}: ", where, number);
     const std::vector<std::string> fields = csv::split(line);
     if (fields.size() != columns.size())
-      throw std::invalid_argument(at + fmt::format("{} fields, expected {}", fields.size(),
-                                                   columns.size()));
+      throw std::invalid_argument(
+          at + fmt::format("{} fields, expected {}", fields.size(), columns.size()));
     for (std::size_t i = 0; i < columns.size(); ++i) {
       if (!is_number_column(columns[i])) continue;
       try {
         (void)parse_number(fields[i]);
       } catch (const std::exception&) {
-        throw std::invalid_argument(at + fmt::format("column '{}' is '{}', expected a number",
-                                                     columns[i], fields[i]));
+        throw std::invalid_argument(
+            at + fmt::format("column '{}' is '{}', expected a number", columns[i], fields[i]));
       }
     }
     const auto integer = [&](std::size_t i, auto type) {
       const auto value = read_integer<decltype(type)>(fields[i]);
       if (!value)
-        throw std::invalid_argument(at + fmt::format("column '{}' is '{}', expected an integer",
-                                                     columns[i], fields[i]));
+        throw std::invalid_argument(
+            at + fmt::format("column '{}' is '{}', expected an integer", columns[i], fields[i]));
       return *value;
     };
     const long run = integer(0, 0L);
@@ -317,16 +316,16 @@ std::map<std::tuple<long, int, int>, std::string> rows_of(const std::string& tex
                                                    "this campaign's ({})",
                                                    fields[1], fmt::join(plan.controllers, ",")));
     if (fields[2] != plan.mode)
-      throw std::invalid_argument(at + fmt::format("column 'mode' is '{}', this campaign's is '{}'",
-                                                   fields[2], plan.mode));
+      throw std::invalid_argument(
+          at + fmt::format("column 'mode' is '{}', this campaign's is '{}'", fields[2], plan.mode));
     if (std::find(plan.signs.begin(), plan.signs.end(), sign) == plan.signs.end())
       throw std::invalid_argument(at + fmt::format("column 'sign' is {}, not one of this "
                                                    "campaign's ({})",
                                                    sign, fmt::join(plan.signs, ",")));
     const Task t{run, sign, controller_kind_from_string(fields[1])};
     if (!rows.emplace(key_of(t), line + "\n").second)
-      throw std::invalid_argument(at + fmt::format("a second row for run {} with {}", run,
-                                                   fields[1]));
+      throw std::invalid_argument(at +
+                                  fmt::format("a second row for run {} with {}", run, fields[1]));
   }
   return rows;
 }
@@ -343,11 +342,12 @@ json parse_campaign_json(const std::string& text, const std::string& path) {
     const std::size_t byte = std::min<std::size_t>(e.byte, text.size());
     const auto end = text.begin() + static_cast<std::ptrdiff_t>(byte == 0 ? 0 : byte - 1);
     const auto line = 1 + std::count(text.begin(), end, '\n');
-    throw std::invalid_argument(fmt::format("{}:{}: not valid JSON (cut short or edited?)", path,
-                                            line));
+    throw std::invalid_argument(
+        fmt::format("{}:{}: not valid JSON (cut short or edited?)", path, line));
   } catch (const json::out_of_range&) {  // a number beyond a double
-    throw std::invalid_argument(path + ": not valid JSON: a number too large for a double "
-                                       "(edited?)");
+    throw std::invalid_argument(path +
+                                ": not valid JSON: a number too large for a double "
+                                "(edited?)");
   }
   if (!j.is_object()) throw std::invalid_argument(path + ": expected a JSON object");
   return j;
@@ -364,7 +364,8 @@ json read_campaign_json(const std::string& path) {
 template <typename T>
 T campaign_field(const json& j, const char* field, const std::string& path) {
   const auto it = j.find(field);
-  if (it == j.end()) throw std::invalid_argument(path + fmt::format(": field '{}' is missing", field));
+  if (it == j.end())
+    throw std::invalid_argument(path + fmt::format(": field '{}' is missing", field));
   try {
     if constexpr (std::is_integral_v<T>) {
       if (!it->is_number_integer()) throw std::invalid_argument("not an integer");
@@ -477,7 +478,8 @@ CampaignReport run_campaign(const CampaignOptions& o) {
     const json previous = read_campaign_json(identity_path);
     if (previous != identity)
       throw std::invalid_argument(identity_path + ": the folder holds another campaign (" +
-                                  previous.dump() + "); choose another --out, --resume the "
+                                  previous.dump() +
+                                  "); choose another --out, --resume the "
                                   "same campaign, or --replace it");
   }
 
@@ -518,43 +520,42 @@ CampaignReport run_campaign(const CampaignOptions& o) {
   report.tasks = plan.size();
   report.kept = static_cast<long>(done.size());
   std::string error;
-  report.ran = execute(c, plan, kept, o.jobs, o.progress,
-                       [&](const Task& t, const std::string& line) {
-                         if (!error.empty()) return false;
-                         if (fd < 0) {
-                           try {
-                             open_journal();
-                           } catch (const std::exception& e) {
-                             error = e.what();
-                             return false;
-                           }
-                           if (fd < 0) return false;
-                         }
-                         // A failed write (a full disk) is cut back to the rows before it, which
-                         // stay whole: --resume continues from there.
-                         const off_t before = ::lseek(fd, 0, SEEK_END);
-                         std::size_t written = 0;
-                         int cause = 0;
-                         while (written < line.size()) {
-                           const ssize_t n =
-                               ::write(fd, line.data() + written, line.size() - written);
-                           if (n <= 0) {
-                             cause = n < 0 ? errno : 0;
-                             break;
-                           }
-                           written += static_cast<std::size_t>(n);
-                         }
-                         if (written != line.size()) {
-                           if (before >= 0) static_cast<void>(::ftruncate(fd, before));
-                           error = fmt::format(
-                               "{}: a row could not be written: {}; the campaign stopped there, "
-                               "its rows so far are whole (--resume continues)",
-                               csv_path, cause == 0 ? "short write" : std::strerror(cause));
-                           return false;
-                         }
-                         done.emplace(key_of(t), line);
-                         return true;
-                       });
+  report.ran =
+      execute(c, plan, kept, o.jobs, o.progress, [&](const Task& t, const std::string& line) {
+        if (!error.empty()) return false;
+        if (fd < 0) {
+          try {
+            open_journal();
+          } catch (const std::exception& e) {
+            error = e.what();
+            return false;
+          }
+          if (fd < 0) return false;
+        }
+        // A failed write (a full disk) is cut back to the rows before it, which
+        // stay whole: --resume continues from there.
+        const off_t before = ::lseek(fd, 0, SEEK_END);
+        std::size_t written = 0;
+        int cause = 0;
+        while (written < line.size()) {
+          const ssize_t n = ::write(fd, line.data() + written, line.size() - written);
+          if (n <= 0) {
+            cause = n < 0 ? errno : 0;
+            break;
+          }
+          written += static_cast<std::size_t>(n);
+        }
+        if (written != line.size()) {
+          if (before >= 0) static_cast<void>(::ftruncate(fd, before));
+          error = fmt::format(
+              "{}: a row could not be written: {}; the campaign stopped there, "
+              "its rows so far are whole (--resume continues)",
+              csv_path, cause == 0 ? "short write" : std::strerror(cause));
+          return false;
+        }
+        done.emplace(key_of(t), line);
+        return true;
+      });
   if (fd >= 0) ::close(fd);
   if (!error.empty()) throw std::runtime_error(error);
   write_outputs(o.out_dir, sorted_csv(c.columns, done), identity, c.seed, report);
@@ -609,10 +610,10 @@ CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::
       identity = id;
       shards = n;
     } else if (id != identity || n != shards) {
-      throw std::invalid_argument(
-          dir + ": another campaign than " + dirs.front() + " (campaign.json differs: " +
-          id.dump() + " against " + identity.dump() + " with " + std::to_string(shards) +
-          " shards); merge only the shards of one campaign");
+      throw std::invalid_argument(dir + ": another campaign than " + dirs.front() +
+                                  " (campaign.json differs: " + id.dump() + " against " +
+                                  identity.dump() + " with " + std::to_string(shards) +
+                                  " shards); merge only the shards of one campaign");
     }
     if (!seen.insert(k).second)
       throw std::invalid_argument(dir + ": shard " + shard_text + " is given twice");
@@ -626,12 +627,12 @@ CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::
     const auto shard_rows = rows_of(text, columns, dir + "/runs.csv", plan);
     // Every row of the shard's plan: runs k-1, k-1+n, ... below `runs`, each controller and sign.
     const long shard_runs = plan.runs >= k ? (plan.runs - k) / n + 1 : 0;
-    const std::size_t shard_expected = static_cast<std::size_t>(shard_runs) * plan.signs.size() *
-                                       plan.controllers.size();
+    const std::size_t shard_expected =
+        static_cast<std::size_t>(shard_runs) * plan.signs.size() * plan.controllers.size();
     if (shard_rows.size() != shard_expected)
       throw std::invalid_argument(fmt::format(
-          "{}: shard {} has {} of its {} rows: it is incomplete (resume it with --shard {})",
-          dir, shard_text, shard_rows.size(), shard_expected, shard_text));
+          "{}: shard {} has {} of its {} rows: it is incomplete (resume it with --shard {})", dir,
+          shard_text, shard_rows.size(), shard_expected, shard_text));
     for (auto& [key, line] : shard_rows)
       if (!rows.emplace(key, line).second)
         throw std::invalid_argument(dir + ": run " + std::to_string(std::get<0>(key)) +
@@ -642,8 +643,8 @@ CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::
       throw std::invalid_argument(fmt::format("campaign-merge: shard {}/{} is missing", k, shards));
   // Every task of the campaign, once.
   const RowPlan whole = plan_of(identity, 1, 1, dirs.front() + "/campaign.json");
-  const std::size_t expected = static_cast<std::size_t>(whole.runs) * whole.signs.size() *
-                               whole.controllers.size();
+  const std::size_t expected =
+      static_cast<std::size_t>(whole.runs) * whole.signs.size() * whole.controllers.size();
   if (rows.size() != expected)
     throw std::invalid_argument(fmt::format(
         "campaign-merge: {} rows, the campaign has {}: a shard is incomplete (resume it)",
@@ -743,22 +744,22 @@ std::string campaign_summary_json(const std::string& text, std::uint64_t seed) {
                                 {"p95", json_number(d.p95)},
                                 {"worst", json_number(d.worst)}};
       }
-      groups.push_back(
-          {{"controller", ctl},
-           {"mode", m},
-           {"runs", n},
-           {"completed", completed},
-           {"completion_rate", n > 0 ? static_cast<double>(completed) / static_cast<double>(n) : 0.0},
-           {"completion_rate_wilson95", {low, high}},
-           {"margin_prediction",
-            {{"predicted_diverge_and_diverged", table[1][1]},
-             {"predicted_diverge_but_completed", table[1][0]},
-             {"predicted_stable_but_diverged", table[0][1]},
-             {"predicted_stable_and_completed", table[0][0]},
-             {"accuracy", n > 0 ? static_cast<double>(table[1][1] + table[0][0]) /
-                                      static_cast<double>(n)
-                                : 0.0}}},
-           {"indicators", indicators}});
+      groups.push_back({{"controller", ctl},
+                        {"mode", m},
+                        {"runs", n},
+                        {"completed", completed},
+                        {"completion_rate",
+                         n > 0 ? static_cast<double>(completed) / static_cast<double>(n) : 0.0},
+                        {"completion_rate_wilson95", {low, high}},
+                        {"margin_prediction",
+                         {{"predicted_diverge_and_diverged", table[1][1]},
+                          {"predicted_diverge_but_completed", table[1][0]},
+                          {"predicted_stable_but_diverged", table[0][1]},
+                          {"predicted_stable_and_completed", table[0][0]},
+                          {"accuracy", n > 0 ? static_cast<double>(table[1][1] + table[0][0]) /
+                                                   static_cast<double>(n)
+                                             : 0.0}}},
+                        {"indicators", indicators}});
     }
   // Paired differences ASMC - SMC and ASMC - PD on the runs every controller completed.
   json paired = json::array();
@@ -806,23 +807,23 @@ std::string campaign_summary_json(const std::string& text, std::uint64_t seed) {
 
 std::string campaign_summary_table(const std::string& summary_text) {
   const json s = json::parse(summary_text);
-  std::string out = fmt::format("{:<14} {:<6} {:>6} {:>20} {:>12} {:>12} {:>12} {:>10}\n", "mode",
-                                "ctrl", "runs", "completed [95% CI]", "med ∫|σ|dt",
-                                "med ∫|τ|dt", "med kurt", "margin ok");
+  std::string out =
+      fmt::format("{:<14} {:<6} {:>6} {:>20} {:>12} {:>12} {:>12} {:>10}\n", "mode", "ctrl", "runs",
+                  "completed [95% CI]", "med ∫|σ|dt", "med ∫|τ|dt", "med kurt", "margin ok");
   for (const json& g : s.at("groups")) {
     const auto& ci = g.at("completion_rate_wilson95");
     const auto median = [&](const char* name) {
       const json& v = g.at("indicators").at(name).at("median");
       return v.is_null() ? std::string("–") : fmt::format("{:.4g}", v.get<double>());
     };
-    out += fmt::format("{:<14} {:<6} {:>6} {:>6.1f}% [{:.1f}, {:.1f}] {:>12} {:>12} {:>12} {:>9.1f}%\n",
-                       g.at("mode").get<std::string>(), g.at("controller").get<std::string>(),
-                       g.at("runs").get<long>(), 100.0 * g.at("completion_rate").get<double>(),
-                       100.0 * ci[0].get<double>(), 100.0 * ci[1].get<double>(),
-                       median(kCampaignHeadlineIndicators[0]->key),
-                       median(kCampaignHeadlineIndicators[1]->key),
-                       median(kCampaignHeadlineIndicators[2]->key),
-                       100.0 * g.at("margin_prediction").at("accuracy").get<double>());
+    out += fmt::format(
+        "{:<14} {:<6} {:>6} {:>6.1f}% [{:.1f}, {:.1f}] {:>12} {:>12} {:>12} {:>9.1f}%\n",
+        g.at("mode").get<std::string>(), g.at("controller").get<std::string>(),
+        g.at("runs").get<long>(), 100.0 * g.at("completion_rate").get<double>(),
+        100.0 * ci[0].get<double>(), 100.0 * ci[1].get<double>(),
+        median(kCampaignHeadlineIndicators[0]->key), median(kCampaignHeadlineIndicators[1]->key),
+        median(kCampaignHeadlineIndicators[2]->key),
+        100.0 * g.at("margin_prediction").at("accuracy").get<double>());
   }
   for (const json& p : s.at("paired")) {
     const json& d = p.at("indicators").at(kSigmaNormIntegral.key);

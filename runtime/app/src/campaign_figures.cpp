@@ -200,8 +200,8 @@ CampaignFigurePlan plan_campaign_figures(const std::string& dir) {
       campaign += fmt::format(" · {} runs · {} · seed {}", identity["runs"].dump(),
                               identity["mode"].get<std::string>(), identity["seed"].dump());
   } catch (const json::exception& e) {
-    fail(identity_path, std::string("fields 'scenario' and 'mode' must be strings (") + e.what() +
-                            ")");
+    fail(identity_path,
+         std::string("fields 'scenario' and 'mode' must be strings (") + e.what() + ")");
   }
   std::string kind_list, names;
   for (ControllerKind k : kControllerKinds)
@@ -262,11 +262,10 @@ CampaignFigurePlan plan_campaign_figures(const std::string& dir) {
       } catch (const json::exception& e) {
         fail(summary_path, "field '" + field + "': " + e.what());
       }
-      text +=
-          fmt::format("{},{},{},{},{},{},{},{},{}\n", g.x, g.kind, g.controller, g.label, runs,
-                      completed,
-                      csv::number(static_cast<double>(completed) / static_cast<double>(runs)),
-                      csv::number(low), csv::number(high));
+      text += fmt::format("{},{},{},{},{},{},{},{},{}\n", g.x, g.kind, g.controller, g.label, runs,
+                          completed,
+                          csv::number(static_cast<double>(completed) / static_cast<double>(runs)),
+                          csv::number(low), csv::number(high));
     }
     const std::string stem = "campaign_completion";
     plan.data.emplace_back(stem + ".dat", text);

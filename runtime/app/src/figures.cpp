@@ -35,7 +35,7 @@ namespace {
 
 // The scripts every figure needs besides its own (runtime/app/plots/).
 constexpr std::array<const char*, 4> kSharedScripts = {"common.gp", "finish.gp", "columns.gp",
-                                                    "runs.gp"};
+                                                       "runs.gp"};
 // At most this many gnuplot processes at a time.
 constexpr unsigned kMaxParallel = 8;
 // A figure file smaller than this is not a figure (an empty plot is already a few kB).
@@ -78,8 +78,7 @@ std::string run_title(const RunResult& r, const std::string& what) {
 /// Thrusters split into horizontal and vertical by the z component of their body direction
 /// (the vehicle's `<name>_d_z` parameter, as recorded in the run's parameter draw); a thruster
 /// whose direction is not recorded counts as horizontal.
-std::pair<std::vector<std::string>, std::vector<std::string>> thruster_groups(
-    const RunResult& r) {
+std::pair<std::vector<std::string>, std::vector<std::string>> thruster_groups(const RunResult& r) {
   std::vector<std::string> horizontal, vertical;
   for (const std::string& name : r.thruster_names) {
     double d_z = 0.0;
@@ -99,18 +98,33 @@ std::string joined(const std::vector<std::string>& words, const std::string& pre
 /// The paper's figure for one per-run figure kind of a scenario (ASMC runs only).
 std::string paper_figure(const std::string& scenario, const std::string& kind) {
   static const std::map<std::string, std::map<std::string, std::string>> figures = {
-      {"S1a", {{"velocity_linear", "Figure 5a"}, {"gains", "Figure 5b"},
-               {"thrusts_horizontal", "Figure 5c"}, {"thrusts_vertical", "Figure 5c"},
-               {"sigma", "Figure 5d"}}},
-      {"S1b", {{"velocity_linear", "Figure 6a"}, {"velocity_angular", "Figure 6b"},
-               {"thrusts_horizontal", "Figure 6c"}, {"thrusts_vertical", "Figure 6d"},
-               {"gains", "Figure 6e"}, {"sigma", "Figure 6f"}}},
-      {"S2", {{"velocity_linear", "Figure 8a"}, {"velocity_angular", "Figure 8b"},
-              {"thrusts_horizontal", "Figure 8c"}, {"thrusts_vertical", "Figure 8d"},
-              {"gains", "Figure 8e"}, {"sigma", "Figure 8f"}}},
-      {"S3", {{"velocity_linear", "Figure 10a"}, {"velocity_angular", "Figure 10b"},
-              {"thrusts_horizontal", "Figure 10c"}, {"thrusts_vertical", "Figure 10d"},
-              {"gains", "Figure 11"}, {"sigma", "Figure 12"}}}};
+      {"S1a",
+       {{"velocity_linear", "Figure 5a"},
+        {"gains", "Figure 5b"},
+        {"thrusts_horizontal", "Figure 5c"},
+        {"thrusts_vertical", "Figure 5c"},
+        {"sigma", "Figure 5d"}}},
+      {"S1b",
+       {{"velocity_linear", "Figure 6a"},
+        {"velocity_angular", "Figure 6b"},
+        {"thrusts_horizontal", "Figure 6c"},
+        {"thrusts_vertical", "Figure 6d"},
+        {"gains", "Figure 6e"},
+        {"sigma", "Figure 6f"}}},
+      {"S2",
+       {{"velocity_linear", "Figure 8a"},
+        {"velocity_angular", "Figure 8b"},
+        {"thrusts_horizontal", "Figure 8c"},
+        {"thrusts_vertical", "Figure 8d"},
+        {"gains", "Figure 8e"},
+        {"sigma", "Figure 8f"}}},
+      {"S3",
+       {{"velocity_linear", "Figure 10a"},
+        {"velocity_angular", "Figure 10b"},
+        {"thrusts_horizontal", "Figure 10c"},
+        {"thrusts_vertical", "Figure 10d"},
+        {"gains", "Figure 11"},
+        {"sigma", "Figure 12"}}}};
   const auto s = figures.find(scenario);
   if (s == figures.end()) return {};
   const auto k = s->second.find(kind);
@@ -144,8 +158,8 @@ std::vector<Job> run_jobs(const RunResult& r, const Scenario& s, bool paper_numb
   add("velocity_angular", "velocity_angular.gp", "body angular velocities",
       "Body-frame angular velocities p, q, r and their commands (dashed).");
   const auto [horizontal, vertical] = thruster_groups(r);
-  for (const auto& [group, names] :
-       {std::pair{std::string("horizontal"), horizontal}, std::pair{std::string("vertical"), vertical}}) {
+  for (const auto& [group, names] : {std::pair{std::string("horizontal"), horizontal},
+                                     std::pair{std::string("vertical"), vertical}}) {
     if (names.empty()) continue;
     Job* job = add("thrusts_" + group, "thrusts.gp", group + " thrusts",
                    fmt::format("Thrusts of the {} thrusters {}.", group, fmt::join(names, ", ")));
@@ -187,8 +201,7 @@ std::vector<Job> disturbance_jobs(const RunResult& r, const Scenario& s) {
                   "the active waypoint.",
                   ""};
     job.script = "heading.gp";
-    job.strings = {{"figtitle", run_title(r, "heading and LOS heading")},
-                   {"datafile", r.csv_path}};
+    job.strings = {{"figtitle", run_title(r, "heading and LOS heading")}, {"datafile", r.csv_path}};
     job.numbers = {{"yaw_gain", s.route->los.yaw_gain}};
     jobs.push_back(std::move(job));
   }
@@ -287,8 +300,8 @@ double gnuplot_timeout_seconds() {
 }
 
 /// Starts gnuplot for one job, its standard output and error into `log`.
-pid_t spawn_gnuplot(const std::string& gnuplot, const std::string& script,
-                    const std::string& vars, const std::string& log) {
+pid_t spawn_gnuplot(const std::string& gnuplot, const std::string& script, const std::string& vars,
+                    const std::string& log) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
@@ -344,9 +357,9 @@ FigureReport run_jobs_with_gnuplot(const std::vector<Job>& jobs, const std::stri
   for (const std::string& s : scripts)
     if (!fs::is_regular_file(fs::path(plots_dir) / s)) {
       remove_stale();
-      report.skipped_reason = fmt::format(
-          "gnuplot script {} not found in {}: figures skipped; the CSV data is in {}", s,
-          plots_dir, out_dir);
+      report.skipped_reason =
+          fmt::format("gnuplot script {} not found in {}: figures skipped; the CSV data is in {}",
+                      s, plots_dir, out_dir);
       return report;
     }
 
@@ -360,21 +373,26 @@ FigureReport run_jobs_with_gnuplot(const std::vector<Job>& jobs, const std::stri
     return bases[i];
   };
   auto finish = [&](std::size_t i, int status) {
-    const std::string tmp = temporary(i), svg = tmp + ".svg", png = tmp + ".png", log = tmp + ".log";
+    const std::string tmp = temporary(i), svg = tmp + ".svg", png = tmp + ".png",
+                      log = tmp + ".log";
     const std::string final_stem = out_dir + "/" + jobs[i].figure.stem;
     std::error_code ec;
     std::string problem;
     if (timed_out[i]) {
-      problem = fmt::format("gnuplot did not finish within {:g} s and was killed "
-                            "(REMORA_GNUPLOT_TIMEOUT sets the limit)", timeout);
+      problem = fmt::format(
+          "gnuplot did not finish within {:g} s and was killed "
+          "(REMORA_GNUPLOT_TIMEOUT sets the limit)",
+          timeout);
     } else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
       std::string message = read_text(log);
-      while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
+      while (!message.empty() && (message.back() == '\n' || message.back() == ' '))
+        message.pop_back();
       const auto last_line = message.rfind('\n');
-      problem = fmt::format("gnuplot {} ({})",
-                            WIFEXITED(status) ? fmt::format("exited with status {}", WEXITSTATUS(status))
-                                              : std::string("was killed"),
-                            last_line == std::string::npos ? message : message.substr(last_line + 1));
+      problem =
+          fmt::format("gnuplot {} ({})",
+                      WIFEXITED(status) ? fmt::format("exited with status {}", WEXITSTATUS(status))
+                                        : std::string("was killed"),
+                      last_line == std::string::npos ? message : message.substr(last_line + 1));
     } else {
       problem = check_figure(svg, png);
     }
@@ -397,8 +415,7 @@ FigureReport run_jobs_with_gnuplot(const std::vector<Job>& jobs, const std::stri
     fs::remove(tmp, ec);
   };
 
-  const unsigned parallel =
-      std::clamp(std::thread::hardware_concurrency(), 1u, kMaxParallel);
+  const unsigned parallel = std::clamp(std::thread::hardware_concurrency(), 1u, kMaxParallel);
   std::vector<Running> running;
   std::size_t next = 0, finished = 0;
   if (progress) progress("figures", 0.0);
@@ -423,8 +440,9 @@ FigureReport run_jobs_with_gnuplot(const std::vector<Job>& jobs, const std::stri
       const Running r = running[k];
       int status = 0;
       pid_t done = waitpid(r.pid, &status, WNOHANG);
-      if (done == 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - r.start)
-                               .count() > timeout) {
+      if (done == 0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - r.start).count() >
+              timeout) {
         ::kill(-r.pid, SIGKILL);
         ::kill(r.pid, SIGKILL);
         done = waitpid(r.pid, &status, 0);
@@ -520,9 +538,9 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
   const PaperRun* s1b = find("S1b", ControllerKind::asmc);
   if (s1a && s1b) {
     Job job;
-    job.figure = {"S1_asmc_trajectory_3d", "S1a and S1b — surge 1 m/s without and with disturbances",
-                  "3-D trajectories of S1a (nominal) and S1b (±15 % parameters, current), ASMC.",
-                  "Figure 7"};
+    job.figure = {
+        "S1_asmc_trajectory_3d", "S1a and S1b — surge 1 m/s without and with disturbances",
+        "3-D trajectories of S1a (nominal) and S1b (±15 % parameters, current), ASMC.", "Figure 7"};
     job.script = "trajectory_3d.gp";
     job.strings = {{"figtitle", fmt::format("S1a and S1b · ASMC · seed {} / {} — 3-D trajectory",
                                             s1a->result.seed, s1b->result.seed)},
@@ -564,7 +582,8 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
                          "Figure 13"};
     trajectory.script = "trajectory_3d.gp";
     trajectory.strings = {{"figtitle", fmt::format("S3 · ASMC, SMC, CTC-PD · seed {} — 3-D "
-                                                   "trajectory and waypoints", seed)},
+                                                   "trajectory and waypoints",
+                                                   seed)},
                           {"waypoints", waypoints}};
     std::vector<std::pair<const RunResult*, std::string>> routed;
     routed.reserve(runs.size());
@@ -584,7 +603,8 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
                          ""};
     from_above.script = "trajectory_xy.gp";
     from_above.strings = {{"figtitle", fmt::format("S3 · ASMC, SMC, CTC-PD · seed {} — the route "
-                                                   "from above", seed)},
+                                                   "from above",
+                                                   seed)},
                           {"waypoints", waypoints}};
     from_above.numbers = {{"radius", first != nullptr && first->scenario.route
                                          ? first->scenario.route->los.radius
@@ -635,7 +655,8 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
               r.result.seed,
               r.result.completed ? std::string("the run completes")
                                  : fmt::format("the yaw rate runs away and the run stops at "
-                                               "t = {:.3g} s", r.result.end_time));
+                                               "t = {:.3g} s",
+                                               r.result.end_time));
           jobs.push_back(std::move(job));
         }
   FigureReport report =
@@ -647,10 +668,9 @@ FigureReport make_paper_figures(const PaperResults& results, const std::string& 
     const std::string prefix = fs::path(c.dir).lexically_relative(out_dir).generic_string() + "/";
     for (Figure f : drawn.figures) {
       f.stem = prefix + f.stem;
-      f.section = fmt::format("Campaign of {}, {} reading ({} draws)", c.scenario,
-                              to_string(c.mode),
-                              c.mode == UncertaintyParams::Mode::uniform ? results.uniform_draws
-                                                                         : results.draws);
+      f.section = fmt::format(
+          "Campaign of {}, {} reading ({} draws)", c.scenario, to_string(c.mode),
+          c.mode == UncertaintyParams::Mode::uniform ? results.uniform_draws : results.draws);
       report.figures.push_back(std::move(f));
     }
     report.files.insert(report.files.end(), drawn.files.begin(), drawn.files.end());

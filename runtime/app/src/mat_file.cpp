@@ -21,9 +21,7 @@ namespace remora {
 
 namespace {
 
-bool starts_with(const std::string& s, const char* prefix) {
-  return s.rfind(prefix, 0) == 0;
-}
+bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 
 // A MATLAB identifier: letters, digits and underscores, starting with a letter, at most 63.
 std::string matlab_identifier(const std::string& name) {
@@ -41,14 +39,14 @@ using Var = std::unique_ptr<matvar_t, VarDeleter>;
 Var char_var(const char* name, const std::string& text) {
   size_t dims[2] = {1, text.size()};
   // MAT_F_DONT_COPY_DATA is not used: matio copies the bytes, so `text` may go away.
-  return Var(Mat_VarCreate(name, MAT_C_CHAR, MAT_T_UINT8, 2, dims,
-                           const_cast<char*>(text.data()), 0));
+  return Var(
+      Mat_VarCreate(name, MAT_C_CHAR, MAT_T_UINT8, 2, dims, const_cast<char*>(text.data()), 0));
 }
 
 Var double_var(const char* name, const double* values, std::size_t rows, std::size_t cols) {
   size_t dims[2] = {rows, cols};
-  return Var(Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims,
-                           const_cast<double*>(values), 0));
+  return Var(
+      Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(values), 0));
 }
 
 Var uint64_var(const char* name, const std::uint64_t* values, std::size_t rows, std::size_t cols) {
@@ -62,8 +60,7 @@ Var struct_var(const char* name, const std::vector<std::string>& fields) {
   names.reserve(fields.size());
   for (const std::string& f : fields) names.push_back(f.c_str());
   size_t dims[2] = {1, 1};
-  return Var(Mat_VarCreateStruct(name, 2, dims, names.data(),
-                                 static_cast<unsigned>(names.size())));
+  return Var(Mat_VarCreateStruct(name, 2, dims, names.data(), static_cast<unsigned>(names.size())));
 }
 
 // Gives `field` to the struct (which then owns it).
@@ -138,8 +135,8 @@ void write_mat_to(const std::string& file, const std::string& mat_path, const st
   const nlohmann::json j = nlohmann::json::parse(summary, nullptr, false);
 
   std::vector<std::string> fields = table.columns;
-  for (const char* f : {"units", "scenario", "controller", "vehicle", "seed", "completed",
-                        "summary_json"})
+  for (const char* f :
+       {"units", "scenario", "controller", "vehicle", "seed", "completed", "summary_json"})
     fields.emplace_back(f);
   Var run = struct_var(matlab_identifier(struct_name).c_str(), fields);
   Var units = struct_var("units", table.columns);
@@ -158,7 +155,7 @@ void write_mat_to(const std::string& file, const std::string& mat_path, const st
   set_field(run.get(), "units", std::move(units), mat_path);
   auto text = [&](const char* key) {
     return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>()
-                                                                   : std::string();
+                                                                  : std::string();
   };
   for (const char* key : {"scenario", "controller", "vehicle"})
     set_field(run.get(), key, char_var(key, text(key)), mat_path);
@@ -167,9 +164,10 @@ void write_mat_to(const std::string& file, const std::string& mat_path, const st
   const std::uint64_t seed = has_seed ? j["seed"].get<std::uint64_t>() : 0;
   set_field(run.get(), "seed", uint64_var("seed", &seed, has_seed ? 1 : 0, has_seed ? 1 : 0),
             mat_path);
-  const double completed =
-      j.is_object() && j.contains("completed") && j["completed"].is_boolean() &&
-              j["completed"].get<bool>() ? 1.0 : 0.0;
+  const double completed = j.is_object() && j.contains("completed") &&
+                                   j["completed"].is_boolean() && j["completed"].get<bool>()
+                               ? 1.0
+                               : 0.0;
   set_field(run.get(), "completed", double_var("completed", &completed, 1, 1), mat_path);
   set_field(run.get(), "summary_json", char_var("summary_json", summary), mat_path);
 

@@ -82,8 +82,8 @@ std::vector<Reading> PaperResults::readings() const {
 long paper_uniform_draws(long draws, long uniform_draws) {
   if (uniform_draws == -1) return std::min(draws, kDefaultPaperUniformDraws);
   if (uniform_draws < 0 || uniform_draws > kMaxPaperDraws)
-    throw std::invalid_argument(fmt::format("--uniform-draws: must be an integer in [0, {}], got {}",
-                                            kMaxPaperDraws, uniform_draws));
+    throw std::invalid_argument(fmt::format(
+        "--uniform-draws: must be an integer in [0, {}], got {}", kMaxPaperDraws, uniform_draws));
   return uniform_draws;
 }
 
@@ -96,15 +96,14 @@ std::vector<Scenario> read_paper_scenarios(const std::string& dir) {
 }
 
 PaperResults run_paper(const std::string& dir, const std::string& out_dir,
-                       const std::function<void(const std::string&, double)>& progress,
-                       long draws, long uniform_draws) {
+                       const std::function<void(const std::string&, double)>& progress, long draws,
+                       long uniform_draws) {
   return run_paper(read_paper_scenarios(dir), out_dir, progress, draws, uniform_draws);
 }
 
 PaperResults run_paper(const std::vector<Scenario>& bases, const std::string& out_dir,
-                       const std::function<void(const std::string&, double)>& progress,
-                       long draws, long uniform_draws, bool mat,
-                       std::optional<long> explanation_draws) {
+                       const std::function<void(const std::string&, double)>& progress, long draws,
+                       long uniform_draws, bool mat, std::optional<long> explanation_draws) {
   if (draws < 0 || draws > kMaxPaperDraws)
     throw std::invalid_argument(
         fmt::format("--draws: must be an integer in [0, {}], got {}", kMaxPaperDraws, draws));
@@ -284,9 +283,9 @@ std::string outcome(const RunResult& r) {
   if (r.completed) return "completed";
   const auto colon = r.failure.find(':');
   const auto semicolon = r.failure.find(';');
-  std::string cause = r.failure.substr(colon == std::string::npos ? 0 : colon + 2,
-                                       semicolon == std::string::npos ? std::string::npos
-                                                                      : semicolon - colon - 2);
+  std::string cause =
+      r.failure.substr(colon == std::string::npos ? 0 : colon + 2,
+                       semicolon == std::string::npos ? std::string::npos : semicolon - colon - 2);
   return fmt::format("diverged at t = {:.3g} s ({})", r.end_time, cause);
 }
 
@@ -359,20 +358,21 @@ std::string observed(const PaperResults& results, const std::string& scenario,
     return "the same run (no parameter draw)";
   if (!r.completed) return outcome(r);
   if (scenario == "S1a")
-    return fmt::format("peak K_11 = {:.3g} at t = {:.3g} s; K_11(10 s) = {:.3g} (K_min = {}); "
-                       "u(10 s) = {:.4f} m/s",
-                       r.K11_peak, r.K11_peak_time, r.final_K(0), run.scenario.gains_asmc.K_min,
-                       r.final_qdot(0));
+    return fmt::format(
+        "peak K_11 = {:.3g} at t = {:.3g} s; K_11(10 s) = {:.3g} (K_min = {}); "
+        "u(10 s) = {:.4f} m/s",
+        r.K11_peak, r.K11_peak_time, r.final_K(0), run.scenario.gains_asmc.K_min, r.final_qdot(0));
   if (scenario == "S1b") {
     const RunResult& s1a = results.get("S1a", ControllerKind::asmc).result;
     return fmt::format("K(10 s) = [{:.3g}]; xy deviation from S1a = {:.3g} m",
                        fmt::join(r.final_K.data(), r.final_K.data() + 6, ", "),
                        (r.final_q.head<2>() - s1a.final_q.head<2>()).norm());
   }
-  return fmt::format("max \\|σ_i\\| below 10 μ after t = {:.3g} s; final position error [{:.2g}, "
-                     "{:.2g}, {:.2g}] m (norm {:.3g} m)",
-                     r.sigma_settle_time, r.final_error(0), r.final_error(1), r.final_error(2),
-                     r.final_position_error);
+  return fmt::format(
+      "max \\|σ_i\\| below 10 μ after t = {:.3g} s; final position error [{:.2g}, "
+      "{:.2g}, {:.2g}] m (norm {:.3g} m)",
+      r.sigma_settle_time, r.final_error(0), r.final_error(1), r.final_error(2),
+      r.final_position_error);
 }
 
 // A number of summary.json (null when there was nothing to summarise) for a table cell.
@@ -397,9 +397,10 @@ std::string campaign_section(const PaperResults& results) {
       results.draws == results.uniform_draws
           ? fmt::format("`remora campaign SCENARIO.yaml --runs {} --uncertainty MODE`",
                         results.draws)
-          : fmt::format("`remora campaign SCENARIO.yaml --runs N --uncertainty MODE` (N = {} for "
-                        "per_parameter, {} for uniform)",
-                        results.draws, results.uniform_draws);
+          : fmt::format(
+                "`remora campaign SCENARIO.yaml --runs N --uncertainty MODE` (N = {} for "
+                "per_parameter, {} for uniform)",
+                results.draws, results.uniform_draws);
   std::string out = fmt::format(
       "\n## Campaign: {}\n\n"
       "`remora campaign` (docs/campaign.md) run in-process: draw i of a scenario has its own "
@@ -491,10 +492,10 @@ std::string repaired_law_section(const PaperResults& results) {
           }
       const json& ci = g.at("completion_rate_wilson95");
       out += fmt::format("| {} | {} | {} | {}/{} = {:.1f} % [{:.1f}, {:.1f}] | {} | {} |\n",
-                         r.scenario, display_name(controller_kind_from_string(controller)),
-                         before, g.at("completed").get<long>(), g.at("runs").get<long>(),
-                         100.0 * g.at("completion_rate").get<double>(),
-                         100.0 * ci[0].get<double>(), 100.0 * ci[1].get<double>(), before_sigma,
+                         r.scenario, display_name(controller_kind_from_string(controller)), before,
+                         g.at("completed").get<long>(), g.at("runs").get<long>(),
+                         100.0 * g.at("completion_rate").get<double>(), 100.0 * ci[0].get<double>(),
+                         100.0 * ci[1].get<double>(), before_sigma,
                          spread_cell(g.at("indicators").at(kSigmaNormIntegral.key)));
     }
   }
@@ -560,7 +561,8 @@ std::string predictor_section(const PaperResults& results) {
       "reaches the threshold. Each table counts the campaign's runs (runs.csv's `prediction` and "
       "`early_warning` against `outcome`: failed is any outcome but completed); right "
       "(non-marginal) counts the `diverges` that failed and the `survives` that completed; the "
-      "warning is right by t = {:g} s when it fired by then in a run that failed, or did not in one "
+      "warning is right by t = {:g} s when it fired by then in a run that failed, or did not in "
+      "one "
       "that completed.\n",
       kWarningBy);
   for (const PaperCampaign& c : results.campaigns) {
@@ -608,18 +610,15 @@ std::string predictor_section(const PaperResults& results) {
         const long right = get("diverges", 0) + get("survives", 1);
         const long all = right + get("diverges", 1) + get("survives", 0);
         const long marginal = get("marginal", 0) + get("marginal", 1);
-        return all + marginal == 0
-                   ? std::string("–")
-                   : fmt::format("{}; marginal {:.0f} %", fraction_text(right, all),
-                                 100.0 * static_cast<double>(marginal) /
-                                     static_cast<double>(all + marginal));
+        return all + marginal == 0 ? std::string("–")
+                                   : fmt::format("{}; marginal {:.0f} %", fraction_text(right, all),
+                                                 100.0 * static_cast<double>(marginal) /
+                                                     static_cast<double>(all + marginal));
       });
-      row(fmt::format("warned by t = {:g} s", kWarningBy), [&](const Counts& n) {
-        return fmt::format("{} / {}", n.warned[0][0], n.warned[0][1]);
-      });
-      row("not warned", [&](const Counts& n) {
-        return fmt::format("{} / {}", n.warned[1][0], n.warned[1][1]);
-      });
+      row(fmt::format("warned by t = {:g} s", kWarningBy),
+          [&](const Counts& n) { return fmt::format("{} / {}", n.warned[0][0], n.warned[0][1]); });
+      row("not warned",
+          [&](const Counts& n) { return fmt::format("{} / {}", n.warned[1][0], n.warned[1][1]); });
       row("warning right", [&](const Counts& n) {
         return fraction_text(n.warned[0][0] + n.warned[1][1],
                              n.warned[0][0] + n.warned[0][1] + n.warned[1][0] + n.warned[1][1]);
@@ -639,8 +638,8 @@ class CampaignRows {
   }
   const std::vector<CampaignRow>& of(const std::string& scenario, const Reading& reading) const {
     static const std::vector<CampaignRow> none;
-    const auto it = rows_.find({scenario, campaign_mode_label(to_string(reading.mode),
-                                                              reading.sign)});
+    const auto it =
+        rows_.find({scenario, campaign_mode_label(to_string(reading.mode), reading.sign)});
     return it == rows_.end() ? none : it->second;
   }
 
@@ -652,8 +651,8 @@ class CampaignRows {
 struct QuantityClaim {
   const char* scenario;
   const char* unit;
-  std::function<double(const RunResult&)> at_seed;      // the files'-seed run
-  std::function<double(const CampaignRow&)> in_draw;   // a campaign row
+  std::function<double(const RunResult&)> at_seed;    // the files'-seed run
+  std::function<double(const CampaignRow&)> in_draw;  // a campaign row
   std::function<bool(double)> holds;
 };
 
@@ -682,9 +681,9 @@ Cell quantity_cell(const PaperResults& results, const CampaignRows& campaigns,
     cell.verdict = ok ? Verdict::holds : Verdict::refuted;
     return cell;
   }
-  cell.text = fmt::format("at the seed {}; over the draws {} ({}/{} completed); holds in {}",
-                          at_seed, range_text(values, claim.unit), values.size(), n,
-                          fraction_text(k, n));
+  cell.text =
+      fmt::format("at the seed {}; over the draws {} ({}/{} completed); holds in {}", at_seed,
+                  range_text(values, claim.unit), values.size(), n, fraction_text(k, n));
   cell.verdict = verdict_of(k, n);
   return cell;
 }
@@ -713,11 +712,11 @@ Cell ordering_cell(const PaperResults& results, const CampaignRows& campaigns,
   return cell;
 }
 
-constexpr double kPaperK11Peak = 4.7;        // §5.2.1, Figure 5
-constexpr double kPaperS1bDeviation = 0.2;   // [m] §5.2.1, Figure 7
-constexpr double kPaperS2SettleTime = 5.0;   // [s] §5.2.2, Figure 8
-constexpr double kPaperS2AxisError = 1e-2;   // [m] §5.2.2, Figure 9
-constexpr double kEffortSpread = 0.10;       // "about equal": the paper's own spread is 5 %
+constexpr double kPaperK11Peak = 4.7;       // §5.2.1, Figure 5
+constexpr double kPaperS1bDeviation = 0.2;  // [m] §5.2.1, Figure 7
+constexpr double kPaperS2SettleTime = 5.0;  // [s] §5.2.2, Figure 8
+constexpr double kPaperS2AxisError = 1e-2;  // [m] §5.2.2, Figure 9
+constexpr double kEffortSpread = 0.10;      // "about equal": the paper's own spread is 5 %
 
 std::string summary_section(const PaperResults& results) {
   const CampaignRows campaigns(results);
@@ -757,7 +756,8 @@ std::string summary_section(const PaperResults& results) {
   };
 
   // S1a: one deterministic run for every reading.
-  add_row("S1a: K₁₁'s peak", "K_11 rises from K_min to ≈ 4.7 within t ∈ [0, 0.6] s, then decays "
+  add_row("S1a: K₁₁'s peak",
+          "K_11 rises from K_min to ≈ 4.7 within t ∈ [0, 0.6] s, then decays "
           "to K_min",
           "peak within ±20 % of 4.7 at t ≤ 0.6 s; K_11(end) = K_min", [&](const Reading&) {
             const bool ok = std::abs(s1a.K11_peak / kPaperK11Peak - 1.0) <= 0.2 &&
@@ -774,13 +774,14 @@ std::string summary_section(const PaperResults& results) {
                           r.number(kFinalY.key) - s1a.final_q(1));
       },
       [](double v) { return v >= 0.5 * kPaperS1bDeviation && v <= 2 * kPaperS1bDeviation; }};
-  add_row("S1b: deviation from S1a", "the xy trajectories with and without disturbance deviate by "
-          "≈ 0.2 m", "xy distance of the end points within [0.1, 0.4] m",
+  add_row("S1b: deviation from S1a",
+          "the xy trajectories with and without disturbance deviate by "
+          "≈ 0.2 m",
+          "xy distance of the end points within [0.1, 0.4] m",
           [&](const Reading& r) { return quantity_cell(results, campaigns, deviation, r); });
-  const QuantityClaim settle{
-      "S2", " s", [](const RunResult& r) { return kSigmaSettleTime.of(r); },
-      [](const CampaignRow& r) { return r.number(kSigmaSettleTime.key); },
-      [](double v) { return v <= 1.2 * kPaperS2SettleTime; }};
+  const QuantityClaim settle{"S2", " s", [](const RunResult& r) { return kSigmaSettleTime.of(r); },
+                             [](const CampaignRow& r) { return r.number(kSigmaSettleTime.key); },
+                             [](double v) { return v <= 1.2 * kPaperS2SettleTime; }};
   add_row("S2: settling", "steady state again by t ≈ 5 s after the current starts at 1 s",
           "max_i \\|σ_i\\| below 10 μ from t ≤ 6 s on",
           [&](const Reading& r) { return quantity_cell(results, campaigns, settle, r); });
@@ -789,9 +790,8 @@ std::string summary_section(const PaperResults& results) {
       [](const CampaignRow& r) { return r.number(kFinalPositionError.key); },
       [](double v) { return v <= 2 * kPaperS2AxisError * std::sqrt(3.0); }};
   add_row("S2: final error", "final position error ≈ 1e-2 m in each direction",
-          "‖e(end)‖ ≤ 2e-2 √3 m", [&](const Reading& r) {
-            return quantity_cell(results, campaigns, final_error, r);
-          });
+          "‖e(end)‖ ≤ 2e-2 √3 m",
+          [&](const Reading& r) { return quantity_cell(results, campaigns, final_error, r); });
   const QuantityClaim tracking{
       "S3", " m", [](const RunResult& r) { return kMaxCrossTrackError.of(r); },
       [](const CampaignRow& r) { return r.number(kMaxCrossTrackError.key); },
@@ -807,8 +807,9 @@ std::string summary_section(const PaperResults& results) {
           });
   add_row("Table 3: kurtosis of ‖τ‖", "ASMC 3.01 < CTC-PD 5.03 < SMC 10.87",
           "ASMC's the smallest of the three", [&](const Reading& r) {
-            return ordering_cell(results, campaigns,
-                                 [](const Table3Claims& c) { return c.asmc_smallest_kurtosis; }, r);
+            return ordering_cell(
+                results, campaigns, [](const Table3Claims& c) { return c.asmc_smallest_kurtosis; },
+                r);
           });
   add_row("Table 3: ∫‖τ‖ dt", "about equal: 5.67e8, 5.58e8, 5.4e8 (spread 5 %)",
           fmt::format("spread (max − min) / min ≤ {:.0f} %", 100 * kEffortSpread),
@@ -835,7 +836,8 @@ PaperReportParts paper_report_parts(const PaperResults& results) {
       "by 15 %\". {} is the scenario files' reading. uniform: one sign s for every parameter, "
       "s = +1 and s = −1 (the plant's damping and the controller's nominal feed-forward then "
       "scale together); per_parameter: each parameter its own sign, drawn from the seed. The "
-      "paper's absolute values are not reproducible from its text (units unstated, equations.md §7); "
+      "paper's absolute values are not reproducible from its text (units unstated, equations.md "
+      "§7); "
       "its claim is the ordering. A run that diverged has no value.\n\n",
       s3a.scenario.seed, reading_label(readings.front()));
   t3 += table3(results);
@@ -848,28 +850,31 @@ PaperReportParts paper_report_parts(const PaperResults& results) {
     } else {
       t3 += "not computable:";
       for (ControllerKind k : kControllers)
-        t3 += fmt::format(" {} {};", display_name(k),
-                          outcome(results.get("S3", k, reading).result));
+        t3 +=
+            fmt::format(" {} {};", display_name(k), outcome(results.get("S3", k, reading).result));
       t3 += "\n";
     }
   }
 
   std::string& obs = parts.observations;
-  obs += "## Section 5 observations (ASMC, at the scenario files' seeds, under both "
-         "readings)\n\n| scenario | the paper |";
+  obs +=
+      "## Section 5 observations (ASMC, at the scenario files' seeds, under both "
+      "readings)\n\n| scenario | the paper |";
   for (const Reading& reading : readings) obs += " " + reading_label(reading) + " |";
   obs += "\n|---|---|";
   for (std::size_t i = 0; i < readings.size(); ++i) obs += "---|";
   obs += "\n";
   const std::array<std::pair<const char*, const char*>, 3> claims = {{
       {"S1a", "K_11 rises from K_min to ≈ 4.7 within t ∈ [0, 0.6] s, then decays to K_min"},
-      {"S1b", "gains settle at non-zero values that cancel the current; xy deviation from S1a "
-              "≈ 0.2 m"},
+      {"S1b",
+       "gains settle at non-zero values that cancel the current; xy deviation from S1a "
+       "≈ 0.2 m"},
       {"S2", "steady state again by t ≈ 5 s; final position error ≈ 1e-2 m in each direction"},
   }};
   for (const auto& [scenario, paper] : claims) {
     obs += fmt::format("| {} | {} |", scenario, paper);
-    for (const Reading& reading : readings) obs += " " + observed(results, scenario, reading) + " |";
+    for (const Reading& reading : readings)
+      obs += " " + observed(results, scenario, reading) + " |";
     obs += "\n";
   }
 
@@ -879,17 +884,17 @@ PaperReportParts paper_report_parts(const PaperResults& results) {
   parts.explanations = paper_explanations_section(results);
 
   std::string& out = parts.runs;
-  out += "\n## Every run at the scenario files' seeds\n\n"
-         "| scenario | reading | controller | outcome | final position error [m] | ∫‖τ‖ dt | "
-         "∫‖σ‖ dt | kurtosis ‖τ‖ |\n|---|---|---|---|---|---|---|---|\n";
+  out +=
+      "\n## Every run at the scenario files' seeds\n\n"
+      "| scenario | reading | controller | outcome | final position error [m] | ∫‖τ‖ dt | "
+      "∫‖σ‖ dt | kurtosis ‖τ‖ |\n|---|---|---|---|---|---|---|---|\n";
   const auto row = [&](const PaperRun& r) {
-    out += fmt::format("| {} | {} | {} | {} | {:.3g} | {:.4g} | {:.4g} | {:.4g} |\n",
-                       r.scenario.name,
-                       r.scenario.uncertainty.enabled ? reading_label(reading_of(r)) : "no draw",
-                       display_name(r.scenario.controller), outcome(r.result),
-                       r.result.final_position_error, r.result.indicators.tau_norm_integral,
-                       r.result.indicators.sigma_norm_integral,
-                       r.result.indicators.tau_norm_kurtosis_pearson);
+    out += fmt::format(
+        "| {} | {} | {} | {} | {:.3g} | {:.4g} | {:.4g} | {:.4g} |\n", r.scenario.name,
+        r.scenario.uncertainty.enabled ? reading_label(reading_of(r)) : "no draw",
+        display_name(r.scenario.controller), outcome(r.result), r.result.final_position_error,
+        r.result.indicators.tau_norm_integral, r.result.indicators.sigma_norm_integral,
+        r.result.indicators.tau_norm_kurtosis_pearson);
   };
   for (const PaperRun& r : results.runs) row(r);
   for (const PaperRun& r : results.other_runs) row(r);

@@ -29,8 +29,8 @@ constexpr const std::array<ControllerKind, 3>& kControllers = kControllerKinds;
 constexpr std::array<const char*, 3> kPerturbed = {"S1b", "S2", "S3"};
 
 // The paper's values the table compares with (its section 5 and Table 3).
-constexpr double kPaperS1bDeviation = 0.2;  // [m] §5.2.1, Figure 7
-constexpr double kPaperS2AxisError = 1e-2;  // [m] per axis, §5.2.2, Figure 9
+constexpr double kPaperS1bDeviation = 0.2;            // [m] §5.2.1, Figure 7
+constexpr double kPaperS2AxisError = 1e-2;            // [m] per axis, §5.2.2, Figure 9
 constexpr double kPaperSmcOverAsmc = 4.83e6 / 4.0e6;  // Table 3's ∫‖σ‖ dt, SMC over ASMC
 constexpr double kEffortSpread = 0.10;  // "about equal": the paper's own spread is 5 %
 // A ratio "near the paper's": within this factor of it either way.
@@ -83,7 +83,8 @@ std::string number_text(double v, const char* unit = "") {
 
 std::string share_text(long k, long n) {
   if (n == 0) return "–";
-  return fmt::format("{}/{} = {:.0f} %", k, n, 100.0 * static_cast<double>(k) / static_cast<double>(n));
+  return fmt::format("{}/{} = {:.0f} %", k, n,
+                     100.0 * static_cast<double>(k) / static_cast<double>(n));
 }
 
 Measured completion_at_seed(const PaperExplanation& e) {
@@ -189,8 +190,7 @@ Measured smc_over_asmc(const S3Triples& t, bool has_draws) {
 const PaperRun& PaperExplanation::get(const std::string& scenario,
                                       ControllerKind controller) const {
   for (const PaperRun& r : runs)
-    if (r.scenario.name == scenario &&
-        (scenario == "S1a" || r.scenario.controller == controller))
+    if (r.scenario.name == scenario && (scenario == "S1a" || r.scenario.controller == controller))
       return r;
   throw std::invalid_argument(fmt::format("paper: explanation '{}' has no run {} {}",
                                           explanation.name, scenario, to_string(controller)));
@@ -305,7 +305,9 @@ std::string paper_explanations_section(const PaperResults& results) {
         has_draws ? completion_over_draws(rows) : Measured{"–", false},
         asmc_quantity(
             e, rows, "S1b", " m",
-            [&](const RunResult& r) { return (r.final_q.head<2>() - s1a.final_q.head<2>()).norm(); },
+            [&](const RunResult& r) {
+              return (r.final_q.head<2>() - s1a.final_q.head<2>()).norm();
+            },
             [&](const CampaignRow& r) {
               return std::hypot(r.number(kFinalX.key) - s1a.final_q(0),
                                 r.number(kFinalY.key) - s1a.final_q(1));

@@ -14,8 +14,7 @@ constexpr int kBarWidth = 20;
 
 }  // namespace
 
-Progress::Progress(bool quiet)
-    : Progress(stderr, !quiet && ::isatty(::fileno(stderr)) == 1) {}
+Progress::Progress(bool quiet) : Progress(stderr, !quiet && ::isatty(::fileno(stderr)) == 1) {}
 
 Progress::Progress(std::FILE* out, bool enabled) : out_(enabled ? out : nullptr) {}
 
@@ -23,8 +22,8 @@ Progress::~Progress() { clear(); }
 
 void Progress::update(const std::string& label, double fraction) {
   if (out_ == nullptr) return;
-  const int percent =
-      static_cast<int>(std::floor(100.0 * std::clamp(std::isfinite(fraction) ? fraction : 0.0, 0.0, 1.0)));
+  const int percent = static_cast<int>(
+      std::floor(100.0 * std::clamp(std::isfinite(fraction) ? fraction : 0.0, 0.0, 1.0)));
   const auto now = std::chrono::steady_clock::now();
   const bool new_label = label != label_;
   if (!new_label && (percent == percent_ || (percent < 100 && now - last_draw_ < kRedrawInterval)))

@@ -55,8 +55,7 @@ const std::map<std::string, std::string> kPaperSays = {
     {"Figure 13",
      "§5.2.3, Figure 13: ASMC keeps the AUV on the route at constant speed despite the current "
      "of varying direction."},
-    {"Figure 14",
-     "§5.2.3, Figure 14: ‖τ‖ differs little between the three controllers."},
+    {"Figure 14", "§5.2.3, Figure 14: ‖τ‖ differs little between the three controllers."},
     {"Figure 15",
      "§5.2.3, Figure 15: ASMC reduces ‖σ‖ markedly, and its adaptation chatters less than SMC."},
 };
@@ -264,10 +263,10 @@ namespace {
 
 // The report's blocks of figures, in the order a reader asks.
 struct FigureBlocks {
-  std::vector<std::pair<std::string, std::vector<const Figure*>>> paper;     // Figures 5-15
-  std::vector<const Figure*> finding;   // per_parameter: divergence, completion, margin
-  std::vector<const Figure*> boxes;     // the campaigns' box plots
-  std::vector<std::pair<std::string, std::vector<const Figure*>>> other;     // every run's
+  std::vector<std::pair<std::string, std::vector<const Figure*>>> paper;  // Figures 5-15
+  std::vector<const Figure*> finding;  // per_parameter: divergence, completion, margin
+  std::vector<const Figure*> boxes;    // the campaigns' box plots
+  std::vector<std::pair<std::string, std::vector<const Figure*>>> other;  // every run's
 };
 
 std::string base_name(const std::string& stem) {
@@ -331,7 +330,8 @@ void write_paper_report(const PaperResults& results, const FigureReport& figures
   const std::string title = "Remora: the paper's section 5 reproduced";
   const std::string intro = fmt::format(
       "remora {} · the adaptive sliding-mode controller (ASMC) of the seed paper against SMC "
-      "and CTC-PD on scenarios S1a, S1b, S2 and S3 (equations.md §6). First the paper's claims checked, "
+      "and CTC-PD on scenarios S1a, S1b, S2 and S3 (equations.md §6). First the paper's claims "
+      "checked, "
       "then its figures from runs that complete ({}: the scenario files' reading of the ±15 %), "
       "then the per_parameter reading, where the paper's law diverges. Every file named here is "
       "in this folder; each figure is drawn from the run CSV files by gnuplot (scripts in "
@@ -367,12 +367,14 @@ void write_paper_report(const PaperResults& results, const FigureReport& figures
   if (!parts.explanations.empty()) md += parts.explanations + "\n";
   md += "## Every run, seeds, draws and data\n\n";
   md += parts.runs + "\n";
-  for (const auto& [section, figs] : blocks.other) md += "### " + section + "\n\n" + md_figures(figs);
+  for (const auto& [section, figs] : blocks.other)
+    md += "### " + section + "\n\n" + md_figures(figs);
   md += "## Seeds and the parameter draw\n\n" + markdown_table(seeds) + "\n";
   for (const Draw& d : draws)
-    md += "Plant parameters of " + join_names(d.scenarios) +
-          " (the controller keeps the nominal values; the parameters not listed are unchanged):\n\n" +
-          markdown_table(draw_table(d)) + "\n";
+    md +=
+        "Plant parameters of " + join_names(d.scenarios) +
+        " (the controller keeps the nominal values; the parameters not listed are unchanged):\n\n" +
+        markdown_table(draw_table(d)) + "\n";
   md += "## Data\n\n";
   const auto data_runs = [&](const std::function<void(const PaperRun&)>& each) {
     for (const std::vector<PaperRun>* list : {&results.runs, &results.other_runs})
@@ -392,17 +394,20 @@ void write_paper_report(const PaperResults& results, const FigureReport& figures
     md += fmt::format("- figure data: [{}]({})\n", file_name(f), url(file_name(f)));
   for (const PaperCampaign& c : results.campaigns)
     if (!c.dir.empty())
-      md += fmt::format("- campaign of {}, {} reading: `campaign/{}/{}/` (runs.csv, summary.json, "
-                        "campaign.json)\n",
-                        c.scenario, to_string(c.mode), c.scenario, to_string(c.mode));
-  md += "- this report: report.md, report.html; `remora paper`'s own summary: [paper.md](paper.md)\n";
+      md += fmt::format(
+          "- campaign of {}, {} reading: `campaign/{}/{}/` (runs.csv, summary.json, "
+          "campaign.json)\n",
+          c.scenario, to_string(c.mode), c.scenario, to_string(c.mode));
+  md +=
+      "- this report: report.md, report.html; `remora paper`'s own summary: [paper.md](paper.md)\n";
   md += "\n## Reproduce\n\n```\n" + command + "\n```\n";
 
   // --- report.html ---
-  std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-                     "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-                     "<title>" + html_escape(title) + "</title>\n<style>" + kCss +
-                     "</style>\n</head>\n<body>\n";
+  std::string html =
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+      "<title>" +
+      html_escape(title) + "</title>\n<style>" + kCss + "</style>\n</head>\n<body>\n";
   html += "<h1>" + html_escape(title) + "</h1>\n<p>" + html_escape(intro) + "</p>\n";
   if (!no_figures.empty()) html += "<p class=\"notice\">" + html_escape(no_figures) + "</p>\n";
   html += "<section id=\"summary\">\n" + markdown_to_html(parts.summary) + "</section>\n";
@@ -424,38 +429,42 @@ void write_paper_report(const PaperResults& results, const FigureReport& figures
     html += "<section id=\"campaigns\">\n" + markdown_to_html(parts.campaign) +
             "<h3>Campaign box plots</h3>\n" + html_figures(blocks.boxes) + "</section>\n";
   if (!parts.explanations.empty())
-    html += "<section id=\"explanations\">\n" + markdown_to_html(parts.explanations) +
-            "</section>\n";
+    html +=
+        "<section id=\"explanations\">\n" + markdown_to_html(parts.explanations) + "</section>\n";
   html += "<h2>Every run, seeds, draws and data</h2>\n";
   html += "<details>\n<summary>Every run at the scenario files' seeds</summary>\n" +
           markdown_to_html(parts.runs) + "</details>\n";
   for (const auto& [section, figs] : blocks.other)
     html += "<details>\n<summary>" + html_escape(section) + "</summary>\n" + html_figures(figs) +
             "</details>\n";
-  html += "<details>\n<summary>Seeds and the parameter draw</summary>\n<h3>Seeds and the "
-          "parameter draw</h3>\n" + html_table(seeds);
+  html +=
+      "<details>\n<summary>Seeds and the parameter draw</summary>\n<h3>Seeds and the "
+      "parameter draw</h3>\n" +
+      html_table(seeds);
   for (const Draw& d : draws)
     html += "<p>Plant parameters of " + html_escape(join_names(d.scenarios)) +
             " (the controller keeps the nominal values; the parameters not listed are "
-            "unchanged):</p>\n" + html_table(draw_table(d));
+            "unchanged):</p>\n" +
+            html_table(draw_table(d));
   html += "</details>\n<details>\n<summary>Data</summary>\n<ul>\n";
   data_runs([&](const PaperRun& r) {
-    html += fmt::format("<li>{}: <a href=\"{}\">{}</a>, <a href=\"{}\">{}</a></li>\n",
-                        html_escape(run_name(r)), url(file_name(r.result.csv_path)),
-                        html_escape(file_name(r.result.csv_path)),
-                        url(file_name(r.result.json_path)),
-                        html_escape(file_name(r.result.json_path)));
+    html += fmt::format(
+        "<li>{}: <a href=\"{}\">{}</a>, <a href=\"{}\">{}</a></li>\n", html_escape(run_name(r)),
+        url(file_name(r.result.csv_path)), html_escape(file_name(r.result.csv_path)),
+        url(file_name(r.result.json_path)), html_escape(file_name(r.result.json_path)));
   });
   for (const std::string& f : figures.data_files)
     html += fmt::format("<li>figure data: <a href=\"{}\">{}</a></li>\n", url(file_name(f)),
                         html_escape(file_name(f)));
   for (const PaperCampaign& c : results.campaigns)
     if (!c.dir.empty())
-      html += fmt::format("<li>campaign of {0}, {1} reading: <code>campaign/{0}/{1}/</code> "
-                          "(runs.csv, summary.json, campaign.json)</li>\n",
-                          html_escape(c.scenario), to_string(c.mode));
-  html += "<li><code>remora paper</code>'s own summary: <a href=\"paper.md\">paper.md</a></li>\n"
-          "</ul>\n</details>\n";
+      html += fmt::format(
+          "<li>campaign of {0}, {1} reading: <code>campaign/{0}/{1}/</code> "
+          "(runs.csv, summary.json, campaign.json)</li>\n",
+          html_escape(c.scenario), to_string(c.mode));
+  html +=
+      "<li><code>remora paper</code>'s own summary: <a href=\"paper.md\">paper.md</a></li>\n"
+      "</ul>\n</details>\n";
   html += "<h2>Reproduce</h2>\n<pre>" + html_escape(command) + "</pre>\n</body>\n</html>\n";
 
   write_file_atomically(out_dir + "/report.md", md);

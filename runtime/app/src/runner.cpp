@@ -54,16 +54,20 @@ nlohmann::json actuators_json(const RunResult& r) {
   }
   json failures = json::array();
   for (const ThrusterFailureEvent& f : r.failures)
-    failures.push_back({{"thruster", f.name}, {"index", f.thruster}, {"time", f.time},
-                        {"allocation_rank", f.allocation_rank}, {"lost_dofs", lost(f.lost_dofs)},
+    failures.push_back({{"thruster", f.name},
+                        {"index", f.thruster},
+                        {"time", f.time},
+                        {"allocation_rank", f.allocation_rank},
+                        {"lost_dofs", lost(f.lost_dofs)},
                         {"message", f.message}});
   return {{"ideal", ideal},
           {"limits", limits},
           {"anti_windup", r.anti_windup},
           {"saturated_time", r.saturated_time},
-          {"allocation_error", {{"max", json_number(r.allocation_error_max)},
-                                {"max_time", r.allocation_error_max_time},
-                                {"integral", json_number(r.allocation_error_integral)}}},
+          {"allocation_error",
+           {{"max", json_number(r.allocation_error_max)},
+            {"max_time", r.allocation_error_max_time},
+            {"integral", json_number(r.allocation_error_integral)}}},
           {"K_peak", json_list(r.K_peak)},
           {"failures", failures},
           {"final_allocation_rank", r.final_allocation.rank},
@@ -132,12 +136,9 @@ std::string summary_json(const RunResult& r, const Scenario& s) {
   for (const Indicator* ind : kIndicators)
     if (ind->summary_field != nullptr) indicators[ind->key] = json_number(ind->of(r));
   j["indicators"] = indicators;
-  j["final"] = {{"q", json_list(r.final_q)},
-                {"qdot", json_list(r.final_qdot)},
-                {"error", json_list(r.final_error)},
-                {"position_error", r.final_position_error},
-                {"sigma", json_list(r.final_sigma)},
-                {"K", json_list(r.final_K)}};
+  j["final"] = {{"q", json_list(r.final_q)},         {"qdot", json_list(r.final_qdot)},
+                {"error", json_list(r.final_error)}, {"position_error", r.final_position_error},
+                {"sigma", json_list(r.final_sigma)}, {"K", json_list(r.final_K)}};
   j["K11_peak"] = {{"value", r.K11_peak}, {"time", r.K11_peak_time}};
   j["sigma_settle_time"] = r.sigma_settle_time;
   if (s.route) {
@@ -146,12 +147,17 @@ std::string summary_json(const RunResult& r, const Scenario& s) {
   }
   json draw = json::array();
   for (const ParameterDraw& d : r.draw)
-    draw.push_back({{"name", d.name}, {"nominal", d.nominal}, {"factor", d.factor},
-                    {"perturbed", d.perturbed}, {"how", to_string(d.how)}});
+    draw.push_back({{"name", d.name},
+                    {"nominal", d.nominal},
+                    {"factor", d.factor},
+                    {"perturbed", d.perturbed},
+                    {"how", to_string(d.how)}});
   json angles = json::array();
   for (const AngleDraw& a : r.angles)
-    angles.push_back({{"thruster", a.thruster}, {"nominal_rad", a.nominal},
-                      {"factor", a.factor}, {"perturbed_rad", a.perturbed}});
+    angles.push_back({{"thruster", a.thruster},
+                      {"nominal_rad", a.nominal},
+                      {"factor", a.factor},
+                      {"perturbed_rad", a.perturbed}});
   j["parameter_draw"] = {
       {"enabled", s.uncertainty.enabled},
       {"relative", s.uncertainty.relative},
@@ -188,18 +194,21 @@ std::string summary_json(const RunResult& r, const Scenario& s) {
   j["early_warning"] = r.early_warning ? json(*r.early_warning) : json();
   j["perturbation_delta"] = {{"max", json_number(r.delta_max)}, {"time", r.delta_max_time}};
   j["current_feedforward"] = to_string(s.current_feedforward);
-  j["current"] = {{"enabled", s.current.enabled}, {"seed", s.current.seed},
+  j["current"] = {{"enabled", s.current.enabled},
+                  {"seed", s.current.seed},
                   {"coupling", to_string(s.current.coupling)},
-                  {"mu_c", s.current.mu_c}, {"w_mean", s.current.w_mean},
-                  {"w_std", s.current.w_std}, {"switch_on_time", s.current.switch_on_time}};
+                  {"mu_c", s.current.mu_c},
+                  {"w_mean", s.current.w_mean},
+                  {"w_std", s.current.w_std},
+                  {"switch_on_time", s.current.switch_on_time}};
   j["thrusters"] = r.thruster_names;
   j["actuators"] = actuators_json(r);
   j["csv"] = r.csv_path;
-  j["versions"] = {{"remora", REMORA_VERSION},
-                   {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." +
-                                 std::to_string(EIGEN_MAJOR_VERSION) + "." +
-                                 std::to_string(EIGEN_MINOR_VERSION)},
-                   {"compiler", __VERSION__}};
+  j["versions"] = {
+      {"remora", REMORA_VERSION},
+      {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                    "." + std::to_string(EIGEN_MINOR_VERSION)},
+      {"compiler", __VERSION__}};
   return j.dump(2) + "\n";
 }
 

@@ -249,10 +249,11 @@ Scenario read_document(const Reader& r, const Field& root) {
   const Field schema = r.child(root, "schema");
   if (r.string(schema) != kSchema)
     r.fail(schema, std::string("must be '") + kSchema + "', got " + yaml::describe(schema.node));
-  r.expect_map(root, {"schema", "name", "description", "vehicle", "vehicle_file", "duration",
-                      "step", "plant_substeps", "plant_integrator", "pitch_margin", "sample_period", "controller", "current",
-                      "uncertainty", "seed", "command", "route", "initial_state",
-                      "thrusters", "max_steps"});
+  r.expect_map(root,
+               {"schema",        "name",       "description",    "vehicle",          "vehicle_file",
+                "duration",      "step",       "plant_substeps", "plant_integrator", "pitch_margin",
+                "sample_period", "controller", "current",        "uncertainty",      "seed",
+                "command",       "route",      "initial_state",  "thrusters",        "max_steps"});
   Scenario s;
   s.name = r.identifier(r.child(root, "name"));
   s.description = r.optional_string(root, "description");
@@ -279,7 +280,8 @@ Scenario read_document(const Reader& r, const Field& root) {
   }
   if (auto x = r.optional_child(root, "max_steps")) {
     s.max_steps = r.number(*x);
-    if (!(s.max_steps >= 1 && s.max_steps <= kLargestMaxSteps && s.max_steps == std::floor(s.max_steps)))
+    if (!(s.max_steps >= 1 && s.max_steps <= kLargestMaxSteps &&
+          s.max_steps == std::floor(s.max_steps)))
       r.fail(*x, "must be an integer in [1, 1e15], got " + x->node.Scalar());
   }
   const Field duration = r.child(root, "duration"), step = r.child(root, "step");
@@ -305,8 +307,10 @@ Scenario read_document(const Reader& r, const Field& root) {
     s.plant_integrator = read_enum(r, *x, kIntegrators);
     if (s.plant_integrator == Integrator::fixed_rk4 && s.plant_substeps != 1)
       if (auto substeps = r.optional_child(root, "plant_substeps"))
-        r.fail(*substeps, "must be 1 with plant_integrator: fixed_rk4 (one RK4 step per step), "
-                          "got " + substeps->node.Scalar());
+        r.fail(*substeps,
+               "must be 1 with plant_integrator: fixed_rk4 (one RK4 step per step), "
+               "got " +
+                   substeps->node.Scalar());
   }
   if (auto x = r.optional_child(root, "pitch_margin")) {
     s.pitch_margin = positive(r, *x);
@@ -345,15 +349,16 @@ Scenario read_document(const Reader& r, const Field& root) {
       // The plant's domain: W(theta) is singular at ±pi/2, and the plant stops within
       // pitch_margin of it.
       if (!(std::abs(s.q0(4)) < kHalfPi - s.pitch_margin))
-        r.fail(*x, "theta (the 5th entry) must be within (-pi/2 + pitch_margin, pi/2 - "
-                   "pitch_margin) = ±" + std::to_string(kHalfPi - s.pitch_margin) +
+        r.fail(*x,
+               "theta (the 5th entry) must be within (-pi/2 + pitch_margin, pi/2 - "
+               "pitch_margin) = ±" +
+                   std::to_string(kHalfPi - s.pitch_margin) +
                    " rad (the Euler-angle rates are singular at ±pi/2), got " +
                    std::to_string(s.q0(4)));
     }
     if (auto x = r.optional_child(*init, "qdot")) s.qdot0 = vector6(r, *x);
   }
-  if (auto t = r.optional_child(root, "thrusters"))
-    read_thrusters(r, *t, s.thrusters, s.duration);
+  if (auto t = r.optional_child(root, "thrusters")) read_thrusters(r, *t, s.thrusters, s.duration);
   s.set_seed(s.seed);
   return s;
 }
@@ -368,8 +373,6 @@ const char* to_string(ControllerKind kind) {
   }
   return "?";
 }
-
-
 
 const char* display_name(ControllerKind kind) {
   switch (kind) {

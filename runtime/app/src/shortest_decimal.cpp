@@ -35,9 +35,9 @@ char* write_shortest_decimal(double value, char* out) {
   // The shortest digits that read back as `value` (C++17's std::to_chars, scientific:
   // "d[.ddd]e±XX"): value = 0.d…d × 10^(first_digit_exponent + 1), at most 17 digits.
   char scientific[32];
-  const char* const end =
-      std::to_chars(scientific, scientific + sizeof scientific, value, std::chars_format::scientific)
-          .ptr;
+  const char* const end = std::to_chars(scientific, scientific + sizeof scientific, value,
+                                        std::chars_format::scientific)
+                              .ptr;
   // The digits, then room for the fixed-size copies below to read past them.
   char digits[17 + 17] = {};
   int size = 0;

@@ -56,8 +56,8 @@ std::pair<double, double> bootstrap_mean_interval(const std::vector<double>& val
   if (values.empty()) return {kNaN, kNaN};
   std::mt19937_64 rng(seed);
   const std::uint64_t n = values.size();
-  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() -
-                              std::numeric_limits<std::uint64_t>::max() % n;
+  const std::uint64_t limit =
+      std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
   std::vector<double> means(static_cast<std::size_t>(resamples));
   for (double& mean : means) {
     double sum = 0.0;

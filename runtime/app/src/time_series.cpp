@@ -44,9 +44,9 @@ bool is_remora_temporary(const std::string& file_name) {
 }
 
 std::string make_temporary(const std::string& dir, const std::string& suffix) {
-  return io::create_unique_file((dir.empty() ? std::string(".") : dir) + "/" + kTemporaryPrefix +
-                                    "XXXXXX" + suffix,
-                                static_cast<int>(suffix.size()))
+  return io::create_unique_file(
+             (dir.empty() ? std::string(".") : dir) + "/" + kTemporaryPrefix + "XXXXXX" + suffix,
+             static_cast<int>(suffix.size()))
       .string();
 }
 
@@ -71,15 +71,15 @@ OutputFolderLock::OutputFolderLock(const std::string& dir) {
       fd_ = -1;
       if (error == EWOULDBLOCK) {
         const std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : "";
-        throw std::runtime_error(
-            "output folder " + dir + " is in use by another remora process" +
-            (holder.empty() ? std::string() : " (pid " + holder + ")") +
-            "; wait for it to finish or choose another output folder");
+        throw std::runtime_error("output folder " + dir + " is in use by another remora process" +
+                                 (holder.empty() ? std::string() : " (pid " + holder + ")") +
+                                 "; wait for it to finish or choose another output folder");
       }
       errno = error;
       io_error("cannot lock", path_);
     }
-    struct stat opened {}, named {};
+    struct stat opened {
+    }, named{};
     if (::fstat(fd_, &opened) == 0 && ::stat(path_.c_str(), &named) == 0 &&
         opened.st_dev == named.st_dev && opened.st_ino == named.st_ino)
       break;
@@ -306,8 +306,8 @@ TimeSeriesWriter::~TimeSeriesWriter() {
 
 void TimeSeriesWriter::row(const double* values, std::size_t count) {
   if (count != columns_)
-    throw std::logic_error(fmt::format("time series {}: row of {} values for {} columns", path_,
-                                       count, columns_));
+    throw std::logic_error(
+        fmt::format("time series {}: row of {} values for {} columns", path_, count, columns_));
   if (count == 0) return;  // no columns: no rows (as the header is empty)
   block_.insert(block_.end(), values, values + count);
   if (block_.size() + count > block_.capacity()) hand_over();

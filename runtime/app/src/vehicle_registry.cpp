@@ -26,10 +26,14 @@ DrawPreview draw_of(const Scenario& s) {
 
 template <class Model>
 BuiltInVehicle entry() {
-  return BuiltInVehicle{Model::name,          Model::vehicle_sha256,
-                        Model::generator_version, thruster_names_of<Model>(),
-                        &run_vehicle<Model>,  &evaluate_dynamics_lines<Model>,
-                        &draw_of<Model>,      &describe_model<Model>,
+  return BuiltInVehicle{Model::name,
+                        Model::vehicle_sha256,
+                        Model::generator_version,
+                        thruster_names_of<Model>(),
+                        &run_vehicle<Model>,
+                        &evaluate_dynamics_lines<Model>,
+                        &draw_of<Model>,
+                        &describe_model<Model>,
                         &check_vehicle_file_for<Model>};
 }
 
@@ -46,8 +50,8 @@ const std::vector<BuiltInVehicle>& built_in_vehicles() {
 const BuiltInVehicle& built_in_vehicle(std::string_view name) {
   for (const BuiltInVehicle& v : built_in_vehicles())
     if (v.name == name) return v;
-  throw std::invalid_argument("unknown vehicle '" + std::string(name) +
-                              "': built in are " + built_in_vehicle_names());
+  throw std::invalid_argument("unknown vehicle '" + std::string(name) + "': built in are " +
+                              built_in_vehicle_names());
 }
 
 std::string built_in_vehicle_names() {

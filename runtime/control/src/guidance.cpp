@@ -85,8 +85,8 @@ LosGuidance::LosGuidance(const LosGuidanceParams& params, std::vector<Waypoint> 
         fmt::format("los guidance: yaw_gain must be finite and >= 0, got {}", params_.yaw_gain));
   }
   if (route_.size() < 2) {
-    throw std::invalid_argument(fmt::format(
-        "los guidance: route must have at least 2 waypoints, got {}", route_.size()));
+    throw std::invalid_argument(
+        fmt::format("los guidance: route must have at least 2 waypoints, got {}", route_.size()));
   }
   for (std::size_t i = 0; i < route_.size(); ++i) {
     const Waypoint& w = route_[i];

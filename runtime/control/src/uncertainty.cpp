@@ -10,15 +10,15 @@ namespace remora {
 
 void validate(const UncertaintyParams& params) {
   if (!(std::isfinite(params.relative) && params.relative >= 0.0 && params.relative < 1.0)) {
-    throw std::invalid_argument(fmt::format(
-        "uncertainty: relative must be finite and in [0, 1), got {}", params.relative));
+    throw std::invalid_argument(
+        fmt::format("uncertainty: relative must be finite and in [0, 1), got {}", params.relative));
   }
   using Mode = UncertaintyParams::Mode;
   if (params.mode != Mode::per_parameter && params.mode != Mode::uniform &&
       params.mode != Mode::uniform_range) {
-    throw std::invalid_argument(fmt::format(
-        "uncertainty: mode must be per_parameter, uniform or uniform_range, got {}",
-        static_cast<int>(params.mode)));
+    throw std::invalid_argument(
+        fmt::format("uncertainty: mode must be per_parameter, uniform or uniform_range, got {}",
+                    static_cast<int>(params.mode)));
   }
   if (params.sign != 0 && params.sign != 1 && params.sign != -1) {
     throw std::invalid_argument(
@@ -54,8 +54,7 @@ int uniform_sign(const UncertaintyParams& params) {
 bool is_thruster_direction_component(std::string_view name) noexcept {
   constexpr std::string_view kSuffixes[] = {"_d_x", "_d_y", "_d_z"};
   for (const std::string_view suffix : kSuffixes) {
-    if (name.size() > suffix.size() &&
-        name.substr(name.size() - suffix.size()) == suffix) {
+    if (name.size() > suffix.size() && name.substr(name.size() - suffix.size()) == suffix) {
       return true;
     }
   }

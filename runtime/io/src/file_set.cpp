@@ -135,10 +135,9 @@ std::vector<FileSet::Kept> FileSet::keep_replaced(const std::vector<const Entry*
       const int error = errno;
       ::unlink(old_version.c_str());
       roll_back(kept, {});
-      throw std::runtime_error(
-          moved ? "cannot move " + destination.string() + " aside: " + std::strerror(error) +
-                      left_as_it_was
-                : system_error("keep the old version of", destination, error));
+      throw std::runtime_error(moved ? "cannot move " + destination.string() +
+                                           " aside: " + std::strerror(error) + left_as_it_was
+                                     : system_error("keep the old version of", destination, error));
     }
     kept.push_back({destination, old_version, moved});
   }

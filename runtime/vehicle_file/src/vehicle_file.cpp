@@ -24,9 +24,9 @@ VehicleFileError::VehicleFileError(const std::string& file, int line, const std:
 
 namespace {
 
+using yaml::describe;
 using yaml::Field;
 using yaml::line_of;
-using yaml::describe;
 using yaml::trim;
 
 constexpr const char* kSchema = "remora-vehicle/1";
@@ -83,8 +83,7 @@ class Reader : public yaml::YamlReader<VehicleFileError> {
       return;
     std::ostringstream why;
     why << "a fixed value must be 0 or of magnitude within [" << kMinFixedMagnitude << ", "
-        << kMaxFixedMagnitude << "] (it is folded into the generated code), got "
-        << value;
+        << kMaxFixedMagnitude << "] (it is folded into the generated code), got " << value;
     fail(value_field, why.str());
   }
 
@@ -125,16 +124,21 @@ std::string reserved_vehicle_name_problem(const std::string& name) {
       "i386", "i686", "x86_64", "amd64", "_GNU_SOURCE", "NDEBUG", "stdin", "stdout", "stderr",
       "setjmp", "va_arg", "va_start", "va_end", "va_copy", "alloca", "bool", "true", "false"};
   const auto starts = [&](const char* prefix) { return name.rfind(prefix, 0) == 0; };
-  const auto upper_or_digit = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); };
+  const auto upper_or_digit = [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+  };
   if (reserved.count(name) != 0)
-    return "'" + name + "' is a namespace or macro the generated code's headers use; choose "
+    return "'" + name +
+           "' is a namespace or macro the generated code's headers use; choose "
            "another vehicle name";
   if ((name.size() > 1 && name[0] == 'E' && upper_or_digit(name[1])) || starts("FP_") ||
       starts("M_") || starts("EIGEN_") || starts("REMORA_") || starts("SIG") || starts("PRI") ||
       starts("SCN") || starts("INT") || starts("UINT") || starts("LC_"))
-    if (std::all_of(name.begin(), name.end(), [&](char c) { return upper_or_digit(c) || c == '_'; }) ||
+    if (std::all_of(name.begin(), name.end(),
+                    [&](char c) { return upper_or_digit(c) || c == '_'; }) ||
         starts("M_") || starts("EIGEN_") || starts("REMORA_") || starts("FP_"))
-      return "'" + name + "' is (or may be) a macro of the C, POSIX or Eigen headers the "
+      return "'" + name +
+             "' is (or may be) a macro of the C, POSIX or Eigen headers the "
              "generated code includes; choose another vehicle name";
   return {};
 }
@@ -216,8 +220,8 @@ std::optional<ThrusterLimitQuantities> read_thruster_limits(const Reader& r, con
 }
 
 Thruster read_thruster(const Reader& r, const Field& field) {
-  r.expect_map(field, {"name", "position", "direction", "max_forward", "max_reverse",
-                       "dead_zone", "time_constant"});
+  r.expect_map(field, {"name", "position", "direction", "max_forward", "max_reverse", "dead_zone",
+                       "time_constant"});
   Thruster thruster;
   const Field name = r.child(field, "name");
   thruster.name = r.identifier(name);
@@ -309,7 +313,8 @@ VehicleDescription read_document(const Reader& r, const Field& root) {
   const Field thrusters = r.child(root, "thrusters");
   v.thrusters_line = thrusters.line;
   for (const auto& entry : root.node)  // the line of `thrusters:` itself, not of its first item
-    if (entry.first.Scalar() == "thrusters") v.thrusters_line = line_of(entry.first, thrusters.line);
+    if (entry.first.Scalar() == "thrusters")
+      v.thrusters_line = line_of(entry.first, thrusters.line);
   v.thrusters = read_thrusters(r, thrusters);
   return v;
 }
@@ -342,16 +347,14 @@ namespace {
 
 // The damping parameters' names, axis by axis (surge, sway, heave, roll, pitch, yaw).
 constexpr const char* kLinearDampingNames[6] = {"X_u", "Y_v", "Z_w", "K_p", "M_q", "N_r"};
-constexpr const char* kQuadraticDampingNames[6] = {"X_uu", "Y_vv", "Z_ww",
-                                                   "K_pp", "M_qq", "N_rr"};
+constexpr const char* kQuadraticDampingNames[6] = {"X_uu", "Y_vv", "Z_ww", "K_pp", "M_qq", "N_rr"};
 
 }  // namespace
 
 std::string parameter_value_problem(const std::string& name, double value) {
   if (!std::isfinite(value)) return "is not finite";
   // The bounds read_vehicle_file applies to the fields these parameters come from.
-  static const std::set<std::string> positive = {"m", "J_xx", "J_yy", "J_zz",
-                                                 "rho", "g", "volume"};
+  static const std::set<std::string> positive = {"m", "J_xx", "J_yy", "J_zz", "rho", "g", "volume"};
   static const std::set<std::string> non_negative = [] {
     std::set<std::string> names = {"m_ax", "m_ay", "m_az", "J_xx_a", "J_yy_a", "J_zz_a"};
     names.insert(std::begin(kLinearDampingNames), std::end(kLinearDampingNames));
@@ -373,9 +376,8 @@ std::vector<Parameter> parameter_table(const VehicleDescription& vehicle) {
                               const std::string& meaning) {
     static const char* const axes[3] = {"x", "y", "z"};
     for (std::size_t i = 0; i < 3; ++i)
-      table.push_back(
-          {prefix + "_" + axes[i], q.value[i], q.unit, q.source, meaning + ", body " + axes[i],
-           q.fixed});
+      table.push_back({prefix + "_" + axes[i], q.value[i], q.unit, q.source,
+                       meaning + ", body " + axes[i], q.fixed});
   };
   static const char* const axis_names[6] = {"surge", "sway", "heave", "roll", "pitch", "yaw"};
 

@@ -50,9 +50,9 @@ bool is_c_identifier(const std::string& word) {
 std::string identifier_problem(const std::string& word) {
   if (!is_c_identifier(word))
     return "must be a C identifier ([A-Za-z_][A-Za-z0-9_]*), got '" +
-           (word.size() > 64 ? word.substr(0, 64) + "...' (" + std::to_string(word.size()) +
-                                   " characters)"
-                             : word + "'");
+           (word.size() > 64
+                ? word.substr(0, 64) + "...' (" + std::to_string(word.size()) + " characters)"
+                : word + "'");
   if (word.size() > kMaxIdentifierLength)
     return "is " + std::to_string(word.size()) + " characters long; at most " +
            std::to_string(kMaxIdentifierLength) + " are allowed";
@@ -62,7 +62,6 @@ std::string identifier_problem(const std::string& word) {
     return "'" + word + "' is reserved in C++ (contains '__' or starts with '_' and a capital)";
   return {};
 }
-
 
 InputFileError::InputFileError(const std::string& file, int line, const std::string& field,
                                const std::string& message)

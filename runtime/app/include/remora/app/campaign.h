@@ -43,7 +43,7 @@ struct CampaignOptions {
   /// Default: the scenario's reading (its mode and, for uniform, its sign); given, it replaces
   /// both (uniform then runs s = +1 and s = -1).
   std::optional<UncertaintyParams::Mode> mode;
-  std::optional<std::uint64_t> seed;            // default: the scenario's
+  std::optional<std::uint64_t> seed;  // default: the scenario's
   /// Default: the scenario's controller.damping_feedforward; given, it replaces it (and
   /// campaign.json records it as `damping_feedforward`).
   std::optional<DampingFeedforward> damping_feedforward;
@@ -56,9 +56,9 @@ struct CampaignOptions {
   /// Each run stops at its early warning (`--stop-on-warning`; RunOptions::stop_on_warning);
   /// campaign.json records `stop_on_warning` when set.
   bool stop_on_warning = false;
-  int jobs = 0;                                 // worker threads; 0: every core
-  int shard = 1, shards = 1;                    // run only shard K of N
-  bool resume = false;  // keep the whole rows of DIR/runs.csv and run only what is missing
+  int jobs = 0;               // worker threads; 0: every core
+  int shard = 1, shards = 1;  // run only shard K of N
+  bool resume = false;        // keep the whole rows of DIR/runs.csv and run only what is missing
   /// A folder that holds another campaign (campaign.json of other settings) is refused unless
   /// this is set (`--replace`); the same campaign again is always allowed.
   bool replace = false;

@@ -26,9 +26,10 @@
 namespace remora {
 
 /// The indicators drawn as box plots (runs.csv column names): kCampaignHeadlineIndicators.
-inline constexpr std::array<const char*, kCampaignHeadlineIndicators.size()> kCampaignBoxIndicators =
-    {kCampaignHeadlineIndicators[0]->key, kCampaignHeadlineIndicators[1]->key,
-     kCampaignHeadlineIndicators[2]->key};
+inline constexpr std::array<const char*, kCampaignHeadlineIndicators.size()>
+    kCampaignBoxIndicators = {kCampaignHeadlineIndicators[0]->key,
+                              kCampaignHeadlineIndicators[1]->key,
+                              kCampaignHeadlineIndicators[2]->key};
 
 /// What the figures need of one row of runs.csv.
 struct CampaignRow {

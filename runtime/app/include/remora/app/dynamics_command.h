@@ -72,8 +72,7 @@ nlohmann::json evaluate_dynamics(const typename Model::Params& p, const nlohmann
   if (!line.is_object()) throw std::invalid_argument("a line must be a JSON object");
   for (const auto& item : line.items())
     if (item.key() != "q" && item.key() != "qdot" && item.key() != "tau" && item.key() != "vc")
-      throw std::invalid_argument("unknown field '" + item.key() +
-                                  "' (expected q, qdot, tau, vc)");
+      throw std::invalid_argument("unknown field '" + item.key() + "' (expected q, qdot, tau, vc)");
   const Vector6 q = read_json_vector<6>(line, "q", true);
   const Vector6 qdot = read_json_vector<6>(line, "qdot", true);
   const typename Model::ThrustVector tau =
@@ -110,8 +109,8 @@ int evaluate_dynamics_lines(const std::string& vehicle_file, std::istream& in, s
                             std::ostream& err) {
   const typename Model::Params params = params_from_vehicle_file<Model>(vehicle_file);
   return evaluate_json_lines(
-      [&](const nlohmann::json& line) { return evaluate_dynamics<Model>(params, line); }, in,
-      out, err);
+      [&](const nlohmann::json& line) { return evaluate_dynamics<Model>(params, line); }, in, out,
+      err);
 }
 
 /// `remora model` for Model: its functions' op counts and one evaluation, with `vehicle_file`'s
@@ -142,8 +141,10 @@ void describe_model(const std::string& vehicle_file, std::ostream& out) {
              fmt::join(q.data(), q.data() + 6, " "), fmt::join(qdot.data(), qdot.data() + 6, " "),
              fmt::join(v_c_w.data(), v_c_w.data() + 3, " "),
              fmt::join(tau.data(), tau.data() + tau.size(), " "));
-  out << "  M =\n" << M.format(row) << "\n  H =\n" << H.transpose().format(row)
-      << "\n  qddot = M^-1 (S tau - H) =\n" << qddot.transpose().format(row) << "\n";
+  out << "  M =\n"
+      << M.format(row) << "\n  H =\n"
+      << H.transpose().format(row) << "\n  qddot = M^-1 (S tau - H) =\n"
+      << qddot.transpose().format(row) << "\n";
 }
 
 }  // namespace remora

@@ -24,10 +24,10 @@ struct Figure {
 };
 
 struct FigureReport {
-  bool made = false;           // every planned figure was drawn
-  std::string skipped_reason;  // why some or all figures are missing (empty when made)
-  std::vector<std::string> files;  // paths of the files written: SVG and PNG of each figure
-  std::vector<Figure> figures;     // the figures drawn, in the report's order
+  bool made = false;                    // every planned figure was drawn
+  std::string skipped_reason;           // why some or all figures are missing (empty when made)
+  std::vector<std::string> files;       // paths of the files written: SVG and PNG of each figure
+  std::vector<Figure> figures;          // the figures drawn, in the report's order
   std::vector<std::string> data_files;  // derived data written for the figures (waypoints)
 };
 
@@ -68,8 +68,7 @@ inline constexpr const char* kPerParameterFindingSection =
 /// drawn into its folder, their stems relative to out_dir ("campaign/S1b/per_parameter/...").
 /// `plots_dir` holds the gnuplot scripts (runtime/app/plots).
 FigureReport make_paper_figures(const PaperResults& results, const std::string& out_dir,
-                                const std::string& plots_dir,
-                                const FigureProgress& progress = {});
+                                const std::string& plots_dir, const FigureProgress& progress = {});
 
 /// The figures of one run (`remora run --plot`): the six per-run figures, its 3-D trajectory
 /// (with the waypoints of a route) and its xy trajectory. With `output`, the figures (and the

@@ -43,7 +43,9 @@ struct Indicator {
   std::string labelled() const;
 };
 
-// The indicators of equations.md §7 (RunResult::indicators), in the order of runs.csv.
+// The indicators of equations.md §7 (RunResult::indicators), in the order of runs.csv; one per
+// entry, its fields in Indicator's order.
+// clang-format off
 inline constexpr Indicator kTauNormIntegral{
     "int_tau_norm_dt", "∫‖τ‖ dt", "∫‖τ‖ dt", "N s", "∫‖τ‖ dt over the run [N s]",
     &IndicatorSummary::tau_norm_integral, nullptr, true, true};
@@ -102,15 +104,29 @@ inline constexpr Indicator kFinalY{"final_y", "final y", "final y", "m", "", nul
                                    [](const RunResult& r) { return r.final_q(1); }, true, false};
 inline constexpr Indicator kFinalZ{"final_z", "final z", "final z", "m", "", nullptr,
                                    [](const RunResult& r) { return r.final_q(2); }, true, false};
+// clang-format on
 
 /// Every indicator, in the order of runs.csv's columns (those in_runs_csv) and of the run's
 /// JSON (those with a summary_field).
-inline constexpr std::array<const Indicator*, 19> kIndicators = {
-    &kTauNormIntegral,   &kTauNormSquaredIntegral, &kSigmaNormIntegral,     &kSigmaNormRms,
-    &kTauNormKurtosis,   &kTauNormExcessKurtosis,  &kTauTotalVariation,     &kMaxCrossTrackError,
-    &kMaxActiveLineDistance,                       &kFinalPositionError,    &kMaxPositionError,
-    &kDeltaMax,          &kK11Peak,                &kK11PeakTime,           &kDeltaMaxTime,
-    &kSigmaSettleTime,   &kFinalX,                 &kFinalY,                &kFinalZ};
+inline constexpr std::array<const Indicator*, 19> kIndicators = {&kTauNormIntegral,
+                                                                 &kTauNormSquaredIntegral,
+                                                                 &kSigmaNormIntegral,
+                                                                 &kSigmaNormRms,
+                                                                 &kTauNormKurtosis,
+                                                                 &kTauNormExcessKurtosis,
+                                                                 &kTauTotalVariation,
+                                                                 &kMaxCrossTrackError,
+                                                                 &kMaxActiveLineDistance,
+                                                                 &kFinalPositionError,
+                                                                 &kMaxPositionError,
+                                                                 &kDeltaMax,
+                                                                 &kK11Peak,
+                                                                 &kK11PeakTime,
+                                                                 &kDeltaMaxTime,
+                                                                 &kSigmaSettleTime,
+                                                                 &kFinalX,
+                                                                 &kFinalY,
+                                                                 &kFinalZ};
 
 /// The paper's Table 3 (S3), in its order: ∫‖τ‖ dt, ∫‖σ‖ dt, kurtosis of ‖τ‖.
 inline constexpr std::array<const Indicator*, 3> kTable3Indicators = {

@@ -33,8 +33,7 @@ std::optional<Integer> read_integer(std::string_view text) {
 /// The integer `text` gives for `what` (an option's name: "--runs", "runs"), in [low, high];
 /// else std::invalid_argument "WHAT: must be an integer in [LOW, HIGH], got 'TEXT'".
 template <class Integer>
-Integer parse_integer(const std::string& text, const std::string& what, Integer low,
-                      Integer high) {
+Integer parse_integer(const std::string& text, const std::string& what, Integer low, Integer high) {
   const std::optional<Integer> value = read_integer<Integer>(text);
   if (!value || *value < low || *value > high)
     throw std::invalid_argument(what + ": must be an integer in [" + std::to_string(low) + ", " +

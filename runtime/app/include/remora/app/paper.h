@@ -34,7 +34,7 @@ struct PaperCampaign {
   std::string scenario;  // "S1b", ...
   std::string file;      // the scenario file's name, "S1b.yaml"
   UncertaintyParams::Mode mode = UncertaintyParams::Mode::per_parameter;
-  std::string dir;       // where runs.csv, summary.json and campaign.json are ("": not written)
+  std::string dir;  // where runs.csv, summary.json and campaign.json are ("": not written)
   /// The law's damping feed-forward: the scenario file's (the paper's, nominal) in `campaigns`,
   /// kRepairedDampingFeedforward in `repaired`.
   DampingFeedforward damping_feedforward = DampingFeedforward::nominal;
@@ -58,21 +58,40 @@ struct Explanation {
 /// The explanations `remora paper` measures: none (per_parameter, exponential RK4, eq. 29 as
 /// written), each of the three alone, and their combinations.
 inline constexpr std::array<Explanation, 7> kPaperExplanations = {{
-    {"none", "none", {UncertaintyParams::Mode::per_parameter, 0}, Integrator::exponential,
+    {"none",
+     "none",
+     {UncertaintyParams::Mode::per_parameter, 0},
+     Integrator::exponential,
      CurrentCoupling::relative},
-    {"one-sign reading", "one_sign", {UncertaintyParams::Mode::uniform, 1},
-     Integrator::exponential, CurrentCoupling::relative},
-    {"fixed-step solver", "fixed_rk4", {UncertaintyParams::Mode::per_parameter, 0},
-     Integrator::fixed_rk4, CurrentCoupling::relative},
-    {"damping-only current", "damping_only", {UncertaintyParams::Mode::per_parameter, 0},
-     Integrator::exponential, CurrentCoupling::damping_only},
-    {"fixed-step solver + damping-only current", "fixed_rk4_damping_only",
-     {UncertaintyParams::Mode::per_parameter, 0}, Integrator::fixed_rk4,
+    {"one-sign reading",
+     "one_sign",
+     {UncertaintyParams::Mode::uniform, 1},
+     Integrator::exponential,
+     CurrentCoupling::relative},
+    {"fixed-step solver",
+     "fixed_rk4",
+     {UncertaintyParams::Mode::per_parameter, 0},
+     Integrator::fixed_rk4,
+     CurrentCoupling::relative},
+    {"damping-only current",
+     "damping_only",
+     {UncertaintyParams::Mode::per_parameter, 0},
+     Integrator::exponential,
      CurrentCoupling::damping_only},
-    {"one-sign reading + damping-only current", "one_sign_damping_only",
-     {UncertaintyParams::Mode::uniform, 1}, Integrator::exponential,
+    {"fixed-step solver + damping-only current",
+     "fixed_rk4_damping_only",
+     {UncertaintyParams::Mode::per_parameter, 0},
+     Integrator::fixed_rk4,
      CurrentCoupling::damping_only},
-    {"all three", "all", {UncertaintyParams::Mode::uniform, 1}, Integrator::fixed_rk4,
+    {"one-sign reading + damping-only current",
+     "one_sign_damping_only",
+     {UncertaintyParams::Mode::uniform, 1},
+     Integrator::exponential,
+     CurrentCoupling::damping_only},
+    {"all three",
+     "all",
+     {UncertaintyParams::Mode::uniform, 1},
+     Integrator::fixed_rk4,
      CurrentCoupling::damping_only},
 }};
 
@@ -110,8 +129,8 @@ struct PaperResults {
   std::vector<PaperCampaign> repaired;
   /// kPaperExplanations, in that order (empty when not asked for).
   std::vector<PaperExplanation> explanations;
-  long draws = 0;          // per_parameter: a parameter draw and a current each
-  long uniform_draws = 0;  // uniform: a current each, run with s = +1 and s = -1
+  long draws = 0;              // per_parameter: a parameter draw and a current each
+  long uniform_draws = 0;      // uniform: a current each, run with s = +1 and s = -1
   long explanation_draws = 0;  // per explanation and scenario
   /// The run at the files' seed in the files' reading.
   const PaperRun& get(const std::string& scenario, ControllerKind controller) const;

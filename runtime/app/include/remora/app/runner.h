@@ -84,7 +84,7 @@ struct RunResult {
   bool completed = true;  // false: the plant diverged, see failure
   RunOutcome outcome = RunOutcome::completed;
   std::string failure;
-  double end_time = 0.0;  // [s]
+  double end_time = 0.0;          // [s]
   std::int64_t rk4_substeps = 0;  // of the plant over the run, either integrator (4
                                   // forward_dynamics calls each)
   /// Plant::peak_stiffness(): the largest h lambda_max at a step's start over the run.
@@ -134,16 +134,16 @@ struct RunResult {
 /// vector type (fixed-size in the loop).
 template <class Thrusts>
 struct TimeSeriesSample {
-  double t = 0.0;                                    // [s]
+  double t = 0.0;                                       // [s]
   Vector6 q = Vector6::Zero(), qdot = Vector6::Zero();  // equations.md §1
-  Vector6 nu = Vector6::Zero();                      // body velocity [m/s, rad/s]
-  Thrusts tau_commanded, tau_applied;                // [N]: the controller's, what the plant got
+  Vector6 nu = Vector6::Zero();                         // body velocity [m/s, rad/s]
+  Thrusts tau_commanded, tau_applied;                   // [N]: the controller's, what the plant got
   Vector6 sigma = Vector6::Zero(), K = Vector6::Zero();  // eq. (44), eq. (47)
-  Eigen::Vector3d v_c = Eigen::Vector3d::Zero();     // current, world frame [m/s]
-  Vector6 V_d = Vector6::Zero();                     // desired body velocity, eq. (37)
-  double waypoint = -1;                              // LOS active waypoint (-1: no route)
-  double allocation_rank = 6;                        // of the working thrusters' B
-  double allocation_error = 0.0;                     // |S(q)(tau_applied - tau_commanded)|
+  Eigen::Vector3d v_c = Eigen::Vector3d::Zero();         // current, world frame [m/s]
+  Vector6 V_d = Vector6::Zero();                         // desired body velocity, eq. (37)
+  double waypoint = -1;                                  // LOS active waypoint (-1: no route)
+  double allocation_rank = 6;                            // of the working thrusters' B
+  double allocation_error = 0.0;                         // |S(q)(tau_applied - tau_commanded)|
 };
 
 /// How a group of columns is named: listed names, a prefix numbered from 1, or a prefix followed
@@ -176,7 +176,9 @@ void visit_time_series_columns(const TimeSeriesSample<Thrusts>& s, Visit&& visit
 /// The number of values of a column group's value.
 inline Eigen::Index column_count(double) { return 1; }
 template <class Derived>
-Eigen::Index column_count(const Eigen::MatrixBase<Derived>& v) { return v.size(); }
+Eigen::Index column_count(const Eigen::MatrixBase<Derived>& v) {
+  return v.size();
+}
 
 /// CSV column names for a vehicle's thrusters (visit_time_series_columns): t, q, qdot, nu,
 /// tau_<name> (commanded), sigma, K, current, desired velocity, waypoint, tau_applied_<name>,
@@ -228,8 +230,10 @@ std::array<ThrusterLimits, N> resolve_thruster_limits(
     if (!vehicle_limits.empty()) limits[i] = vehicle_limits[i];
     limits[i] = s.thrusters.limits.applied_to(limits[i]);
     const std::string name = i < thruster_names.size() ? thruster_names[i] : std::to_string(i);
-    validate(limits[i], (s.file.empty() ? "scenario" : s.file) + ": thrusters.limits with the "
-                            "vehicle's: thruster '" + name + "'");
+    validate(limits[i], (s.file.empty() ? "scenario" : s.file) +
+                            ": thrusters.limits with the "
+                            "vehicle's: thruster '" +
+                            name + "'");
   }
   return limits;
 }
@@ -252,22 +256,21 @@ inline std::vector<std::pair<long, int>> resolve_thruster_failures(
       std::string known;
       for (std::size_t i = 0; i < thruster_names.size(); ++i)
         known += (i ? ", " : "") + std::to_string(i) + " " + thruster_names[i];
-      const std::string which =
-          f.index >= 0 ? std::to_string(f.index) : "'" + f.thruster + "'";
-      throw ScenarioFileError(s.file, f.line, f.field,
-                              "vehicle '" + vehicle + "' has no thruster " + which +
-                                  " (its thrusters: " + known + ")");
+      const std::string which = f.index >= 0 ? std::to_string(f.index) : "'" + f.thruster + "'";
+      throw ScenarioFileError(
+          s.file, f.line, f.field,
+          "vehicle '" + vehicle + "' has no thruster " + which + " (its thrusters: " + known + ")");
     }
     if (seen[static_cast<std::size_t>(index)])
-      throw ScenarioFileError(s.file, f.line, f.field,
-                              "thruster '" + thruster_names[static_cast<std::size_t>(index)] +
-                                  "' is failed twice");
+      throw ScenarioFileError(
+          s.file, f.line, f.field,
+          "thruster '" + thruster_names[static_cast<std::size_t>(index)] + "' is failed twice");
     seen[static_cast<std::size_t>(index)] = true;
     // The first step k with k h >= time (a little slack for times on the grid); a time beyond
     // the run (read_scenario_file refuses it) never comes: no integer overflow to step 0.
     const double at = std::ceil(f.time / s.step - 1e-9);
-    const long k = !(at < 4e18) ? std::numeric_limits<long>::max()
-                                : std::max(0L, static_cast<long>(at));
+    const long k =
+        !(at < 4e18) ? std::numeric_limits<long>::max() : std::max(0L, static_cast<long>(at));
     steps.emplace_back(k, index);
   }
   std::stable_sort(steps.begin(), steps.end(),
@@ -308,8 +311,7 @@ std::string fixed_rk4_warning(double peak_stiffness);
 
 template <class Model>
 RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nominal,
-                          const std::vector<std::string>& thruster_names,
-                          const RunOptions& options,
+                          const std::vector<std::string>& thruster_names, const RunOptions& options,
                           const std::vector<ThrusterLimits>& vehicle_limits = {}) {
   constexpr int kThrusters = Model::num_thrusters;
   RunResult result;
@@ -338,7 +340,8 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   const MismatchField<Model> field(fed_forward, perturbed.params);
   thread_local EscapeRayMemo<Model> memo;  // a campaign's draw comes once per controller
   result.prediction = predict_divergence<Model>(
-      field, memo.rays(fed_forward, perturbed.params, field, DivergenceThresholds{}.growth_tolerance),
+      field,
+      memo.rays(fed_forward, perturbed.params, field, DivergenceThresholds{}.growth_tolerance),
       s.gains(), initial_command(s), frozen_loop_settings(s));
   DivergenceWarning warning(result.prediction, kEarlyWarningThreshold, 5e-3,
                             /*fire_on_verdict=*/true);
@@ -384,8 +387,8 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   // checked here, before any integer conversion can overflow.
   if (!(std::isfinite(h) && h > 0 && s.duration / h <= std::min(s.max_steps, kLargestMaxSteps)))
     throw std::invalid_argument("run: duration / step = " + std::to_string(s.duration / h) +
-                                " steps is not in [0, max_steps = " +
-                                std::to_string(s.max_steps) + "]");
+                                " steps is not in [0, max_steps = " + std::to_string(s.max_steps) +
+                                "]");
   const long steps = static_cast<long>(std::llround(s.duration / h));
   const double sample_ratio = std::min(s.sample_period / h, static_cast<double>(steps) + 1.0);
   if (!(sample_ratio > 0))
@@ -400,9 +403,8 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   // A CSV row of `sample`; its body velocity is computed here, from its q and qdot, only for the
   // rows written.
   const auto write_sample = [&] {
-    sample.nu.template head<3>() =
-        rotation_world_to_body(sample.q(3), sample.q(4), sample.q(5)) *
-        sample.qdot.template head<3>();
+    sample.nu.template head<3>() = rotation_world_to_body(sample.q(3), sample.q(4), sample.q(5)) *
+                                   sample.qdot.template head<3>();
     sample.nu.template tail<3>() =
         angular_rate_map(sample.q(4), sample.q(5)) * sample.qdot.template tail<3>();
     csv->row(row.data(), time_series_row(sample, row.data()));
@@ -419,9 +421,9 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
             controller.set_failed_thrusters(thrusters.failed(), thruster_names);
         for (std::size_t f = first; f < next_failure; ++f) {
           const int i = failure_steps[f].second;
-          result.failures.push_back(ThrusterFailureEvent{
-              t, i, thruster_names.at(static_cast<std::size_t>(i)), status.rank, status.lost,
-              status.message});
+          result.failures.push_back(
+              ThrusterFailureEvent{t, i, thruster_names.at(static_cast<std::size_t>(i)),
+                                   status.rank, status.lost, status.message});
         }
       }
       const PlantState& x = plant.state();
@@ -443,8 +445,7 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
         controller.set_measured_current(v_c);
       const ControllerOutput<Model>& u = controller.update(x.q, x.qdot, V_d, h, frame);
       if (k > 0) {  // eq. (45): Δ = σ̇ − u_a over the previous step
-        const double delta =
-            ((u.sigma - previous_sigma) / h - previous_u_a).cwiseAbs().maxCoeff();
+        const double delta = ((u.sigma - previous_sigma) / h - previous_u_a).cwiseAbs().maxCoeff();
         if (!(delta <= result.delta_max)) {
           result.delta_max = delta;
           result.delta_max_time = t - h;
@@ -503,7 +504,7 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
       if (options.observe_plant) options.observe_plant(plant.time(), next);
       if (options.stop_on_warning && result.early_warning) {
         if (csv && last_sampled != k) write_sample();  // the step's start, as at a divergence
-        ++k;  // the step is done: the run ends after it
+        ++k;                                           // the step is done: the run ends after it
         result.completed = false;
         result.outcome = RunOutcome::warned;
         result.failure = fmt::format(

@@ -72,11 +72,11 @@ struct ThrusterLimitsOverride {
 /// it is resolved against the vehicle when the run starts (an unknown one is a
 /// ScenarioFileError at `line`).
 struct ThrusterFailure {
-  std::string thruster;      // the name as written; empty when given by index
-  int index = -1;            // >= 0 when given by index
-  double time = 0.0;         // [s] >= 0
-  int line = 0;              // of the entry in the scenario file, for messages
-  std::string field;         // e.g. "thrusters.failures[0].thruster"
+  std::string thruster;  // the name as written; empty when given by index
+  int index = -1;        // >= 0 when given by index
+  double time = 0.0;     // [s] >= 0
+  int line = 0;          // of the entry in the scenario file, for messages
+  std::string field;     // e.g. "thrusters.failures[0].thruster"
 };
 
 struct ScenarioThrusters {
@@ -105,18 +105,18 @@ struct Scenario {
   double pitch_margin = 0.05;         // [rad], see PlantSettings
   int plant_substeps = 1;             // minimum substeps per step, see PlantSettings
   Integrator plant_integrator = Integrator::exponential;  // see PlantSettings
-  double sample_period = 0.01;        // [s] CSV rows; indicators use every step; <= duration
+  double sample_period = 0.01;          // [s] CSV rows; indicators use every step; <= duration
   double max_steps = kDefaultMaxSteps;  // duration / step must not exceed it (integer)
   ControllerKind controller = ControllerKind::asmc;
   SlidingModeGains gains_asmc = SlidingModeGains::asmc();
   SlidingModeGains gains_smc = SlidingModeGains::smc();
   SlidingModeGains gains_pd = SlidingModeGains::pd();
   DampingFeedforward damping_feedforward = DampingFeedforward::nominal;  // controller.*
-  double damping_saturation_margin = kDefaultDampingSaturationMargin;  // controller.*: delta
-  CurrentFeedforward current_feedforward = CurrentFeedforward::none;   // controller.*
+  double damping_saturation_margin = kDefaultDampingSaturationMargin;    // controller.*: delta
+  CurrentFeedforward current_feedforward = CurrentFeedforward::none;     // controller.*
   CurrentParams current;
   UncertaintyParams uncertainty;
-  std::uint64_t seed = 1;  // current and uncertainty streams are derived from it
+  std::uint64_t seed = 1;            // current and uncertainty streams are derived from it
   std::optional<Vector6> command_b;  // constant V_d = [u v w p q r] (S1, S2)
   std::optional<Route> route;        // LOS path following (S3)
   Vector6 q0 = Vector6::Zero();

@@ -58,9 +58,9 @@ typename Model::Params params_from_vehicle(const VehicleDescription& vehicle) {
   }
   params.for_each([&](std::string_view name, double&) {
     if (assigned.count(std::string(name)) == 0)
-      throw VehicleFileError(vehicle.file, vehicle.thrusters_line, std::string(name),
-                             "is missing: the generated model '" + std::string(Model::name) +
-                                 "' needs it");
+      throw VehicleFileError(
+          vehicle.file, vehicle.thrusters_line, std::string(name),
+          "is missing: the generated model '" + std::string(Model::name) + "' needs it");
   });
   return params;
 }
@@ -81,7 +81,8 @@ void check_thrusters_span_six_axes(const VehicleDescription& vehicle,
     throw VehicleFileError(
         vehicle.file, vehicle.thrusters_line, "thrusters",
         "the thrusters cannot produce all six body wrench axes (the allocation matrix B = S(0) "
-        "has rank " + std::to_string(rank) + " < 6)");
+        "has rank " +
+            std::to_string(rank) + " < 6)");
 }
 
 /// Reads the vehicle file at `path` for Model and checks it (params_from_vehicle,

@@ -27,8 +27,11 @@ struct AllocationInverse {
   Eigen::Matrix<double, N, 6> pseudo_inverse;
 };
 
-/// The complete orthogonal decomposition of B with pivots below `rank_threshold` (a fraction of
-/// the largest, Eigen's setThreshold) counted as lost rank: the rank and B⁺.
+/// The complete orthogonal decomposition of B with small pivots counted as lost rank.
+/// @param B the allocation matrix (6×N: body wrench per unit thrust).
+/// @param rank_threshold pivots below this fraction of the largest count as lost rank (Eigen's
+///   setThreshold).
+/// @return the numerical rank of B and its pseudo-inverse B⁺ (N×6).
 template <int N>
 AllocationInverse<N> allocation_inverse(const Eigen::Matrix<double, 6, N>& B,
                                         double rank_threshold) {
@@ -48,6 +51,8 @@ AllocationInverse<N> allocation_inverse(const Eigen::Matrix<double, 6, N>& B) {
 /// columns rank.. span the null space of Bᵀ, the wrench directions B cannot produce. For error
 /// messages and reconfiguration only: dynamic-size (one copy for every thruster count), it
 /// allocates.
+/// @param B the allocation matrix, 6 rows.
+/// @return U, 6×6.
 Eigen::Matrix<double, 6, 6> allocation_left_singular_vectors(const Eigen::MatrixXd& B);
 
 // The counts instantiated in allocation.cpp (6 to 8 thrusters: the built-in and test vehicles'),

@@ -27,13 +27,13 @@ namespace remora {
 
 /// Gains of eqs. (41), (46), (47). Every value must be finite.
 struct SlidingModeGains {
-  double lambda = 1.0;                  // lambda [1/s] > 0: sigma = edot + lambda e (eq. 41)
-  Vector6 K2 = Vector6::Ones();         // K2_i >= 0 [1/s]: linear term of eq. (46)
-  bool adaptive = true;                 // true: K(t) by eq. (47); false: K = K_fixed
-  Vector6 K_fixed = Vector6::Zero();    // K_i >= 0, used when !adaptive
-  double K_min = 0.01;                  // K_min > 0: floor and initial value of K(t) (eq. 47)
-  double k_alpha = 16.0;                // k_alpha > 0 [1/s]: adaptation rate (eq. 47)
-  double mu = 0.01;                     // mu > 0: sliding-mode threshold on |sigma_i| (eq. 47)
+  double lambda = 1.0;                // lambda [1/s] > 0: sigma = edot + lambda e (eq. 41)
+  Vector6 K2 = Vector6::Ones();       // K2_i >= 0 [1/s]: linear term of eq. (46)
+  bool adaptive = true;               // true: K(t) by eq. (47); false: K = K_fixed
+  Vector6 K_fixed = Vector6::Zero();  // K_i >= 0, used when !adaptive
+  double K_min = 0.01;                // K_min > 0: floor and initial value of K(t) (eq. 47)
+  double k_alpha = 16.0;              // k_alpha > 0 [1/s]: adaptation rate (eq. 47)
+  double mu = 0.01;                   // mu > 0: sliding-mode threshold on |sigma_i| (eq. 47)
 
   /// ASMC, Table 2: K_min = 0.01, K2 = 1, k_alpha = 16, lambda = 1, mu = 0.01.
   static SlidingModeGains asmc() { return SlidingModeGains{}; }
@@ -55,8 +55,10 @@ struct SlidingModeGains {
   }
 };
 
-/// Throws std::invalid_argument naming the field and value, e.g.
-/// "controller: gains.k_alpha must be finite and > 0, got nan".
+/// Checks a controller's gains.
+/// @param gains the gains of eqs. (41), (46), (47).
+/// @throws std::invalid_argument naming the field and value, e.g.
+///   "controller: gains.k_alpha must be finite and > 0, got nan".
 inline void validate(const SlidingModeGains& gains) {
   const auto positive = [](const char* field, double value) {
     if (!(std::isfinite(value) && value > 0.0)) {
@@ -87,6 +89,10 @@ inline void validate(const SlidingModeGains& gains) {
 
 /// Auxiliary control, equations.md §4, paper eq. (46):
 /// u_a,i = -K_i |sigma_i|^(1/2) sign(sigma_i) - K2_i sigma_i.
+/// @param K the switching gains (eq. 47's adapted K, or the fixed ones).
+/// @param K2 the linear gains.
+/// @param sigma the sliding variable of eq. (41) [m/s, rad/s].
+/// @return u_a [m/s², rad/s²].
 [[nodiscard]] inline Vector6 auxiliary_control(const Vector6& K, const Vector6& K2,
                                                const Vector6& sigma) noexcept {
   Vector6 u_a;
@@ -113,15 +119,21 @@ inline void validate(const SlidingModeGains& gains) {
 /// adaptation keeps doing what it does in the sliding mode. Applied to all six gains, not per
 /// axis: one clipped thruster distorts the whole wrench S tau (the allocation couples the axes),
 /// so no axis can tell that more gain would be realised.
+/// @param K the gains before the step.
+/// @param sigma this step's sliding variable [m/s, rad/s].
+/// @param gains k_alpha, mu and K_min of eq. (47).
+/// @param dt the step [s].
+/// @param actuators_saturated whether the last command was clipped (anti-windup).
+/// @return the gains after the step, each >= K_min.
 [[nodiscard]] inline Vector6 adaptation_step(const Vector6& K, const Vector6& sigma,
                                              const SlidingModeGains& gains, double dt,
                                              bool actuators_saturated = false) noexcept {
   Vector6 K_next;
   for (int i = 0; i < 6; ++i) {
-    double K_dot = K(i) > gains.K_min ? gains.k_alpha * sign(std::abs(sigma(i)) - gains.mu)
-                                      : gains.K_min;
+    double K_dot =
+        K(i) > gains.K_min ? gains.k_alpha * sign(std::abs(sigma(i)) - gains.mu) : gains.K_min;
     if (actuators_saturated) K_dot = std::min(K_dot, 0.0);  // anti-windup: no growth
-    K_next(i) = std::max(K(i) + dt * K_dot, gains.K_min);  // equations.md §4: clamp K_i >= K_min
+    K_next(i) = std::max(K(i) + dt * K_dot, gains.K_min);   // equations.md §4: clamp K_i >= K_min
   }
   return K_next;
 }
@@ -139,7 +151,7 @@ struct ControllerOutput {
 };
 
 /// Names of the six generalized force (wrench) directions, body frame.
-inline constexpr std::array<const char*, 6> kWrenchAxisNames = {"surge", "sway", "heave",
+inline constexpr std::array<const char*, 6> kWrenchAxisNames = {"surge", "sway",  "heave",
                                                                 "roll",  "pitch", "yaw"};
 
 /// A body wrench axis the allocation cannot produce, with the norm of its projection on the
@@ -162,9 +174,9 @@ enum class CurrentFeedforward {
 
 /// The allocation the controller uses (after set_failed_thrusters: the working thrusters').
 struct AllocationStatus {
-  int rank = 6;                    // rank of B with the failed columns zeroed
-  std::vector<LostAxis> lost;      // empty when rank == 6
-  std::string message;             // empty when rank == 6; names the failed thrusters and axes
+  int rank = 6;                // rank of B with the failed columns zeroed
+  std::vector<LostAxis> lost;  // empty when rank == 6
+  std::string message;         // empty when rank == 6; names the failed thrusters and axes
   bool full_rank() const noexcept { return rank == 6; }
 };
 
@@ -215,10 +227,13 @@ class SlidingModeController {
   /// fraction of the largest count as lost rank.
   static constexpr double kRankThreshold = kAllocationRankThreshold;
 
-  /// nominal: the controller's model; q0 [m, rad]: the initial pose, x_d(0) = q0.
-  /// Throws std::invalid_argument for invalid gains (see validate), a non-finite q0, or an
-  /// allocation B = S(0) without rank 6 (naming the wrench directions the thrusters cannot
-  /// produce).
+  /// A controller at t = 0.
+  /// @param nominal the controller's model (eq. 43's M and H, and B = S(0)).
+  /// @param gains the gains of eqs. (41), (46), (47).
+  /// @param q0 the initial pose [m, rad]: x_d(0) = q0.
+  /// @throws std::invalid_argument for invalid gains (see validate), a non-finite q0, or an
+  ///   allocation B = S(0) without rank 6 (naming the wrench directions the thrusters cannot
+  ///   produce).
   SlidingModeController(const Params& nominal, const SlidingModeGains& gains, const Vector6& q0)
       : params_(nominal), gains_(gains), damping_(body_damping(nominal)) {
     validate(gains_);
@@ -233,8 +248,9 @@ class SlidingModeController {
     reset(q0);
   }
 
-  /// Back to t = 0: x_d = q0, K = K_min (adaptive) or K_fixed. Throws std::invalid_argument if
-  /// q0 is not finite.
+  /// Back to t = 0: x_d = q0, K = K_min (adaptive) or K_fixed.
+  /// @param q0 the pose to start from [m, rad].
+  /// @throws std::invalid_argument if q0 is not finite.
   void reset(const Vector6& q0) {
     if (!q0.allFinite()) {
       throw std::invalid_argument("controller: q0 must be finite");
@@ -249,14 +265,16 @@ class SlidingModeController {
 
   /// What the law feeds forward of the damping (damping_feedforward.h): nominal, the paper's,
   /// by default; passive, reference or saturated replace the nominal d_n(nu) of H in the
-  /// commanded body wrench (guaranteed is a Params scaling, the caller's). delta: the saturated
-  /// form's margin [m/s, rad/s]. Throws std::invalid_argument for a delta that is negative or
-  /// not finite.
+  /// commanded body wrench (guaranteed is a Params scaling, the caller's).
+  /// @param form the damping feed-forward form.
+  /// @param delta the saturated form's margin [m/s, rad/s].
+  /// @throws std::invalid_argument for a delta that is negative or not finite.
   void set_damping_feedforward(DampingFeedforward form,
                                double delta = kDefaultDampingSaturationMargin) {
     if (!(delta >= 0.0) || !std::isfinite(delta))
-      throw std::invalid_argument("controller: the damping saturation margin must be finite and "
-                                  ">= 0");
+      throw std::invalid_argument(
+          "controller: the damping saturation margin must be finite and "
+          ">= 0");
     damping_form_ = form;
     damping_margin_delta_ = delta;
   }
@@ -267,9 +285,10 @@ class SlidingModeController {
   /// one relative to the water, J (qdot - [v_c_w; 0]), as in H.
   void set_current_feedforward(CurrentFeedforward form) noexcept { current_form_ = form; }
   [[nodiscard]] CurrentFeedforward current_feedforward() const noexcept { return current_form_; }
-  /// The world current v_c_w [m/s] the next update()s feed forward under
-  /// CurrentFeedforward::measured (zero until set; ignored under none). Throws
-  /// std::invalid_argument for a non-finite current.
+  /// The current the next update()s feed forward under CurrentFeedforward::measured (zero until
+  /// set; ignored under none).
+  /// @param v_c_w the measured water current, world frame [m/s].
+  /// @throws std::invalid_argument for a non-finite current.
   void set_measured_current(const Eigen::Vector3d& v_c_w) {
     if (!v_c_w.allFinite())
       throw std::invalid_argument("controller: the measured current must be finite");
@@ -286,8 +305,11 @@ class SlidingModeController {
   /// recomputes B^+ (complete orthogonal decomposition, threshold kRankThreshold). An empty mask
   /// restores the full allocation. Never throws for a rank loss: returns (and keeps, see
   /// allocation_status()) the rank and the wrench axes the working thrusters cannot produce.
-  /// Allocates (decomposition, message); not for the per-step path. `thruster_names` (optional,
-  /// kThrusterNames order) name the failed thrusters in the message; otherwise their indices.
+  /// Allocates (decomposition, message); not for the per-step path.
+  /// @param failed the thrusters that give no thrust (kThrusterNames order).
+  /// @param thruster_names optional, kThrusterNames order: name the failed thrusters in the
+  ///   message (otherwise their indices).
+  /// @return the allocation now in use: its rank, the lost axes and a message when rank < 6.
   const AllocationStatus& set_failed_thrusters(
       const ThrusterMask& failed, const std::vector<std::string>& thruster_names = {}) {
     failed_ = failed;
@@ -326,9 +348,15 @@ class SlidingModeController {
 
   /// One control step at the measured q [m, rad], qdot [m/s, rad/s], with the commanded body
   /// velocity V_d = [u v w p q r] [m/s, rad/s] (eq. 37), held over the step of dt [s] > 0.
-  /// Returns tau [N] and the internals (valid until the next update or reset). Throws
-  /// std::invalid_argument for non-finite input, dt not finite and > 0, or |theta| >= pi/2.
   /// No heap allocation (except when throwing).
+  /// @param q the measured pose [m, rad].
+  /// @param qdot the measured rates [m/s, rad/s].
+  /// @param V_d the commanded body velocity [m/s, rad/s].
+  /// @param dt the step [s].
+  /// @param actuators_saturated the anti-windup input (set_actuators_saturated).
+  /// @return tau [N] and the internals (valid until the next update or reset).
+  /// @throws std::invalid_argument for non-finite input, dt not finite and > 0, or
+  ///   |theta| >= pi/2.
   [[nodiscard]] const ControllerOutput<Model>& update(const Vector6& q, const Vector6& qdot,
                                                       const Vector6& V_d, double dt,
                                                       bool actuators_saturated) {
@@ -361,14 +389,13 @@ class SlidingModeController {
     out.qdot_d.template head<3>() = A.transpose() * v_d_b;
     out.qdot_d.template tail<3>() = W_inv * omega_d_b;
     // d/dt qdot_d with V_d held, along the measured rates.
-    out.qddot_d.template head<3>() =
-        rotation_body_to_world_derivative(frame, euler_rates) * v_d_b;
+    out.qddot_d.template head<3>() = rotation_body_to_world_derivative(frame, euler_rates) * v_d_b;
     out.qddot_d.template tail<3>() =
         angular_rate_map_inverse_derivative(frame, qdot(4), qdot(5)) * omega_d_b;
 
-    out.e = q - x_d_;                                // paper eq. (40)
+    out.e = q - x_d_;  // paper eq. (40)
     const Vector6 e_dot = qdot - out.qdot_d;
-    out.sigma = e_dot + gains_.lambda * out.e;       // paper eq. (41)
+    out.sigma = e_dot + gains_.lambda * out.e;  // paper eq. (41)
     out.K = K_;
     out.u_a = auxiliary_control(K_, gains_.K2, out.sigma);  // equations.md §4, paper eq. (46)
 
@@ -376,9 +403,8 @@ class SlidingModeController {
     // qdot, no current (or the measured one), a = qddot_d - lambda e_dot + u_a; the generated
     // inverse dynamics, without S.
     const Vector6 a = out.qddot_d - gains_.lambda * e_dot + out.u_a;
-    const Eigen::Vector3d v_c_w = current_form_ == CurrentFeedforward::measured
-                                      ? measured_current_
-                                      : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d v_c_w =
+        current_form_ == CurrentFeedforward::measured ? measured_current_ : Eigen::Vector3d::Zero();
     Vector6 Q;
     inverse_dynamics_in_frame<Model>(params_, q, frame, qdot, v_c_w, a, &Q);
     // S^+ Q = B^+ J^{-T} Q, J^{-T} = blockdiag(A, W^{-T}).
@@ -429,8 +455,8 @@ class SlidingModeController {
       throw std::invalid_argument("controller: q, qdot and V_d must be finite");
     }
     if (!(std::abs(q(4)) < kHalfPi)) {
-      throw std::invalid_argument(fmt::format(
-          "controller: theta = {} rad is at or beyond the Euler singularity", q(4)));
+      throw std::invalid_argument(
+          fmt::format("controller: theta = {} rad is at or beyond the Euler singularity", q(4)));
     }
   }
 

@@ -41,7 +41,7 @@ struct CurrentParams {
   double w_std = 0.5;   // >= 0: per_step_hold: std of each sample of w [m/s^2];
                         //       white_noise_consistent: sqrt of the intensity [m/s^(3/2)]
   Eigen::Vector3d direction_w = Eigen::Vector3d(1.0, 1.0, 0.0);  // world (NED), normalised
-  double initial_speed = 0.0;   // [m/s] Vc at switch-on
+  double initial_speed = 0.0;                                    // [m/s] Vc at switch-on
   double switch_on_time = 0.0;  // [s] the current is zero before this time
   Noise noise = Noise::per_step_hold;
   std::uint64_t seed = 1;  // seeds std::mt19937_64
@@ -54,6 +54,9 @@ struct CurrentParams {
 /// per_step_hold: (w_std / mu_c) sqrt(tanh(mu_c h / 2)), about w_std sqrt(h / (2 mu_c)) for small
 /// h; white_noise_consistent: w_std / sqrt(2 mu_c), for every h. The stationary mean is
 /// w_mean / mu_c in both cases.
+/// @param params the current's parameters (mu_c, w_std, the noise's discretisation).
+/// @param h the step [s] > 0.
+/// @return the stationary standard deviation of Vc [m/s].
 [[nodiscard]] double stationary_speed_std(const CurrentParams& params, double h) noexcept;
 
 /// The current of equations.md §3: v_c = Vc d (world frame, zero angular part, eq. 27), with the
@@ -74,9 +77,11 @@ struct CurrentParams {
 /// (std::mt19937_64 is fully specified, std::normal_distribution is implementation-defined).
 class GaussMarkovCurrent {
  public:
-  /// Throws std::invalid_argument naming the field and value when mu_c is not finite and > 0,
-  /// w_mean is not finite, w_std is not finite and >= 0, direction_w is not finite or is zero,
-  /// initial_speed or switch_on_time is not finite.
+  /// A current that is off until switch_on_time, its generator seeded from params.seed.
+  /// @param params eq. (30)'s mu_c, w_mean, w_std, the direction d, the switch-on time and seed.
+  /// @throws std::invalid_argument naming the field and value when mu_c is not finite and > 0,
+  ///   w_mean is not finite, w_std is not finite and >= 0, direction_w is not finite or is zero,
+  ///   initial_speed or switch_on_time is not finite.
   explicit GaussMarkovCurrent(const CurrentParams& params);
 
   /// Back to the state after construction: off, Vc = 0, generator re-seeded.
@@ -84,7 +89,11 @@ class GaussMarkovCurrent {
 
   /// The current v_c [m/s], world frame, to hold over the step [t, t + h) (t [s], h [s] > 0),
   /// i.e. Vc(t) d; then advances Vc to t + h. Exact discretisation of eq. (30), see current.cpp.
-  /// No heap allocation. Throws std::invalid_argument if t is not finite or h not finite and > 0.
+  /// No heap allocation.
+  /// @param t the step's start [s].
+  /// @param h the step [s] > 0.
+  /// @return v_c [m/s], world frame (zero while off).
+  /// @throws std::invalid_argument if t is not finite or h not finite and > 0.
   [[nodiscard]] Eigen::Vector3d update(double t, double h);
 
   /// Vc [m/s] at the end of the last step (0 while off).

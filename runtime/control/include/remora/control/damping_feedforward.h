@@ -71,28 +71,30 @@ template <class Params>
   return d;
 }
 
-/// What to add to the body wrench J^{-T} H that eq. (43) commands, for form `form`: the form's
-/// damping minus the nominal d_n(nu) that H holds. nu: the measured body velocity J qdot;
-/// sigma_body: J sigma, so that nu_r = nu - sigma_body; nu_d: the commanded body velocity;
-/// delta: the saturated form's margin. Zero for nominal and guaranteed (the runner scales the
-/// Params of the latter).
-[[nodiscard]] inline Vector6 body_damping_correction(DampingFeedforward form,
-                                                     const BodyDamping& d, const Vector6& nu,
-                                                     const Vector6& sigma_body,
+/// What to add to the body wrench J^{-T} H that eq. (43) commands: the form's damping minus the
+/// nominal d_n(nu) that H holds. Zero for nominal and guaranteed (the runner scales the Params
+/// of the latter).
+/// @param form the damping feed-forward form.
+/// @param d the nominal body damping (body_damping of the controller's Params).
+/// @param nu the measured body velocity J qdot [m/s, rad/s].
+/// @param sigma_body J sigma, so that nu_r = nu - sigma_body.
+/// @param nu_d the commanded body velocity [m/s, rad/s].
+/// @param delta the saturated form's margin [m/s, rad/s].
+/// @return the body wrench to add [N, N m].
+[[nodiscard]] inline Vector6 body_damping_correction(DampingFeedforward form, const BodyDamping& d,
+                                                     const Vector6& nu, const Vector6& sigma_body,
                                                      const Vector6& nu_d, double delta) noexcept {
   switch (form) {
     case DampingFeedforward::passive:  // D_n(nu) nu_r - D_n(nu) nu = -D_n(nu) J sigma
       return -d.at(nu, sigma_body);
-    case DampingFeedforward::reference:
-      return d.force(nu - sigma_body) - d.force(nu);
+    case DampingFeedforward::reference: return d.force(nu - sigma_body) - d.force(nu);
     case DampingFeedforward::saturated: {
       const Vector6 bound = nu_d.array().abs() + delta;
       const Vector6 clipped = nu.cwiseMax(-bound).cwiseMin(bound);
       return d.force(clipped) - d.force(nu);
     }
     case DampingFeedforward::nominal:
-    case DampingFeedforward::guaranteed:
-      break;
+    case DampingFeedforward::guaranteed: break;
   }
   return Vector6::Zero();
 }

@@ -32,8 +32,8 @@
 
 namespace remora {
 
-inline constexpr std::array<std::string_view, 6> kQuadraticDampingNames = {
-    "X_uu", "Y_vv", "Z_ww", "K_pp", "M_qq", "N_rr"};
+inline constexpr std::array<std::string_view, 6> kQuadraticDampingNames = {"X_uu", "Y_vv", "Z_ww",
+                                                                           "K_pp", "M_qq", "N_rr"};
 inline constexpr std::array<std::string_view, 6> kLinearDampingNames = {"X_u", "Y_v", "Z_w",
                                                                         "K_p", "M_q", "N_r"};
 
@@ -62,21 +62,26 @@ template <class Params>
 /// allocation mismatch when every parameter may be off by ±relative: the plant's damping is at
 /// least (1 − r) D_nominal and the allocation gain G_ii at most about (1 + r) (moment arms and
 /// directions scaled by 1 ± r), so compensating (1 − r)/(1 + r) of it keeps G_ii D_c ≤ D_plant.
+/// @param relative the uncertainty's relative size r in [0, 1).
+/// @return (1 − r)/(1 + r).
 [[nodiscard]] inline double guaranteed_damping_fraction(double relative) noexcept {
   return (1.0 - relative) / (1.0 + relative);
 }
 
 struct DampingMargin {
   Vector6 margin = Vector6::Constant(std::numeric_limits<double>::quiet_NaN());  // per axis
-  Vector6 allocation_gain = Vector6::Ones();  // G_ii
+  Vector6 allocation_gain = Vector6::Ones();                                     // G_ii
   double min = std::numeric_limits<double>::infinity();  // over the compensated axes
   int worst_axis = -1;  // 0..5 (surge..yaw, kWrenchAxisNames), -1: no axis compensated
   /// Whether the margin's sign says the run will diverge (a mismatch that feeds energy in).
   [[nodiscard]] bool predicts_divergence() const noexcept { return min < 0.0; }
 };
 
-/// The margin of a plant `plant` under a controller built on `controller_params` (see the top
-/// of this file). Model is a generated model (its input_matrix gives B = S(0)).
+/// The margin of a plant under a controller (see the top of this file). Model is a generated
+/// model (its input_matrix gives B = S(0)).
+/// @param controller_params the model the law feeds forward (eq. 43).
+/// @param plant the plant's parameters (a draw's).
+/// @return the margin per axis, the allocation gains G_ii, the smallest margin and its axis.
 template <class Model>
 [[nodiscard]] DampingMargin damping_margin(const typename Model::Params& controller_params,
                                            const typename Model::Params& plant) {

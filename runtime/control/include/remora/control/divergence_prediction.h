@@ -101,9 +101,9 @@ struct DivergenceThresholds {
 
 /// The frozen loop's run (see the top of this file).
 struct FrozenLoopSettings {
-  double horizon = 3.0;        // [s] after the current's switch-on
-  double step = 1e-3;          // [s], explicit Euler
-  double escape_limit = 50.0;  // [m/s or rad/s] on max_i |ν_i|
+  double horizon = 3.0;                               // [s] after the current's switch-on
+  double step = 1e-3;                                 // [s], explicit Euler
+  double escape_limit = 50.0;                         // [m/s or rad/s] on max_i |ν_i|
   Eigen::Vector3d current = Eigen::Vector3d::Zero();  // mean current, world frame [m/s]
   double current_rate = 1.0;                          // μ_c of eq. (30) [1/s]
   double current_on = 0.0;                            // switch-on time [s]
@@ -118,7 +118,7 @@ struct FrozenLoop {
 
 struct DivergencePrediction {
   DivergenceVerdict verdict = DivergenceVerdict::survives;
-  std::vector<EscapeRay> rays;  // μ > growth_tolerance, by decreasing μ
+  std::vector<EscapeRay> rays;                    // μ > growth_tolerance, by decreasing μ
   Matrix6 allocation_gain = Matrix6::Identity();  // G = B_p B_c⁺
   FrozenLoop frozen;
   /// The largest μ of a ray about another axis and of one about roll or pitch (0: none).
@@ -150,8 +150,8 @@ namespace detail {
 /// d ≤ d* (a saddle-node beyond it).
 [[nodiscard]] inline double fold_push(double mu, double c, double K) noexcept {
   if (!(mu > 0.0)) return std::numeric_limits<double>::infinity();
-  double x = std::sqrt(std::max(c, 0.0) / (2.0 * mu)) + std::cbrt(std::max(K, 0.0) / (4.0 * mu)) +
-             1e-12;
+  double x =
+      std::sqrt(std::max(c, 0.0) / (2.0 * mu)) + std::cbrt(std::max(K, 0.0) / (4.0 * mu)) + 1e-12;
   for (int i = 0; i < 60; ++i) {
     const double g = 2.0 * c * x + K - 4.0 * mu * x * x * x;
     const double dg = 2.0 * c - 12.0 * mu * x * x;
@@ -213,6 +213,9 @@ class MismatchField {
 /// The stable rays of f₂ with μ > growth_tolerance: the flow ṡ = f₂(s) − (sᵀ f₂(s)) s on the unit
 /// sphere followed from ±e_i and ±(e_i ± e_j)/√2 until near a fixed point, then Newton's method
 /// on f₂(s) = μ s, |s| = 1; duplicates merged.
+/// @param f the draw's mismatch field at q = 0.
+/// @param growth_tolerance rays with μ at or below it do not count [1/m, 1/rad].
+/// @return the rays, by decreasing μ (restoring, switching, escape_speed and fold_push unset).
 template <class Model>
 [[nodiscard]] std::vector<EscapeRay> escape_rays(const MismatchField<Model>& f,
                                                  double growth_tolerance) {
@@ -278,7 +281,12 @@ template <class Model>
   return rays;
 }
 
-/// The frozen loop of a draw (see the top of this file) towards `commanded_velocity`.
+/// The frozen loop of a draw (see the top of this file).
+/// @param f the draw's mismatch field at q = 0.
+/// @param commanded_velocity the body velocity V_d the loop is driven towards [m/s, rad/s].
+/// @param gains the law's gains (eqs. 41, 46, 47).
+/// @param settings horizon, step, escape limit and the mean current.
+/// @return whether, when and along which axis the loop escaped, else its peak speed.
 template <class Model>
 [[nodiscard]] FrozenLoop frozen_loop(const MismatchField<Model>& f,
                                      const Vector6& commanded_velocity,
@@ -287,15 +295,15 @@ template <class Model>
   Vector6 nu = Vector6::Zero(), e = Vector6::Zero();
   Vector6 K = gains.adaptive ? Vector6::Constant(gains.K_min) : gains.K_fixed;
   FrozenLoop out;
-  const long steps = static_cast<long>(
-      std::llround((settings.horizon + settings.current_on) / settings.step));
+  const long steps =
+      static_cast<long>(std::llround((settings.horizon + settings.current_on) / settings.step));
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * settings.step - settings.current_on;
     const Eigen::Vector3d v_c =
         t > 0.0 ? Eigen::Vector3d((1.0 - std::exp(-settings.current_rate * t)) * settings.current)
                 : Eigen::Vector3d::Zero();
     const Vector6 e_dot = nu - commanded_velocity;
-    const Vector6 sigma = e_dot + gains.lambda * e;                               // eq. (41)
+    const Vector6 sigma = e_dot + gains.lambda * e;                                   // eq. (41)
     const Vector6 a = -gains.lambda * e_dot + auxiliary_control(K, gains.K2, sigma);  // (46)
     const Vector6 nu_dot = f(nu, v_c) + f.restoring_map() * a;
     if (gains.adaptive) K = adaptation_step(K, sigma, gains, settings.step);  // eq. (47)
@@ -314,8 +322,13 @@ template <class Model>
 
 /// The verdict of a draw from its field `f` and the rays escape_rays(f, growth_tolerance) found
 /// on it (they depend on the two models alone, not on the gains: a caller that runs one draw
-/// under several laws finds them once, EscapeRayMemo). `commanded_velocity` is the body velocity
-/// V_d the run starts with, `settings` the frozen loop's (the scenario's mean current).
+/// under several laws finds them once, EscapeRayMemo).
+/// @param f the draw's mismatch field at q = 0.
+/// @param rays escape_rays(f, growth_tolerance).
+/// @param gains the law's gains (eqs. 41, 46, 47).
+/// @param commanded_velocity the body velocity V_d the run starts with [m/s, rad/s].
+/// @param settings the frozen loop's (the scenario's mean current).
+/// @return the verdict, the rays with their restoring terms and escape speeds, the frozen loop.
 template <class Model>
 [[nodiscard]] DivergencePrediction predict_divergence(const MismatchField<Model>& f,
                                                       std::vector<EscapeRay> rays,
@@ -350,9 +363,14 @@ template <class Model>
   return p;
 }
 
-/// The verdict of a draw (see the top of this file): `controller_params` the model the law
-/// feeds forward (eq. 43), `plant` the draw's, `commanded_velocity` the body velocity V_d the
-/// run starts with, `settings` the frozen loop's (the scenario's mean current).
+/// The verdict of a draw (see the top of this file).
+/// @param controller_params the model the law feeds forward (eq. 43).
+/// @param plant the draw's parameters.
+/// @param gains the law's gains (eqs. 41, 46, 47).
+/// @param commanded_velocity the body velocity V_d the run starts with [m/s, rad/s].
+/// @param settings the frozen loop's (the scenario's mean current).
+/// @param thresholds the growth below which a ray does not count.
+/// @return the verdict, the rays with their restoring terms and escape speeds, the frozen loop.
 template <class Model>
 [[nodiscard]] DivergencePrediction predict_divergence(
     const typename Model::Params& controller_params, const typename Model::Params& plant,
@@ -371,7 +389,12 @@ class EscapeRayMemo {
  public:
   using Params = typename Model::Params;
 
-  /// escape_rays(f, growth_tolerance) for the field of (controller_params, plant) `f`.
+  /// escape_rays(f, growth_tolerance), found again only for a draw not among the last four.
+  /// @param controller_params the model the law feeds forward.
+  /// @param plant the draw's parameters.
+  /// @param f the field of (controller_params, plant).
+  /// @param growth_tolerance as escape_rays takes it.
+  /// @return the rays (valid until the memo finds a fifth draw's).
   [[nodiscard]] const std::vector<EscapeRay>& rays(const Params& controller_params,
                                                    const Params& plant,
                                                    const MismatchField<Model>& f,
@@ -410,23 +433,34 @@ class EscapeRayMemo {
 /// The early warning of a run (see the top of this file), updated once per step.
 class DivergenceWarning {
  public:
-  /// `threshold`: the index max(b, φ) at which the warning fires; `push_time_constant` [s]: the
-  /// first-order filter of the push estimate; `fire_on_verdict`: fire at the first update when
-  /// the prediction's verdict is `diverges` (the state then decides only the other draws).
+  /// @param prediction the run's prediction (its rays, its verdict).
+  /// @param threshold the index max(b, φ) at which the warning fires.
+  /// @param push_time_constant the first-order filter of the push estimate [s].
+  /// @param fire_on_verdict fire at the first update when the prediction's verdict is
+  ///   `diverges` (the state then decides only the other draws).
   DivergenceWarning(const DivergencePrediction& prediction, double threshold,
                     double push_time_constant = 5e-3, bool fire_on_verdict = false)
-      : rays_(prediction.rays), threshold_(threshold), tau_(push_time_constant),
-        previous_(rays_.size(), 0.0), push_(rays_.size(), 0.0),
+      : rays_(prediction.rays),
+        threshold_(threshold),
+        tau_(push_time_constant),
+        previous_(rays_.size(), 0.0),
+        push_(rays_.size(), 0.0),
         fire_at_once_(fire_on_verdict && prediction.verdict == DivergenceVerdict::diverges) {}
 
-  /// The state after a step at time t [s]; returns the time the warning fired, if it has.
+  /// The state after a step.
+  /// @param t the time [s].
+  /// @param q the pose [m, rad].
+  /// @param qdot the rates [m/s, rad/s].
+  /// @return the time the warning fired [s], if it has.
   std::optional<double> update(double t, const Vector6& q, const Vector6& qdot) {
     return update_body(t, body_velocity(q, qdot));
   }
 
-  /// The same from the body velocity nu = J(q) qdot [m/s, rad/s] at time t [s], for a caller
-  /// that has it (a plant's frame().to_body(qdot): the same value, without the sines and
-  /// cosines of q again).
+  /// The same from the body velocity, for a caller that has it (a plant's
+  /// frame().to_body(qdot): the same value, without the sines and cosines of q again).
+  /// @param t the time [s].
+  /// @param nu the body velocity J(q) qdot [m/s, rad/s].
+  /// @return the time the warning fired [s], if it has.
   std::optional<double> update_body(double t, const Vector6& nu) {
     const double dt = t - previous_time_;
     const bool rate = previous_time_ > -std::numeric_limits<double>::infinity() && dt > 0.0;

@@ -13,6 +13,8 @@ namespace remora {
 /// where x is finite and NaN where it is ±inf or NaN (IEEE 754; not under -ffast-math), so its
 /// sum is NaN exactly when a coefficient is not finite: a few vector instructions and one
 /// branch, where allFinite() branches per coefficient.
+/// @param x a vector or matrix.
+/// @return whether no coefficient is ±inf or NaN.
 template <class Derived>
 [[nodiscard]] bool all_finite(const Eigen::MatrixBase<Derived>& x) noexcept {
   // x - x on purpose: 0 where x is finite, NaN where it is not.

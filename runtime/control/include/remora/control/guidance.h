@@ -49,6 +49,11 @@ inline constexpr double kMinSegmentLength = 1e-9;
 /// frame) with sphere radius R [m] > 0 (equations.md §5, paper eqs. (63)–(71), discriminant erratum
 /// fixed). Pure function, no allocation. A degenerate segment (shorter than kMinSegmentLength)
 /// returns p_k+1 with LosCase::degenerate_segment. Non-finite input gives non-finite output.
+/// @param p_k_w the segment's start, waypoint k [m], world frame.
+/// @param p_k1_w its end, waypoint k+1 [m], world frame.
+/// @param p_w the vehicle's position [m], world frame.
+/// @param radius the LOS sphere's radius R [m] > 0.
+/// @return the target point [m], world frame, and the branch of eqs. (63)–(71) that gave it.
 [[nodiscard]] LosTarget los_target(const Eigen::Vector3d& p_k_w, const Eigen::Vector3d& p_k1_w,
                                    const Eigen::Vector3d& p_w, double radius) noexcept;
 
@@ -76,28 +81,37 @@ struct LosCommand {
 /// here; the normal case is two roots <= 0 (both intersections behind p_k+1).
 class LosGuidance {
  public:
-  /// Throws std::invalid_argument naming the field (or the waypoint index) and the value when:
-  /// radius is not finite and > 0, yaw_gain is not finite and >= 0, the route has fewer than 2
-  /// waypoints, a position is not finite, a speed is not finite and >= 0.
+  /// Guidance along `route`, from its first segment.
+  /// @param params the LOS radius R [m] and the yaw gain.
+  /// @param route the waypoints [m], world frame, with their speeds [m/s] (eq. 60).
+  /// @throws std::invalid_argument naming the field (or the waypoint index) and the value when:
+  ///   radius is not finite and > 0, yaw_gain is not finite and >= 0, the route has fewer than 2
+  ///   waypoints, a position is not finite, a speed is not finite and >= 0.
   LosGuidance(const LosGuidanceParams& params, std::vector<Waypoint> route);
 
   /// Back to the first segment.
   void reset() noexcept;
 
-  /// One guidance step. p_w: vehicle CM position [m], world frame (finite). A: world-to-body
-  /// direction-cosine matrix (equations.md §1). Advances the active segment, then returns V_d (eqs.
-  /// 74–79). No heap allocation.
+  /// One guidance step: advances the active segment, then returns V_d (eqs. 74–79). No heap
+  /// allocation.
+  /// @param p_w the vehicle's CM position [m], world frame (finite).
+  /// @param A the world-to-body direction-cosine matrix (equations.md §1).
+  /// @return the commanded body velocity V_d, the active waypoint and the LOS branch.
   [[nodiscard]] LosCommand update(const Eigen::Vector3d& p_w, const Eigen::Matrix3d& A) noexcept;
 
   /// Distance [m] from p_w to the line through the active segment (not clamped to the segment).
   /// Once finished, the last segment is used; a zero-length segment gives the distance to its
   /// point. Just after a waypoint switch it reads about R: the new line is R away (the
   /// indicator `max_active_line_distance`); the cross-track error is distance_to_route.
+  /// @param p_w the vehicle's position [m], world frame.
+  /// @return the distance [m] (NaN for a non-finite p_w).
   [[nodiscard]] double cross_track_error(const Eigen::Vector3d& p_w) const noexcept;
 
   /// The cross-track error [m]: the distance from p_w to the route itself, the polyline of the
   /// waypoints (each point's nearest segment, clamped to its ends). Independent of the active
   /// segment.
+  /// @param p_w the vehicle's position [m], world frame.
+  /// @return the distance [m] (NaN for a non-finite p_w).
   [[nodiscard]] double distance_to_route(const Eigen::Vector3d& p_w) const noexcept;
 
   /// k: the active segment runs from waypoint k to waypoint k+1; route().size() - 1 once finished.

@@ -52,7 +52,11 @@ inline Eigen::Matrix3d rate_map_inverse_from(double ct, double st, double cp, do
 }  // namespace detail
 
 /// A = R3(psi) R2(theta) R1(phi): world (NED) to body direction cosines, so v_b = A v_w
-/// (equations.md §1, paper eq. (2)). Angles [rad].
+/// (equations.md §1, paper eq. (2)).
+/// @param phi roll [rad].
+/// @param theta pitch [rad].
+/// @param psi yaw [rad].
+/// @return A, orthogonal.
 [[nodiscard]] inline Eigen::Matrix3d rotation_world_to_body(double phi, double theta,
                                                             double psi) noexcept {
   return detail::rotation_from(std::cos(phi), std::sin(phi), std::cos(theta), std::sin(theta),
@@ -60,7 +64,10 @@ inline Eigen::Matrix3d rate_map_inverse_from(double ct, double st, double cp, do
 }
 
 /// W(theta, psi): Euler rates [phidot thetadot psidot] to body rates [p q r] (equations.md §1,
-/// paper eq. (4)): omega_b = W eta_dot. [rad] in; dimensionless out. det W = cos(theta).
+/// paper eq. (4)): omega_b = W eta_dot. det W = cos(theta).
+/// @param theta pitch [rad].
+/// @param psi yaw [rad].
+/// @return W (dimensionless).
 [[nodiscard]] inline Eigen::Matrix3d angular_rate_map(double theta, double psi) noexcept {
   return detail::rate_map_from(std::cos(theta), std::sin(theta), std::cos(psi), std::sin(psi));
 }
@@ -88,7 +95,10 @@ inline Eigen::Matrix3d rate_map_inverse_from(double ct, double st, double cp, do
   return J_inv_T;
 }
 
-/// nu = J(q) qdot: body velocity [u v w p q r] [m/s, rad/s] from qdot [m/s, rad/s].
+/// nu = J(q) qdot: the body velocity.
+/// @param q the pose [m, rad].
+/// @param qdot the rates [m/s, rad/s].
+/// @return nu = [u v w p q r] [m/s, rad/s].
 [[nodiscard]] inline Vector6 body_velocity(const Vector6& q, const Vector6& qdot) noexcept {
   Vector6 nu;
   nu.head<3>() = rotation_world_to_body(q(3), q(4), q(5)) * qdot.head<3>();
@@ -118,6 +128,9 @@ struct AttitudeFrame {
   }
 };
 
+/// The frame at one attitude, one sincos per angle.
+/// @param q the pose [m, rad] (only its angles are read).
+/// @return A, W, W^{-1} and the sines and cosines at q.
 [[nodiscard]] inline AttitudeFrame attitude_frame(const Vector6& q) noexcept {
   const double cf = std::cos(q(3)), sf = std::sin(q(3));
   const double ct = std::cos(q(4)), st = std::sin(q(4));
@@ -160,18 +173,18 @@ struct AttitudeFrame {
 }
 
 namespace detail {
-inline Eigen::Matrix3d rate_map_inverse_derivative_from(double ct, double st, double cp,
-                                                        double sp, double theta_dot,
-                                                        double psi_dot) noexcept {
+inline Eigen::Matrix3d rate_map_inverse_derivative_from(double ct, double st, double cp, double sp,
+                                                        double theta_dot, double psi_dot) noexcept {
   const double sec = 1.0 / ct, tt = st * sec;
   const double sec2 = sec * sec;     // d tan(theta) / d theta
   const double st_sec2 = st * sec2;  // d sec(theta) / d theta = sin / cos^2
   Eigen::Matrix3d D;
   // Row by row: d/dtheta (...) thetadot + d/dpsi (...) psidot of
   // [[cp/ct, -sp/ct, 0], [sp, cp, 0], [-tt cp, tt sp, 1]].
-  D << cp * st_sec2 * theta_dot - sp * sec * psi_dot, -sp * st_sec2 * theta_dot - cp * sec * psi_dot,
-      0.0,                                         //
-      cp * psi_dot, -sp * psi_dot, 0.0,            //
+  D << cp * st_sec2 * theta_dot - sp * sec * psi_dot,
+      -sp * st_sec2 * theta_dot - cp * sec * psi_dot,
+      0.0,                               //
+      cp * psi_dot, -sp * psi_dot, 0.0,  //
       -cp * sec2 * theta_dot + tt * sp * psi_dot, sp * sec2 * theta_dot + tt * cp * psi_dot, 0.0;
   return D;
 }
@@ -179,18 +192,19 @@ inline Eigen::Matrix3d rate_map_inverse_derivative_from(double ct, double st, do
 
 /// d/dt W^{-1}(theta, psi) = dW^{-1}/dtheta thetadot + dW^{-1}/dpsi psidot, analytic, from the
 /// sines and cosines of theta and psi in a frame (W^{-1} does not depend on phi). [1/s].
-[[nodiscard]] inline Eigen::Matrix3d angular_rate_map_inverse_derivative(
-    const AttitudeFrame& f, double theta_dot, double psi_dot) noexcept {
+[[nodiscard]] inline Eigen::Matrix3d angular_rate_map_inverse_derivative(const AttitudeFrame& f,
+                                                                         double theta_dot,
+                                                                         double psi_dot) noexcept {
   return detail::rate_map_inverse_derivative_from(f.cos_theta, f.sin_theta, f.cos_psi, f.sin_psi,
                                                   theta_dot, psi_dot);
 }
 
 /// The same at angles (theta, psi) [rad]. Singular at theta = ±pi/2.
-[[nodiscard]] inline Eigen::Matrix3d angular_rate_map_inverse_derivative(
-    double theta, double psi, double theta_dot, double psi_dot) noexcept {
-  return detail::rate_map_inverse_derivative_from(std::cos(theta), std::sin(theta),
-                                                  std::cos(psi), std::sin(psi), theta_dot,
-                                                  psi_dot);
+[[nodiscard]] inline Eigen::Matrix3d angular_rate_map_inverse_derivative(double theta, double psi,
+                                                                         double theta_dot,
+                                                                         double psi_dot) noexcept {
+  return detail::rate_map_inverse_derivative_from(std::cos(theta), std::sin(theta), std::cos(psi),
+                                                  std::sin(psi), theta_dot, psi_dot);
 }
 
 }  // namespace remora

@@ -16,9 +16,9 @@ struct IndicatorSummary {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
   std::size_t sample_count = 0;
-  double duration = 0.0;      // [s] sum of the steps h
-  double start_time = kNaN;   // [s] t of the first sample
-  double end_time = kNaN;     // [s] t + h of the last sample
+  double duration = 0.0;     // [s] sum of the steps h
+  double start_time = kNaN;  // [s] t of the first sample
+  double end_time = kNaN;    // [s] t + h of the last sample
 
   double tau_norm_integral = 0.0;          // int |tau| dt [N s] (Table 3 "int |u| dt")
   double tau_norm_squared_integral = 0.0;  // int |tau|^2 dt [N^2 s]
@@ -54,19 +54,24 @@ struct IndicatorSummary {
 /// are uniform in the scenarios).
 class Indicators {
  public:
-  /// tau_size: number of actuators (the length of every tau passed to add()), >= 1.
-  /// Throws std::invalid_argument otherwise.
+  /// @param tau_size the number of actuators (the length of every tau passed to add()), >= 1.
+  /// @throws std::invalid_argument for a tau_size below 1.
   explicit Indicators(Eigen::Index tau_size);
 
   /// Forget every sample.
   void reset() noexcept;
 
-  /// One control step starting at t [s], of length h [s] > 0: thrusts tau [N] (tau_size values;
-  /// pass a plain vector, an expression would be evaluated into a temporary), sliding variable
-  /// sigma (equations.md §4, 6 values), cross-track error [m] (LosGuidance::distance_to_route, or
-  /// 0) and distance to the active segment's line [m] (LosGuidance::cross_track_error, or 0).
-  /// Throws std::invalid_argument on a tau of the wrong size or an h that is not finite and > 0.
-  /// Non-finite tau or sigma propagate into the sums (a diverged run shows as NaN/inf).
+  /// One control step. Non-finite tau or sigma propagate into the sums (a diverged run shows as
+  /// NaN/inf).
+  /// @param t the step's start [s].
+  /// @param h its length [s] > 0.
+  /// @param tau the thrusts [N], tau_size values (pass a plain vector: an expression would be
+  ///   evaluated into a temporary).
+  /// @param sigma the sliding variable (equations.md §4).
+  /// @param cross_track_error the distance to the route [m] (LosGuidance::distance_to_route, or 0).
+  /// @param active_line_distance the distance to the active segment's line [m]
+  ///   (LosGuidance::cross_track_error, or 0).
+  /// @throws std::invalid_argument on a tau of the wrong size or an h that is not finite and > 0.
   void add(double t, double h, const Eigen::Ref<const Eigen::VectorXd>& tau,
            const Eigen::Matrix<double, 6, 1>& sigma, double cross_track_error,
            double active_line_distance);

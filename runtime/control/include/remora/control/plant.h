@@ -79,6 +79,8 @@ struct PlantSettings {
 /// mode grows with |lambda h|; 2.78 would keep it stable only), 4 for the exponential RK4, whose
 /// stiff part is exact and whose remainder stays mild up to there (both measured against RK4 at
 /// 1/64 of the step: tests/accuracy/substep_accuracy.cpp). fixed_rk4 uses none.
+/// @param integrator the plant's integrator.
+/// @return the bound on |lambda h_sub| per substep (dimensionless).
 inline double default_stiffness_bound(Integrator integrator) noexcept {
   return integrator == Integrator::exponential ? 4.0 : 1.0;
 }
@@ -86,13 +88,15 @@ inline double default_stiffness_bound(Integrator integrator) noexcept {
 /// The bound a plant with these settings uses.
 inline double effective_stiffness_bound(const PlantSettings& settings) noexcept {
   return settings.stiffness_bound != 0.0 ? settings.stiffness_bound
-                                        : default_stiffness_bound(settings.integrator);
+                                         : default_stiffness_bound(settings.integrator);
 }
 
-/// Throws std::invalid_argument naming the field and value when step is not finite and > 0,
-/// pitch_margin is not finite and in (0, pi/2), substeps < 1 (or, for fixed_rk4, not 1), the
-/// integrator or the current coupling unknown, stiffness_bound outside [0, the integrator's
-/// limit] or max_substeps < substeps.
+/// Checks a plant's settings.
+/// @param settings the settings a Plant would be built with.
+/// @throws std::invalid_argument naming the field and value when step is not finite and > 0,
+///   pitch_margin is not finite and in (0, pi/2), substeps < 1 (or, for fixed_rk4, not 1), the
+///   integrator or the current coupling unknown, stiffness_bound outside [0, the integrator's
+///   limit] or max_substeps < substeps.
 inline void validate(const PlantSettings& settings) {
   if (!(std::isfinite(settings.step) && settings.step > 0.0)) {
     throw std::invalid_argument(
@@ -100,9 +104,9 @@ inline void validate(const PlantSettings& settings) {
   }
   if (!(std::isfinite(settings.pitch_margin) && settings.pitch_margin > 0.0 &&
         settings.pitch_margin < kHalfPi)) {
-    throw std::invalid_argument(fmt::format(
-        "plant: settings.pitch_margin must be finite and in (0, pi/2), got {}",
-        settings.pitch_margin));
+    throw std::invalid_argument(
+        fmt::format("plant: settings.pitch_margin must be finite and in (0, pi/2), got {}",
+                    settings.pitch_margin));
   }
   if (settings.substeps < 1) {
     throw std::invalid_argument(
@@ -110,9 +114,10 @@ inline void validate(const PlantSettings& settings) {
   }
   if (settings.integrator != Integrator::rk4 && settings.integrator != Integrator::exponential &&
       settings.integrator != Integrator::fixed_rk4) {
-    throw std::invalid_argument(fmt::format("plant: settings.integrator must be rk4, "
-                                            "exponential or fixed_rk4, got {}",
-                                            static_cast<int>(settings.integrator)));
+    throw std::invalid_argument(
+        fmt::format("plant: settings.integrator must be rk4, "
+                    "exponential or fixed_rk4, got {}",
+                    static_cast<int>(settings.integrator)));
   }
   if (settings.integrator == Integrator::fixed_rk4 && settings.substeps != 1) {
     throw std::invalid_argument(fmt::format(
@@ -122,9 +127,9 @@ inline void validate(const PlantSettings& settings) {
   }
   if (settings.current_coupling != CurrentCoupling::relative &&
       settings.current_coupling != CurrentCoupling::damping_only) {
-    throw std::invalid_argument(fmt::format(
-        "plant: settings.current_coupling must be relative or damping_only, got {}",
-        static_cast<int>(settings.current_coupling)));
+    throw std::invalid_argument(
+        fmt::format("plant: settings.current_coupling must be relative or damping_only, got {}",
+                    static_cast<int>(settings.current_coupling)));
   }
   // 0: the integrator's default. RK4 is stable only below 2.785; the exponential RK4 is stable
   // for any bound, and 1000 keeps the too-stiff check meaningful.
@@ -164,6 +169,7 @@ inline PhiFunctions phi_functions(double x) noexcept {
   PhiFunctions f{};
   if (std::abs(x) < 1.0) {
     // 1/(j+3)! for j = 17 down to 0.
+    // clang-format off
     constexpr double kInverseFactorial[18] = {
         1.0 / 6.0,          1.0 / 24.0,         1.0 / 120.0,        1.0 / 720.0,
         1.0 / 5040.0,       1.0 / 40320.0,      1.0 / 362880.0,     1.0 / 3628800.0,
@@ -171,6 +177,7 @@ inline PhiFunctions phi_functions(double x) noexcept {
         1.0 / 1307674368000.0,     1.0 / 20922789888000.0,   1.0 / 355687428096000.0,
         1.0 / 6402373705728000.0,  1.0 / 121645100408832000.0,
         1.0 / 2432902008176640000.0};
+    // clang-format on
     double s = kInverseFactorial[17];
     for (int j = 16; j >= 0; --j) s = s * x + kInverseFactorial[j];
     f.phi3 = s;
@@ -234,8 +241,12 @@ class Plant {
   using Params = typename Model::Params;
   using ThrustVector = typename Model::ThrustVector;
 
-  /// Throws std::invalid_argument for invalid settings (see validate) or an invalid initial
-  /// state (see reset).
+  /// A plant at time 0 in `initial`.
+  /// @param params the plant's own vehicle parameters (a draw's, or the nominal ones).
+  /// @param settings step, integrator, substeps, pitch margin and current coupling.
+  /// @param initial the state at time 0.
+  /// @throws std::invalid_argument for invalid settings (see validate) or an invalid initial
+  ///   state (see reset).
   explicit Plant(const Params& params, const PlantSettings& settings = {},
                  const PlantState& initial = {})
       : params_(params), prepared_(params), damping_(body_damping(params)), settings_(settings) {
@@ -244,19 +255,21 @@ class Plant {
     reset(initial);
   }
 
-  /// Time back to 0 at `state`. Throws std::invalid_argument if the state is not finite or its
-  /// |theta| is not below pi/2 - pitch_margin.
+  /// Time back to 0 at `state`.
+  /// @param state the new state (q [m, rad], qdot [m/s, rad/s]).
+  /// @throws std::invalid_argument if the state is not finite or its |theta| is not below
+  ///   pi/2 - pitch_margin.
   void reset(const PlantState& state) {
     if (!(state.q.allFinite() && state.qdot.allFinite())) {
-      throw std::invalid_argument(fmt::format("plant: initial state must be finite, got q = {}, "
-                                              "qdot = {}",
-                                              detail::format_vector(state.q),
-                                              detail::format_vector(state.qdot)));
+      throw std::invalid_argument(
+          fmt::format("plant: initial state must be finite, got q = {}, "
+                      "qdot = {}",
+                      detail::format_vector(state.q), detail::format_vector(state.qdot)));
     }
     if (!(std::abs(state.q(4)) < kHalfPi - settings_.pitch_margin)) {
-      throw std::invalid_argument(fmt::format(
-          "plant: initial theta = {} rad is within {} rad of the Euler singularity", state.q(4),
-          settings_.pitch_margin));
+      throw std::invalid_argument(
+          fmt::format("plant: initial theta = {} rad is within {} rad of the Euler singularity",
+                      state.q(4), settings_.pitch_margin));
     }
     state_ = state;
     frame_ = attitude_frame(state_.q);
@@ -270,9 +283,14 @@ class Plant {
   /// length h_s = step / n (see PlantSettings) of the settings' integrator (see rk4 and
   /// exponential_rk4 below; fixed_rk4: one RK4 step of length h, n = 1, never too stiff).
   /// The divergence checks run once, at the end of the step.
-  /// Throws PlantDiverged when the new state is not finite (e.g. a NaN thrust) or its |theta|
-  /// exceeds pi/2 - pitch_margin; the plant then keeps the diverged state (reset() to go on).
   /// No heap allocation (except when throwing).
+  /// @param tau the thrust of each thruster [N], held over the step.
+  /// @param v_c_w the water current in the world frame [m/s], held over the step.
+  /// @return the state at the step's end (the same object as state()).
+  /// @throws PlantDiverged (kind too_stiff) before the step when its damping rate needs more
+  ///   than max_substeps substeps; (non_finite) when the new state is not finite, e.g. after a
+  ///   NaN thrust; (singular) when its |theta| exceeds pi/2 - pitch_margin. The plant then keeps
+  ///   the state it reached (reset() to go on).
   [[nodiscard]] const PlantState& step(const ThrustVector& tau, const Eigen::Vector3d& v_c_w) {
     if (settings_.integrator == Integrator::fixed_rk4) {
       const double lambda =
@@ -323,6 +341,8 @@ class Plant {
   /// The largest per-axis damping rate [1/s] at the current state: for each body axis,
   /// d(drag)/d(nu_r) over the body inertia of that axis (Fossen's diagonal damping, M_b diagonal
   /// for this family). Bounds the eigenvalues that make RK4 need substeps.
+  /// @param v_c_w the water current in the world frame [m/s].
+  /// @return the largest per-axis damping rate [1/s] (0 for a non-finite state).
   double damping_rate(const Eigen::Vector3d& v_c_w) const noexcept {
     return axis_damping_rates(body_velocity(state_.q, relative_rates(state_.qdot, v_c_w)))
         .maxCoeff();
@@ -360,7 +380,7 @@ class Plant {
     const Params& p = params_;
     const double linear[6] = {p.X_u, p.Y_v, p.Z_w, p.K_p, p.M_q, p.N_r};
     const double quadratic[6] = {p.X_uu, p.Y_vv, p.Z_ww, p.K_pp, p.M_qq, p.N_rr};
-    const double inertia[6] = {p.m + p.m_ax, p.m + p.m_ay, p.m + p.m_az,
+    const double inertia[6] = {p.m + p.m_ax,      p.m + p.m_ay,      p.m + p.m_az,
                                p.J_xx + p.J_xx_a, p.J_yy + p.J_yy_a, p.J_zz + p.J_zz_a};
     Vector6 rate;
     for (int i = 0; i < 6; ++i) {
@@ -385,13 +405,13 @@ class Plant {
       Eigen::Index axis = 0;
       nu.tail<3>().cwiseAbs().maxCoeff(&axis);
       constexpr const char* kRate[3] = {"roll rate p", "pitch rate q", "yaw rate r"};
-      throw PlantDiverged(time(), state_,
-                          fmt::format("the state is too stiff to integrate ({} = {:.4g} rad/s, "
-                                      "damping rate {:.4g} 1/s is over max_substeps / h = "
-                                      "{:.4g} 1/s)",
-                                      kRate[axis], nu(3 + axis), lambda,
-                                      settings_.max_substeps / settings_.step),
-                          PlantDiverged::Kind::too_stiff);
+      throw PlantDiverged(
+          time(), state_,
+          fmt::format("the state is too stiff to integrate ({} = {:.4g} rad/s, "
+                      "damping rate {:.4g} 1/s is over max_substeps / h = "
+                      "{:.4g} 1/s)",
+                      kRate[axis], nu(3 + axis), lambda, settings_.max_substeps / settings_.step),
+          PlantDiverged::Kind::too_stiff);
     }
     const double wanted = std::ceil(settings_.step * lambda / bound_);
     substeps_ = std::max(settings_.substeps,
@@ -425,8 +445,8 @@ class Plant {
     const AttitudeFrame frame = frame_of_q != nullptr ? *frame_of_q : attitude_frame(q);
     forward_dynamics_in_frame<Model>(prepared_, q, frame, qdot, Eigen::Vector3d::Zero(), tau,
                                      qddot);
-    const Vector6 wrench_b =
-        damping_.force(frame.to_body(qdot)) - damping_.force(frame.to_body(relative_rates(qdot, v_c_w)));
+    const Vector6 wrench_b = damping_.force(frame.to_body(qdot)) -
+                             damping_.force(frame.to_body(relative_rates(qdot, v_c_w)));
     Vector6 generalized;  // J^T wrench_b, J = blockdiag(A, W)
     generalized.head<3>() = frame.A.transpose() * wrench_b.head<3>();
     generalized.tail<3>() = frame.W.transpose() * wrench_b.tail<3>();
@@ -538,7 +558,7 @@ class Plant {
   std::int64_t substep_count_ = 0;
   int substeps_ = 1;
   double peak_stiffness_ = 0.0;  // see peak_stiffness()
-  double bound_ = 1.0;  // effective_stiffness_bound(settings_)
+  double bound_ = 1.0;           // effective_stiffness_bound(settings_)
 };
 
 }  // namespace remora

@@ -45,9 +45,12 @@ struct ThrusterLimits {
   }
 };
 
-/// Throws std::invalid_argument naming `who` (e.g. "thruster 's1'") and the field when a value is
-/// out of range: max_forward, max_reverse not > 0 (NaN included), dead_zone not finite and >= 0
-/// or not below both maxima, time_constant not finite and >= 0.
+/// Checks one thruster's limits.
+/// @param limits the thruster's saturation, dead zone and lag.
+/// @param who the thruster as the message names it (e.g. "thruster 's1'").
+/// @throws std::invalid_argument naming `who` and the field when a value is out of range:
+///   max_forward, max_reverse not > 0 (NaN included), dead_zone not finite and >= 0 or not below
+///   both maxima, time_constant not finite and >= 0.
 inline void validate(const ThrusterLimits& limits, const std::string& who) {
   const auto fail = [&](const char* field, double value, const char* rule) {
     throw std::invalid_argument(who + ": " + field + " must be " + rule + ", got " +
@@ -63,7 +66,11 @@ inline void validate(const ThrusterLimits& limits, const std::string& who) {
     fail("time_constant", limits.time_constant, "finite and >= 0");
 }
 
-/// Dead zone then saturation of one command [N]; `clipped` tells whether the saturation acted.
+/// Dead zone then saturation of one command.
+/// @param limits the thruster's limits.
+/// @param command the commanded thrust [N].
+/// @param clipped set to whether the saturation acted.
+/// @return the thrust after the dead zone and the saturation [N].
 [[nodiscard]] inline double shape_thrust(const ThrusterLimits& limits, double command,
                                          bool& clipped) noexcept {
   clipped = false;
@@ -90,7 +97,8 @@ class ThrusterBank {
   /// Ideal thrusters.
   ThrusterBank() { reset(); }
 
-  /// Throws std::invalid_argument for an invalid entry (see validate), naming its index.
+  /// @param limits each thruster's limits, in kThrusterNames order.
+  /// @throws std::invalid_argument for an invalid entry (see validate), naming its index.
   explicit ThrusterBank(const Limits& limits) : limits_(limits) {
     for (std::size_t i = 0; i < limits_.size(); ++i)
       validate(limits_[i], "thruster " + std::to_string(i));
@@ -104,8 +112,10 @@ class ThrusterBank {
     saturated_.reset();
   }
 
-  /// Fails (or restores) thruster i in [0, N): from the next update it gives 0.
-  /// Throws std::out_of_range for a bad index.
+  /// Fails (or restores) a thruster: from the next update it gives 0.
+  /// @param i the thruster's index in [0, N).
+  /// @param failed true to fail it, false to restore it.
+  /// @throws std::out_of_range for a bad index.
   void set_failed(int i, bool failed = true) {
     if (i < 0 || i >= N) throw std::out_of_range("thruster index " + std::to_string(i));
     failed_.set(static_cast<std::size_t>(i), failed);
@@ -115,6 +125,9 @@ class ThrusterBank {
   /// One control step of h [s] > 0 with the commanded thrust [N]; returns the thrust the plant
   /// gets over this step (see the file comment). A non-finite command passes through to the
   /// plant, which reports it. No heap allocation.
+  /// @param commanded the controller's thrust [N].
+  /// @param h the step [s] > 0.
+  /// @return the applied thrust [N] (valid until the next update or reset).
   const Vector& update(const Vector& commanded, double h) noexcept {
     saturated_.reset();
     for (int i = 0; i < N; ++i) {

@@ -74,7 +74,7 @@ struct ParameterDraw {
 /// One thruster angle of a draw: the azimuth alpha = atan2(d_y, d_x) of Table 1 [rad].
 struct AngleDraw {
   std::string thruster;
-  double nominal = 0.0;    // [rad]
+  double nominal = 0.0;  // [rad]
   double factor = 1.0;
   double perturbed = 0.0;  // nominal * factor [rad]
 };
@@ -87,8 +87,10 @@ struct PerturbedParams {
   int sign = 0;                     // the run's s in uniform mode, else 0
 };
 
-/// Throws std::invalid_argument naming the field and value when relative is not finite or not in
-/// [0, 1).
+/// Checks the uncertainty's settings.
+/// @param params the relative size, the mode, the sign and the seed.
+/// @throws std::invalid_argument naming the field and value when relative is not finite or not
+///   in [0, 1).
 void validate(const UncertaintyParams& params);
 
 /// Whether a generated parameter name is a thruster direction component: the generator names
@@ -101,12 +103,20 @@ void validate(const UncertaintyParams& params);
 [[nodiscard]] int uniform_sign(const UncertaintyParams& params);
 
 /// `count` factors 1 + relative s from std::mt19937_64(seed), one draw each (see the top of this
-/// file). All 1 when disabled. Validates `params`.
+/// file). All 1 when disabled.
+/// @param params the relative size, the mode, the sign and the seed.
+/// @param count how many factors.
+/// @return the factors, in draw order.
+/// @throws std::invalid_argument for invalid params (see validate).
 [[nodiscard]] std::vector<double> draw_factors(const UncertaintyParams& params, std::size_t count);
 
 /// The perturbed parameters and the draw (equations.md §6): scaled parameters, thruster azimuths
 /// perturbed as angles (the top of this file); zero parameters stay zero. The same nominal and
-/// seed give the same result. Validates `uncertainty`.
+/// seed give the same result.
+/// @param nominal the vehicle's nominal parameters.
+/// @param uncertainty the relative size, the mode, the sign and the seed.
+/// @return the perturbed parameters, each parameter's and each thruster angle's factor, and s.
+/// @throws std::invalid_argument for invalid uncertainty settings (see validate).
 template <class Params>
 [[nodiscard]] PerturbedParams<Params> perturb_parameters(const Params& nominal,
                                                          const UncertaintyParams& uncertainty) {

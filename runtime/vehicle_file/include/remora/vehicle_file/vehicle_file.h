@@ -65,8 +65,8 @@ struct Thruster {
 using AxisQuantities = std::array<Quantity, 6>;
 
 struct VehicleDescription {
-  std::string file;  // the path it was read from
-  std::string name;  // C identifier: namespace of the generated code
+  std::string file;   // the path it was read from
+  std::string name;   // C identifier: namespace of the generated code
   int name_line = 0;  // of its `name:` in the file, for messages (0: not read from a file)
   std::string description;
 
