@@ -101,6 +101,7 @@ remora_add_test(test_dynamics_cli SOURCES test_dynamics_cli.cpp LIBS remora_orac
 remora_add_test(test_scenario_file SOURCES test_scenario_file.cpp LIBS remora_app RUNS remora)
 
 remora_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS remora_app)
+remora_add_test(test_closed_loop_stages SOURCES test_closed_loop_stages.cpp LIBS remora_app micro_auv)
 remora_add_test(test_time_series SOURCES test_time_series.cpp LIBS remora_app)
 
 # --- boundaries: GiNaC stays in the generator ---

@@ -31,6 +31,7 @@
 #include "cli/run_command.h"
 #include "remora/control/controller.h"
 #include "micro_auv/model.hpp"
+#include "remora/app/closed_loop.h"
 #include "remora/app/runner.h"
 #include "remora/app/scenario.h"
 #include "remora/control/thrusters.h"

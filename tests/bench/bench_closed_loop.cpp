@@ -24,6 +24,7 @@
 #include "bench/ratio_reporter.h"
 #include "oracle/newton_euler.h"
 #include "remora/control/plant.h"
+#include "remora/app/closed_loop.h"
 #include "remora/app/runner.h"
 #include "remora/app/scenario.h"
 #include "remora/app/shortest_decimal.h"

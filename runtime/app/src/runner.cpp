@@ -112,6 +112,81 @@ std::string fixed_rk4_warning(double peak_stiffness) {
       peak_stiffness);
 }
 
+std::vector<std::pair<long, int>> resolve_thruster_failures(
+    const Scenario& s, int num_thrusters, const std::vector<std::string>& thruster_names,
+    const std::string& vehicle) {
+  std::vector<std::pair<long, int>> steps;
+  std::vector<bool> seen(static_cast<std::size_t>(num_thrusters), false);
+  for (const ThrusterFailure& f : s.thrusters.failures) {
+    int index = f.index;
+    if (index < 0) {
+      const auto at = std::find(thruster_names.begin(), thruster_names.end(), f.thruster);
+      if (at != thruster_names.end()) index = static_cast<int>(at - thruster_names.begin());
+    }
+    if (index < 0 || index >= num_thrusters) {
+      std::string known;
+      for (std::size_t i = 0; i < thruster_names.size(); ++i)
+        known += (i ? ", " : "") + std::to_string(i) + " " + thruster_names[i];
+      const std::string which = f.index >= 0 ? std::to_string(f.index) : "'" + f.thruster + "'";
+      throw ScenarioFileError(
+          s.file, f.line, f.field,
+          "vehicle '" + vehicle + "' has no thruster " + which + " (its thrusters: " + known + ")");
+    }
+    if (seen[static_cast<std::size_t>(index)])
+      throw ScenarioFileError(
+          s.file, f.line, f.field,
+          "thruster '" + thruster_names[static_cast<std::size_t>(index)] + "' is failed twice");
+    seen[static_cast<std::size_t>(index)] = true;
+    // The first step k with k h >= time (a little slack for times on the grid); a time beyond
+    // the run (read_scenario_file refuses it) never comes: no integer overflow to step 0.
+    const double at = std::ceil(f.time / s.step - 1e-9);
+    const long k =
+        !(at < 4e18) ? std::numeric_limits<long>::max() : std::max(0L, static_cast<long>(at));
+    steps.emplace_back(k, index);
+  }
+  std::stable_sort(steps.begin(), steps.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  return steps;
+}
+
+RunSchedule run_schedule(const Scenario& s) {
+  const double h = s.step;
+  if (!(std::isfinite(h) && h > 0 && s.duration / h <= std::min(s.max_steps, kLargestMaxSteps)))
+    throw std::invalid_argument("run: duration / step = " + std::to_string(s.duration / h) +
+                                " steps is not in [0, max_steps = " + std::to_string(s.max_steps) +
+                                "]");
+  RunSchedule schedule;
+  schedule.steps = static_cast<long>(std::llround(s.duration / h));
+  const double sample_ratio =
+      std::min(s.sample_period / h, static_cast<double>(schedule.steps) + 1.0);
+  if (!(sample_ratio > 0))
+    throw std::invalid_argument("run: sample_period must be > 0, got " +
+                                std::to_string(s.sample_period));
+  schedule.sample_every = std::max(1L, static_cast<long>(std::llround(sample_ratio)));
+  schedule.progress_every = std::max(1L, schedule.steps / 100);
+  return schedule;
+}
+
+PlantSettings plant_settings(const Scenario& s, const RunOptions& options) {
+  PlantSettings settings;
+  settings.step = s.step;
+  settings.pitch_margin = s.pitch_margin;
+  settings.substeps = s.plant_substeps;
+  settings.integrator = s.plant_integrator;
+  settings.current_coupling = s.current.coupling;
+  if (options.adjust_plant) options.adjust_plant(settings);
+  return settings;
+}
+
+RunOutcome outcome_of(PlantDiverged::Kind kind) {
+  switch (kind) {
+    case PlantDiverged::Kind::non_finite: return RunOutcome::diverged;
+    case PlantDiverged::Kind::singular: return RunOutcome::singular;
+    case PlantDiverged::Kind::too_stiff: return RunOutcome::too_stiff;
+  }
+  return RunOutcome::diverged;
+}
+
 RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   return built_in_vehicle(s.vehicle).run(s, options);
 }

@@ -6,6 +6,7 @@
 
 #include "bluerov2_heavy/model.hpp"
 #include "micro_auv/model.hpp"
+#include "remora/app/closed_loop.h"
 #include "remora/app/dynamics_command.h"
 #include "remora/app/runner.h"
 
@@ -14,6 +15,20 @@
 #endif
 
 namespace remora {
+
+// The built-in vehicles' closed loops (closed_loop.h), for every caller of runner.h.
+template RunResult run_closed_loop<micro_auv::Model>(const Scenario&,
+                                                     const micro_auv::Model::Params&,
+                                                     const std::vector<std::string>&,
+                                                     const RunOptions&,
+                                                     const std::vector<ThrusterLimits>&);
+template RunResult run_vehicle<micro_auv::Model>(const Scenario&, const RunOptions&);
+template RunResult run_closed_loop<bluerov2_heavy::Model>(const Scenario&,
+                                                          const bluerov2_heavy::Model::Params&,
+                                                          const std::vector<std::string>&,
+                                                          const RunOptions&,
+                                                          const std::vector<ThrusterLimits>&);
+template RunResult run_vehicle<bluerov2_heavy::Model>(const Scenario&, const RunOptions&);
 
 namespace {
 
