@@ -103,6 +103,22 @@ add_custom_target(reproduction
   COMMENT "Refreshing docs/reproduction.md from remora paper"
   VERBATIM)
 
+# Refresh docs/measurements.md from a run of the benchmark programs (tests/bench/measurements.py:
+# 5 interleaved repetitions of each, medians, same-run ratios, the targets, the machine and its
+# load). It refuses a Debug or sanitizer build; configure -DCMAKE_BUILD_TYPE=Release.
+if(REMORA_BUILD_TESTS AND REMORA_BUILD_BENCHMARKS)
+  add_custom_target(measurements
+    COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/bench/measurements.py run
+            --bench-dir $<TARGET_FILE_DIR:remora_bench> --source-dir ${PROJECT_SOURCE_DIR}
+            --work ${PROJECT_BINARY_DIR}/measurements --out ${PROJECT_SOURCE_DIR}/docs/measurements.md
+            --build-type=$<CONFIG> --sanitize=${REMORA_SANITIZE}
+            "--compiler=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+    DEPENDS remora_bench remora_bench_sympy remora_bench_loop remora_bench_campaign
+    COMMENT "Refreshing docs/measurements.md from the benchmarks (a few minutes)"
+    USES_TERMINAL
+    VERBATIM)
+endif()
+
 # --- Installation and the CMake package ---
 # `cmake --install BUILD --prefix PREFIX` puts in PREFIX:
 #   bin/                      remora-gen, remora (they find their data in share/remora/)

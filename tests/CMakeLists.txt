@@ -174,6 +174,11 @@ target_compile_definitions(remora_bench_campaign PRIVATE REMORA_SOURCE_DIR="${PR
 set_target_properties(remora_bench_campaign PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 endif()
 
+# --- docs/measurements.md's writer (tests/bench/measurements.py, the `measurements` target) on
+# canned Google Benchmark output: its rows, medians and verdicts; no benchmark runs ---
+add_test(NAME measurements_page_from_benchmark_output
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_measurements.py)
+
 # --- docs/reproduction.md is what remora paper computes now (refresh: --target reproduction) ---
 # Under the sanitizers the same run with 2 campaign draws instead of 8, every section before the
 # campaign's compared (tests/check_reproduction.cmake): the same code paths at a quarter of the
