@@ -40,38 +40,41 @@ PROGRAMS = [
 ]
 FLAGS = ["--benchmark_enable_random_interleaving=true", "--benchmark_report_aggregates_only=true"]
 
-# The targets: (what, program, quantity, comparison, bound, unit). A quantity is
-# ("time", benchmark) for the median wall time, ("counter", benchmark, name) for the median of a
-# counter, ("ratio", [(slow, fast), ...]) for the smallest of the same-run wall-time ratios the
-# program prints ("ratio slow / fast = x").
+# The targets: (what, program, quantity, comparison, bound, unit, cpu). A quantity is
+# ("time", benchmark) for the median time, ("counter", benchmark, name) for the median of a
+# counter, ("ratio", [(slow, fast), ...]) for the smallest of the same-run ratios the program
+# prints ("ratio slow / fast = x (CPU time: y)"). Each is judged on the wall time and, where cpu
+# is True, on the CPU time too: a shared machine's load inflates the wall time more. Not where
+# the CPU time misses part of the work (remora-gen runs as a child process, the CSV is formatted
+# on a second thread) or is the target's own unit (runs per CPU-second).
 TARGETS = [
     ("closed-loop step (exponential RK4 plant + controller)", "remora_bench_loop",
-     ("time", "generated_closed_loop_step"), "<=", 500.0, "ns"),
+     ("time", "generated_closed_loop_step"), "<=", 500.0, "ns", True),
     ("S3, 60 s at 1 kHz, no time series", "remora_bench_loop",
-     ("time", "generated_s3_60s"), "<=", 40.0, "ms"),
+     ("time", "generated_s3_60s"), "<=", 40.0, "ms", True),
     ("S3 with the CSV and the JSON", "remora_bench_loop",
-     ("time", "generated_s3_60s_csv"), "<=", 45.0, "ms"),
+     ("time", "generated_s3_60s_csv"), "<=", 45.0, "ms", False),
     ("output ≤ 10 % of the run: S3 with the CSV / without", "remora_bench_loop",
-     ("ratio", [("generated_s3_60s_csv", "generated_s3_60s")]), "<=", 1.10, "×"),
+     ("ratio", [("generated_s3_60s_csv", "generated_s3_60s")]), "<=", 1.10, "×", False),
     ("`dynamics`: the best SymPy variant / Remora", "remora_bench_sympy",
      ("ratio", [("sympy_dynamics_angles", "generated_dynamics"),
                 ("sympy_dynamics_hoisted", "generated_dynamics"),
-                ("sympy_dynamics_basic", "generated_dynamics")]), ">=", 2.0, "×"),
+                ("sympy_dynamics_basic", "generated_dynamics")]), ">=", 2.0, "×", True),
     ("`forward_dynamics`: the best SymPy variant + Eigen LLT / Remora", "remora_bench_sympy",
      ("ratio", [("sympy_llt_forward_dynamics_angles", "generated_forward_dynamics"),
                 ("sympy_llt_forward_dynamics_hoisted", "generated_forward_dynamics"),
                 ("sympy_llt_forward_dynamics_basic", "generated_forward_dynamics")]),
-     ">=", 3.0, "×"),
+     ">=", 3.0, "×", True),
     ("campaign: S3 runs per CPU-second, 1 thread", "remora_bench_campaign",
-     ("counter", "s3_campaign_1_thread", "runs_per_cpu_s"), ">=", 100.0, "runs/CPU-s"),
+     ("counter", "s3_campaign_1_thread", "runs_per_cpu_s"), ">=", 100.0, "runs/CPU-s", False),
     ("campaign: scaling, 2 threads / 1 thread (wall time)", "remora_bench_campaign",
-     ("ratio", [("s3_campaign_1_thread", "s3_campaign_2_threads")]), ">=", 1.8, "×"),
+     ("ratio", [("s3_campaign_1_thread", "s3_campaign_2_threads")]), ">=", 1.8, "×", False),
     ("`remora-gen` on the seed vehicle, wall", "remora_bench",
-     ("time", "generator_wall_time"), "<=", 300.0, "ms"),
+     ("time", "generator_wall_time"), "<=", 300.0, "ms", False),
     ("`remora-gen` on 100 thrusters, wall", "remora_bench",
-     ("time", "generator_thrusters/100"), "<=", 1000.0, "ms"),
+     ("time", "generator_thrusters/100"), "<=", 1000.0, "ms", False),
     ("`remora-gen` on 1000 thrusters, wall", "remora_bench",
-     ("time", "generator_thrusters/1000"), "<=", 30000.0, "ms"),
+     ("time", "generator_thrusters/1000"), "<=", 30000.0, "ms", False),
 ]
 
 RATIO_LINE = re.compile(r"^ratio (\S+) / (\S+) = ([0-9.eE+-]+|inf|nan) \(CPU time: ([0-9.eE+-]+|inf|nan)\)$")
@@ -100,7 +103,10 @@ def read_program(work, program):
     with open(path, encoding="utf-8") as f:
         data = json.load(f)
     runs = {}
-    for b in data.get("benchmarks", []):
+    # in the order the program registers them (the interleaved repetitions come in any order)
+    order = sorted(data.get("benchmarks", []),
+                   key=lambda b: (b.get("family_index", 0), b.get("per_family_instance_index", 0)))
+    for b in order:
         name = base_name(b.get("run_name", b["name"]))
         kind = b.get("aggregate_name", "") if b.get("run_type") == "aggregate" else "iteration"
         runs.setdefault(name, {})[kind] = b
@@ -128,8 +134,9 @@ def time_in(b, field, unit):
     return b[field] * UNIT_NS[b.get("time_unit", "ns")] / UNIT_NS[unit]
 
 
-def measured(results, program, quantity, unit):
-    """The measured value of a target's quantity, with what it is, or (None, why)."""
+def measured(results, program, quantity, unit, cpu=False):
+    """The measured value of a target's quantity (its CPU time's if cpu), with what it is, or
+    (None, why)."""
     r = results.get(program)
     if r is None:
         return None, f"`{program}` did not run"
@@ -137,13 +144,13 @@ def measured(results, program, quantity, unit):
         b = median(r["runs"].get(quantity[1], {}))
         if b is None:
             return None, f"no `{quantity[1]}` in the run"
-        return time_in(b, "real_time", unit), f"`{quantity[1]}`, median wall time"
+        return time_in(b, "cpu_time" if cpu else "real_time", unit), f"`{quantity[1]}`, median"
     if quantity[0] == "counter":
         b = median(r["runs"].get(quantity[1], {}))
         if b is None or quantity[2] not in b:
             return None, f"no `{quantity[1]}` `{quantity[2]}` in the run"
         return float(b[quantity[2]]), f"`{quantity[1]}`, median `{quantity[2]}`"
-    found = [(r["ratios"][p][0], p) for p in quantity[1] if p in r["ratios"]]
+    found = [(r["ratios"][p][1 if cpu else 0], p) for p in quantity[1] if p in r["ratios"]]
     if not found:
         return None, "no such ratio in the run's output"
     value, (slow, fast) = min(found)
@@ -269,17 +276,27 @@ def render(work, out):
     ]
     lines += ctx.get("commands", []) + ["```", ""]
     lines += ["## Targets", "",
-              "Each target against this run's median (the wall time: what each program's `Time` "
-              "column shows; the CPU time is beside it in the program's table). \"missed by X×\" "
-              "is the factor by which the measured value would have to change.", "",
-              "| target | measured | from | bound | verdict |", "|---|---|---|---|---|"]
-    for what, program, quantity, comparison, bound, unit in TARGETS:
-        value, source = measured(results, program, quantity, unit)
+              "Each target against this run's median: \"measured\" is of the wall time (what "
+              "each program's `Time` column shows) or of the target's own quantity, \"in CPU "
+              "time\" of the CPU time, which the load of a shared machine inflates less; a ratio "
+              "is of two medians of the same run. \"missed by X×\" is the "
+              "factor by which the measured value would have to change. \"—\": the CPU time does "
+              "not apply (a child process, a second thread, or a target in CPU time already).", "",
+              "| target | bound | measured | verdict | in CPU time | verdict | from |",
+              "|---|---|---|---|---|---|---|"]
+    for what, program, quantity, comparison, bound, unit, cpu in TARGETS:
         sign = "≤" if comparison == "<=" else "≥"
         space = "" if unit == "×" else " "
-        shown = f"{number(value)}{space}{unit}" if value is not None else "—"
-        lines.append(f"| {what} | {shown} | `{program}`: {source} | {sign} {bound:g}{space}{unit} | "
-                     f"{verdict(value, comparison, bound)} |")
+        cells = []
+        for use_cpu in (False, True):
+            if use_cpu and not cpu:
+                cells += ["—", "—"]
+                continue
+            value, source = measured(results, program, quantity, unit, use_cpu)
+            cells += [f"{number(value)}{space}{unit}" if value is not None else "—",
+                      verdict(value, comparison, bound)]
+        lines.append(f"| {what} | {sign} {bound:g}{space}{unit} | " + " | ".join(cells) +
+                     f" | `{program}`: {source} |")
     lines += ["", "The instruction counts and the profile of a closed-loop step come from "
               "callgrind, not from this run: [performance.md](performance.md#profile-of-a-closed-loop-step) "
               "gives the commands.", ""]

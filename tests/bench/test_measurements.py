@@ -51,31 +51,30 @@ class MeasurementsPage(unittest.TestCase):
 
     def test_a_time_target_missed_takes_the_median_not_the_mean(self):
         cells = self.row("| closed-loop step")
-        self.assertEqual(cells[1], "536 ns")  # the fixture's mean is 1.6 × the median
-        self.assertEqual(cells[3], "≤ 500 ns")
-        self.assertEqual(cells[4], "missed by 1.07×")
+        self.assertEqual(cells[1], "≤ 500 ns")
+        self.assertEqual(cells[2:4], ["536 ns", "missed by 1.07×"])  # the mean is 1.6 × that
+        self.assertEqual(cells[4:6], ["530 ns", "missed by 1.06×"])  # the CPU time
 
     def test_a_time_target_met_and_times_converted_to_the_target_unit(self):
-        self.assertEqual(self.row("| S3, 60 s at 1 kHz")[1:5:3], ["38.2 ms", "met"])
-        # the fixture gives the CSV run in µs; the target is in ms
-        self.assertEqual(self.row("| S3 with the CSV")[1:5:3], ["50.9 ms", "missed by 1.13×"])
+        self.assertEqual(self.row("| S3, 60 s at 1 kHz")[2:6], ["38.2 ms", "met", "38.0 ms", "met"])
+        # the fixture gives the CSV run in µs; the target is in ms; its CPU time does not apply
+        self.assertEqual(self.row("| S3 with the CSV")[2:6], ["50.9 ms", "missed by 1.13×", "—", "—"])
 
     def test_a_ratio_target_takes_the_smallest_same_run_ratio(self):
         cells = self.row("| `dynamics`: the best SymPy variant")
-        self.assertEqual(cells[1], "1.39×")
-        self.assertIn("sympy_dynamics_basic / generated_dynamics", cells[2])
-        self.assertEqual(cells[4], "missed by 1.44×")  # 2.0 / 1.39
+        self.assertEqual(cells[2:6], ["1.39×", "missed by 1.44×", "1.40×", "missed by 1.43×"])
+        self.assertIn("sympy_dynamics_basic / generated_dynamics", cells[6])
         cells = self.row("| `forward_dynamics`: the best SymPy variant")
-        self.assertEqual(cells[1:5:3], ["3.59×", "met"])
-        self.assertEqual(self.row("| output ≤ 10 % of the run")[4], "missed by 1.21×")
+        self.assertEqual(cells[2:6], ["3.59×", "met", "3.57×", "met"])
+        self.assertEqual(self.row("| output ≤ 10 % of the run")[3], "missed by 1.21×")
 
     def test_a_counter_target_and_a_scaling_target(self):
-        self.assertEqual(self.row("| campaign: S3 runs per CPU-second")[1:5:3],
+        self.assertEqual(self.row("| campaign: S3 runs per CPU-second")[2:4],
                          ["62.7 runs/CPU-s", "missed by 1.59×"])
-        self.assertEqual(self.row("| campaign: scaling")[1:5:3], ["1.94×", "met"])
+        self.assertEqual(self.row("| campaign: scaling")[2:4], ["1.94×", "met"])
 
     def test_a_program_that_did_not_run_is_not_measured(self):
-        self.assertEqual(self.row("| `remora-gen` on the seed vehicle")[4], "not measured")
+        self.assertEqual(self.row("| `remora-gen` on the seed vehicle")[3], "not measured")
         self.assertIn("## remora_bench\n\nWhat it measures:", self.page)
 
     def test_the_tables_of_a_program(self):
