@@ -74,7 +74,7 @@ if(REMORA_FUZZ)
   # libFuzzer's coverage (comparisons, edges) in the readers' code: the vehicle-file library, the
   # scenario reader, the dynamics line reader and the campaign folder's reader. Not in the model, the plant or the
   # controllers: straight-line arithmetic that guides no fuzzing there, and that the coverage
-  # hooks made 1.7x slower for the whole sanitizer suite, which runs in the same build.
+  # hooks would slow down for the whole sanitizer suite, which runs in the same build.
   target_compile_options(remora_vehicle_file PRIVATE -fsanitize=fuzzer-no-link)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/runtime/app/src/scenario.cpp
                               ${PROJECT_SOURCE_DIR}/runtime/app/src/dynamics_command.cpp
