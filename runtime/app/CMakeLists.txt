@@ -6,7 +6,7 @@ pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 # md4c: the report's Markdown to HTML (src/report.cpp), GitHub's tables.
 pkg_check_modules(MD4C_HTML REQUIRED IMPORTED_TARGET md4c-html)
 add_library(remora_app STATIC
-  src/vehicle_registry.cpp src/scenario.cpp src/shortest_decimal.cpp src/time_series.cpp src/runner.cpp src/paper.cpp src/paper_explanations.cpp
+  src/vehicle_registry.cpp src/scenario.cpp src/shortest_decimal.cpp src/time_series.cpp src/runner.cpp src/campaign_summary.cpp src/paper.cpp src/paper_explanations.cpp
   src/figures.cpp src/report.cpp src/progress.cpp src/dynamics_command.cpp src/mat_file.cpp
   src/statistics.cpp src/campaign.cpp src/campaign_figures.cpp src/indicators.cpp src/reading.cpp)
 # The Python module (runtime/python) links it into a shared library.

@@ -13,7 +13,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -93,34 +95,87 @@ std::vector<std::string> campaign_columns(const DrawPreview& draw) {
   return c;
 }
 
-std::string row_line(const Task& t, const Scenario& s, const RunResult& r) {
-  std::vector<std::string> f = {
-      std::to_string(t.run),
-      to_string(t.controller),
-      to_string(s.uncertainty.mode),
-      std::to_string(t.sign),
-      std::to_string(s.seed),
-      std::to_string(s.current.seed),
-      std::to_string(s.uncertainty.seed),
-      to_string(r.outcome),
-      csv::number(r.end_time),
-      csv::field(r.failure),
-      csv::number(r.margin.min),
-      r.margin.worst_axis >= 0 ? kWrenchAxisNames[static_cast<std::size_t>(r.margin.worst_axis)]
-                               : ""};
-  for (int a = 0; a < 6; ++a) f.push_back(csv::number(r.margin.margin(a)));
-  f.emplace_back(r.margin.predicts_divergence() ? "1" : "0");
-  f.emplace_back(to_string(r.prediction.verdict));
-  f.emplace_back(r.prediction.worst_axis >= 0
-                     ? kWrenchAxisNames[static_cast<std::size_t>(r.prediction.worst_axis)]
-                     : "");
-  f.push_back(r.early_warning ? csv::number(*r.early_warning) : std::string());
+// One run's row of runs.csv as typed fields: each field's text, and its value when it is a
+// number (what a reader of the file gets from the text).
+struct RowFields {
+  std::vector<std::string> text;
+  std::vector<std::optional<double>> number;
+
+  void add(std::string field) {
+    text.push_back(std::move(field));
+    number.emplace_back();
+  }
+  void add_number(double value) {
+    text.push_back(csv::number(value));
+    number.emplace_back(std::isnan(value) ? std::numeric_limits<double>::quiet_NaN() : value);
+  }
+  template <class Int>
+  void add_integer(Int value) {
+    text.push_back(std::to_string(value));
+    number.emplace_back(static_cast<double>(value));
+  }
+};
+
+RowFields row_fields(const Task& t, const Scenario& s, const RunResult& r) {
+  RowFields f;
+  f.add_integer(t.run);
+  f.add(to_string(t.controller));
+  f.add(to_string(s.uncertainty.mode));
+  f.add_integer(t.sign);
+  f.add_integer(s.seed);
+  f.add_integer(s.current.seed);
+  f.add_integer(s.uncertainty.seed);
+  f.add(to_string(r.outcome));
+  f.add_number(r.end_time);
+  f.add(csv::field(r.failure));
+  f.add_number(r.margin.min);
+  f.add(r.margin.worst_axis >= 0 ? kWrenchAxisNames[static_cast<std::size_t>(r.margin.worst_axis)]
+                                 : "");
+  for (int a = 0; a < 6; ++a) f.add_number(r.margin.margin(a));
+  f.add_integer(r.margin.predicts_divergence() ? 1 : 0);
+  f.add(to_string(r.prediction.verdict));
+  f.add(r.prediction.worst_axis >= 0
+            ? kWrenchAxisNames[static_cast<std::size_t>(r.prediction.worst_axis)]
+            : "");
+  if (r.early_warning)
+    f.add_number(*r.early_warning);
+  else
+    f.add("");
   for (const Indicator* ind : kIndicators)
-    if (ind->in_runs_csv) f.push_back(csv::number(ind->of(r)));
-  for (int i = 0; i < 6; ++i) f.push_back(csv::number(r.K_peak(i)));
-  for (const ParameterDraw& p : r.draw) f.push_back(csv::number(p.factor));
-  for (const AngleDraw& a : r.angles) f.push_back(csv::number(a.factor));
-  return csv::line(f);
+    if (ind->in_runs_csv) f.add_number(ind->of(r));
+  for (int i = 0; i < 6; ++i) f.add_number(r.K_peak(i));
+  for (const ParameterDraw& p : r.draw) f.add_number(p.factor);
+  for (const AngleDraw& a : r.angles) f.add_number(a.factor);
+  return f;
+}
+
+std::string row_line(const RowFields& f) { return csv::line(f.text); }
+
+// The typed row of a run (what parse_campaign_rows reads from its line), at `line` of runs.csv.
+CampaignRow campaign_row_of(const std::vector<std::string>& columns, const RowFields& f, int line) {
+  CampaignRow r;
+  r.line = line;
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    if (const std::optional<double>& value = f.number[i]; value.has_value())
+      r.numbers.emplace(columns[i], value.value());
+  const auto text = [&](const char* column) -> const std::string& {
+    const auto at = std::find(columns.begin(), columns.end(), column);
+    return f.text.at(static_cast<std::size_t>(at - columns.begin()));
+  };
+  r.run = static_cast<long>(r.number("run"));
+  r.sign = static_cast<int>(r.number("sign"));
+  r.controller = text("controller");
+  r.mode = text("mode");
+  r.outcome = text("outcome");
+  r.end_time = r.number("end_time");
+  r.margin_min = r.number("margin_min");
+  r.margin_yaw = r.number("margin_yaw");
+  r.predicted_divergence = text("predicted_divergence") == "1";
+  r.prediction = text("prediction");
+  r.early_warning = r.number("early_warning");
+  for (std::size_t i = 0; i < kCampaignBoxIndicators.size(); ++i)
+    r.indicators[i] = r.number(kCampaignBoxIndicators[i]);
+  return r;
 }
 
 }  // namespace
@@ -418,7 +473,7 @@ void write_outputs(const std::string& out_dir, const std::string& csv, const jso
 long execute(const Campaign& c, const TaskPlan& plan,
              const std::set<std::tuple<long, int, int>>& kept, int jobs_option,
              const std::function<void(long, long)>& progress,
-             const std::function<bool(const Task&, const std::string&)>& sink) {
+             const std::function<bool(const Task&, const RowFields&)>& sink) {
   std::mutex mutex;
   std::atomic<long> next{0};
   std::atomic<long> finished{0};
@@ -430,19 +485,19 @@ long execute(const Campaign& c, const TaskPlan& plan,
       const Task t = plan.at(i);
       if (kept.count(key_of(t)) != 0) continue;
       const Scenario s = scenario_of(c, t);
-      std::string line;
+      RowFields fields;
       try {
-        line = row_line(t, s, run_scenario(s, c.run_options));
+        fields = row_fields(t, s, run_scenario(s, c.run_options));
       } catch (const std::exception& e) {  // a failed run never stops the campaign
         RunResult failed;
         failed.completed = false;
         failed.outcome = RunOutcome::diverged;
         failed.failure = std::string("run failed: ") + e.what();
-        line = row_line(t, s, failed);
+        fields = row_fields(t, s, failed);
       }
       {
         const std::lock_guard<std::mutex> lock(mutex);
-        if (!sink(t, line)) stop = true;
+        if (!sink(t, fields)) stop = true;
       }
       const long n = ++finished;
       if (progress) progress(n + already, size);
@@ -521,7 +576,8 @@ CampaignReport run_campaign(const CampaignOptions& o) {
   report.kept = static_cast<long>(done.size());
   std::string error;
   report.ran =
-      execute(c, plan, kept, o.jobs, o.progress, [&](const Task& t, const std::string& line) {
+      execute(c, plan, kept, o.jobs, o.progress, [&](const Task& t, const RowFields& fields) {
+        const std::string line = row_line(fields);
         if (!error.empty()) return false;
         if (fd < 0) {
           try {
@@ -569,17 +625,23 @@ CampaignResult compute_campaign(const CampaignOptions& o) {
   json identity = c.identity;
   identity["shard"] = "1/1";
   const TaskPlan plan = tasks_of(c, o.runs, 1, 1);
-  std::map<std::tuple<long, int, int>, std::string> done;
-  execute(c, plan, {}, o.jobs, o.progress, [&](const Task& t, const std::string& line) {
-    done.emplace(key_of(t), line);
+  std::map<std::tuple<long, int, int>, RowFields> done;
+  execute(c, plan, {}, o.jobs, o.progress, [&](const Task& t, const RowFields& fields) {
+    done.emplace(key_of(t), fields);
     return true;
   });
   CampaignResult result;
   result.tasks = plan.size();
-  result.runs_csv = sorted_csv(c.columns, done);
-  result.summary_json = campaign_summary_json(result.runs_csv, c.seed);
+  result.runs_csv = csv::line(c.columns);
+  int line = 1;  // the header's
+  for (const auto& entry : done) {
+    result.runs_csv += row_line(entry.second);
+    result.rows.push_back(campaign_row_of(c.columns, entry.second, ++line));
+  }
+  result.summary = summarize_campaign(result.rows, c.seed);
+  result.summary_json = campaign_summary_json(result.summary);
   result.campaign_json = identity.dump(2) + "\n";
-  result.table = campaign_summary_table(result.summary_json);
+  result.table = campaign_summary_table(result.summary);
   return result;
 }
 
@@ -676,166 +738,6 @@ std::size_t check_campaign_folder_text(const std::string& campaign_json,
   const auto rows = rows_of(runs_csv, columns, dir + "/runs.csv", plan);
   static_cast<void>(campaign_summary_json(sorted_csv(columns, rows), seed));
   return rows.size();
-}
-
-std::string campaign_summary_json(const std::string& text, std::uint64_t seed) {
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> columns = csv::split(line);
-  std::map<std::string, std::size_t> at;
-  for (std::size_t i = 0; i < columns.size(); ++i) at[columns[i]] = i;
-  struct Row {
-    long run;
-    int sign;
-    std::string controller, mode;
-    bool completed;
-    bool predicted;
-    std::map<std::string, double> values;
-  };
-  std::vector<Row> rows;
-  while (std::getline(in, line)) {
-    const auto f = csv::split(line);
-    Row r;
-    r.run = std::stol(f[at.at("run")]);
-    r.sign = std::stoi(f[at.at("sign")]);
-    r.controller = f[at.at("controller")];
-    r.mode = f[at.at("mode")];
-    r.completed = f[at.at("outcome")] == "completed";
-    r.predicted = f[at.at("predicted_divergence")] == "1";
-    for (const Indicator* ind : kIndicators)
-      if (ind->summarised) r.values[ind->key] = parse_number(f[at.at(ind->key)]);
-    r.values["margin_min"] = parse_number(f[at.at("margin_min")]);
-    rows.push_back(std::move(r));
-  }
-  // Groups: controller x mode label (uniform splits by sign).
-  const auto label = [](const Row& r) { return campaign_mode_label(r.mode, r.sign); };
-  std::vector<std::string> labels, controllers;
-  for (const Row& r : rows) {
-    if (std::find(labels.begin(), labels.end(), label(r)) == labels.end())
-      labels.push_back(label(r));
-    if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end())
-      controllers.push_back(r.controller);
-  }
-  json groups = json::array();
-  for (const std::string& m : labels)
-    for (const std::string& ctl : controllers) {
-      long n = 0, completed = 0;
-      long table[2][2] = {{0, 0}, {0, 0}};  // [predicted][diverged]
-      std::map<std::string, std::vector<double>> values;
-      for (const Row& r : rows) {
-        if (label(r) != m || r.controller != ctl) continue;
-        ++n;
-        completed += r.completed;
-        ++table[r.predicted ? 1 : 0][r.completed ? 0 : 1];
-        if (!r.completed) continue;
-        for (const auto& [name, v] : r.values) values[name].push_back(v);
-      }
-      const auto [low, high] = wilson_interval(completed, n);
-      json indicators = json::object();
-      for (const Indicator* ind : kIndicators) {
-        if (!ind->summarised) continue;
-        const Distribution d = describe(values[ind->key]);
-        indicators[ind->key] = {{"n", d.n},
-                                {"mean", json_number(d.mean)},
-                                {"std", json_number(d.std)},
-                                {"median", json_number(d.median)},
-                                {"p5", json_number(d.p5)},
-                                {"p95", json_number(d.p95)},
-                                {"worst", json_number(d.worst)}};
-      }
-      groups.push_back({{"controller", ctl},
-                        {"mode", m},
-                        {"runs", n},
-                        {"completed", completed},
-                        {"completion_rate",
-                         n > 0 ? static_cast<double>(completed) / static_cast<double>(n) : 0.0},
-                        {"completion_rate_wilson95", {low, high}},
-                        {"margin_prediction",
-                         {{"predicted_diverge_and_diverged", table[1][1]},
-                          {"predicted_diverge_but_completed", table[1][0]},
-                          {"predicted_stable_but_diverged", table[0][1]},
-                          {"predicted_stable_and_completed", table[0][0]},
-                          {"accuracy", n > 0 ? static_cast<double>(table[1][1] + table[0][0]) /
-                                                   static_cast<double>(n)
-                                             : 0.0}}},
-                        {"indicators", indicators}});
-    }
-  // Paired differences ASMC - SMC and ASMC - PD on the runs every controller completed.
-  json paired = json::array();
-  for (const std::string& m : labels)
-    for (const char* other : {"smc", "pd"}) {
-      if (std::find(controllers.begin(), controllers.end(), "asmc") == controllers.end() ||
-          std::find(controllers.begin(), controllers.end(), other) == controllers.end())
-        continue;
-      std::map<std::pair<long, int>, std::map<std::string, const Row*>> by_run;
-      for (const Row& r : rows)
-        if (label(r) == m) by_run[{r.run, r.sign}][r.controller] = &r;
-      json differences = json::object();
-      long pairs = 0;
-      for (const Indicator* ind : kCampaignHeadlineIndicators) {
-        const char* name = ind->key;
-        std::vector<double> d;
-        for (const auto& [run, by_controller] : by_run) {
-          bool all = by_controller.size() == controllers.size();
-          for (const auto& [ctl, r] : by_controller) all = all && r->completed;
-          if (!all) continue;
-          d.push_back(by_controller.at("asmc")->values.at(name) -
-                      by_controller.at(other)->values.at(name));
-        }
-        pairs = static_cast<long>(d.size());
-        const Distribution dist = describe(d);
-        const auto [lo, hi] = bootstrap_mean_interval(d, derived_seed(seed, 4));
-        differences[name] = {{"mean", json_number(dist.mean)},
-                             {"median", json_number(dist.median)},
-                             {"bootstrap95", {json_number(lo), json_number(hi)}}};
-      }
-      paired.push_back({{"mode", m},
-                        {"difference", std::string("asmc-") + other},
-                        {"pairs", pairs},
-                        {"indicators", differences}});
-    }
-  json summary = {{"rows", rows.size()},
-                  {"groups", groups},
-                  {"paired", paired},
-                  {"statistics",
-                   "completion: Wilson 95 % interval; quantiles: linear interpolation (NumPy's "
-                   "default); std: sample (n - 1); paired: ASMC minus the other on the runs all "
-                   "controllers completed, percentile bootstrap of the mean (2000 resamples)"}};
-  return summary.dump(2) + "\n";
-}
-
-std::string campaign_summary_table(const std::string& summary_text) {
-  const json s = json::parse(summary_text);
-  std::string out =
-      fmt::format("{:<14} {:<6} {:>6} {:>20} {:>12} {:>12} {:>12} {:>10}\n", "mode", "ctrl", "runs",
-                  "completed [95% CI]", "med ∫|σ|dt", "med ∫|τ|dt", "med kurt", "margin ok");
-  for (const json& g : s.at("groups")) {
-    const auto& ci = g.at("completion_rate_wilson95");
-    const auto median = [&](const char* name) {
-      const json& v = g.at("indicators").at(name).at("median");
-      return v.is_null() ? std::string("–") : fmt::format("{:.4g}", v.get<double>());
-    };
-    out += fmt::format(
-        "{:<14} {:<6} {:>6} {:>6.1f}% [{:.1f}, {:.1f}] {:>12} {:>12} {:>12} {:>9.1f}%\n",
-        g.at("mode").get<std::string>(), g.at("controller").get<std::string>(),
-        g.at("runs").get<long>(), 100.0 * g.at("completion_rate").get<double>(),
-        100.0 * ci[0].get<double>(), 100.0 * ci[1].get<double>(),
-        median(kCampaignHeadlineIndicators[0]->key), median(kCampaignHeadlineIndicators[1]->key),
-        median(kCampaignHeadlineIndicators[2]->key),
-        100.0 * g.at("margin_prediction").at("accuracy").get<double>());
-  }
-  for (const json& p : s.at("paired")) {
-    const json& d = p.at("indicators").at(kSigmaNormIntegral.key);
-    const auto num = [](const json& v) {
-      return v.is_null() ? std::string("–") : fmt::format("{:.4g}", v.get<double>());
-    };
-    out += fmt::format("{:<14} {} over {} paired runs: mean Δ∫|σ|dt {} [{}, {}]\n",
-                       p.at("mode").get<std::string>(), p.at("difference").get<std::string>(),
-                       p.at("pairs").get<long>(), num(d.at("mean")), num(d.at("bootstrap95")[0]),
-                       num(d.at("bootstrap95")[1]));
-  }
-  return out;
 }
 
 }  // namespace remora

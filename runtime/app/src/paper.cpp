@@ -375,16 +375,17 @@ std::string observed(const PaperResults& results, const std::string& scenario,
       r.final_position_error);
 }
 
-// A number of summary.json (null when there was nothing to summarise) for a table cell.
-std::string summary_number(const json& v) {
-  return v.is_null() ? std::string("–") : fmt::format("{:.4g}", v.get<double>());
+// A number of a campaign's summary (not finite when there was nothing to summarise: summary.json
+// writes null) for a table cell.
+std::string summary_number(double v) {
+  return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("–");
 }
 
-// "median [p5, p95]" of one indicator of a summary.json group.
-std::string spread_cell(const json& indicator) {
-  if (indicator.at("n").get<long>() == 0) return "–";
-  return fmt::format("{} [{}, {}]", summary_number(indicator.at("median")),
-                     summary_number(indicator.at("p5")), summary_number(indicator.at("p95")));
+// "median [p5, p95]" of one indicator of a summary's group.
+std::string spread_cell(const Distribution& d) {
+  if (d.n == 0) return "–";
+  return fmt::format("{} [{}, {}]", summary_number(d.median), summary_number(d.p5),
+                     summary_number(d.p95));
 }
 
 std::string campaign_section(const PaperResults& results) {
@@ -423,36 +424,33 @@ std::string campaign_section(const PaperResults& results) {
       "| scenario | reading | difference | pairs | Δ∫‖σ‖ dt | Δ∫‖τ‖ dt [N s] | Δ kurtosis of "
       "‖τ‖ |\n|---|---|---|---|---|---|---|\n";
   for (const PaperCampaign& c : results.campaigns) {
-    const json summary = json::parse(c.result.summary_json);
-    for (const json& g : summary.at("groups")) {
-      const json& ci = g.at("completion_rate_wilson95");
-      const json& ind = g.at("indicators");
+    for (const CampaignGroup& g : c.result.summary.groups) {
+      const auto spread = [&](const Indicator* ind) {
+        return spread_cell(g.indicators.at(ind->key));
+      };
       out += fmt::format(
           "| {} | {} | {} | {}/{} = {:.1f} % [{:.1f}, {:.1f}] | {} | {} | {} | {:.1f} % |\n",
-          c.scenario, reading_label_of_mode_label(g.at("mode").get<std::string>()),
-          display_name(controller_kind_from_string(g.at("controller").get<std::string>())),
-          g.at("completed").get<long>(), g.at("runs").get<long>(),
-          100.0 * g.at("completion_rate").get<double>(), 100.0 * ci[0].get<double>(),
-          100.0 * ci[1].get<double>(), spread_cell(ind.at(kCampaignHeadlineIndicators[0]->key)),
-          spread_cell(ind.at(kCampaignHeadlineIndicators[1]->key)),
-          spread_cell(ind.at(kCampaignHeadlineIndicators[2]->key)),
-          100.0 * g.at("margin_prediction").at("accuracy").get<double>());
+          c.scenario, reading_label_of_mode_label(g.mode),
+          display_name(controller_kind_from_string(g.controller)), g.completed, g.runs,
+          100.0 * g.completion_rate, 100.0 * g.completion_wilson95.first,
+          100.0 * g.completion_wilson95.second, spread(kCampaignHeadlineIndicators[0]),
+          spread(kCampaignHeadlineIndicators[1]), spread(kCampaignHeadlineIndicators[2]),
+          100.0 * g.margin_prediction.accuracy);
     }
-    for (const json& p : summary.at("paired")) {
-      const auto cell = [&](const char* name) {
-        const json& d = p.at("indicators").at(name);
-        if (p.at("pairs").get<long>() == 0) return std::string("–");
-        return fmt::format("{} [{}, {}]", summary_number(d.at("mean")),
-                           summary_number(d.at("bootstrap95")[0]),
-                           summary_number(d.at("bootstrap95")[1]));
+    for (const CampaignPairs& p : c.result.summary.paired) {
+      const auto cell = [&](const Indicator* ind) {
+        const PairedDifference& d = p.indicators.at(ind->key);
+        if (p.pairs == 0) return std::string("–");
+        return fmt::format("{} [{}, {}]", summary_number(d.difference.mean),
+                           summary_number(d.bootstrap95.first),
+                           summary_number(d.bootstrap95.second));
       };
-      const std::string other = p.at("difference").get<std::string>().substr(5);
-      paired += fmt::format("| {} | {} | ASMC − {} | {} | {} | {} | {} |\n", c.scenario,
-                            reading_label_of_mode_label(p.at("mode").get<std::string>()),
-                            display_name(controller_kind_from_string(other)),
-                            p.at("pairs").get<long>(), cell(kCampaignHeadlineIndicators[0]->key),
-                            cell(kCampaignHeadlineIndicators[1]->key),
-                            cell(kCampaignHeadlineIndicators[2]->key));
+      const std::string other = p.difference.substr(5);
+      paired += fmt::format(
+          "| {} | {} | ASMC − {} | {} | {} | {} | {} |\n", c.scenario,
+          reading_label_of_mode_label(p.mode), display_name(controller_kind_from_string(other)),
+          p.pairs, cell(kCampaignHeadlineIndicators[0]), cell(kCampaignHeadlineIndicators[1]),
+          cell(kCampaignHeadlineIndicators[2]));
     }
   }
   return out + paired;
@@ -477,26 +475,20 @@ std::string repaired_law_section(const PaperResults& results) {
     const PaperCampaign* paper = nullptr;
     for (const PaperCampaign& c : results.campaigns)
       if (c.scenario == r.scenario && c.mode == r.mode) paper = &c;
-    const json fixed = json::parse(r.result.summary_json);
-    const json original = paper ? json::parse(paper->result.summary_json) : json::object();
-    for (const json& g : fixed.at("groups")) {
-      const std::string controller = g.at("controller").get<std::string>();
+    for (const CampaignGroup& g : r.result.summary.groups) {
       std::string before = "–", before_sigma = "–";
-      if (original.contains("groups"))
-        for (const json& o : original.at("groups"))
-          if (o.at("controller") == controller && o.at("mode") == g.at("mode")) {
-            before = fmt::format("{}/{} = {:.1f} %", o.at("completed").get<long>(),
-                                 o.at("runs").get<long>(),
-                                 100.0 * o.at("completion_rate").get<double>());
-            before_sigma = spread_cell(o.at("indicators").at(kSigmaNormIntegral.key));
+      if (paper != nullptr)
+        for (const CampaignGroup& o : paper->result.summary.groups)
+          if (o.controller == g.controller && o.mode == g.mode) {
+            before =
+                fmt::format("{}/{} = {:.1f} %", o.completed, o.runs, 100.0 * o.completion_rate);
+            before_sigma = spread_cell(o.indicators.at(kSigmaNormIntegral.key));
           }
-      const json& ci = g.at("completion_rate_wilson95");
       out += fmt::format("| {} | {} | {} | {}/{} = {:.1f} % [{:.1f}, {:.1f}] | {} | {} |\n",
-                         r.scenario, display_name(controller_kind_from_string(controller)), before,
-                         g.at("completed").get<long>(), g.at("runs").get<long>(),
-                         100.0 * g.at("completion_rate").get<double>(), 100.0 * ci[0].get<double>(),
-                         100.0 * ci[1].get<double>(), before_sigma,
-                         spread_cell(g.at("indicators").at(kSigmaNormIntegral.key)));
+                         r.scenario, display_name(controller_kind_from_string(g.controller)),
+                         before, g.completed, g.runs, 100.0 * g.completion_rate,
+                         100.0 * g.completion_wilson95.first, 100.0 * g.completion_wilson95.second,
+                         before_sigma, spread_cell(g.indicators.at(kSigmaNormIntegral.key)));
     }
   }
   return out;
@@ -566,7 +558,7 @@ std::string predictor_section(const PaperResults& results) {
       "that completed.\n",
       kWarningBy);
   for (const PaperCampaign& c : results.campaigns) {
-    const std::vector<CampaignRow> rows = parse_campaign_rows(c.result.runs_csv, c.scenario);
+    const std::vector<CampaignRow>& rows = c.result.rows;
     std::vector<std::string> modes;
     for (const CampaignRow& r : rows)
       if (std::find(modes.begin(), modes.end(), r.mode_label()) == modes.end())
@@ -633,8 +625,7 @@ class CampaignRows {
  public:
   explicit CampaignRows(const PaperResults& results) {
     for (const PaperCampaign& c : results.campaigns)
-      for (CampaignRow& r : parse_campaign_rows(c.result.runs_csv, c.scenario + " campaign"))
-        rows_[{c.scenario, r.mode_label()}].push_back(std::move(r));
+      for (const CampaignRow& r : c.result.rows) rows_[{c.scenario, r.mode_label()}].push_back(r);
   }
   const std::vector<CampaignRow>& of(const std::string& scenario, const Reading& reading) const {
     static const std::vector<CampaignRow> none;

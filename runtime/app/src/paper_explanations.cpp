@@ -59,8 +59,7 @@ const Scenario& scenario_named(const std::vector<Scenario>& bases, const std::st
 // The campaign rows of an explanation, by scenario.
 std::map<std::string, std::vector<CampaignRow>> rows_of(const PaperExplanation& e) {
   std::map<std::string, std::vector<CampaignRow>> rows;
-  for (const PaperCampaign& c : e.campaigns)
-    rows[c.scenario] = parse_campaign_rows(c.result.runs_csv, c.scenario + " campaign");
+  for (const PaperCampaign& c : e.campaigns) rows[c.scenario] = c.result.rows;
   return rows;
 }
 

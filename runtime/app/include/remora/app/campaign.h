@@ -27,6 +27,8 @@
 #include <string>
 #include <vector>
 
+#include "remora/app/campaign_row.h"
+#include "remora/app/campaign_summary.h"
 #include "remora/app/reading.h"
 #include "remora/app/scenario.h"
 
@@ -87,6 +89,10 @@ CampaignReport run_campaign(const CampaignOptions& options);
 struct CampaignResult {
   std::string runs_csv, summary_json, campaign_json, table;
   long tasks = 0;  // rows
+  /// The same as typed values, for the caller in this process: runs.csv's rows (in its order,
+  /// each with its line in the file) and summary.json's summary.
+  std::vector<CampaignRow> rows;
+  CampaignSummary summary;
 };
 CampaignResult compute_campaign(const CampaignOptions& options);
 
@@ -111,9 +117,5 @@ std::size_t check_campaign_folder_text(const std::string& campaign_json,
 /// naming the folder when they are of different campaigns, a shard is missing or repeated, or
 /// a row is missing or duplicated.
 CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::string& out_dir);
-
-/// The summary of a campaign's runs.csv text (what summary.json holds), and its printed table.
-std::string campaign_summary_json(const std::string& runs_csv_text, std::uint64_t seed);
-std::string campaign_summary_table(const std::string& summary_json);
 
 }  // namespace remora
