@@ -10,7 +10,8 @@
 # from an installed Remora: find_package(Remora) sets REMORA_TEMPLATES_DIR to the
 # installed templates and includes this file; the generator is then the imported
 # Remora::remora-gen, and banners show FILE relative to the calling project's source folder.
-set(REMORA_TEMPLATE_FILES banner.mustache params.hpp.mustache model.hpp.mustache model.cpp.mustache)
+set(REMORA_TEMPLATE_FILES banner.mustache params.hpp.mustache model.hpp.mustache model.cpp.mustache
+                          signature.mustache)
 
 function(remora_add_vehicle name file)
   cmake_parse_arguments(PARSE_ARGV 2 ARG "" "FORM" "")

@@ -60,9 +60,9 @@ EmitReport emit_model(const VehicleDescription& vehicle, const DerivedModel& mod
   for (std::size_t i = 0; i < functions.size(); ++i)
     report.functions.push_back({functions[i].name, bodies.functions[i].ops_before_cse,
                                 bodies.functions[i].ops_after_cse,
-                                bodies.functions[i].temporaries});
+                                bodies.functions[i].temporaries.size()});
   report.functions.push_back({"prepare", bodies.prepare.ops_before_cse,
-                              bodies.prepare.ops_after_cse, bodies.prepare.temporaries});
+                              bodies.prepare.ops_after_cse, bodies.prepare.temporaries.size()});
   for (const OutputFile& f : files) report.files.push_back(f.path.string());
   return report;
 }

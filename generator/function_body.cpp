@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <set>
 #include <stdexcept>
 #include <unordered_map>
 #include <unordered_set>
@@ -10,7 +11,6 @@
 #include "cse.h"
 #include "expression_graph.h"
 #include "factoring.h"
-#include "line_breaking.h"
 #include "parameter_hoisting.h"
 #include "printer.h"
 
@@ -49,6 +49,9 @@ class Lowering {
   std::unordered_map<int, int> memo_;
 };
 
+// The reference a pointer output's body writes through: "M_" for M.
+std::string local_name(const OutputShape& o) { return o.name + "_"; }
+
 // The entries of a function's outputs in the order the body computes them: row by row, the upper
 // triangle only of a symmetric output.
 std::vector<Entry> lower(Lowering& lowering, const FunctionSpec& f) {
@@ -56,13 +59,13 @@ std::vector<Entry> lower(Lowering& lowering, const FunctionSpec& f) {
   for (std::size_t k = 0; k < f.outputs.size(); ++k) {
     const OutputShape& o = f.outputs[k];
     if (o.returned) {
-      entries.push_back({k, lowering("const Scalar " + o.name, o.values(0, 0))});
+      entries.push_back({k, lowering(o.name, o.values(0, 0))});
       continue;
     }
     for (unsigned i = 0; i < o.rows; ++i)
       for (unsigned j = o.symmetric ? i : 0; j < o.cols; ++j) {
-        const std::string target = o.cols == 1 ? fmt::format("{}_({})", o.name, i)
-                                               : fmt::format("{}_({}, {})", o.name, i, j);
+        const std::string target = o.cols == 1 ? fmt::format("{}({})", local_name(o), i)
+                                               : fmt::format("{}({}, {})", local_name(o), i, j);
         entries.push_back({k, lowering(target, o.values(i, j))});
       }
   }
@@ -96,6 +99,132 @@ SymbolText symbol_text_of(const ModelSymbols& s, const FunctionSpec& f) {
   };
 }
 
+// sin and cos of an Euler angle are read from the caller's `trig` (EulerTrig in model.hpp);
+// *used says whether any was. No FunctionText when f takes no trig.
+FunctionText trig_text_of(const ModelSymbols& s, const FunctionSpec& f, bool* used) {
+  const Argument* trig = f.argument(ArgumentRole::trig);
+  if (trig == nullptr) return {};
+  return [&s, trig, used](const std::string& function, const std::string& symbol) {
+    if (function != "sin" && function != "cos") return std::string();
+    for (int i = 3; i < 6; ++i)
+      if (s.q[i].get_name() == symbol) {
+        *used = true;
+        return fmt::format("{}.{}_{}", trig->name, function, symbol);
+      }
+    return std::string();
+  };
+}
+
+// Which arguments a printed block reads, by role.
+struct Reads {
+  bool q = false, qdot = false, current = false, tau = false, qddot = false;
+  bool raw_params = false, derived_params = false, trig = false;
+};
+
+template <typename Symbols>
+bool reads_any(const std::set<std::string>& used, const Symbols& symbols) {
+  for (const auto& x : symbols)
+    if (used.count(x.get_name()) != 0) return true;
+  return false;
+}
+
+// The coordinates the block reads, in coordinate order: const Scalar x = q(0);
+void coordinate_inputs(const ModelSymbols& s, const FunctionSpec& f, const PrintedBlock& block,
+                       std::vector<BodyInput>* inputs, Reads* reads) {
+  const Argument* q = f.argument(ArgumentRole::coordinates);
+  for (int i = 0; i < 6; ++i) {
+    const std::string name = s.q[i].get_name();
+    if (block.used_symbols.count(name) == 0) continue;
+    if (q == nullptr) throw std::logic_error(f.name + " reads " + name + " but takes no q");
+    inputs->push_back({"Scalar", name, fmt::format("{}({})", q->name, i)});
+    reads->q = true;
+  }
+}
+
+// The velocities the block reads, relative to the water (equations.md §3, eq. 28): the linear
+// ones less the current, the angular ones as they are.
+void velocity_inputs(const ModelSymbols& s, const FunctionSpec& f, const PrintedBlock& block,
+                     std::vector<BodyInput>* inputs, Reads* reads) {
+  const Argument* qdot = f.argument(ArgumentRole::velocities);
+  const Argument* current = f.argument(ArgumentRole::current);
+  for (int i = 0; i < 6; ++i) {
+    const std::string name = s.qdot[i].get_name();
+    if (block.used_symbols.count(name) == 0) continue;
+    if (qdot == nullptr) throw std::logic_error(f.name + " reads " + name + " but takes no qdot");
+    reads->qdot = true;
+    if (i >= 3) {
+      inputs->push_back({"Scalar", name + "_r", fmt::format("{}({})", qdot->name, i)});
+      continue;
+    }
+    if (current == nullptr)
+      throw std::logic_error(f.name + " reads " + name + " but takes no current");
+    inputs->push_back({"Scalar", name + "_r",
+                       fmt::format("{}({}) - {}({})", qdot->name, i, current->name, i),
+                       /*relative=*/true});
+    reads->current = true;
+  }
+}
+
+// The parameters the block reads, first: the raw ones as p, the derived ones as d.
+void parameter_inputs(const ModelSymbols& s, const FunctionSpec& f, const PrintedBlock& block,
+                      std::vector<BodyInput>* inputs, Reads* reads) {
+  for (const auto& name : block.used_symbols) {
+    if (DerivedValues::is_derived(name))
+      reads->derived_params = true;
+    else if (s.info().at(name).role == SymbolRole::parameter)
+      reads->raw_params = true;
+  }
+  const Argument* prepared = f.argument(ArgumentRole::parameters);
+  std::vector<BodyInput> first;
+  if (reads->raw_params) first.push_back({"Params<Scalar>&", "p", prepared->name + ".params()"});
+  if (reads->derived_params)
+    first.push_back({"DerivedParams<Scalar>&", "d", prepared->name + ".derived()"});
+  inputs->insert(inputs->begin(), first.begin(), first.end());
+}
+
+// The arguments the body reads nothing of, in signature order.
+std::vector<std::string> unused_arguments(const FunctionSpec& f, const Reads& r) {
+  std::vector<std::string> unused;
+  for (const Argument& a : f.arguments) {
+    bool used = true;
+    switch (a.role) {
+      case ArgumentRole::parameters: used = r.raw_params || r.derived_params; break;
+      case ArgumentRole::coordinates: used = r.q; break;
+      case ArgumentRole::velocities: used = r.qdot; break;
+      case ArgumentRole::current: used = r.current; break;
+      case ArgumentRole::thrusts: used = r.tau; break;
+      case ArgumentRole::accelerations: used = r.qddot; break;
+      case ArgumentRole::trig: used = r.trig; break;
+      case ArgumentRole::output: used = true; break;
+    }
+    if (!used) unused.push_back(a.name);
+  }
+  return unused;
+}
+
+// Each output's printed assignments (entries and block.assignments run in parallel), and the
+// lower triangle of a symmetric one.
+std::vector<OutputBody> output_bodies(const FunctionSpec& f, const std::vector<Entry>& entries,
+                                      const PrintedBlock& block) {
+  std::vector<OutputBody> outputs;
+  std::size_t k = 0;
+  for (std::size_t n = 0; n < f.outputs.size(); ++n) {
+    const OutputShape& o = f.outputs[n];
+    OutputBody out{
+        o.name, o.returned ? "" : local_name(o), type_name(o.type), o.returned, o.symmetric, {},
+        {}};
+    for (; k < entries.size() && entries[k].output == n; ++k)
+      out.assignments.push_back(block.assignments[k]);
+    if (o.symmetric)
+      for (unsigned i = 0; i < o.rows; ++i)
+        for (unsigned j = 0; j < i; ++j)
+          out.mirrored.push_back({fmt::format("{}({}, {})", out.local, i, j),
+                                  fmt::format("{}({}, {})", out.local, j, i)});
+    outputs.push_back(std::move(out));
+  }
+  return outputs;
+}
+
 FunctionBody print_body(const ExpressionGraph& graph, const ModelSymbols& s, const FunctionSpec& f,
                         const std::vector<Entry>& entries) {
   std::vector<int> roots;
@@ -105,118 +234,22 @@ FunctionBody print_body(const ExpressionGraph& graph, const ModelSymbols& s, con
     assignments.push_back(e.assignment);
   }
   const CsePlan plan = eliminate_common_subexpressions(graph, roots);
-  // sin and cos of an Euler angle are read from the caller's `trig` (EulerTrig in model.hpp).
-  const Argument* trig = f.argument(ArgumentRole::trig);
-  bool uses_trig = false;
-  FunctionText trig_text;
-  if (trig != nullptr)
-    trig_text = [&s, trig, &uses_trig](const std::string& function, const std::string& symbol) {
-      if (function != "sin" && function != "cos") return std::string();
-      for (int i = 3; i < 6; ++i)
-        if (s.q[i].get_name() == symbol) {
-          uses_trig = true;
-          return fmt::format("{}.{}_{}", trig->name, function, symbol);
-        }
-      return std::string();
-    };
-  const PrintedBlock block = print_block(graph, plan, assignments, symbol_text_of(s, f), trig_text);
+  Reads reads;
+  const PrintedBlock block =
+      print_block(graph, plan, assignments, symbol_text_of(s, f), trig_text_of(s, f, &reads.trig));
 
-  std::string out;
-  auto line = [&out](std::size_t indent, const std::string& text) {
-    out += std::string(indent, ' ') + text + "\n";
-  };
-  auto statement = [&out](std::size_t indent, const std::string& text) {
-    out += break_statement(indent, text) + "\n";
-  };
-
-  // The inputs the expressions read, in coordinate order; the velocities relative to the water.
-  const Argument* q = f.argument(ArgumentRole::coordinates);
-  const Argument* qdot = f.argument(ArgumentRole::velocities);
-  const Argument* current = f.argument(ArgumentRole::current);
-  std::vector<std::string> inputs;
-  bool uses_q = false, uses_qdot = false, uses_current = false, uses_tau = false, uses_p = false;
-  for (int i = 0; i < 6; ++i) {
-    const std::string name = s.q[i].get_name();
-    if (block.used_symbols.count(name) == 0) continue;
-    if (q == nullptr) throw std::logic_error(f.name + " reads " + name + " but takes no q");
-    inputs.push_back(fmt::format("const Scalar {} = {}({});", name, q->name, i));
-    uses_q = true;
-  }
-  for (int i = 0; i < 6; ++i) {
-    const std::string name = s.qdot[i].get_name();
-    if (block.used_symbols.count(name) == 0) continue;
-    if (qdot == nullptr) throw std::logic_error(f.name + " reads " + name + " but takes no qdot");
-    uses_qdot = true;
-    if (i < 3) {
-      if (current == nullptr)
-        throw std::logic_error(f.name + " reads " + name + " but takes no current");
-      inputs.push_back(fmt::format("const Scalar {}_r = {}({}) - {}({});  // relative, eq. (28)",
-                                   name, qdot->name, i, current->name, i));
-      uses_current = true;
-    } else {
-      inputs.push_back(fmt::format("const Scalar {}_r = {}({});", name, qdot->name, i));
-    }
-  }
-  for (const auto& t : s.tau)
-    if (block.used_symbols.count(t.get_name()) != 0) uses_tau = true;
-  bool uses_qddot = false;
-  for (const auto& a : s.qddot)
-    if (block.used_symbols.count(a.get_name()) != 0) uses_qddot = true;
-  bool uses_raw = false, uses_derived = false;
-  for (const auto& name : block.used_symbols) {
-    if (DerivedValues::is_derived(name))
-      uses_derived = true;
-    else if (s.info().at(name).role == SymbolRole::parameter)
-      uses_raw = true;
-  }
-  uses_p = uses_raw || uses_derived;
-  const Argument* prepared = f.argument(ArgumentRole::parameters);
-  if (uses_raw)
-    inputs.insert(inputs.begin(),
-                  fmt::format("const Params<Scalar>& p = {}.params();", prepared->name));
-  if (uses_derived)
-    inputs.insert(inputs.begin() + (uses_raw ? 1 : 0),
-                  fmt::format("const DerivedParams<Scalar>& d = {}.derived();", prepared->name));
-
-  for (const Argument& a : f.arguments) {
-    bool used = true;
-    switch (a.role) {
-      case ArgumentRole::parameters: used = uses_p; break;
-      case ArgumentRole::coordinates: used = uses_q; break;
-      case ArgumentRole::velocities: used = uses_qdot; break;
-      case ArgumentRole::current: used = uses_current; break;
-      case ArgumentRole::thrusts: used = uses_tau; break;
-      case ArgumentRole::accelerations: used = uses_qddot; break;
-      case ArgumentRole::trig: used = uses_trig; break;
-      case ArgumentRole::output: used = true; break;
-    }
-    if (!used) line(2, fmt::format("static_cast<void>({});", a.name));
-  }
-  for (const auto& i : inputs) statement(2, i);
-  line(2, fmt::format("// Intermediate terms ({})", block.temporaries.size()));
-  for (const auto& t : block.temporaries) statement(2, t);
-
-  std::size_t k = 0;
-  for (std::size_t n = 0; n < f.outputs.size(); ++n) {
-    const OutputShape& o = f.outputs[n];
-    const std::size_t indent = o.returned ? 2 : 4;
-    if (!o.returned) {
-      line(2, fmt::format("if ({} != nullptr) {{", o.name));
-      line(4, fmt::format("{}<Scalar>& {}_ = *{};", type_name(o.type), o.name, o.name));
-    }
-    for (; k < entries.size() && entries[k].output == n; ++k)
-      statement(indent, block.assignments[k]);
-    if (o.symmetric) {
-      line(indent, fmt::format("// Lower triangle: {} is symmetric.", o.name));
-      for (unsigned i = 0; i < o.rows; ++i)
-        for (unsigned j = 0; j < i; ++j)
-          line(indent, fmt::format("{0}_({1}, {2}) = {0}_({2}, {1});", o.name, i, j));
-    }
-    if (o.returned) line(indent, "return " + o.name + ";");
-    if (!o.returned) line(2, "}");
-  }
-  if (!out.empty() && out.back() == '\n') out.pop_back();
-  return FunctionBody{out, block.ops_before_cse, block.ops_after_cse, block.temporaries.size()};
+  FunctionBody body;
+  coordinate_inputs(s, f, block, &body.inputs, &reads);
+  velocity_inputs(s, f, block, &body.inputs, &reads);
+  reads.tau = reads_any(block.used_symbols, s.tau);
+  reads.qddot = reads_any(block.used_symbols, s.qddot);
+  parameter_inputs(s, f, block, &body.inputs, &reads);
+  body.unused_arguments = unused_arguments(f, reads);
+  body.temporaries = block.temporaries;
+  body.outputs = output_bodies(f, entries, block);
+  body.ops_before_cse = block.ops_before_cse;
+  body.ops_after_cse = block.ops_after_cse;
+  return body;
 }
 
 }  // namespace
@@ -237,20 +270,14 @@ void print_prepare(const ExpressionGraph& graph, const DerivedValues& derived, M
   const PrintedBlock block = print_block(graph, plan, assignments, params_text);
   const PrintedBlock full = print_block(graph, CsePlan{}, assignments, params_text);
 
-  std::string text;
-  if (block.used_symbols.empty()) text += "  static_cast<void>(p);\n";
-  text += "  DerivedParams<Scalar> d;\n";
-  text += fmt::format("  // Intermediate terms ({})\n", block.temporaries.size());
-  for (const auto& t : block.temporaries) text += break_statement(2, t) + "\n";
-  for (const auto& a : block.assignments) text += break_statement(2, a) + "\n";
-  text += "  return d;";
-  out->prepare =
-      FunctionBody{text, block.ops_before_cse, block.ops_after_cse, block.temporaries.size()};
-  for (const std::string& a : full.assignments) {
-    // "d.cN = expression;" -> "expression"
-    const std::size_t eq = a.find(" = ");
-    out->derived_expressions.push_back(a.substr(eq + 3, a.size() - eq - 4));
-  }
+  FunctionBody& prepare = out->prepare;
+  if (block.used_symbols.empty()) prepare.unused_arguments.emplace_back("p");
+  prepare.temporaries = block.temporaries;
+  prepare.outputs.push_back(
+      {"d", "", "DerivedParams", /*returned=*/true, /*symmetric=*/false, block.assignments, {}});
+  prepare.ops_before_cse = block.ops_before_cse;
+  prepare.ops_after_cse = block.ops_after_cse;
+  for (const Statement& a : full.assignments) out->derived_expressions.push_back(a.rhs);
 }
 
 }  // namespace

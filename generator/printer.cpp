@@ -237,13 +237,13 @@ PrintedBlock print_block(const ExpressionGraph& graph, const CsePlan& plan,
   Printer printer(graph, plan, symbol_text, function_text, block.used_symbols);
   for (std::size_t k = 0; k < plan.temporaries.size(); ++k) {
     Text t = printer.print(plan.temporaries[k], /*define=*/true);
-    block.temporaries.push_back(fmt::format("const Scalar _tmp{} = {};", k, t.s));
+    block.temporaries.push_back({fmt::format("_tmp{}", k), t.s});
     block.ops_after_cse += t.ops;
   }
   std::unordered_map<int, long> memo;
   for (const Assignment& a : outputs) {
     Text t = printer.print(a.node);
-    block.assignments.push_back(fmt::format("{} = {};", a.target, t.s));
+    block.assignments.push_back({a.target, t.s});
     block.ops_after_cse += t.ops;
     block.ops_before_cse += tree_ops(graph, a.raw_node, memo);
   }

@@ -20,9 +20,15 @@ struct Assignment {
   int raw_node;        // the expression as derived, for the op count before CSE
 };
 
+/// One printed assignment, lhs = rhs: the templates write the declaration, the "=" and the ";".
+struct Statement {
+  std::string lhs;  // "_tmp0", "M_(0, 1)"
+  std::string rhs;  // "std::sin(phi)", "_tmp3 * p.m"
+};
+
 struct PrintedBlock {
-  std::vector<std::string> temporaries;  // "const Scalar _tmp0 = std::sin(phi);"
-  std::vector<std::string> assignments;  // "M(0, 1) = _tmp3 * p.m;"
+  std::vector<Statement> temporaries;  // {"_tmp0", "std::sin(phi)"}, in the order they are defined
+  std::vector<Statement> assignments;  // {target, expression}, one per output entry
   long ops_before_cse = 0;  // operations of the outputs as trees, every shared subtree recounted
   long ops_after_cse = 0;   // operations actually printed
   std::set<std::string> used_symbols;

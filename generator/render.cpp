@@ -2,6 +2,8 @@
 
 #include <kainjow/mustache.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +20,16 @@ namespace fs = std::filesystem;
 namespace mu = kainjow::mustache;
 
 namespace {
+
+// The templates that other templates include, as {{>name}}: templates/<name>.mustache.
+constexpr std::array<const char*, 1> kPartials = {"signature"};
+
+// Where a signature is written, which fixes its Scalar, its qualification and its defaults.
+enum class SignatureForm {
+  definition,     // the template: Scalar, output pointers default to nullptr
+  instantiation,  // an explicit instantiation for double: f<double>(...), no defaults
+  model_member,   // a static member of Model: double, vehicle types qualified, defaults
+};
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -86,13 +98,6 @@ std::string type_text(ValueType type, SignatureForm form, const std::string& veh
   return qualifier + type_name(type) + "<" + scalar + ">";
 }
 
-std::string argument_text(const Argument& a, SignatureForm form, const std::string& vehicle) {
-  const std::string type = type_text(a.type, form, vehicle);
-  if (a.role != ArgumentRole::output) return "const " + type + "& " + a.name;
-  const bool defaults = form != SignatureForm::instantiation;
-  return type + "* const " + a.name + (defaults ? " = nullptr" : "");
-}
-
 // A declaration or call "head(a, b, c)tail" broken after its commas, continuation lines aligned
 // after the opening parenthesis.
 std::string break_call(std::size_t indent, const std::string& text) {
@@ -102,81 +107,164 @@ std::string break_call(std::size_t indent, const std::string& text) {
   return break_code_line(text, layout);
 }
 
-// "a, b, c": a function's arguments as a call passes them on; with trig_from_q, its `trig` as
-// euler_trig(q).
-std::string call_arguments(const FunctionSpec& f, bool trig_from_q) {
-  std::string text;
-  for (const Argument& a : f.arguments) {
-    if (!text.empty()) text += ", ";
-    if (trig_from_q && a.role == ArgumentRole::trig)
-      text += "euler_trig(" + f.argument(ArgumentRole::coordinates)->name + ")";
-    else
-      text += a.name;
+// A section whose lines, once rendered, are laid out by `layout` (indent, the text after it); its
+// blank lines are dropped. The tags may stand on lines of their own: the line breaks after the
+// opening tag and before the closing one are blank lines, and so is the line kainjow mustache
+// leaves for each section it skips (a false one or an empty list).
+mu::data laid_out(std::string (*layout)(std::size_t, const std::string&)) {
+  return mu::lambda2{[layout](const std::string& text, const mu::renderer& render) {
+    std::istringstream lines(render(text));
+    std::string out;
+    for (std::string line; std::getline(lines, line);) {
+      const std::size_t indent = line.find_first_not_of(' ');
+      if (indent == std::string::npos) continue;
+      if (!out.empty()) out += '\n';
+      out += layout(indent, line.substr(indent));
+    }
+    return out;
+  }};
+}
+
+// A line as it is.
+std::string as_is(std::size_t indent, const std::string& text) {
+  return std::string(indent, ' ') + text;
+}
+
+// A list of strings for the templates, each read as {{{.}}}.
+mu::data strings_data(const std::vector<std::string>& strings) {
+  mu::data list{mu::data::type::list};
+  for (const std::string& s : strings) list.push_back(mu::data(s));
+  return list;
+}
+
+mu::data statements_data(const std::vector<Statement>& statements) {
+  mu::data list{mu::data::type::list};
+  for (const Statement& st : statements) {
+    mu::data d;
+    d.set("lhs", st.lhs);
+    d.set("rhs", st.rhs);
+    list.push_back(d);
   }
-  return text;
+  return list;
 }
 
-}  // namespace
-
-std::string signature(const FunctionSpec& f, SignatureForm form, const std::string& vehicle) {
+// One signature of a function as templates/signature.mustache writes it: the return type, and
+// each parameter's type in `form`, its name and whether it is an output pointer.
+mu::data signature_data(const FunctionSpec& f, SignatureForm form, const std::string& vehicle) {
+  mu::data d;
   const OutputShape* returned = f.returned_output();
-  std::string text = returned == nullptr ? "void" : type_text(returned->type, form, vehicle);
-  text += " " + f.name + (form == SignatureForm::instantiation ? "<double>(" : "(");
-  for (std::size_t i = 0; i < f.arguments.size(); ++i)
-    text += (i == 0 ? "" : ", ") + argument_text(f.arguments[i], form, vehicle);
-  return text + ")";
+  d.set("return_type", returned == nullptr ? "void" : type_text(returned->type, form, vehicle));
+  d.set("explicit", form == SignatureForm::instantiation);
+  d.set("defaults", form != SignatureForm::instantiation);
+  mu::data parameters{mu::data::type::list};
+  for (std::size_t i = 0; i < f.arguments.size(); ++i) {
+    const Argument& a = f.arguments[i];
+    mu::data pd;
+    pd.set("first", i == 0);
+    pd.set("type", type_text(a.type, form, vehicle));
+    pd.set("name", a.name);
+    pd.set("output", a.role == ArgumentRole::output);
+    parameters.push_back(pd);
+  }
+  d.set("parameters", parameters);
+  return d;
 }
 
-std::vector<RenderedFile> render_model(const RenderInput& in) {
-  const VehicleDescription& vehicle = *in.vehicle;
-  const ModelSymbols& s = *in.symbols;
+// One form of a function (with trig or with q alone): its signatures where the templates write
+// them, and its arguments as a call passes them on.
+mu::data form_data(const FunctionSpec& form, const std::string& vehicle) {
+  mu::data d;
+  d.set("definition", signature_data(form, SignatureForm::definition, vehicle));
+  d.set("instantiation", signature_data(form, SignatureForm::instantiation, vehicle));
+  d.set("member", signature_data(form, SignatureForm::model_member, vehicle));
+  mu::data arguments{mu::data::type::list};
+  for (std::size_t i = 0; i < form.arguments.size(); ++i) {
+    mu::data ad;
+    ad.set("first", i == 0);
+    ad.set("name", form.arguments[i].name);
+    ad.set("trig", form.arguments[i].role == ArgumentRole::trig);
+    arguments.push_back(ad);
+  }
+  d.set("arguments", arguments);
+  return d;
+}
+
+mu::data inputs_data(const std::vector<BodyInput>& inputs) {
+  mu::data list{mu::data::type::list};
+  for (const BodyInput& in : inputs) {
+    mu::data d;
+    d.set("type", in.type);
+    d.set("name", in.name);
+    d.set("value", in.value);
+    d.set("relative", in.relative);
+    list.push_back(d);
+  }
+  return list;
+}
+
+mu::data outputs_data(const std::vector<OutputBody>& outputs) {
+  mu::data list{mu::data::type::list};
+  for (const OutputBody& o : outputs) {
+    mu::data d;
+    d.set("name", o.name);
+    d.set("local", o.local);
+    d.set("type", o.type);
+    d.set("returned", o.returned);
+    d.set("symmetric", o.symmetric);
+    d.set("assignments", statements_data(o.assignments));
+    d.set("mirrored", statements_data(o.mirrored));
+    list.push_back(d);
+  }
+  return list;
+}
+
+mu::data body_data(const FunctionBody& body) {
+  mu::data d;
+  d.set("unused_arguments", strings_data(body.unused_arguments));
+  d.set("inputs", inputs_data(body.inputs));
+  d.set("num_temporaries", std::to_string(body.temporaries.size()));
+  d.set("temporaries", statements_data(body.temporaries));
+  d.set("outputs", outputs_data(body.outputs));
+  return d;
+}
+
+// A function's data: the form whose body is emitted (it reads `trig`) and, when the function
+// takes q, the form with q alone that computes trig and calls it.
+mu::data function_data(const FunctionSpec& q_form, const FunctionBody& body,
+                       const std::string& vehicle) {
+  const FunctionSpec f = with_euler_trig(q_form);
+  mu::data fd;
+  fd.set("function", f.name);
+  fd.set("doc_lines", lines_data(break_comment("/// ", one_line(f.doc), "/// ")));
+  fd.set("ops_before", std::to_string(body.ops_before_cse));
+  fd.set("ops_after", std::to_string(body.ops_after_cse));
+  fd.set("num_temporaries", std::to_string(body.temporaries.size()));
+  fd.set("body", body_data(body));
+  const mu::data trig_form = form_data(f, vehicle);
+  fd.set("trig_form", trig_form);
+  mu::data forms{mu::data::type::list};
+  forms.push_back(trig_form);
+  if (f.arguments.size() != q_form.arguments.size()) {
+    const mu::data q = form_data(q_form, vehicle);
+    fd.set("coordinates", q_form.argument(ArgumentRole::coordinates)->name);
+    fd.set("q_form", q);
+    forms.push_back(q);
+  }
+  fd.set("forms", forms);
+  return fd;
+}
+
+mu::data functions_data(const RenderInput& in) {
   const std::vector<FunctionSpec>& specs = *in.functions;
   const std::vector<FunctionBody>& bodies = in.bodies->functions;
   if (bodies.size() != specs.size()) throw std::logic_error("one body per function expected");
-
   mu::data functions{mu::data::type::list};
-  for (std::size_t i = 0; i < specs.size(); ++i) {
-    // The body is the form that reads `trig`; the form with q alone computes it and calls that.
-    const FunctionSpec& q_form = specs[i];
-    const FunctionSpec f = with_euler_trig(q_form);
-    const FunctionBody& body = bodies[i];
-    const std::string& v = vehicle.name;
-    // One form's texts, under `prefix`: its definition's head, its explicit instantiations, and
-    // the Model member that forwards to it.
-    const auto set_form = [&](mu::data& fd, const std::string& prefix, const FunctionSpec& form) {
-      fd.set(prefix + "definition",
-             break_call(0, signature(form, SignatureForm::definition, v) + " noexcept {"));
-      fd.set(prefix + "instantiation",
-             break_call(
-                 0, "template " + signature(form, SignatureForm::instantiation, v) + " noexcept;"));
-      fd.set(prefix + "extern_instantiation",
-             break_call(0, "extern template " + signature(form, SignatureForm::instantiation, v) +
-                               " noexcept;"));
-      fd.set(prefix + "model_member",
-             break_call(
-                 2, "static " + signature(form, SignatureForm::model_member, v) + " noexcept {"));
-      fd.set(prefix + "model_forward",
-             break_call(4, "return remora::" + v + "::" + f.name + "<double>(" +
-                               call_arguments(form, /*trig_from_q=*/false) + ");"));
-    };
-    mu::data fd;
-    const bool has_q_form = f.arguments.size() != q_form.arguments.size();
-    fd.set("has_q_form", has_q_form);
-    if (has_q_form) {
-      set_form(fd, "q_", q_form);
-      fd.set("q_body", break_call(2, "return " + f.name + "(" +
-                                         call_arguments(f, /*trig_from_q=*/true) + ");"));
-    }
-    set_form(fd, "", f);
-    fd.set("function", f.name);
-    fd.set("doc_lines", lines_data(break_comment("/// ", one_line(f.doc), "/// ")));
-    fd.set("body", body.text);
-    fd.set("ops_before", std::to_string(body.ops_before_cse));
-    fd.set("ops_after", std::to_string(body.ops_after_cse));
-    fd.set("num_temporaries", std::to_string(body.temporaries));
-    functions.push_back(fd);
-  }
+  for (std::size_t i = 0; i < specs.size(); ++i)
+    functions.push_back(function_data(specs[i], bodies[i], in.vehicle->name));
+  return functions;
+}
 
+mu::data params_data(const ModelSymbols& s) {
   mu::data params{mu::data::type::list};
   for (const Parameter& p : s.table) {
     const std::string comment =
@@ -195,57 +283,92 @@ std::vector<RenderedFile> render_model(const RenderInput& in) {
     pd.set("comment_lines", lines_data(break_comment("  /// ", comment, "  ///   ")));
     params.push_back(pd);
   }
+  return params;
+}
+
+mu::data derived_data(const ModelBodies& bodies) {
   mu::data derived{mu::data::type::list};
-  for (std::size_t k = 0; k < in.bodies->derived_expressions.size(); ++k) {
+  for (std::size_t k = 0; k < bodies.derived_expressions.size(); ++k) {
     mu::data dd;
     dd.set("field", DerivedValues::field(k));
     dd.set("comment_lines",
-           lines_data(break_comment("  /// ", in.bodies->derived_expressions[k], "  ///   ")));
+           lines_data(break_comment("  /// ", bodies.derived_expressions[k], "  ///   ")));
     derived.push_back(dd);
   }
+  return derived;
+}
+
+// The banner of one generated file (templates/banner.mustache), without its final line break.
+std::string banner(const RenderInput& in, const std::string& template_name) {
+  mu::data b;
+  b.set("version", in.version);
+  b.set("template", template_name);
+  b.set("vehicle_file", one_line(in.vehicle_label));
+  b.set("vehicle_sha256", in.vehicle_sha256);
+  b.set("form", in.form);
+  b.set("has_proof", !in.proof.empty());
+  b.set("proof", in.proof);
+  b.set("form_flag", in.form_flag);
+  std::string text = render(fs::path(in.templates_dir) / "banner.mustache", b);
+  if (!text.empty() && text.back() == '\n') text.pop_back();
+  return text;
+}
+
+// What the templates call on besides the data: the partials (kPartials) and the sections that
+// lay out code: {{#code}} as it is, {{#call}} as calls or declarations, {{#statement}} as
+// assignments.
+void add_helpers(const std::string& templates_dir, mu::data* data) {
+  for (const std::string name : kPartials) {
+    // A partial stands inside a line: the line break that ends its file is not part of it.
+    std::string text = read_text(fs::path(templates_dir) / (name + ".mustache"));
+    if (!text.empty() && text.back() == '\n') text.pop_back();
+    data->set(name, mu::partial{[text] { return text; }});
+  }
+  data->set("code", laid_out(&as_is));
+  data->set("call", laid_out(&break_call));
+  data->set("statement", laid_out(&break_statement));
+}
+
+// What every file's template reads: the model's data and the helpers.
+mu::data model_data(const RenderInput& in) {
+  const VehicleDescription& vehicle = *in.vehicle;
+  const ModelBodies& bodies = *in.bodies;
+  std::string upper = vehicle.name;
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   mu::data thrusters{mu::data::type::list};
   for (const auto& t : vehicle.thrusters) thrusters.push_back(mu::data("name", t.name));
 
-  std::string upper = vehicle.name;
-  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  mu::data data;
+  data.set("name", vehicle.name);
+  data.set("vehicle_sha256", in.vehicle_sha256);
+  data.set("version", in.version);
+  data.set("upper_name", upper);
+  data.set("num_params", std::to_string(in.symbols->table.size()));
+  data.set("num_thrusters", std::to_string(vehicle.thrusters.size()));
+  data.set("params", params_data(*in.symbols));
+  data.set("thrusters", thrusters);
+  data.set("functions", functions_data(in));
+  data.set("derived", derived_data(bodies));
+  data.set("num_derived", std::to_string(bodies.derived_expressions.size()));
+  data.set("prepare", body_data(bodies.prepare));
+  data.set("prepare_ops", std::to_string(bodies.prepare.ops_after_cse));
+  data.set("prepare_ops_before", std::to_string(bodies.prepare.ops_before_cse));
+  data.set("prepare_temporaries", std::to_string(bodies.prepare.temporaries.size()));
+  data.set("num_costs", std::to_string(in.functions->size() + 1));
+  data.set("num_functions", std::to_string(in.functions->size()));
+  add_helpers(in.templates_dir, &data);
+  return data;
+}
 
-  const fs::path tdir = in.templates_dir;
-  auto banner = [&](const std::string& template_name) {
-    mu::data b;
-    b.set("version", in.version);
-    b.set("template", template_name);
-    b.set("vehicle_file", one_line(in.vehicle_label));
-    b.set("vehicle_sha256", in.vehicle_sha256);
-    b.set("form", in.form);
-    b.set("has_proof", !in.proof.empty());
-    b.set("proof", in.proof);
-    b.set("form_flag", in.form_flag);
-    std::string text = render(tdir / "banner.mustache", b);
-    if (!text.empty() && text.back() == '\n') text.pop_back();
-    return text;
-  };
+}  // namespace
+
+std::vector<RenderedFile> render_model(const RenderInput& in) {
+  mu::data data = model_data(in);
   std::vector<RenderedFile> files;
   for (const std::string name : {"params.hpp", "model.hpp", "model.cpp"}) {
-    mu::data data;
-    data.set("banner", banner(name + ".mustache"));
-    data.set("name", vehicle.name);
-    data.set("vehicle_sha256", in.vehicle_sha256);
-    data.set("version", in.version);
-    data.set("upper_name", upper);
-    data.set("num_params", std::to_string(s.table.size()));
-    data.set("num_thrusters", std::to_string(vehicle.thrusters.size()));
-    data.set("params", params);
-    data.set("thrusters", thrusters);
-    data.set("functions", functions);
-    data.set("derived", derived);
-    data.set("num_derived", std::to_string(in.bodies->derived_expressions.size()));
-    data.set("prepare_body", in.bodies->prepare.text);
-    data.set("prepare_ops", std::to_string(in.bodies->prepare.ops_after_cse));
-    data.set("prepare_ops_before", std::to_string(in.bodies->prepare.ops_before_cse));
-    data.set("prepare_temporaries", std::to_string(in.bodies->prepare.temporaries));
-    data.set("num_costs", std::to_string(specs.size() + 1));
-    data.set("num_functions", std::to_string(specs.size()));
-    files.push_back({name, no_line_splices(render(tdir / (name + ".mustache"), data))});
+    data.set("banner", banner(in, name + ".mustache"));
+    const fs::path path = fs::path(in.templates_dir) / (name + ".mustache");
+    files.push_back({name, no_line_splices(render(path, data))});
   }
   return files;
 }

@@ -1,7 +1,10 @@
 // Rendering: the Mustache data of a vehicle's model (kainjow mustache, logic-free templates in
-// templates/) and the rendered text of each generated file. Every function signature is built
-// here from its FunctionSpec (the argument types, names and roles), in each of the forms the
-// templates need, and broken to at most kMaxColumns (line_breaking.h); so are the doc comments.
+// templates/) and the rendered text of each generated file. The templates write every function's
+// shape: its signatures (templates/signature.mustache), its output guards, braces and comments,
+// and the declarations of its statements. The data are names, types, flags and the (lhs, rhs)
+// pairs of the bodies (function_body.h). Two sections of the data lay out what they enclose:
+// {{#call}} breaks each line as a call or declaration, {{#statement}} as an assignment, to at
+// most kMaxColumns (line_breaking.h); the doc comments are broken here.
 #pragma once
 
 #include <string>
@@ -13,17 +16,6 @@
 #include "symbols.h"
 
 namespace remora::gen {
-
-/// Where a signature is written, which fixes its Scalar, its qualification and its defaults.
-enum class SignatureForm {
-  definition,     // the template: Scalar, output pointers default to nullptr
-  instantiation,  // an explicit instantiation for double: f<double>(...), no defaults
-  model_member,   // a static member of Model: double, vehicle types qualified, defaults
-};
-
-/// The declaration of `f` in the given form, without the template head and without what follows
-/// ") noexcept", on one line (line_breaking.h breaks it).
-std::string signature(const FunctionSpec& f, SignatureForm form, const std::string& vehicle);
 
 struct RenderInput {
   const VehicleDescription* vehicle = nullptr;
