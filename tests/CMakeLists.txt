@@ -94,6 +94,8 @@ remora_add_test(test_sympy_reference SOURCES test_sympy_reference.cpp
 
 # --- generator command line: determinism, sync of generated/, bad input ---
 remora_add_test(test_generator_cli SOURCES test_generator_cli.cpp LIBS remora_vehicle_file RUNS remora-gen)
+# The templates' side of the generator: the sections that lay out code, the signature partial.
+remora_add_test(test_generator_templates SOURCES test_generator_templates.cpp LIBS remora_symbolic)
 
 # --- the application's command line ---
 remora_add_test(test_dynamics_cli SOURCES test_dynamics_cli.cpp LIBS remora_oracle nlohmann_json::nlohmann_json RUNS remora)
