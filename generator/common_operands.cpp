@@ -45,77 +45,100 @@ std::vector<int> operands(const ExpressionGraph& g, const Node& n) {
   return out;
 }
 
+// Per kind (sum or product) and pair of operand keys (the smaller first): the pair's nodes and
+// how many sums or products of more than two operands have both.
+using PairKey = std::tuple<int /*kind*/, std::uint64_t, std::uint64_t>;
+using PairCount = std::map<PairKey, std::pair<std::pair<int, int>, int>>;
+
+PairCount count_pairs(const ExpressionGraph& g, const std::vector<int>& outputs) {
+  PairCount count;
+  for (int id : reachable(g, outputs)) {
+    if (!is_pairable(g, id)) continue;
+    const Node& n = g.node(id);
+    const std::vector<int> ops = operands(g, n);
+    if (ops.size() < 3 || ops.size() > kMaxPairedOperands) continue;
+    for (std::size_t i = 0; i < ops.size(); ++i)
+      for (std::size_t j = i + 1; j < ops.size(); ++j) {
+        std::uint64_t ka = g.node(ops[i]).key, kb = g.node(ops[j]).key;
+        int a = ops[i], b = ops[j];
+        if (ka > kb) {
+          std::swap(ka, kb);
+          std::swap(a, b);
+        }
+        auto& slot = count[{static_cast<int>(n.kind), ka, kb}];
+        slot = {{a, b}, slot.second + 1};
+      }
+  }
+  return count;
+}
+
+// The pair shared by the most sums or products (at least two), the first in key order among
+// equals; false when none is shared.
+struct SharedPair {
+  NodeKind kind;
+  int a, b;
+};
+bool most_shared_pair(const PairCount& count, SharedPair* shared) {
+  const std::pair<std::pair<int, int>, int>* best = nullptr;
+  NodeKind best_kind = NodeKind::add;
+  for (const auto& [key, value] : count)
+    if (value.second >= 2 && (best == nullptr || value.second > best->second)) {
+      best = &value;
+      best_kind = static_cast<NodeKind>(std::get<0>(key));
+    }
+  if (best == nullptr) return false;
+  *shared = {best_kind, best->first.first, best->first.second};
+  return true;
+}
+
+// The operands of a sum or product of the pair's kind with `pair` in place of a and b, when it
+// has both; a repeated operand (a*a*b) keeps its other copies. False when it has not both.
+bool with_pair(const SharedPair& p, int pair, std::vector<int>* children) {
+  const std::vector<int>& c = *children;
+  if (std::find(c.begin(), c.end(), p.a) == c.end() ||
+      std::find(c.begin(), c.end(), p.b) == c.end())
+    return false;
+  std::vector<int> rest;
+  for (int x : c)
+    if (x != p.a && x != p.b) rest.push_back(x);
+  const auto copies = [&c](int x) { return std::count(c.begin(), c.end(), x); };
+  for (long k = 1; k < copies(p.a); ++k) rest.push_back(p.a);
+  for (long k = 1; k < copies(p.b); ++k) rest.push_back(p.b);
+  rest.push_back(pair);
+  *children = std::move(rest);
+  return true;
+}
+
+// The DAG rebuilt with `pair` in place of the pair's operands wherever both occur together.
+void replace_pair(ExpressionGraph& g, const SharedPair& p, int pair, std::vector<int>* outputs) {
+  std::unordered_map<int, int> memo;
+  std::function<int(int)> rewrite = [&](int id) -> int {
+    const auto hit = memo.find(id);
+    if (hit != memo.end()) return hit->second;
+    const Node n = g.node(id);
+    std::vector<int> children;
+    bool changed = false;
+    for (int c : n.children) {
+      const int r = rewrite(c);
+      changed = changed || r != c;
+      children.push_back(r);
+    }
+    if (n.kind == p.kind && children.size() >= 3 && with_pair(p, pair, &children)) changed = true;
+    const int result = changed ? g.rebuild(n, std::move(children)) : id;
+    memo.emplace(id, result);
+    return result;
+  };
+  for (int& o : *outputs) o = rewrite(o);
+}
+
 }  // namespace
 
 std::vector<int> extract_common_operands(ExpressionGraph& g, std::vector<int> outputs) {
   for (int round = 0; round < kMaxRounds; ++round) {
-    // Count every operand pair of every product and sum with more than two operands.
-    using PairKey = std::tuple<int /*kind*/, std::uint64_t, std::uint64_t>;
-    std::map<PairKey, std::pair<std::pair<int, int>, int>> count;
-    for (int id : reachable(g, outputs)) {
-      if (!is_pairable(g, id)) continue;
-      const Node& n = g.node(id);
-      const std::vector<int> ops = operands(g, n);
-      if (ops.size() < 3 || ops.size() > kMaxPairedOperands) continue;
-      for (std::size_t i = 0; i < ops.size(); ++i)
-        for (std::size_t j = i + 1; j < ops.size(); ++j) {
-          std::uint64_t ka = g.node(ops[i]).key, kb = g.node(ops[j]).key;
-          int a = ops[i], b = ops[j];
-          if (ka > kb) {
-            std::swap(ka, kb);
-            std::swap(a, b);
-          }
-          auto& slot = count[{static_cast<int>(n.kind), ka, kb}];
-          slot = {{a, b}, slot.second + 1};
-        }
-    }
-    const std::pair<std::pair<int, int>, int>* best = nullptr;
-    NodeKind best_kind = NodeKind::add;
-    for (const auto& [key, value] : count)
-      if (value.second >= 2 && (best == nullptr || value.second > best->second)) {
-        best = &value;
-        best_kind = static_cast<NodeKind>(std::get<0>(key));
-      }
-    if (best == nullptr) break;
-    const int a = best->first.first, b = best->first.second;
-    const int pair = best_kind == NodeKind::mul ? g.product(1.0, "1", {a, b}) : g.sum({a, b});
-
-    // Rebuild the DAG with the pair in place of a and b wherever both occur together.
-    std::unordered_map<int, int> memo;
-    std::function<int(int)> rewrite = [&](int id) -> int {
-      const auto hit = memo.find(id);
-      if (hit != memo.end()) return hit->second;
-      const Node n = g.node(id);
-      std::vector<int> children;
-      bool changed = false;
-      for (int c : n.children) {
-        const int r = rewrite(c);
-        changed = changed || r != c;
-        children.push_back(r);
-      }
-      if (n.kind == best_kind && children.size() >= 3) {
-        auto ia = std::find(children.begin(), children.end(), a);
-        auto ib = std::find(children.begin(), children.end(), b);
-        if (ia != children.end() && ib != children.end()) {
-          std::vector<int> rest;
-          for (int c : children)
-            if (c != a && c != b) rest.push_back(c);
-          // A repeated operand (a*a*b) keeps its other copies.
-          const auto copies = [&](int x) {
-            return std::count(children.begin(), children.end(), x);
-          };
-          for (long k = 1; k < copies(a); ++k) rest.push_back(a);
-          for (long k = 1; k < copies(b); ++k) rest.push_back(b);
-          rest.push_back(pair);
-          children = std::move(rest);
-          changed = true;
-        }
-      }
-      const int result = changed ? g.rebuild(n, std::move(children)) : id;
-      memo.emplace(id, result);
-      return result;
-    };
-    for (int& o : outputs) o = rewrite(o);
+    SharedPair p{};
+    if (!most_shared_pair(count_pairs(g, outputs), &p)) break;
+    const int pair = p.kind == NodeKind::mul ? g.product(1.0, "1", {p.a, p.b}) : g.sum({p.a, p.b});
+    replace_pair(g, p, pair, &outputs);
   }
   return outputs;
 }

@@ -195,6 +195,74 @@ double as_double(const GiNaC::numeric& v) {
 }
 }  // namespace
 
+ExpressionGraph::Signed ExpressionGraph::convert_sum(const GiNaC::ex& e) {
+  Node n;
+  n.kind = NodeKind::add;
+  for (std::size_t i = 0; i < e.nops(); ++i) n.children.push_back(materialise(convert(e.op(i))));
+  const int plus = intern(n);
+  const int minus = negate(plus);
+  // The canonical sign: the one whose node has the smaller key.
+  if (nodes_[static_cast<std::size_t>(minus)].key < nodes_[static_cast<std::size_t>(plus)].key)
+    return {minus, -1};
+  return {plus, 1};
+}
+
+ExpressionGraph::Signed ExpressionGraph::convert_product(const GiNaC::ex& e) {
+  GiNaC::numeric c = 1;
+  std::vector<int> factors;
+  for (std::size_t i = 0; i < e.nops(); ++i) {
+    const GiNaC::ex f = e.op(i);
+    if (GiNaC::is_a<GiNaC::numeric>(f)) {
+      const GiNaC::numeric& v = GiNaC::ex_to<GiNaC::numeric>(f);
+      if (!v.is_rational())
+        throw UnsupportedExpression("not an exact rational number: " + to_text(f));
+      c *= v;
+      continue;
+    }
+    const Signed sf = convert(f);
+    if (sf.sign < 0) c = -c;
+    factors.push_back(sf.id);
+  }
+  return {product(as_double(c), to_text(c), std::move(factors)), 1};
+}
+
+ExpressionGraph::Signed ExpressionGraph::convert_power(const GiNaC::ex& e) {
+  const GiNaC::ex exponent = e.op(1);
+  if (!GiNaC::is_a<GiNaC::numeric>(exponent) ||
+      !GiNaC::ex_to<GiNaC::numeric>(exponent).is_rational())
+    throw UnsupportedExpression("power with a non-rational exponent: " + to_text(e));
+  const GiNaC::numeric r = GiNaC::ex_to<GiNaC::numeric>(exponent);
+  Node n;
+  n.kind = NodeKind::power;
+  n.exp_num = r.numer().to_long();
+  n.exp_den = r.denom().to_long();
+  if (n.exp_den != 1 && n.exp_den != 2)
+    throw UnsupportedExpression("power with an exponent other than n or n/2: " + to_text(e));
+  Signed result{0, 1};
+  Signed base = convert(e.op(0));
+  if (base.sign < 0 && n.exp_den == 1) {
+    result.sign = (n.exp_num % 2 == 0) ? 1 : -1;  // (-b)^n = (-1)^n b^n
+  } else {
+    base.id = materialise(base);
+  }
+  n.children.push_back(base.id);
+  result.id = intern(std::move(n));
+  return result;
+}
+
+ExpressionGraph::Signed ExpressionGraph::convert_function(const GiNaC::ex& e) {
+  Node n;
+  n.kind = NodeKind::function;
+  n.name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+  if (n.name != "sin" && n.name != "cos" && n.name != "abs")
+    throw UnsupportedExpression("function without a C++ translation: " + to_text(e));
+  const Signed arg = convert(e.op(0));
+  n.children.push_back(arg.id);
+  // sin is odd, cos and abs are even.
+  const int sign = arg.sign < 0 && n.name == "sin" ? -1 : 1;
+  return {intern(std::move(n)), sign};
+}
+
 ExpressionGraph::Signed ExpressionGraph::convert(const GiNaC::ex& e) {
   const auto cached = memo_.find(e);
   if (cached != memo_.end()) return cached->second;
@@ -211,64 +279,13 @@ ExpressionGraph::Signed ExpressionGraph::convert(const GiNaC::ex& e) {
       throw UnsupportedExpression("not an exact rational number: " + to_text(e));
     result.id = number(as_double(v), to_text(e));
   } else if (GiNaC::is_a<GiNaC::add>(e)) {
-    Node n;
-    n.kind = NodeKind::add;
-    for (std::size_t i = 0; i < e.nops(); ++i) n.children.push_back(materialise(convert(e.op(i))));
-    const int plus = intern(n);
-    const int minus = negate(plus);
-    // The canonical sign: the one whose node has the smaller key.
-    if (nodes_[static_cast<std::size_t>(minus)].key < nodes_[static_cast<std::size_t>(plus)].key)
-      result = {minus, -1};
-    else
-      result = {plus, 1};
+    result = convert_sum(e);
   } else if (GiNaC::is_a<GiNaC::mul>(e)) {
-    GiNaC::numeric c = 1;
-    std::vector<int> factors;
-    for (std::size_t i = 0; i < e.nops(); ++i) {
-      const GiNaC::ex f = e.op(i);
-      if (GiNaC::is_a<GiNaC::numeric>(f)) {
-        const GiNaC::numeric& v = GiNaC::ex_to<GiNaC::numeric>(f);
-        if (!v.is_rational())
-          throw UnsupportedExpression("not an exact rational number: " + to_text(f));
-        c *= v;
-        continue;
-      }
-      const Signed sf = convert(f);
-      if (sf.sign < 0) c = -c;
-      factors.push_back(sf.id);
-    }
-    result.id = product(as_double(c), to_text(c), std::move(factors));
+    result = convert_product(e);
   } else if (GiNaC::is_a<GiNaC::power>(e)) {
-    const GiNaC::ex exponent = e.op(1);
-    if (!GiNaC::is_a<GiNaC::numeric>(exponent) ||
-        !GiNaC::ex_to<GiNaC::numeric>(exponent).is_rational())
-      throw UnsupportedExpression("power with a non-rational exponent: " + to_text(e));
-    const GiNaC::numeric r = GiNaC::ex_to<GiNaC::numeric>(exponent);
-    Node n;
-    n.kind = NodeKind::power;
-    n.exp_num = r.numer().to_long();
-    n.exp_den = r.denom().to_long();
-    if (n.exp_den != 1 && n.exp_den != 2)
-      throw UnsupportedExpression("power with an exponent other than n or n/2: " + to_text(e));
-    Signed base = convert(e.op(0));
-    if (base.sign < 0 && n.exp_den == 1) {
-      result.sign = (n.exp_num % 2 == 0) ? 1 : -1;  // (-b)^n = (-1)^n b^n
-    } else {
-      base.id = materialise(base);
-    }
-    n.children.push_back(base.id);
-    result.id = intern(std::move(n));
+    result = convert_power(e);
   } else if (GiNaC::is_a<GiNaC::function>(e)) {
-    Node n;
-    n.kind = NodeKind::function;
-    n.name = GiNaC::ex_to<GiNaC::function>(e).get_name();
-    if (n.name != "sin" && n.name != "cos" && n.name != "abs")
-      throw UnsupportedExpression("function without a C++ translation: " + to_text(e));
-    const Signed arg = convert(e.op(0));
-    n.children.push_back(arg.id);
-    // sin is odd, cos and abs are even.
-    if (arg.sign < 0 && n.name == "sin") result.sign = -1;
-    result.id = intern(std::move(n));
+    result = convert_function(e);
   } else {
     throw UnsupportedExpression("expression kind without a C++ translation: " + to_text(e));
   }

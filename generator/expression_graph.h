@@ -67,6 +67,11 @@ class ExpressionGraph {
     int sign;
   };
   Signed convert(const GiNaC::ex& e);
+  // convert() of each kind of expression: a sum, a product, a power, a function call.
+  Signed convert_sum(const GiNaC::ex& e);
+  Signed convert_product(const GiNaC::ex& e);
+  Signed convert_power(const GiNaC::ex& e);
+  Signed convert_function(const GiNaC::ex& e);
   int materialise(Signed s);  // a node equal to sign * node(id)
   int negate(int id);
   int intern(Node n);

@@ -44,7 +44,13 @@ std::vector<BreakPoint> break_points(const std::string& s, std::size_t from) {
 
 }  // namespace
 
-std::string break_code_line(const std::string& text, const CodeLayout& layout) {
+namespace {
+
+// The column of continuation lines outside parentheses: layout.continuation, or aligned with the
+// text's first byte past breakable_from; indent + 4 where that leaves too little room (for
+// the longest piece between two break points).
+std::size_t continuation_column(const std::string& text, const CodeLayout& layout,
+                                const std::vector<BreakPoint>& points) {
   std::size_t continuation = layout.continuation;
   if (continuation == 0) {
     std::size_t first = layout.breakable_from;
@@ -52,8 +58,6 @@ std::string break_code_line(const std::string& text, const CodeLayout& layout) {
     continuation = layout.indent + columns(text.substr(0, first));
     if (continuation + 40 > kMaxColumns) continuation = layout.indent + 4;
   }
-  const std::vector<BreakPoint> points = break_points(text, layout.breakable_from);
-  // Aligned continuation lines must leave room for the longest piece between two break points.
   std::size_t longest = 0;
   for (std::size_t i = 0; i + 1 < points.size(); ++i) {
     const std::size_t from = points[i].next;
@@ -62,6 +66,55 @@ std::string break_code_line(const std::string& text, const CodeLayout& layout) {
   if (!points.empty()) longest = std::max(longest, columns(text.substr(points.back().next)));
   if (continuation + longest > kMaxColumns && continuation > layout.indent + 4)
     continuation = layout.indent + 4;
+  return continuation;
+}
+
+// Where the line that starts at byte `start` and column `column` ends, from break point k on:
+// among the points whose line fits, the best ranked past the first 40% of the room (the
+// rightmost of them), else the rightmost that fits, else the first one.
+std::size_t choose_break(const std::string& text, const std::vector<BreakPoint>& points,
+                         std::size_t k, std::size_t start, std::size_t column) {
+  const std::size_t least = column + (kMaxColumns - column) * 2 / 5;
+  std::size_t chosen = points.size(), rightmost = points.size();
+  int best_rank = 0;
+  for (std::size_t i = k; i < points.size(); ++i) {
+    const std::size_t end_column = column + columns(text.substr(start, points[i].end - start));
+    if (end_column > kMaxColumns) break;
+    rightmost = i;
+    if (end_column >= least && (chosen == points.size() || points[i].rank <= best_rank)) {
+      chosen = i;
+      best_rank = points[i].rank;
+    }
+  }
+  if (chosen == points.size()) chosen = rightmost != points.size() ? rightmost : k;
+  return chosen;
+}
+
+// The column of the line after break point `chosen`: inside parentheses opened past
+// breakable_from, just after the opening one (as clang-format aligns) when that leaves room for
+// the next piece; else `continuation`. `lines` holds the start byte and column of each line.
+std::size_t next_line_column(const std::string& text, const CodeLayout& layout,
+                             const std::vector<BreakPoint>& points, std::size_t chosen,
+                             const std::vector<std::pair<std::size_t, std::size_t>>& lines,
+                             std::size_t continuation) {
+  const BreakPoint& b = points[chosen];
+  if (b.open == std::string::npos || b.open < layout.breakable_from) return continuation;
+  auto line = lines.begin();
+  for (auto l = lines.begin(); l != lines.end() && l->first <= b.open; ++l) line = l;
+  const std::size_t aligned =
+      line->second + columns(text.substr(line->first, b.open - line->first)) + 1;
+  const std::size_t piece_end = chosen + 1 < points.size() ? points[chosen + 1].end : text.size();
+  if (aligned + 30 <= kMaxColumns &&
+      aligned + columns(text.substr(b.next, piece_end - b.next)) <= kMaxColumns)
+    return aligned;
+  return continuation;
+}
+
+}  // namespace
+
+std::string break_code_line(const std::string& text, const CodeLayout& layout) {
+  const std::vector<BreakPoint> points = break_points(text, layout.breakable_from);
+  const std::size_t continuation = continuation_column(text, layout, points);
   std::string out(layout.indent, ' ');
   std::size_t start = 0, column = layout.indent;
   std::vector<std::pair<std::size_t, std::size_t>> lines{{0, layout.indent}};  // start, column
@@ -69,39 +122,12 @@ std::string break_code_line(const std::string& text, const CodeLayout& layout) {
   while (column + columns(text.substr(start)) > kMaxColumns) {
     while (k < points.size() && points[k].end <= start) ++k;
     if (k == points.size()) break;  // nothing left to break at
-    // Break points whose line fits; among those past the first 40% of the room, the best ranked
-    // (the rightmost of them), else the rightmost that fits, else the first one.
-    const std::size_t least = column + (kMaxColumns - column) * 2 / 5;
-    std::size_t chosen = points.size(), rightmost = points.size();
-    int best_rank = 0;
-    for (std::size_t i = k; i < points.size(); ++i) {
-      const std::size_t end_column = column + columns(text.substr(start, points[i].end - start));
-      if (end_column > kMaxColumns) break;
-      rightmost = i;
-      if (end_column >= least && (chosen == points.size() || points[i].rank <= best_rank)) {
-        chosen = i;
-        best_rank = points[i].rank;
-      }
-    }
-    if (chosen == points.size()) chosen = rightmost != points.size() ? rightmost : k;
-    // Inside parentheses opened past breakable_from, the continuation line starts just after the
-    // opening one (as clang-format aligns), when that leaves room for the next piece.
-    const BreakPoint& b = points[chosen];
-    std::size_t next_column = continuation;
-    if (b.open != std::string::npos && b.open >= layout.breakable_from) {
-      auto line = lines.begin();
-      for (auto l = lines.begin(); l != lines.end() && l->first <= b.open; ++l) line = l;
-      const std::size_t aligned =
-          line->second + columns(text.substr(line->first, b.open - line->first)) + 1;
-      const std::size_t piece_end =
-          chosen + 1 < points.size() ? points[chosen + 1].end : text.size();
-      if (aligned + 30 <= kMaxColumns &&
-          aligned + columns(text.substr(b.next, piece_end - b.next)) <= kMaxColumns)
-        next_column = aligned;
-    }
-    out += text.substr(start, b.end - start);
+    const std::size_t chosen = choose_break(text, points, k, start, column);
+    const std::size_t next_column =
+        next_line_column(text, layout, points, chosen, lines, continuation);
+    out += text.substr(start, points[chosen].end - start);
     out += "\n" + std::string(next_column, ' ');
-    start = b.next;
+    start = points[chosen].next;
     column = next_column;
     lines.emplace_back(start, column);
   }

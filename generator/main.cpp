@@ -24,109 +24,134 @@
 #define REMORA_TEMPLATES_DIR "templates"
 #endif
 
-int main(int argc, char** argv) try {  // the try: nothing escapes main, even from the set-up
-  namespace fs = std::filesystem;
-  CLI::App app{
-      "remora-gen: derive a vehicle's equations of motion by Lagrange's equations and "
-      "emit optimized C++ (Remora " REMORA_VERSION ")"};
-  std::string vehicle_path, out_dir, source_root;
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandLine {
+  std::string vehicle_path, out_dir, source_root, expect_name;
   std::string templates_dir = remora::data_dir("templates", REMORA_TEMPLATES_DIR);
-  bool quiet = false, no_factoring = false, stop_before_rename = false, perturb = false;
   std::string form = "factored";
+  bool quiet = false, no_factoring = false, stop_before_rename = false, perturb = false;
   int dummy_symbols = 0;
-  app.add_option("vehicle", vehicle_path, "vehicle description file (YAML)")->required();
-  app.add_option("--out", out_dir, "output folder; files go to OUT/<vehicle name>/")->required();
-  app.add_option("--templates", templates_dir, "folder of the *.mustache templates")
+};
+
+void add_options(CLI::App& app, CommandLine* c) {
+  app.add_option("vehicle", c->vehicle_path, "vehicle description file (YAML)")->required();
+  app.add_option("--out", c->out_dir, "output folder; files go to OUT/<vehicle name>/")->required();
+  app.add_option("--templates", c->templates_dir, "folder of the *.mustache templates")
       ->capture_default_str();
-  app.add_option("--source-root", source_root,
+  app.add_option("--source-root", c->source_root,
                  "show the vehicle file in banners relative to this folder");
-  std::string expect_name;
-  app.add_option("--expect-name", expect_name,
+  app.add_option("--expect-name", c->expect_name,
                  "fail unless the file's name field is this (used by remora_add_vehicle)");
-  app.add_flag("--quiet", quiet, "print nothing on success");
-  app.add_option("--form", form,
+  app.add_flag("--quiet", c->quiet, "print nothing on success");
+  app.add_option("--form", c->form,
                  "factored: Kirchhoff's body-frame form over shared intermediates, emitted where "
                  "it is proved equal to Lagrange's; expanded: Lagrange's expressions as derived")
       ->check(CLI::IsMember({"factored", "expanded"}))
       ->capture_default_str();
-  app.add_flag("--no-factoring", no_factoring,
+  app.add_flag("--no-factoring", c->no_factoring,
                "skip the Horner factoring of sums before CSE (to measure what it gains)");
-  app.add_option("--dummy-symbols", dummy_symbols,
+  app.add_option("--dummy-symbols", c->dummy_symbols,
                  "create this many unused symbols first (tests that output does not depend on "
                  "GiNaC's symbol serials)")
       ->group("");  // hidden
-  app.add_flag("--perturb-body-frame", perturb,
+  app.add_flag("--perturb-body-frame", c->perturb,
                "leave the Coriolis terms out of the body-frame form (tests that the proof fails "
                "and the expanded form is emitted)")
       ->group("");  // hidden
-  app.add_flag("--stop-before-rename", stop_before_rename,
+  app.add_flag("--stop-before-rename", c->stop_before_rename,
                "stop (SIGSTOP) once the outputs are staged under their temporary names, before "
                "any rename (tests kill it there)")
       ->group("");  // hidden
-  CLI11_PARSE(app, argc, argv);
+}
 
-  try {
-    for (int i = 0; i < dummy_symbols; ++i) GiNaC::realsymbol dummy("dummy" + std::to_string(i));
-    std::vector<GiNaC::realsymbol> keep(static_cast<std::size_t>(dummy_symbols));
-
-    const auto start = std::chrono::steady_clock::now();
-    const remora::VehicleDescription vehicle = remora::read_vehicle_file(vehicle_path);
-    if (!expect_name.empty() && vehicle.name != expect_name)
-      throw remora::VehicleFileError(
-          vehicle_path, vehicle.name_line, "name",
-          "is '" + vehicle.name + "' but the build names this vehicle '" + expect_name + "'");
-    remora::gen::DerivationOptions derivation;
-    derivation.form = form == "expanded" ? remora::gen::EmittedForm::expanded
+remora::gen::DerivedModel derive(const CommandLine& c, const remora::VehicleDescription& vehicle) {
+  if (!c.expect_name.empty() && vehicle.name != c.expect_name)
+    throw remora::VehicleFileError(
+        c.vehicle_path, vehicle.name_line, "name",
+        "is '" + vehicle.name + "' but the build names this vehicle '" + c.expect_name + "'");
+  remora::gen::DerivationOptions derivation;
+  derivation.form = c.form == "expanded" ? remora::gen::EmittedForm::expanded
                                          : remora::gen::EmittedForm::factored;
-    if (perturb) derivation.perturbation = remora::gen::BodyFramePerturbation::drop_coriolis;
-    const remora::gen::DerivedModel model = remora::gen::derive_model(vehicle, derivation);
-    for (const std::string& note : model.notes)
-      std::cerr << "remora-gen: " << vehicle_path << ": " << note << "\n";
-    const auto derived = std::chrono::steady_clock::now();
+  if (c.perturb) derivation.perturbation = remora::gen::BodyFramePerturbation::drop_coriolis;
+  remora::gen::DerivedModel model = remora::gen::derive_model(vehicle, derivation);
+  for (const std::string& note : model.notes)
+    std::cerr << "remora-gen: " << c.vehicle_path << ": " << note << "\n";
+  return model;
+}
 
-    remora::gen::EmitOptions options;
-    options.out_dir = out_dir;
-    options.templates_dir = templates_dir;
-    options.vehicle_label =
-        source_root.empty()
-            ? vehicle_path
-            : fs::relative(fs::absolute(vehicle_path), fs::absolute(source_root)).generic_string();
-    options.vehicle_sha256 = remora::gen::sha256_of_file(vehicle_path);
-    options.version = REMORA_VERSION;
-    options.factor_sums = !no_factoring;
-    if (stop_before_rename) options.before_renames = [] { std::raise(SIGSTOP); };
-    const remora::gen::EmitReport report = remora::gen::emit_model(vehicle, model, options);
-    const auto end = std::chrono::steady_clock::now();
+remora::gen::EmitOptions emit_options(const CommandLine& c) {
+  remora::gen::EmitOptions options;
+  options.out_dir = c.out_dir;
+  options.templates_dir = c.templates_dir;
+  options.vehicle_label = c.source_root.empty() ? c.vehicle_path
+                                                : fs::relative(fs::absolute(c.vehicle_path),
+                                                               fs::absolute(c.source_root))
+                                                      .generic_string();
+  options.vehicle_sha256 = remora::gen::sha256_of_file(c.vehicle_path);
+  options.version = REMORA_VERSION;
+  options.factor_sums = !c.no_factoring;
+  if (c.stop_before_rename) options.before_renames = [] { std::raise(SIGSTOP); };
+  return options;
+}
 
-    if (!quiet) {
-      using ms = std::chrono::duration<double, std::milli>;
-      fmt::print(
-          "remora-gen: {} ({} thrusters, {} parameters): derived in {:.0f} ms, emitted in "
-          "{:.0f} ms\n",
-          vehicle.name, vehicle.thrusters.size(), model.symbols.table.size(),
-          ms(derived - start).count(), ms(end - derived).count());
-      fmt::print("  {:<18} {:>12} {:>11} {:>12}\n", "function", "ops (tree)", "ops (CSE)",
-                 "temporaries");
-      fmt::print("  form: {}\n", remora::gen::form_description(model));
-      if (model.form == remora::gen::EmittedForm::factored)
-        fmt::print("  proved: {}\n", remora::gen::proof_description(model));
-      for (const auto& f : report.functions)
-        fmt::print("  {:<18} {:>12} {:>11} {:>12}\n", f.name, f.ops_before_cse, f.ops_after_cse,
-                   f.temporaries);
-      for (const auto& f : report.files) fmt::print("  wrote {}\n", f);
-    }
-    return 0;
-  } catch (const remora::VehicleFileError& e) {
-    std::cerr << "remora-gen: error: " << e.what() << "\n";
-    return 2;
-  } catch (const remora::gen::UnsupportedExpression& e) {
-    std::cerr << "remora-gen: error: " << vehicle_path << ": cannot emit C++ for " << e.what()
-              << "\n";
-    return 3;
-  } catch (const std::exception& e) {
-    std::cerr << "remora-gen: error: " << e.what() << "\n";
-    return 1;
-  }
+void print_report(const remora::VehicleDescription& vehicle, const remora::gen::DerivedModel& model,
+                  const remora::gen::EmitReport& report, double derive_ms, double emit_ms) {
+  fmt::print(
+      "remora-gen: {} ({} thrusters, {} parameters): derived in {:.0f} ms, emitted in "
+      "{:.0f} ms\n",
+      vehicle.name, vehicle.thrusters.size(), model.symbols.table.size(), derive_ms, emit_ms);
+  fmt::print("  {:<18} {:>12} {:>11} {:>12}\n", "function", "ops (tree)", "ops (CSE)",
+             "temporaries");
+  fmt::print("  form: {}\n", remora::gen::form_description(model));
+  if (model.form == remora::gen::EmittedForm::factored)
+    fmt::print("  proved: {}\n", remora::gen::proof_description(model));
+  for (const auto& f : report.functions)
+    fmt::print("  {:<18} {:>12} {:>11} {:>12}\n", f.name, f.ops_before_cse, f.ops_after_cse,
+               f.temporaries);
+  for (const auto& f : report.files) fmt::print("  wrote {}\n", f);
+}
+
+// Derives and emits the vehicle's model; the exit status (0, or that of the error).
+int run(const CommandLine& c) try {
+  for (int i = 0; i < c.dummy_symbols; ++i) GiNaC::realsymbol dummy("dummy" + std::to_string(i));
+  std::vector<GiNaC::realsymbol> keep(static_cast<std::size_t>(c.dummy_symbols));
+
+  const auto start = std::chrono::steady_clock::now();
+  const remora::VehicleDescription vehicle = remora::read_vehicle_file(c.vehicle_path);
+  const remora::gen::DerivedModel model = derive(c, vehicle);
+  const auto derived = std::chrono::steady_clock::now();
+  const remora::gen::EmitReport report = remora::gen::emit_model(vehicle, model, emit_options(c));
+  const auto end = std::chrono::steady_clock::now();
+
+  using ms = std::chrono::duration<double, std::milli>;
+  if (!c.quiet)
+    print_report(vehicle, model, report, ms(derived - start).count(), ms(end - derived).count());
+  return 0;
+} catch (const remora::VehicleFileError& e) {
+  std::cerr << "remora-gen: error: " << e.what() << "\n";
+  return 2;
+} catch (const remora::gen::UnsupportedExpression& e) {
+  std::cerr << "remora-gen: error: " << c.vehicle_path << ": cannot emit C++ for " << e.what()
+            << "\n";
+  return 3;
+} catch (const std::exception& e) {
+  std::cerr << "remora-gen: error: " << e.what() << "\n";
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {  // the try: nothing escapes main, even from the set-up
+  CLI::App app{
+      "remora-gen: derive a vehicle's equations of motion by Lagrange's equations and "
+      "emit optimized C++ (Remora " REMORA_VERSION ")"};
+  CommandLine command_line;
+  add_options(app, &command_line);
+  CLI11_PARSE(app, argc, argv);
+  return run(command_line);
 } catch (const std::exception& e) {
   std::cerr << "remora-gen: error: " << e.what() << "\n";
   return 1;
