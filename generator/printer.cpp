@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
+#include <string>
 #include <unordered_map>
 
 namespace remora::gen {
@@ -35,6 +37,34 @@ bool natural_less(const std::string& a, const std::string& b) {
   return a.size() - i < b.size() - j;
 }
 
+// The text with its calls spelled `std::abs(`, `std::sqrt(`, `std::sin(`, `std::cos(`: the key
+// terms and factors are ordered by. The emitted calls are unqualified (the model's namespace
+// declares `using std::abs;` ...), and the order of a sum's terms fixes its rounding, so the
+// order must not depend on the spelling.
+std::string ordering_key(const std::string& text) {
+  static constexpr std::array<const char*, 4> kCalls = {"abs(", "sqrt(", "sin(", "cos("};
+  std::string key;
+  key.reserve(text.size() + 16);
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const bool boundary =
+        i == 0 || !(std::isalnum(static_cast<unsigned char>(text[i - 1])) || text[i - 1] == '_' ||
+                    text[i - 1] == '.' || text[i - 1] == ':');
+    if (boundary)
+      for (const char* call : kCalls)
+        if (text.compare(i, std::char_traits<char>::length(call), call) == 0) {
+          key += "std::";
+          break;
+        }
+    key += text[i];
+  }
+  return key;
+}
+
+// natural_less of the ordering keys.
+bool ordered_before(const std::string& a, const std::string& b) {
+  return natural_less(ordering_key(a), ordering_key(b));
+}
+
 struct Text {
   std::string s;
   long ops = 0;
@@ -64,7 +94,7 @@ class Printer {
           if (!given.empty()) return {std::move(given), 1};
         }
         Text arg = print(n.children.at(0));
-        return {"std::" + n.name + "(" + arg.s + ")", arg.ops + 1};
+        return {n.name + "(" + arg.s + ")", arg.ops + 1};
       }
     }
     throw std::logic_error("unreachable node kind");
@@ -101,7 +131,7 @@ class Printer {
     }
     std::sort(terms.begin(), terms.end(), [](const Term& a, const Term& b) {
       if (a.negative != b.negative) return !a.negative;
-      return natural_less(a.text.s, b.text.s);
+      return ordered_before(a.text.s, b.text.s);
     });
     Text out;
     for (std::size_t i = 0; i < terms.size(); ++i) {
@@ -142,7 +172,7 @@ class Printer {
     const bool negative = coefficient < 0;
     out.negative = absorb_sign && negative;
     const double magnitude = negative ? -coefficient : coefficient;
-    auto by_text = [](const Text& a, const Text& b) { return natural_less(a.s, b.s); };
+    auto by_text = [](const Text& a, const Text& b) { return ordered_before(a.s, b.s); };
     std::sort(numerator.begin(), numerator.end(), by_text);
     std::sort(denominator.begin(), denominator.end(), by_text);
     std::vector<Text> parts;
@@ -170,7 +200,7 @@ class Printer {
     return out;
   }
 
-  // base^(num/den) for num > 0, den in {1, 2}: products and std::sqrt.
+  // base^(num/den) for num > 0, den in {1, 2}: products and sqrt.
   Text power_text(const Node& n, long num, long den) {
     Text base = print(n.children.at(0));
     const bool compound = inline_node(n.children[0]) &&
@@ -185,7 +215,7 @@ class Printer {
       if (i > 0) ++out.ops;
     }
     if (den == 2) {
-      out.s += (whole == 0 ? "" : " * ") + std::string("std::sqrt(") + base.s + ")";
+      out.s += (whole == 0 ? "" : " * ") + std::string("sqrt(") + base.s + ")";
       out.ops += 1 + (whole == 0 ? 0 : 1);
     }
     return out;

@@ -149,6 +149,10 @@ remora_add_test(test_controller SOURCES test_controller.cpp LIBS remora_control 
 remora_add_test(test_plant SOURCES test_plant.cpp LIBS remora_control micro_auv tilted_auv)
 remora_add_test(test_divergence_prediction SOURCES test_divergence_prediction.cpp LIBS remora_control micro_auv)
 remora_add_test(test_uncertainty SOURCES test_uncertainty.cpp LIBS remora_control micro_auv tilted_auv)
+# The model on SIMD batches of draws: compiled for the batches' architecture (REMORA_SIMD_FLAGS),
+# skipped on a processor without it.
+remora_add_test(test_simd_model SOURCES test_simd_model.cpp LIBS remora_control micro_auv remora_simd)
+target_compile_options(test_simd_model PRIVATE ${REMORA_SIMD_FLAGS})
 
 # --- benchmarks (Google Benchmark; not a test: speed is measured, never asserted) ---
 if(REMORA_BUILD_BENCHMARKS)
@@ -165,6 +169,14 @@ target_link_libraries(remora_bench_sympy PRIVATE micro_auv micro_auv_sympy bench
                       remora_warnings)
 target_include_directories(remora_bench_sympy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(remora_bench_sympy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
+
+# The model per draw, one at a time against four draws in one AVX2 batch (docs/performance.md).
+add_executable(remora_bench_simd bench/bench_simd.cpp)
+target_link_libraries(remora_bench_simd PRIVATE remora_control micro_auv remora_simd
+                      benchmark::benchmark remora_warnings)
+target_include_directories(remora_bench_simd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(remora_bench_simd PRIVATE ${REMORA_SIMD_FLAGS})
+set_target_properties(remora_bench_simd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 
 add_executable(remora_bench_loop bench/bench_closed_loop.cpp)
 target_link_libraries(remora_bench_loop PRIVATE remora_app micro_auv micro_auv_expanded remora_oracle benchmark::benchmark remora_warnings)

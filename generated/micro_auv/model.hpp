@@ -27,6 +27,13 @@
 
 namespace remora::micro_auv {
 
+// The functions the equations call, unqualified: a Scalar of another namespace (a SIMD batch of
+// draws, an automatic-differentiation number) brings its own by argument-dependent lookup.
+using std::abs;
+using std::cos;
+using std::sin;
+using std::sqrt;
+
 template <typename Scalar>
 using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
 template <typename Scalar>
@@ -268,8 +275,7 @@ struct EulerTrig {
 
 template <typename Scalar>
 EulerTrig<Scalar> euler_trig(const Vector6<Scalar>& q) noexcept {
-  return {std::sin(q(3)), std::cos(q(3)), std::sin(q(4)),
-          std::cos(q(4)), std::sin(q(5)), std::cos(q(5))};
+  return {sin(q(3)), cos(q(3)), sin(q(4)), cos(q(4)), sin(q(5)), cos(q(5))};
 }
 
 /// M(q) = d2T/dqdot2 [kg, kg m, kg m^2] (equations.md §2; full, not diagonal — erratum).
@@ -393,26 +399,26 @@ void bias_vector(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& 
   const Scalar _tmp22 = _tmp3 * _tmp10 - _tmp8 * _tmp20;
   const Scalar _tmp23 = _tmp2 * x_dot_r + _tmp21 * y_dot_r + _tmp22 * z_dot_r;
   const Scalar _tmp24 = (_tmp6 * _tmp12 - _tmp16 * _tmp17) * d.c2
-                        + (p.X_u + p.X_uu * std::abs(_tmp23)) * _tmp23 + _tmp6 * _tmp19
+                        + (p.X_u + p.X_uu * abs(_tmp23)) * _tmp23 + _tmp6 * _tmp19
                         - _tmp17 * _tmp18;
   const Scalar _tmp25 = _tmp2 * phi_dot_r + _tmp3 * theta_dot_r;
   const Scalar _tmp26 = _tmp23 * d.c7;
   const Scalar _tmp27 = (_tmp17 * _tmp23 - _tmp12 * _tmp25) * d.c1
-                        + (p.Y_v + p.Y_vv * std::abs(_tmp16)) * _tmp16 + _tmp17 * _tmp26
+                        + (p.Y_v + p.Y_vv * abs(_tmp16)) * _tmp16 + _tmp17 * _tmp26
                         - _tmp19 * _tmp25;
   const Scalar _tmp28 = (_tmp6 * _tmp23 - _tmp16 * _tmp25) * d.c0
-                        + (p.Z_w + p.Z_ww * std::abs(_tmp12)) * _tmp12 + _tmp18 * _tmp25
+                        + (p.Z_w + p.Z_ww * abs(_tmp12)) * _tmp12 + _tmp18 * _tmp25
                         - _tmp6 * _tmp26;
   const Scalar _tmp29 = psi_dot_r * theta_dot_r;
-  const Scalar _tmp30 = (p.K_p + p.K_pp * std::abs(_tmp25)) * _tmp25 + _tmp6 * _tmp17 * d.c11
+  const Scalar _tmp30 = (p.K_p + p.K_pp * abs(_tmp25)) * _tmp25 + _tmp6 * _tmp17 * d.c11
                         + _tmp16 * _tmp19 - _tmp12 * _tmp18
                         - ((-_tmp4 * psi_dot_r - _tmp20 * theta_dot_r) * phi_dot_r + _tmp1 * _tmp29)
                         * d.c5;
-  const Scalar _tmp31 = (p.M_q + p.M_qq * std::abs(_tmp6)) * _tmp6 + _tmp12 * _tmp26
+  const Scalar _tmp31 = (p.M_q + p.M_qq * abs(_tmp6)) * _tmp6 + _tmp12 * _tmp26
                         + _tmp17 * _tmp25 * d.c9 - _tmp19 * _tmp23
                         - ((_tmp13 * theta_dot_r - _tmp2 * psi_dot_r) * phi_dot_r - _tmp3 * _tmp29)
                         * d.c3;
-  const Scalar _tmp32 = (p.N_r + p.N_rr * std::abs(_tmp17)) * _tmp17 + _tmp6 * _tmp25 * d.c12
+  const Scalar _tmp32 = (p.N_r + p.N_rr * abs(_tmp17)) * _tmp17 + _tmp6 * _tmp25 * d.c12
                         + _tmp18 * _tmp23 - _tmp16 * _tmp26
                         + _tmp0 * phi_dot_r * theta_dot_r * d.c4;
   if (H != nullptr) {
@@ -557,26 +563,26 @@ void dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scalar>& q,
   const Scalar _tmp28 = _tmp24 * d.c0;
   const Scalar _tmp29 = _tmp8 * x_dot_r + _tmp19 * y_dot_r + _tmp20 * z_dot_r;
   const Scalar _tmp30 = (_tmp23 * _tmp24 - _tmp25 * _tmp26) * d.c2
-                        + (p.X_u + p.X_uu * std::abs(_tmp29)) * _tmp29 + _tmp23 * _tmp28
+                        + (p.X_u + p.X_uu * abs(_tmp29)) * _tmp29 + _tmp23 * _tmp28
                         - _tmp26 * _tmp27;
   const Scalar _tmp31 = _tmp0 * theta_dot_r + _tmp8 * phi_dot_r;
   const Scalar _tmp32 = _tmp29 * d.c7;
   const Scalar _tmp33 = (_tmp26 * _tmp29 - _tmp24 * _tmp31) * d.c1
-                        + (p.Y_v + p.Y_vv * std::abs(_tmp25)) * _tmp25 + _tmp26 * _tmp32
+                        + (p.Y_v + p.Y_vv * abs(_tmp25)) * _tmp25 + _tmp26 * _tmp32
                         - _tmp28 * _tmp31;
   const Scalar _tmp34 = (_tmp23 * _tmp29 - _tmp25 * _tmp31) * d.c0
-                        + (p.Z_w + p.Z_ww * std::abs(_tmp24)) * _tmp24 + _tmp27 * _tmp31
+                        + (p.Z_w + p.Z_ww * abs(_tmp24)) * _tmp24 + _tmp27 * _tmp31
                         - _tmp23 * _tmp32;
   const Scalar _tmp35 = psi_dot_r * theta_dot_r;
-  const Scalar _tmp36 = (p.K_p + p.K_pp * std::abs(_tmp31)) * _tmp31 + _tmp23 * _tmp26 * d.c11
+  const Scalar _tmp36 = (p.K_p + p.K_pp * abs(_tmp31)) * _tmp31 + _tmp23 * _tmp26 * d.c11
                         + _tmp25 * _tmp28 - _tmp24 * _tmp27
                         - ((-_tmp2 * psi_dot_r - _tmp18 * theta_dot_r) * phi_dot_r + _tmp7 * _tmp35)
                         * d.c5;
-  const Scalar _tmp37 = (p.M_q + p.M_qq * std::abs(_tmp23)) * _tmp23 + _tmp24 * _tmp32
+  const Scalar _tmp37 = (p.M_q + p.M_qq * abs(_tmp23)) * _tmp23 + _tmp24 * _tmp32
                         + _tmp26 * _tmp31 * d.c9 - _tmp28 * _tmp29
                         - ((_tmp11 * theta_dot_r - _tmp8 * psi_dot_r) * phi_dot_r - _tmp0 * _tmp35)
                         * d.c3;
-  const Scalar _tmp38 = (p.N_r + p.N_rr * std::abs(_tmp26)) * _tmp26 + _tmp23 * _tmp31 * d.c12
+  const Scalar _tmp38 = (p.N_r + p.N_rr * abs(_tmp26)) * _tmp26 + _tmp23 * _tmp31 * d.c12
                         + _tmp27 * _tmp29 - _tmp25 * _tmp32
                         + _tmp1 * phi_dot_r * theta_dot_r * d.c4;
   if (M != nullptr) {
@@ -723,26 +729,25 @@ void inverse_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   const Scalar _tmp22 = _tmp13 * d.c6;
   const Scalar _tmp23 = _tmp19 * d.c7;
   const Scalar _tmp24 = (_tmp2 * qddot(2) + _tmp4 * qddot(1) + _tmp5 * qddot(0) + _tmp19 * _tmp20
-                         - _tmp13 * _tmp15) * d.c0 + (p.Z_w + p.Z_ww * std::abs(_tmp21)) * _tmp21
+                         - _tmp13 * _tmp15) * d.c0 + (p.Z_w + p.Z_ww * abs(_tmp21)) * _tmp21
                         + _tmp15 * _tmp22 - _tmp20 * _tmp23;
   const Scalar _tmp25 = _tmp5 * phi_dot_r + psi_dot_r;
   const Scalar _tmp26 = _tmp21 * d.c0;
-  const Scalar _tmp27 = (p.X_u + p.X_uu * std::abs(_tmp19)) * _tmp19 + _tmp20 * _tmp26
-                        - _tmp22 * _tmp25 - (_tmp13 * _tmp25 + _tmp14 * qddot(0) + _tmp17 * qddot(1)
-                                             + _tmp18 * qddot(2) - _tmp20 * _tmp21) * d.c2;
-  const Scalar _tmp28 = (p.Y_v + p.Y_vv * std::abs(_tmp13)) * _tmp13 + _tmp23 * _tmp25
-                        - _tmp15 * _tmp26 - (_tmp9 * qddot(1) + _tmp10 * qddot(2)
-                                             + _tmp12 * qddot(0) + _tmp15 * _tmp21
-                                             - _tmp19 * _tmp25) * d.c1;
+  const Scalar _tmp27 = (p.X_u + p.X_uu * abs(_tmp19)) * _tmp19 + _tmp20 * _tmp26 - _tmp22 * _tmp25
+                        - (_tmp13 * _tmp25 + _tmp14 * qddot(0) + _tmp17 * qddot(1)
+                           + _tmp18 * qddot(2) - _tmp20 * _tmp21) * d.c2;
+  const Scalar _tmp28 = (p.Y_v + p.Y_vv * abs(_tmp13)) * _tmp13 + _tmp23 * _tmp25 - _tmp15 * _tmp26
+                        - (_tmp9 * qddot(1) + _tmp10 * qddot(2) + _tmp12 * qddot(0)
+                           + _tmp15 * _tmp21 - _tmp19 * _tmp25) * d.c1;
   const Scalar _tmp29 = (_tmp0 * phi_dot_r * theta_dot_r + _tmp5 * qddot(3) + qddot(5)) * d.c4
-                        + (p.N_r + p.N_rr * std::abs(_tmp25)) * _tmp25 + _tmp15 * _tmp20 * d.c12
+                        + (p.N_r + p.N_rr * abs(_tmp25)) * _tmp25 + _tmp15 * _tmp20 * d.c12
                         + _tmp19 * _tmp22 - _tmp13 * _tmp23;
   const Scalar _tmp30 = psi_dot_r * theta_dot_r;
-  const Scalar _tmp31 = (p.K_p + p.K_pp * std::abs(_tmp15)) * _tmp15 + _tmp13 * _tmp26
+  const Scalar _tmp31 = (p.K_p + p.K_pp * abs(_tmp15)) * _tmp15 + _tmp13 * _tmp26
                         + _tmp20 * _tmp25 * d.c11 - _tmp21 * _tmp22
                         - ((-_tmp11 * psi_dot_r - _tmp16 * theta_dot_r) * phi_dot_r + _tmp8 * _tmp30
                            + _tmp6 * qddot(4) + _tmp14 * qddot(3)) * d.c5;
-  const Scalar _tmp32 = (p.M_q + p.M_qq * std::abs(_tmp20)) * _tmp20 + _tmp15 * _tmp25 * d.c9
+  const Scalar _tmp32 = (p.M_q + p.M_qq * abs(_tmp20)) * _tmp20 + _tmp15 * _tmp25 * d.c9
                         + _tmp21 * _tmp23 - _tmp19 * _tmp26
                         - ((_tmp7 * theta_dot_r - _tmp14 * psi_dot_r) * phi_dot_r - _tmp6 * _tmp30
                            + _tmp8 * qddot(4) + _tmp12 * qddot(3)) * d.c3;
@@ -812,20 +817,20 @@ void forward_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   const Scalar _tmp23 = _tmp10 * d.c7;
   const Scalar _tmp24 = (_tmp14 * d.c36 + p.d1_d_z * tau(3) + p.d2_d_z * tau(4) + p.d3_d_z * tau(5)
                          + p.s1_d_z * tau(0) + p.s2_d_z * tau(1) + p.s3_d_z * tau(2)
-                         - ((p.Z_w + p.Z_ww * std::abs(_tmp16)) * _tmp16 + _tmp21 * _tmp22
+                         - ((p.Z_w + p.Z_ww * abs(_tmp16)) * _tmp16 + _tmp21 * _tmp22
                             - _tmp13 * _tmp23)) * d.c39 + _tmp20 * _tmp22 - _tmp10 * _tmp13;
   const Scalar _tmp25 = _tmp6 * phi_dot_r + psi_dot_r;
   const Scalar _tmp26 = _tmp16 * d.c0;
   const Scalar _tmp27 = _tmp13 * _tmp16 - (_tmp9 * d.c36 + p.d1_d_x * tau(3) + p.d2_d_x * tau(4)
                                            + p.d3_d_x * tau(5) + p.s1_d_x * tau(0)
                                            + p.s2_d_x * tau(1) + p.s3_d_x * tau(2)
-                                           - ((p.X_u + p.X_uu * std::abs(_tmp10)) * _tmp10
+                                           - ((p.X_u + p.X_uu * abs(_tmp10)) * _tmp10
                                               + _tmp13 * _tmp26 - _tmp21 * _tmp25)) * d.c38
                         - _tmp20 * _tmp25;
   const Scalar _tmp28 = _tmp10 * _tmp25 - (_tmp19 * d.c36 + p.d1_d_y * tau(3) + p.d2_d_y * tau(4)
                                            + p.d3_d_y * tau(5) + p.s1_d_y * tau(0)
                                            + p.s2_d_y * tau(1) + p.s3_d_y * tau(2)
-                                           - ((p.Y_v + p.Y_vv * std::abs(_tmp20)) * _tmp20
+                                           - ((p.Y_v + p.Y_vv * abs(_tmp20)) * _tmp20
                                               + _tmp23 * _tmp25 - _tmp22 * _tmp26)) * d.c37
                         - _tmp16 * _tmp22;
   const Scalar _tmp29 = psi_dot_r * theta_dot_r;
@@ -837,7 +842,7 @@ void forward_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   const Scalar _tmp35 = ((_tmp3 * p.r_B_y - _tmp1 * p.r_B_x) * _tmp0 - _tmp6 * p.r_B_z) * _tmp4;
   const Scalar _tmp36 = -((-_tmp3 * _tmp35 - _tmp30 * _tmp32 - _tmp33 * _tmp34) * d.c10
                           + d.c15 * tau(0) + d.c23 * tau(3) + d.c28 * tau(5)
-                          - ((p.K_p + p.K_pp * std::abs(_tmp22)) * _tmp22 + _tmp13 * _tmp25 * d.c11
+                          - ((p.K_p + p.K_pp * abs(_tmp22)) * _tmp22 + _tmp13 * _tmp25 * d.c11
                              + _tmp20 * _tmp26 - _tmp16 * _tmp21) - d.c16 * tau(1) - d.c21 * tau(2)
                           - d.c27 * tau(4)) * d.c41 - ((-_tmp7 * theta_dot_r - _tmp11 * psi_dot_r)
                                                        * phi_dot_r + _tmp1 * _tmp29);
@@ -845,7 +850,7 @@ void forward_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scal
   const Scalar _tmp38 = _tmp17 * _tmp31;
   const Scalar _tmp39 = -((-_tmp1 * _tmp35 - _tmp30 * _tmp37 - _tmp33 * _tmp38) * d.c10
                           + d.c20 * tau(2) + d.c30 * tau(5)
-                          - ((p.M_q + p.M_qq * std::abs(_tmp13)) * _tmp13 + _tmp16 * _tmp23
+                          - ((p.M_q + p.M_qq * abs(_tmp13)) * _tmp13 + _tmp16 * _tmp23
                              + _tmp22 * _tmp25 * d.c9 - _tmp10 * _tmp26) - d.c13 * tau(0)
                           - d.c18 * tau(1) - d.c24 * tau(3) - d.c26 * tau(4)) * d.c40
                         - ((_tmp17 * theta_dot_r - _tmp2 * psi_dot_r) * phi_dot_r - _tmp3 * _tmp29);
@@ -857,7 +862,7 @@ void forward_dynamics(const PreparedParams<Scalar>& prepared, const Vector6<Scal
     qddot_(3) = _tmp32 * _tmp36 + _tmp37 * _tmp39;
     qddot_(4) = _tmp1 * _tmp39 + _tmp3 * _tmp36;
     qddot_(5) = (_tmp33 * d.c42 + d.c29 * tau(5)
-                 - ((p.N_r + p.N_rr * std::abs(_tmp25)) * _tmp25 + _tmp10 * _tmp21
+                 - ((p.N_r + p.N_rr * abs(_tmp25)) * _tmp25 + _tmp10 * _tmp21
                     + _tmp13 * _tmp22 * d.c12 - _tmp20 * _tmp23) - d.c14 * tau(0) - d.c17 * tau(1)
                  - d.c19 * tau(2) - d.c22 * tau(3) - d.c25 * tau(4)) * d.c43
                 - _tmp0 * phi_dot_r * theta_dot_r + _tmp34 * _tmp36 + _tmp38 * _tmp39;

@@ -37,6 +37,8 @@ PROGRAMS = [
                           "the CSV's number text"),
     ("remora_bench_campaign", "a campaign's throughput: shard 1/20 of the 1000-draw S3 campaign "
                               "on 1 and 2 threads"),
+    ("remora_bench_simd", "the model per draw: four draws one at a time against four in one AVX2 "
+                          "batch"),
 ]
 FLAGS = ["--benchmark_enable_random_interleaving=true", "--benchmark_report_aggregates_only=true"]
 
