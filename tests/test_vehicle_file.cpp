@@ -11,7 +11,7 @@
 #include "remora/vehicle_file/vehicle_file.h"
 
 #ifndef REMORA_SOURCE_DIR
-#define REMORA_SOURCE_DIR "/work/main"
+#error "REMORA_SOURCE_DIR: the source folder, defined by tests/CMakeLists.txt"
 #endif
 
 namespace {
