@@ -520,6 +520,109 @@ std::uint64_t campaign_run_seed(std::uint64_t campaign_seed, long run) {
   return derived_seed(derived_seed(campaign_seed, 3), static_cast<std::uint64_t>(run));
 }
 
+namespace {
+
+using Rows = std::map<std::tuple<long, int, int>, std::string>;  // runs.csv's lines by key_of
+
+// Refuses a folder whose campaign.json is of another campaign, unless --resume (checked by
+// kept_rows) or --replace.
+void check_folder_campaign(const CampaignOptions& o, const json& identity,
+                           const std::string& identity_path) {
+  if (o.resume || o.replace || !fs::exists(identity_path)) return;
+  const json previous = read_campaign_json(identity_path);
+  if (previous != identity)
+    throw std::invalid_argument(identity_path + ": the folder holds another campaign (" +
+                                previous.dump() +
+                                "); choose another --out, --resume the "
+                                "same campaign, or --replace it");
+}
+
+// --resume: the whole rows of the folder's runs.csv that belong to this campaign's shard.
+Rows kept_rows(const CampaignOptions& o, const Campaign& c, const json& identity,
+               const std::string& csv_path, const std::string& identity_path) {
+  if (!o.resume || !fs::exists(csv_path)) return {};
+  if (!fs::exists(identity_path))
+    throw std::invalid_argument(o.out_dir + ": has runs.csv but no campaign.json to resume");
+  const json previous = read_campaign_json(identity_path);
+  if (previous != identity)
+    throw std::invalid_argument(identity_path + ": another campaign (" + previous.dump() +
+                                "); resume needs the same scenario, seed, runs, mode, "
+                                "controllers, version and shard");
+  RowPlan plan;
+  plan.runs = o.runs;
+  plan.shard = o.shard;
+  plan.shards = o.shards;
+  plan.signs = c.signs;
+  for (ControllerKind k : c.controllers) plan.controllers.emplace_back(to_string(k));
+  plan.mode = to_string(c.mode);
+  return rows_of(read_text_file(csv_path), c.columns, csv_path, plan);
+}
+
+// The folder's runs.csv as a journal: the kept rows, then every finished run appended with one
+// write(2). The folder's files are replaced only when the first new row is ready, so a campaign
+// that fails before (no memory, a bad scenario at run time) leaves the folder as it was. A
+// failed write (a full disk) is cut back to the rows before it, which stay whole: --resume
+// continues from there.
+class RowJournal {
+ public:
+  RowJournal(std::string csv_path, std::string identity_path, std::string identity_text,
+             std::string kept_text)
+      : csv_path_(std::move(csv_path)),
+        identity_path_(std::move(identity_path)),
+        identity_text_(std::move(identity_text)),
+        kept_text_(std::move(kept_text)) {}
+  RowJournal(const RowJournal&) = delete;
+  RowJournal& operator=(const RowJournal&) = delete;
+  ~RowJournal() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+
+  /// Appends a row; false (and error() says why) when it could not, and for every row after.
+  bool append(const std::string& line) {
+    if (!error_.empty() || !open()) return false;
+    const off_t before = ::lseek(fd_, 0, SEEK_END);
+    std::size_t written = 0;
+    int cause = 0;
+    while (written < line.size()) {
+      const ssize_t n = ::write(fd_, line.data() + written, line.size() - written);
+      if (n <= 0) {
+        cause = n < 0 ? errno : 0;
+        break;
+      }
+      written += static_cast<std::size_t>(n);
+    }
+    if (written == line.size()) return true;
+    if (before >= 0) static_cast<void>(::ftruncate(fd_, before));
+    error_ = fmt::format(
+        "{}: a row could not be written: {}; the campaign stopped there, "
+        "its rows so far are whole (--resume continues)",
+        csv_path_, cause == 0 ? "short write" : std::strerror(cause));
+    return false;
+  }
+  const std::string& error() const { return error_; }
+
+ private:
+  bool open() {
+    if (fd_ >= 0) return true;
+    try {
+      write_file_atomically(identity_path_, identity_text_);
+      write_file_atomically(csv_path_, kept_text_);
+    } catch (const std::exception& e) {
+      error_ = e.what();
+      return false;
+    }
+    fd_ = ::open(csv_path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    if (fd_ < 0) error_ = csv_path_ + ": cannot be opened for appending";
+    return fd_ >= 0;
+  }
+
+  std::string csv_path_, identity_path_, identity_text_, kept_text_;
+  int fd_ = -1;
+  std::string error_;
+};
+
+}  // namespace
+
 CampaignReport run_campaign(const CampaignOptions& o) {
   const Campaign c = prepare(o);
   json identity = c.identity;
@@ -529,91 +632,27 @@ CampaignReport run_campaign(const CampaignOptions& o) {
   const OutputFolderLock lock(o.out_dir);
   const std::string csv_path = o.out_dir + "/runs.csv";
   const std::string identity_path = o.out_dir + "/campaign.json";
-  if (!o.resume && !o.replace && fs::exists(identity_path)) {
-    const json previous = read_campaign_json(identity_path);
-    if (previous != identity)
-      throw std::invalid_argument(identity_path + ": the folder holds another campaign (" +
-                                  previous.dump() +
-                                  "); choose another --out, --resume the "
-                                  "same campaign, or --replace it");
-  }
-
-  std::map<std::tuple<long, int, int>, std::string> done;
-  if (o.resume && fs::exists(csv_path)) {
-    if (!fs::exists(identity_path))
-      throw std::invalid_argument(o.out_dir + ": has runs.csv but no campaign.json to resume");
-    const json previous = read_campaign_json(identity_path);
-    if (previous != identity)
-      throw std::invalid_argument(identity_path + ": another campaign (" + previous.dump() +
-                                  "); resume needs the same scenario, seed, runs, mode, "
-                                  "controllers, version and shard");
-    RowPlan plan;
-    plan.runs = o.runs;
-    plan.shard = o.shard;
-    plan.shards = o.shards;
-    plan.signs = c.signs;
-    for (ControllerKind k : c.controllers) plan.controllers.emplace_back(to_string(k));
-    plan.mode = to_string(c.mode);
-    done = rows_of(read_text_file(csv_path), c.columns, csv_path, plan);
-  }
-  // The journal: the kept rows, then every finished run appended with one write(2). The
-  // folder's files are replaced only once the first new row is ready: a campaign that fails
-  // before (no memory, a bad scenario at run time) leaves the folder as it was.
-  int fd = -1;
-  const auto open_journal = [&]() {
-    write_file_atomically(identity_path, identity.dump(2) + "\n");
-    write_file_atomically(csv_path, sorted_csv(c.columns, done));
-    fd = ::open(csv_path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-    if (fd < 0) throw std::runtime_error(csv_path + ": cannot be opened for appending");
-  };
+  check_folder_campaign(o, identity, identity_path);
+  Rows done = kept_rows(o, c, identity, csv_path, identity_path);
 
   const TaskPlan plan = tasks_of(c, o.runs, o.shard, o.shards);
   std::set<std::tuple<long, int, int>> kept;
   for (const auto& row : done) kept.insert(row.first);
-
   CampaignReport report;
   report.tasks = plan.size();
   report.kept = static_cast<long>(done.size());
-  std::string error;
-  report.ran =
-      execute(c, plan, kept, o.jobs, o.progress, [&](const Task& t, const RowFields& fields) {
-        const std::string line = row_line(fields);
-        if (!error.empty()) return false;
-        if (fd < 0) {
-          try {
-            open_journal();
-          } catch (const std::exception& e) {
-            error = e.what();
-            return false;
-          }
-          if (fd < 0) return false;
-        }
-        // A failed write (a full disk) is cut back to the rows before it, which
-        // stay whole: --resume continues from there.
-        const off_t before = ::lseek(fd, 0, SEEK_END);
-        std::size_t written = 0;
-        int cause = 0;
-        while (written < line.size()) {
-          const ssize_t n = ::write(fd, line.data() + written, line.size() - written);
-          if (n <= 0) {
-            cause = n < 0 ? errno : 0;
-            break;
-          }
-          written += static_cast<std::size_t>(n);
-        }
-        if (written != line.size()) {
-          if (before >= 0) static_cast<void>(::ftruncate(fd, before));
-          error = fmt::format(
-              "{}: a row could not be written: {}; the campaign stopped there, "
-              "its rows so far are whole (--resume continues)",
-              csv_path, cause == 0 ? "short write" : std::strerror(cause));
-          return false;
-        }
-        done.emplace(key_of(t), line);
-        return true;
-      });
-  if (fd >= 0) ::close(fd);
-  if (!error.empty()) throw std::runtime_error(error);
+  {
+    RowJournal journal(csv_path, identity_path, identity.dump(2) + "\n",
+                       sorted_csv(c.columns, done));
+    report.ran =
+        execute(c, plan, kept, o.jobs, o.progress, [&](const Task& t, const RowFields& fields) {
+          const std::string line = row_line(fields);
+          if (!journal.append(line)) return false;
+          done.emplace(key_of(t), line);
+          return true;
+        });
+    if (!journal.error().empty()) throw std::runtime_error(journal.error());
+  }
   write_outputs(o.out_dir, sorted_csv(c.columns, done), identity, c.seed, report);
   return report;
 }
@@ -645,18 +684,17 @@ CampaignResult compute_campaign(const CampaignOptions& o) {
   return result;
 }
 
-CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::string& out_dir) {
-  if (dirs.empty()) throw std::invalid_argument("campaign-merge: no folder given");
-  for (const std::string& dir : dirs)
-    if (fs::weakly_canonical(dir) == fs::weakly_canonical(out_dir))
-      throw std::invalid_argument(dir + ": is also the --out folder; merge into another one");
-  json identity;
-  int shards = 0;
-  std::set<int> seen;
-  std::string header;
-  std::vector<std::string> columns;
-  std::map<std::tuple<long, int, int>, std::string> rows;
-  for (const std::string& dir : dirs) {
+namespace {
+
+// The shards of one campaign, folder by folder: their common campaign.json (less the shard), the
+// shards seen, runs.csv's columns and every row once.
+class ShardMerge {
+ public:
+  explicit ShardMerge(std::string first_dir) : first_dir_(std::move(first_dir)) {}
+
+  /// Adds a shard's folder: its campaign.json must be the first folder's but for the shard, its
+  /// shard new, its runs.csv complete, and its runs in no other shard.
+  void add(const std::string& dir) {
     const std::string id_path = dir + "/campaign.json";
     if (!fs::exists(id_path))
       throw std::invalid_argument(dir + ": no campaign.json (not a campaign folder)");
@@ -666,59 +704,92 @@ CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::
     if (!shard)
       throw std::invalid_argument(id_path + ": field 'shard' is not K/N with 1 <= K <= N: '" +
                                   shard_text + "'");
-    const int k = shard->k, n = shard->n;
     id.erase("shard");
-    if (identity.is_null()) {
-      identity = id;
-      shards = n;
-    } else if (id != identity || n != shards) {
-      throw std::invalid_argument(dir + ": another campaign than " + dirs.front() +
+    check_same_campaign(dir, id, shard->n);
+    if (!seen_.insert(shard->k).second)
+      throw std::invalid_argument(dir + ": shard " + shard_text + " is given twice");
+    add_rows(dir, id_path, *shard, shard_text);
+  }
+
+  /// Throws unless every shard 1..N and every row of the campaign are there.
+  void check_complete() const {
+    for (int k = 1; k <= shards_; ++k)
+      if (!seen_.count(k))
+        throw std::invalid_argument(
+            fmt::format("campaign-merge: shard {}/{} is missing", k, shards_));
+    const RowPlan whole = plan_of(identity_, 1, 1, first_dir_ + "/campaign.json");
+    const std::size_t expected =
+        static_cast<std::size_t>(whole.runs) * whole.signs.size() * whole.controllers.size();
+    if (rows_.size() != expected)
+      throw std::invalid_argument(fmt::format(
+          "campaign-merge: {} rows, the campaign has {}: a shard is incomplete (resume it)",
+          rows_.size(), expected));
+  }
+
+  const json& identity() const { return identity_; }
+  const std::vector<std::string>& columns() const { return columns_; }
+  const Rows& rows() const { return rows_; }
+
+ private:
+  void check_same_campaign(const std::string& dir, const json& id, int shards) {
+    if (identity_.is_null()) {
+      identity_ = id;
+      shards_ = shards;
+    } else if (id != identity_ || shards != shards_) {
+      throw std::invalid_argument(dir + ": another campaign than " + first_dir_ +
                                   " (campaign.json differs: " + id.dump() + " against " +
-                                  identity.dump() + " with " + std::to_string(shards) +
+                                  identity_.dump() + " with " + std::to_string(shards_) +
                                   " shards); merge only the shards of one campaign");
     }
-    if (!seen.insert(k).second)
-      throw std::invalid_argument(dir + ": shard " + shard_text + " is given twice");
+  }
+
+  void add_rows(const std::string& dir, const std::string& id_path, const Shard& shard,
+                const std::string& shard_text) {
     const std::string text = read_text_file(dir + "/runs.csv");
-    const std::string first = text.substr(0, text.find('\n'));
-    if (header.empty()) {
-      header = first;
-      columns = csv::split(first);
-    }
-    const RowPlan plan = plan_of(identity, k, n, id_path);
-    const auto shard_rows = rows_of(text, columns, dir + "/runs.csv", plan);
+    if (columns_.empty()) columns_ = csv::split(text.substr(0, text.find('\n')));
+    const RowPlan plan = plan_of(identity_, shard.k, shard.n, id_path);
+    const Rows shard_rows = rows_of(text, columns_, dir + "/runs.csv", plan);
     // Every row of the shard's plan: runs k-1, k-1+n, ... below `runs`, each controller and sign.
-    const long shard_runs = plan.runs >= k ? (plan.runs - k) / n + 1 : 0;
-    const std::size_t shard_expected =
+    const long shard_runs = plan.runs >= shard.k ? (plan.runs - shard.k) / shard.n + 1 : 0;
+    const std::size_t expected =
         static_cast<std::size_t>(shard_runs) * plan.signs.size() * plan.controllers.size();
-    if (shard_rows.size() != shard_expected)
+    if (shard_rows.size() != expected)
       throw std::invalid_argument(fmt::format(
           "{}: shard {} has {} of its {} rows: it is incomplete (resume it with --shard {})", dir,
-          shard_text, shard_rows.size(), shard_expected, shard_text));
-    for (auto& [key, line] : shard_rows)
-      if (!rows.emplace(key, line).second)
-        throw std::invalid_argument(dir + ": run " + std::to_string(std::get<0>(key)) +
+          shard_text, shard_rows.size(), expected, shard_text));
+    for (const auto& row : shard_rows)
+      if (!rows_.emplace(row.first, row.second).second)
+        throw std::invalid_argument(dir + ": run " + std::to_string(std::get<0>(row.first)) +
                                     " is also in another shard");
   }
-  for (int k = 1; k <= shards; ++k)
-    if (!seen.count(k))
-      throw std::invalid_argument(fmt::format("campaign-merge: shard {}/{} is missing", k, shards));
-  // Every task of the campaign, once.
-  const RowPlan whole = plan_of(identity, 1, 1, dirs.front() + "/campaign.json");
-  const std::size_t expected =
-      static_cast<std::size_t>(whole.runs) * whole.signs.size() * whole.controllers.size();
-  if (rows.size() != expected)
-    throw std::invalid_argument(fmt::format(
-        "campaign-merge: {} rows, the campaign has {}: a shard is incomplete (resume it)",
-        rows.size(), expected));
+
+  std::string first_dir_;
+  json identity_;
+  int shards_ = 0;
+  std::set<int> seen_;
+  std::vector<std::string> columns_;
+  Rows rows_;
+};
+
+}  // namespace
+
+CampaignReport merge_campaigns(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  if (dirs.empty()) throw std::invalid_argument("campaign-merge: no folder given");
+  for (const std::string& dir : dirs)
+    if (fs::weakly_canonical(dir) == fs::weakly_canonical(out_dir))
+      throw std::invalid_argument(dir + ": is also the --out folder; merge into another one");
+  ShardMerge merge(dirs.front());
+  for (const std::string& dir : dirs) merge.add(dir);
+  merge.check_complete();
   const OutputFolderLock lock(out_dir);  // creates it; one writer at a time
+  json identity = merge.identity();
   identity["shard"] = "1/1";
   CampaignReport report;
-  report.tasks = static_cast<long>(rows.size());
+  report.tasks = static_cast<long>(merge.rows().size());
   report.kept = report.tasks;
   const std::uint64_t seed =
       campaign_field<std::uint64_t>(identity, "seed", dirs.front() + "/campaign.json");
-  write_outputs(out_dir, sorted_csv(columns, rows), identity, seed, report);
+  write_outputs(out_dir, sorted_csv(merge.columns(), merge.rows()), identity, seed, report);
   return report;
 }
 
