@@ -26,6 +26,7 @@
 #include <system_error>
 #include <functional>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -258,13 +259,22 @@ int run_campaign_command(remora::CampaignOptions options, bool quiet, bool plot)
   return 0;
 }
 
-}  // namespace
+// ----------------------------------------------------------------------------------------------
+// The subcommands: each adds its options to its own state and returns what it does.
 
-int main(int argc, char** argv) try {  // the try: nothing escapes main, even from the set-up
-  CLI::App app{"remora: model-based control of small underwater vehicles"};
-  app.require_subcommand(1);
+// What a subcommand does once the command line is parsed; its exit status.
+using Action = std::function<int()>;
+struct Subcommand {
+  CLI::App* app;
+  Action action;
+};
 
-  std::string vehicle_file, model_name = "micro_auv";
+// `remora model` and `remora dynamics`: a built-in generated model, described or evaluated.
+std::vector<Subcommand> add_model_commands(CLI::App& app) {
+  struct State {
+    std::string vehicle_file, model_name = "micro_auv";
+  };
+  const auto state = std::make_shared<State>();
   std::vector<std::string> models;
   for (const auto& v : remora::built_in_vehicles()) models.emplace_back(v.name);
   CLI::App* model = app.add_subcommand("model",
@@ -275,131 +285,228 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
       "read JSON lines {\"q\",\"qdot\",\"tau\",\"vc\"} on standard input and write M, "
       "H, S and qddot for each");
   for (CLI::App* command : {model, dynamics}) {
-    command->add_option("--model", model_name, "the built-in generated model")
+    command->add_option("--model", state->model_name, "the built-in generated model")
         ->capture_default_str()
         ->check(CLI::IsMember(models));
-    command->add_option("--vehicle", vehicle_file,
+    command->add_option("--vehicle", state->vehicle_file,
                         "evaluate with this vehicle file's values (same structure as the model)");
   }
-  app.set_version_flag(
-      "--version", [] { return remora::version_report(); },
-      "print the version and the built-in generated models' provenance");
-  std::string scenario_file, out_dir = "out";
-  RunOverrides run_overrides;
+  return {{model,
+           [state] {
+             remora::built_in_vehicle(state->model_name).describe(state->vehicle_file, std::cout);
+             return 0;
+           }},
+          {dynamics, [state] {
+             const auto& vehicle = remora::built_in_vehicle(state->model_name);
+             return vehicle.evaluate_dynamics(state->vehicle_file, std::cin, std::cout,
+                                              std::cerr) == 0
+                        ? 0
+                        : 1;
+           }}};
+}
+
+// `remora run SCENARIO`.
+Subcommand add_run_command(CLI::App& app, const std::shared_ptr<std::string>& scenarios_dir) {
+  struct State {
+    std::string scenario_file, out_dir = "out";
+    RunOverrides overrides;
+    bool plot = false, quiet = false, mat = false, stop_on_warning = false;
+  };
+  const auto s = std::make_shared<State>();
   CLI::App* run = app.add_subcommand("run", "run one scenario: CSV time series and JSON summary");
-  run->add_option("scenario", scenario_file,
+  run->add_option("scenario", s->scenario_file,
                   "scenario file (YAML), or a built-in scenario's name (S1a, S1b, S2, S3, ...)")
       ->required();
-  run->add_option("--controller", run_overrides.controller, "override the scenario's controller")
+  run->add_option("--controller", s->overrides.controller, "override the scenario's controller")
       ->check(CLI::IsMember(remora::names(remora::kControllerKinds)));
-  run->add_option("--seed", run_overrides.seed,
+  run->add_option("--seed", s->overrides.seed,
                   "override the scenario's seed (an integer in [0, 2^64 - 1])");
-  run->add_option("--uncertainty", run_overrides.mode,
+  run->add_option("--uncertainty", s->overrides.mode,
                   "override the scenario's reading of the ±15 %: per_parameter, uniform or "
                   "uniform_range")
       ->check(CLI::IsMember(remora::names(remora::kUncertaintyModes)));
-  run->add_option("--sign", run_overrides.sign,
+  run->add_option("--sign", s->overrides.sign,
                   "the uniform reading's one sign for every parameter: 1 or -1");
-  run->add_option("--out", out_dir, "output folder")->capture_default_str();
-  bool plot = false, quiet = false, mat = false;
-  run->add_flag("--plot", plot, "also draw the run's figures (SVG and PNG, with gnuplot)");
-  run->add_flag("--quiet", quiet, "no progress display");
-  run->add_flag("--mat", mat, "also write a MATLAB .mat file beside the CSV");
-  bool stop_on_warning = false;
-  run->add_flag("--stop-on-warning", stop_on_warning,
+  run->add_option("--out", s->out_dir, "output folder")->capture_default_str();
+  run->add_flag("--plot", s->plot, "also draw the run's figures (SVG and PNG, with gnuplot)");
+  run->add_flag("--quiet", s->quiet, "no progress display");
+  run->add_flag("--mat", s->mat, "also write a MATLAB .mat file beside the CSV");
+  run->add_flag("--stop-on-warning", s->stop_on_warning,
                 "stop the run when its divergence early warning fires (outcome: warned)");
+  return {run, [s, scenarios_dir] {
+            return run_one(scenario_argument(s->scenario_file, *scenarios_dir), s->overrides,
+                           s->out_dir, s->plot, s->quiet, s->mat, s->stop_on_warning);
+          }};
+}
 
-  std::string scenarios_dir = remora::data_dir("scenarios", REMORA_SCENARIOS_DIR);
-  std::string paper_out = "out/paper";
+// `remora paper`: the paper's scenarios, campaigns and report; `--scenarios` sets the folder
+// the other subcommands find built-in scenarios in too.
+Subcommand add_paper_command(CLI::App& app, const std::shared_ptr<std::string>& scenarios_dir,
+                             int argc, char** argv) {
+  struct State {
+    std::string out_dir = "out/paper", draws = "256", uniform_draws, explanation_draws;
+    bool quiet = false, mat = false, no_figures = false;
+  };
+  const auto s = std::make_shared<State>();
   CLI::App* paper = app.add_subcommand(
       "paper",
       "run S1a, S1b, S2, S3 for ASMC, SMC and CTC-PD; print Table 3 and the paper's "
       "observations beside ours");
-  paper->add_option("--out", paper_out, "output folder")->capture_default_str();
-  std::string paper_draws = "256";
+  paper->add_option("--out", s->out_dir, "output folder")->capture_default_str();
   paper
-      ->add_option("--draws", paper_draws,
+      ->add_option("--draws", s->draws,
                    "campaign draws per perturbed scenario in the per_parameter reading; "
                    "0: no campaign")
       ->capture_default_str();
-  std::string paper_uniform_draws;
-  paper->add_option("--uniform-draws", paper_uniform_draws,
+  paper->add_option("--uniform-draws", s->uniform_draws,
                     "campaign draws per perturbed scenario in the uniform reading, each with "
                     "s = +1 and -1 (only the current differs between them); default 32, or "
                     "--draws if fewer; 0: none");
-  std::string paper_explanation_draws;
   paper->add_option(
-      "--explanation-draws", paper_explanation_draws,
+      "--explanation-draws", s->explanation_draws,
       "campaign draws per perturbed scenario for each explanation of the paper's "
       "success (one-sign reading, fixed-step solver, damping-only current, and "
       "their combinations); default 32, or --draws if fewer (none with --draws 0); 0: "
       "the seed runs only");
-  paper->add_option("--scenarios", scenarios_dir, "folder of S1a.yaml, S1b.yaml, S2.yaml, S3.yaml")
+  paper->add_option("--scenarios", *scenarios_dir, "folder of S1a.yaml, S1b.yaml, S2.yaml, S3.yaml")
       ->capture_default_str();
-  paper->add_flag("--quiet", quiet, "no progress display");
-  paper->add_flag("--mat", mat, "also write a MATLAB .mat file beside each run's CSV");
-  bool no_figures = false;
-  paper->add_flag("--no-figures", no_figures,
+  paper->add_flag("--quiet", s->quiet, "no progress display");
+  paper->add_flag("--mat", s->mat, "also write a MATLAB .mat file beside each run's CSV");
+  paper->add_flag("--no-figures", s->no_figures,
                   "write the runs and paper.md only: no figures, no report.html / report.md");
-  remora::CampaignOptions campaign_options;
-  std::string campaign_controllers = "asmc,smc,pd", campaign_mode, campaign_shard = "1/1";
-  std::string campaign_seed;
+  return {paper, [s, scenarios_dir, argc, argv] {
+            return run_paper(
+                *scenarios_dir, s->out_dir, parse_draws(s->draws),
+                s->uniform_draws.empty() ? -1 : parse_draws(s->uniform_draws, "--uniform-draws"),
+                s->explanation_draws.empty()
+                    ? -1
+                    : parse_draws(s->explanation_draws, "--explanation-draws"),
+                s->quiet, !s->no_figures, s->mat, reproduce_command(argc, argv));
+          }};
+}
+
+// `remora campaign SCENARIO`.
+Subcommand add_campaign_command(CLI::App& app, const std::shared_ptr<std::string>& scenarios_dir) {
+  struct State {
+    remora::CampaignOptions options;
+    std::string controllers = "asmc,smc,pd", mode, shard = "1/1", seed;
+    CLI::Option* seed_option = nullptr;
+    bool quiet = false, plot = false;
+  };
+  const auto s = std::make_shared<State>();
   CLI::App* campaign = app.add_subcommand(
       "campaign",
       "a Monte-Carlo campaign: N parameter draws and currents for each controller, "
       "on all cores; runs.csv, summary.json");
   campaign
-      ->add_option("scenario", campaign_options.scenario_file,
+      ->add_option("scenario", s->options.scenario_file,
                    "scenario file (YAML), or a built-in scenario's name")
       ->required();
-  campaign->add_option("--runs", campaign_options.runs, "number of runs (draws)")
+  campaign->add_option("--runs", s->options.runs, "number of runs (draws)")
       ->capture_default_str()
       ->check(integer_in(1L, remora::kMaxCampaignRuns));
-  campaign->add_option("--controllers", campaign_controllers, "comma-separated: asmc,smc,pd")
+  campaign->add_option("--controllers", s->controllers, "comma-separated: asmc,smc,pd")
       ->capture_default_str();
   campaign
-      ->add_option("--uncertainty", campaign_mode,
+      ->add_option("--uncertainty", s->mode,
                    "per_parameter, uniform (each run with s = +1 and s = -1) or "
                    "uniform_range (default: the scenario's)")
       ->check(CLI::IsMember(remora::names(remora::kUncertaintyModes)));
-  CLI::Option* campaign_seed_option =
-      campaign->add_option("--seed", campaign_seed,
-                           "campaign seed, an integer in [0, 2^64 - 1] (default: the scenario's)");
-  campaign->add_option("--jobs", campaign_options.jobs, "worker threads (default: all cores)")
+  s->seed_option = campaign->add_option(
+      "--seed", s->seed, "campaign seed, an integer in [0, 2^64 - 1] (default: the scenario's)");
+  campaign->add_option("--jobs", s->options.jobs, "worker threads (default: all cores)")
       ->check(integer_in(1, remora::kMaxCampaignJobs));
   campaign
-      ->add_option("--shard", campaign_shard,
+      ->add_option("--shard", s->shard,
                    "run only the K-th of N deterministic slices of the runs, K/N")
       ->capture_default_str();
-  campaign->add_flag("--resume", campaign_options.resume,
+  campaign->add_flag("--resume", s->options.resume,
                      "keep the whole rows of OUT/runs.csv and run only what is missing");
-  campaign->add_flag("--stop-on-warning", campaign_options.stop_on_warning,
+  campaign->add_flag("--stop-on-warning", s->options.stop_on_warning,
                      "stop each run when its divergence early warning fires (outcome: warned)");
-  campaign->add_flag("--replace", campaign_options.replace,
+  campaign->add_flag("--replace", s->options.replace,
                      "replace the campaign of other settings that OUT holds");
-  campaign->add_option("--out", campaign_options.out_dir, "output folder")->capture_default_str();
-  campaign->add_flag("--quiet", quiet, "no progress display");
-  bool campaign_plot = false;
-  campaign->add_flag("--plot", campaign_plot,
+  campaign->add_option("--out", s->options.out_dir, "output folder")->capture_default_str();
+  campaign->add_flag("--quiet", s->quiet, "no progress display");
+  campaign->add_flag("--plot", s->plot,
                      "also draw the campaign's figures into OUT (SVG and PNG, with gnuplot)");
-  std::vector<std::string> merge_dirs;
-  std::string merge_out = "out/campaign";
+  return {campaign, [s, scenarios_dir] {
+            remora::CampaignOptions o = s->options;
+            o.controllers.clear();
+            std::stringstream list(s->controllers);
+            for (std::string name; std::getline(list, name, ',');)
+              o.controllers.push_back(remora::controller_kind_from_string(name));
+            if (*s->seed_option) o.seed = remora::parse_seed(s->seed);
+            o.scenario_file = scenario_argument(o.scenario_file, *scenarios_dir);
+            if (!s->mode.empty()) o.mode = parse_mode(s->mode);
+            const std::optional<remora::Shard> shard = remora::parse_shard(s->shard);
+            if (!shard)
+              throw std::invalid_argument("--shard must be K/N with 1 <= K <= N, e.g. 1/4, got '" +
+                                          s->shard + "'");
+            o.shard = shard->k;
+            o.shards = shard->n;
+            return run_campaign_command(o, s->quiet, s->plot);
+          }};
+}
+
+// `remora campaign-merge DIRS...`.
+Subcommand add_merge_command(CLI::App& app) {
+  struct State {
+    std::vector<std::string> dirs;
+    std::string out_dir = "out/campaign";
+    bool plot = false, quiet = false;
+  };
+  const auto s = std::make_shared<State>();
   CLI::App* merge =
       app.add_subcommand("campaign-merge",
                          "combine the shard folders of one campaign into one runs.csv and "
                          "summary.json (the same as the unsharded campaign)");
-  merge->add_option("dirs", merge_dirs, "the shard folders")->required();
-  merge->add_option("--out", merge_out, "output folder")->capture_default_str();
-  merge->add_flag("--plot", campaign_plot,
+  merge->add_option("dirs", s->dirs, "the shard folders")->required();
+  merge->add_option("--out", s->out_dir, "output folder")->capture_default_str();
+  merge->add_flag("--plot", s->plot,
                   "also draw the campaign's figures into OUT (SVG and PNG, with gnuplot)");
-  merge->add_flag("--quiet", quiet, "no progress display");
-  std::string figures_dir;
-  CLI::App* campaign_figures =
+  merge->add_flag("--quiet", s->quiet, "no progress display");
+  return {merge, [s] {
+            const remora::CampaignReport r = remora::merge_campaigns(s->dirs, s->out_dir);
+            std::cout << r.table << "merged " << s->dirs.size() << " shards, " << r.tasks
+                      << " rows: " << r.runs_csv << ", " << r.summary_json << "\n";
+            if (s->plot) draw_campaign_figures(s->out_dir, s->quiet);
+            return 0;
+          }};
+}
+
+// `remora campaign-figures DIR`.
+Subcommand add_campaign_figures_command(CLI::App& app) {
+  struct State {
+    std::string dir;
+    bool quiet = false;
+  };
+  const auto s = std::make_shared<State>();
+  CLI::App* figures =
       app.add_subcommand("campaign-figures",
                          "draw (again) the figures of a campaign folder from its runs.csv and "
                          "summary.json");
-  campaign_figures->add_option("dir", figures_dir, "the campaign folder")->required();
-  campaign_figures->add_flag("--quiet", quiet, "no progress display");
+  figures->add_option("dir", s->dir, "the campaign folder")->required();
+  figures->add_flag("--quiet", s->quiet, "no progress display");
+  return {figures, [s] { return draw_campaign_figures(s->dir, s->quiet) ? 0 : 1; }};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {  // the try: nothing escapes main, even from the set-up
+  CLI::App app{"remora: model-based control of small underwater vehicles"};
+  app.require_subcommand(1);
+  std::vector<Subcommand> commands = add_model_commands(app);
+  app.set_version_flag(
+      "--version", [] { return remora::version_report(); },
+      "print the version and the built-in generated models' provenance");
+  const auto scenarios_dir =
+      std::make_shared<std::string>(remora::data_dir("scenarios", REMORA_SCENARIOS_DIR));
+  commands.push_back(add_run_command(app, scenarios_dir));
+  commands.push_back(add_paper_command(app, scenarios_dir, argc, argv));
+  commands.push_back(add_campaign_command(app, scenarios_dir));
+  commands.push_back(add_merge_command(app));
+  commands.push_back(add_campaign_figures_command(app));
   // A command line CLI11 refuses exits 2, as every other refusal does (CLI11's own codes are
   // 100 and up); --help and --version exit 0.
   try {
@@ -407,52 +514,9 @@ int main(int argc, char** argv) try {  // the try: nothing escapes main, even fr
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-
   try {
-    if (*model) {
-      remora::built_in_vehicle(model_name).describe(vehicle_file, std::cout);
-      return 0;
-    }
-    if (*dynamics) {
-      const auto& vehicle = remora::built_in_vehicle(model_name);
-      return vehicle.evaluate_dynamics(vehicle_file, std::cin, std::cout, std::cerr) == 0 ? 0 : 1;
-    }
-    if (*run)
-      return run_one(scenario_argument(scenario_file, scenarios_dir), run_overrides, out_dir, plot,
-                     quiet, mat, stop_on_warning);
-    if (*campaign) {
-      campaign_options.controllers.clear();
-      std::stringstream list(campaign_controllers);
-      for (std::string name; std::getline(list, name, ',');)
-        campaign_options.controllers.push_back(remora::controller_kind_from_string(name));
-      if (*campaign_seed_option) campaign_options.seed = remora::parse_seed(campaign_seed);
-      campaign_options.scenario_file =
-          scenario_argument(campaign_options.scenario_file, scenarios_dir);
-      if (!campaign_mode.empty()) campaign_options.mode = parse_mode(campaign_mode);
-      const std::optional<remora::Shard> shard = remora::parse_shard(campaign_shard);
-      if (!shard)
-        throw std::invalid_argument("--shard must be K/N with 1 <= K <= N, e.g. 1/4, got '" +
-                                    campaign_shard + "'");
-      campaign_options.shard = shard->k;
-      campaign_options.shards = shard->n;
-      return run_campaign_command(campaign_options, quiet, campaign_plot);
-    }
-    if (*merge) {
-      const remora::CampaignReport r = remora::merge_campaigns(merge_dirs, merge_out);
-      std::cout << r.table << "merged " << merge_dirs.size() << " shards, " << r.tasks
-                << " rows: " << r.runs_csv << ", " << r.summary_json << "\n";
-      if (campaign_plot) draw_campaign_figures(merge_out, quiet);
-      return 0;
-    }
-    if (*campaign_figures) return draw_campaign_figures(figures_dir, quiet) ? 0 : 1;
-    if (*paper)
-      return run_paper(
-          scenarios_dir, paper_out, parse_draws(paper_draws),
-          paper_uniform_draws.empty() ? -1 : parse_draws(paper_uniform_draws, "--uniform-draws"),
-          paper_explanation_draws.empty()
-              ? -1
-              : parse_draws(paper_explanation_draws, "--explanation-draws"),
-          quiet, !no_figures, mat, reproduce_command(argc, argv));
+    for (const Subcommand& c : commands)
+      if (*c.app) return c.action();
   } catch (const std::exception& e) {
     std::cerr << "remora: error: " << e.what() << "\n";
     return 2;
