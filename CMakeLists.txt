@@ -114,6 +114,7 @@ if(REMORA_BUILD_TESTS AND REMORA_BUILD_BENCHMARKS)
             --build-type=$<CONFIG> --sanitize=${REMORA_SANITIZE}
             "--compiler=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
     DEPENDS remora_bench remora_bench_sympy remora_bench_loop remora_bench_campaign remora_bench_simd
+            remora_bench_simd_avx512
     COMMENT "Refreshing docs/measurements.md from the benchmarks (a few minutes)"
     USES_TERMINAL
     VERBATIM)

@@ -31,8 +31,10 @@ import time
 # libstdc++ 12's std::stable_sort calls std::get_temporary_buffer, which it marks deprecated in
 # C++17, and clang 22 reports that use inside the system header; Google Test's and Google
 # Benchmark's registration macros use __COUNTER__, which clang 22's -Wpedantic calls a C2y
-# extension.
-EXTRA_ARGUMENTS = ["--extra-arg=-Wno-deprecated-declarations", "--extra-arg=-Wno-c2y-extensions"]
+# extension. And the GCC-only warning flag the AVX-512 programs' commands carry
+# (remora_simd_avx512_warnings), which clang does not know.
+EXTRA_ARGUMENTS = ["--extra-arg=-Wno-deprecated-declarations", "--extra-arg=-Wno-c2y-extensions",
+                   "--extra-arg=-Wno-unknown-warning-option"]
 
 
 def arguments(entry):

@@ -153,6 +153,19 @@ remora_add_test(test_uncertainty SOURCES test_uncertainty.cpp LIBS remora_contro
 # skipped on a processor without it.
 remora_add_test(test_simd_model SOURCES test_simd_model.cpp LIBS remora_control micro_auv remora_simd)
 target_compile_options(test_simd_model PRIVATE ${REMORA_SIMD_FLAGS})
+# The same on eight lanes of AVX-512: one ctest test for the whole program, run only where the
+# processor has AVX-512 (skipped otherwise: Google Test's discovery would run it at build time).
+add_executable(test_simd_model_avx512 test_simd_model.cpp)
+target_link_libraries(test_simd_model_avx512 PRIVATE remora_control micro_auv remora_simd
+                      GTest::gtest_main remora_warnings)
+target_include_directories(test_simd_model_avx512 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(test_simd_model_avx512 PRIVATE ${REMORA_SIMD_AVX512_FLAGS})
+target_compile_definitions(test_simd_model_avx512 PRIVATE REMORA_SIMD_AVX512)
+remora_simd_avx512_warnings(test_simd_model_avx512)
+add_test(NAME simd_model_avx512
+         COMMAND sh -c "grep -qw avx512f /proc/cpuinfo || exit 77; exec \"$0\""
+                 $<TARGET_FILE:test_simd_model_avx512>)
+set_tests_properties(simd_model_avx512 PROPERTIES SKIP_RETURN_CODE 77)
 
 # --- benchmarks (Google Benchmark; not a test: speed is measured, never asserted) ---
 if(REMORA_BUILD_BENCHMARKS)
@@ -170,12 +183,27 @@ target_link_libraries(remora_bench_sympy PRIVATE micro_auv micro_auv_sympy bench
 target_include_directories(remora_bench_sympy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(remora_bench_sympy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 
-# The model per draw, one at a time against four draws in one AVX2 batch (docs/performance.md).
-add_executable(remora_bench_simd bench/bench_simd.cpp)
-target_link_libraries(remora_bench_simd PRIVATE remora_control micro_auv remora_simd
-                      benchmark::benchmark remora_warnings)
-target_include_directories(remora_bench_simd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_options(remora_bench_simd PRIVATE ${REMORA_SIMD_FLAGS})
+# The model per draw, one at a time against four draws in one AVX2 batch (remora_bench_simd) and
+# eight in one AVX-512 batch (remora_bench_simd_avx512) (docs/performance.md); each program
+# compiled for its batch.
+foreach(arch avx2 avx512)
+  set(bench remora_bench_simd)
+  set(flags ${REMORA_SIMD_FLAGS})
+  if(arch STREQUAL "avx512")
+    set(bench remora_bench_simd_avx512)
+    set(flags ${REMORA_SIMD_AVX512_FLAGS})
+  endif()
+  add_executable(${bench} bench/bench_simd.cpp)
+  target_link_libraries(${bench} PRIVATE remora_control micro_auv remora_simd benchmark::benchmark
+                        remora_warnings)
+  target_include_directories(${bench} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${bench} PRIVATE ${flags})
+  if(arch STREQUAL "avx512")
+    target_compile_definitions(${bench} PRIVATE REMORA_SIMD_AVX512)
+    remora_simd_avx512_warnings(${bench})
+  endif()
+  set_target_properties(${bench} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
+endforeach()
 set_target_properties(remora_bench_simd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 
 add_executable(remora_bench_loop bench/bench_closed_loop.cpp)

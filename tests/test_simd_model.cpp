@@ -1,4 +1,5 @@
-// The generated model on SIMD batches of draws (remora/simd/draw_batch.h): each lane of M, H, S
+// The generated model on SIMD batches of draws (remora/simd/draw_batch.h), four lanes of AVX2
+// (test_simd_model) or eight of AVX-512 (test_simd_model_avx512): each lane of M, H, S
 // and q̈ is the scalar model's result for that lane's draw and state — bit for bit with the C
 // library's sines and cosines, within a few ulps with xsimd's vectorised ones. The scalar
 // reference is the model library's own double instantiation, compiled without the SIMD flags.
@@ -19,7 +20,15 @@
 namespace {
 
 namespace mauv = remora::micro_auv;
+#ifdef REMORA_SIMD_AVX512
+using Batch = xsimd::batch<double, xsimd::avx512f>;
+bool processor_has_arch() { return xsimd::available_architectures().avx512f != 0; }
+constexpr const char* kArch = "AVX-512";
+#else
 using Batch = xsimd::batch<double, xsimd::avx2>;
+bool processor_has_arch() { return xsimd::available_architectures().avx2 != 0; }
+constexpr const char* kArch = "AVX2";
+#endif
 constexpr std::size_t kLanes = remora::simd::kLanes<Batch>;
 using remora::simd::lane;
 
@@ -71,7 +80,7 @@ void expect_lane_bits(const Eigen::Matrix<Batch, R, C>& batch,
 class SimdModel : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!xsimd::available_architectures().avx2) GTEST_SKIP() << "this processor has no AVX2";
+    if (!processor_has_arch()) GTEST_SKIP() << "this processor has no " << kArch;
   }
 };
 
@@ -137,7 +146,7 @@ TEST_F(SimdModel, XsimdsTrigGivesTheScalarModelToAFewUlps) {
 TEST(DrawBatch, LanesRoundTripAndParametersKeepTheirDraw) {
   std::array<double, kLanes> values{};
   for (std::size_t i = 0; i < kLanes; ++i) values[i] = 0.5 + static_cast<double>(i);
-  if (!xsimd::available_architectures().avx2) GTEST_SKIP() << "this processor has no AVX2";
+  if (!processor_has_arch()) GTEST_SKIP() << "this processor has no " << kArch;
   const Batch b = remora::simd::batch_of<Batch>(values);
   for (std::size_t i = 0; i < kLanes; ++i) EXPECT_EQ(lane(b, i), values[i]);
   const Draws d = random_draws(3);

@@ -8,5 +8,14 @@ add_library(remora_simd INTERFACE)
 target_include_directories(remora_simd INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(remora_simd SYSTEM INTERFACE ${XSIMD_INCLUDE_DIR})
 target_link_libraries(remora_simd INTERFACE Eigen3::Eigen)
-set(REMORA_SIMD_FLAGS -mavx2 CACHE STRING
+set(REMORA_SIMD_FLAGS -mavx2 -ffp-contract=off CACHE STRING
     "Flags of the translation units that run the model on SIMD batches (xsimd::avx2)")
+set(REMORA_SIMD_AVX512_FLAGS -mavx512f -mfma -ffp-contract=off CACHE STRING
+    "Flags of the translation units that run the model on 8-lane batches (xsimd::avx512f)")
+# GCC 12 warns of its own avx512fintrin.h (the rounding intrinsics' _mm512_undefined_pd) as
+# maybe uninitialized when xsimd's AVX-512 floor and round inline them.
+function(remora_simd_avx512_warnings target)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
+endfunction()

@@ -39,6 +39,8 @@ PROGRAMS = [
                               "on 1 and 2 threads"),
     ("remora_bench_simd", "the model per draw: four draws one at a time against four in one AVX2 "
                           "batch"),
+    ("remora_bench_simd_avx512", "the same with eight draws in one AVX-512 batch (nothing "
+                                 "measured on a processor without AVX-512)"),
 ]
 FLAGS = ["--benchmark_enable_random_interleaving=true", "--benchmark_report_aggregates_only=true"]
 
