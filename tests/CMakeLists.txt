@@ -222,6 +222,8 @@ remora_add_test(test_figures SOURCES test_figures.cpp LIBS remora_app nlohmann_j
 # The campaign figures: valid files, and the data drawn against runs.csv.
 remora_add_test(test_campaign_figures SOURCES test_campaign_figures.cpp
                 LIBS remora_app nlohmann_json::nlohmann_json RUNS remora)
+# The stages of the campaign figures' plan one at a time, against values worked out by hand.
+remora_add_test(test_campaign_figures_stages SOURCES test_campaign_figures_stages.cpp LIBS remora_app)
 
 # --- BlueROV2 Heavy ---
 # The second real vehicle (generator/vehicles/bluerov2_heavy.yaml, built at the top level with the
