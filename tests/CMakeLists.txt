@@ -99,6 +99,8 @@ remora_add_test(test_generator_cli SOURCES test_generator_cli.cpp LIBS remora_ve
 remora_add_test(test_dynamics_cli SOURCES test_dynamics_cli.cpp LIBS remora_oracle nlohmann_json::nlohmann_json RUNS remora)
 
 remora_add_test(test_scenario_file SOURCES test_scenario_file.cpp LIBS remora_app RUNS remora)
+# The scenario reader's stages one at a time (scenario.h, namespace scenario_file).
+remora_add_test(test_scenario_stages SOURCES test_scenario_stages.cpp LIBS remora_app)
 
 remora_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS remora_app)
 remora_add_test(test_closed_loop_stages SOURCES test_closed_loop_stages.cpp LIBS remora_app micro_auv)

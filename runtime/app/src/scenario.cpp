@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
-#include <optional>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -244,7 +244,106 @@ void read_thrusters(const Reader& r, const Field& f, ScenarioThrusters& t, doubl
   if (auto x = r.optional_child(f, "anti_windup")) t.anti_windup = boolean(r, *x);
 }
 
-Scenario read_document(const Reader& r, const Field& root) {
+}  // namespace
+
+namespace scenario_file {
+
+void read_time_grid(const Reader& r, const Field& root, Scenario& s) {
+  if (auto x = r.optional_child(root, "max_steps")) {
+    s.max_steps = r.number(*x);
+    if (!(s.max_steps >= 1 && s.max_steps <= kLargestMaxSteps &&
+          s.max_steps == std::floor(s.max_steps)))
+      r.fail(*x, "must be an integer in [1, 1e15], got " + x->node.Scalar());
+  }
+  const Field duration = r.child(root, "duration"), step = r.child(root, "step");
+  s.duration = positive(r, duration);
+  s.step = positive(r, step);
+  if (s.step > s.duration) r.fail(step, "must not exceed the duration");
+  // The number of steps, as a double: 1e300 / 1e-300 is infinite, not an overflowed integer.
+  const double steps = s.duration / s.step;
+  if (!(steps <= s.max_steps)) {
+    // Blame the duration when it is too long even at the paper's 1 ms step, else the step.
+    const Field& culprit = s.duration > s.max_steps * 1e-3 ? duration : step;
+    r.fail(culprit, "duration / step = " + duration.node.Scalar() + " / " + step.node.Scalar() +
+                        " is " + fmt_steps(steps) + " steps, more than max_steps = " +
+                        fmt_steps(s.max_steps) + " (set max_steps to run longer)");
+  }
+}
+
+void read_plant(const Reader& r, const Field& root, Scenario& s) {
+  if (auto x = r.optional_child(root, "plant_substeps")) {
+    const double n = r.number(*x);
+    if (!(n >= 1 && n <= 1000 && n == static_cast<double>(static_cast<int>(n))))
+      r.fail(*x, "must be an integer in [1, 1000], got " + x->node.Scalar());
+    s.plant_substeps = static_cast<int>(n);
+  }
+  if (auto x = r.optional_child(root, "plant_integrator")) {
+    s.plant_integrator = read_enum(r, *x, kIntegrators);
+    if (s.plant_integrator == Integrator::fixed_rk4 && s.plant_substeps != 1)
+      if (auto substeps = r.optional_child(root, "plant_substeps"))
+        r.fail(*substeps,
+               "must be 1 with plant_integrator: fixed_rk4 (one RK4 "
+               "step per step), "
+               "got " +
+                   substeps->node.Scalar());
+  }
+  if (auto x = r.optional_child(root, "pitch_margin")) {
+    s.pitch_margin = positive(r, *x);
+    if (!(s.pitch_margin < kHalfPi))
+      r.fail(*x,
+             "must be < pi/2 (the margin from the Euler singularity at "
+             "theta = ±pi/2), got " +
+                 x->node.Scalar());
+  }
+}
+
+std::uint64_t read_seed(const Reader& r, const Field& root) {
+  const Field seed = r.child(root, "seed");
+  const double seed_value = r.number(seed);
+  if (!(seed_value >= 0 && seed_value < 18446744073709551616.0) ||  // in range before the cast
+      seed_value != static_cast<double>(static_cast<std::uint64_t>(seed_value)))
+    r.fail(seed, "must be a non-negative integer, got " + seed.node.Scalar());
+  return static_cast<std::uint64_t>(seed_value);
+}
+
+void read_motion(const Reader& r, const Field& root, Scenario& s) {
+  const auto command = r.optional_child(root, "command");
+  const auto route = r.optional_child(root, "route");
+  if (command.has_value() == route.has_value())
+    r.fail(root.line, "command", "give exactly one of 'command' (a body velocity) and 'route'");
+  if (command) {
+    r.expect_map(*command, {"velocity"});
+    s.command_b = vector6(r, r.child(*command, "velocity"));
+  } else {
+    s.route = read_route(r, route.value());
+  }
+}
+
+void read_initial_state(const Reader& r, const Field& root, Scenario& s) {
+  const auto init = r.optional_child(root, "initial_state");
+  if (!init) return;
+  r.expect_map(*init, {"q", "qdot"});
+  if (auto x = r.optional_child(*init, "q")) {
+    s.q0 = vector6(r, *x);
+    // The plant's domain: W(theta) is singular at ±pi/2, and the plant stops within
+    // pitch_margin of it.
+    if (!(std::abs(s.q0(4)) < kHalfPi - s.pitch_margin))
+      r.fail(*x,
+             "theta (the 5th entry) must be within (-pi/2 + pitch_margin, pi/2 - "
+             "pitch_margin) = ±" +
+                 std::to_string(kHalfPi - s.pitch_margin) +
+                 " rad (the Euler-angle rates are singular at ±pi/2), got " +
+                 std::to_string(s.q0(4)));
+  }
+  if (auto x = r.optional_child(*init, "qdot")) s.qdot0 = vector6(r, *x);
+}
+
+}  // namespace scenario_file
+
+namespace {
+
+// The schema line and the document's fields: a map of known keys, the schema first.
+void check_schema_and_fields(const Reader& r, const Field& root) {
   r.require_map(root);
   const Field schema = r.child(root, "schema");
   if (r.string(schema) != kSchema)
@@ -254,9 +353,10 @@ Scenario read_document(const Reader& r, const Field& root) {
                 "duration",      "step",       "plant_substeps", "plant_integrator", "pitch_margin",
                 "sample_period", "controller", "current",        "uncertainty",      "seed",
                 "command",       "route",      "initial_state",  "thrusters",        "max_steps"});
-  Scenario s;
-  s.name = r.identifier(r.child(root, "name"));
-  s.description = r.optional_string(root, "description");
+}
+
+// The built-in vehicle and, when given, the vehicle file it reads its parameters from.
+void read_vehicle(const Reader& r, const Field& root, Scenario& s) {
   const Field vehicle = r.child(root, "vehicle");
   s.vehicle = r.string(vehicle);
   const BuiltInVehicle* model = nullptr;
@@ -278,86 +378,32 @@ Scenario read_document(const Reader& r, const Field& root) {
       r.fail(*x, e.what());     // it cannot be read: the scenario's line says which
     }
   }
-  if (auto x = r.optional_child(root, "max_steps")) {
-    s.max_steps = r.number(*x);
-    if (!(s.max_steps >= 1 && s.max_steps <= kLargestMaxSteps &&
-          s.max_steps == std::floor(s.max_steps)))
-      r.fail(*x, "must be an integer in [1, 1e15], got " + x->node.Scalar());
-  }
-  const Field duration = r.child(root, "duration"), step = r.child(root, "step");
-  s.duration = positive(r, duration);
-  s.step = positive(r, step);
-  if (s.step > s.duration) r.fail(step, "must not exceed the duration");
-  // The number of steps, as a double: 1e300 / 1e-300 is infinite, not an overflowed integer.
-  const double steps = s.duration / s.step;
-  if (!(steps <= s.max_steps)) {
-    // Blame the duration when it is too long even at the paper's 1 ms step, else the step.
-    const Field& culprit = s.duration > s.max_steps * 1e-3 ? duration : step;
-    r.fail(culprit, "duration / step = " + duration.node.Scalar() + " / " + step.node.Scalar() +
-                        " is " + fmt_steps(steps) + " steps, more than max_steps = " +
-                        fmt_steps(s.max_steps) + " (set max_steps to run longer)");
-  }
-  if (auto x = r.optional_child(root, "plant_substeps")) {
-    const double n = r.number(*x);
-    if (!(n >= 1 && n <= 1000 && n == static_cast<double>(static_cast<int>(n))))
-      r.fail(*x, "must be an integer in [1, 1000], got " + x->node.Scalar());
-    s.plant_substeps = static_cast<int>(n);
-  }
-  if (auto x = r.optional_child(root, "plant_integrator")) {
-    s.plant_integrator = read_enum(r, *x, kIntegrators);
-    if (s.plant_integrator == Integrator::fixed_rk4 && s.plant_substeps != 1)
-      if (auto substeps = r.optional_child(root, "plant_substeps"))
-        r.fail(*substeps,
-               "must be 1 with plant_integrator: fixed_rk4 (one RK4 step per step), "
-               "got " +
-                   substeps->node.Scalar());
-  }
-  if (auto x = r.optional_child(root, "pitch_margin")) {
-    s.pitch_margin = positive(r, *x);
-    if (!(s.pitch_margin < kHalfPi))
-      r.fail(*x, "must be < pi/2 (the margin from the Euler singularity at theta = ±pi/2), got " +
-                     x->node.Scalar());
-  }
+}
+
+// The output's sample period: positive and within the run.
+void read_sample_period(const Reader& r, const Field& root, Scenario& s) {
   if (auto x = r.optional_child(root, "sample_period")) {
     s.sample_period = positive(r, *x);
     if (s.sample_period > s.duration)
       r.fail(*x, "must not exceed the duration, got " + x->node.Scalar());
   }
+}
+
+Scenario read_document(const Reader& r, const Field& root) {
+  check_schema_and_fields(r, root);
+  Scenario s;
+  s.name = r.identifier(r.child(root, "name"));
+  s.description = r.optional_string(root, "description");
+  read_vehicle(r, root, s);
+  scenario_file::read_time_grid(r, root, s);
+  scenario_file::read_plant(r, root, s);
+  read_sample_period(r, root, s);
   read_controller(r, r.child(root, "controller"), s);
   read_current(r, r.child(root, "current"), s.current);
   read_uncertainty(r, r.child(root, "uncertainty"), s.uncertainty);
-  const Field seed = r.child(root, "seed");
-  const double seed_value = r.number(seed);
-  if (!(seed_value >= 0 && seed_value < 18446744073709551616.0) ||  // in range before the cast
-      seed_value != static_cast<double>(static_cast<std::uint64_t>(seed_value)))
-    r.fail(seed, "must be a non-negative integer, got " + seed.node.Scalar());
-  s.seed = static_cast<std::uint64_t>(seed_value);
-  const auto command = r.optional_child(root, "command");
-  const auto route = r.optional_child(root, "route");
-  if (command.has_value() == route.has_value())
-    r.fail(root.line, "command", "give exactly one of 'command' (a body velocity) and 'route'");
-  if (command) {
-    r.expect_map(*command, {"velocity"});
-    s.command_b = vector6(r, r.child(*command, "velocity"));
-  } else {
-    s.route = read_route(r, *route);
-  }
-  if (auto init = r.optional_child(root, "initial_state")) {
-    r.expect_map(*init, {"q", "qdot"});
-    if (auto x = r.optional_child(*init, "q")) {
-      s.q0 = vector6(r, *x);
-      // The plant's domain: W(theta) is singular at ±pi/2, and the plant stops within
-      // pitch_margin of it.
-      if (!(std::abs(s.q0(4)) < kHalfPi - s.pitch_margin))
-        r.fail(*x,
-               "theta (the 5th entry) must be within (-pi/2 + pitch_margin, pi/2 - "
-               "pitch_margin) = ±" +
-                   std::to_string(kHalfPi - s.pitch_margin) +
-                   " rad (the Euler-angle rates are singular at ±pi/2), got " +
-                   std::to_string(s.q0(4)));
-    }
-    if (auto x = r.optional_child(*init, "qdot")) s.qdot0 = vector6(r, *x);
-  }
+  s.seed = scenario_file::read_seed(r, root);
+  scenario_file::read_motion(r, root, s);
+  scenario_file::read_initial_state(r, root, s);
   if (auto t = r.optional_child(root, "thrusters")) read_thrusters(r, *t, s.thrusters, s.duration);
   s.set_seed(s.seed);
   return s;

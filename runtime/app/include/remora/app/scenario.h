@@ -143,6 +143,27 @@ std::string read_scenario_text(const std::string& path);
 /// resolved against.
 Scenario parse_scenario(const std::string& yaml_text, const std::string& file);
 
+/// Stages of parse_scenario, each reading its fields of the scenario document `root` (a map) into
+/// `s` and throwing ScenarioFileError as parse_scenario does; parse_scenario runs them in this
+/// order, after the schema, the name and the vehicle, and the controller, current and uncertainty
+/// between read_plant and read_seed.
+namespace scenario_file {
+using Reader = yaml::YamlReader<ScenarioFileError>;
+/// max_steps, duration and step: both positive, the step within the duration, and duration / step
+/// at most max_steps (the duration blamed when it is too long even at 1 ms).
+void read_time_grid(const Reader& r, const yaml::Field& root, Scenario& s);
+/// plant_substeps (an integer in [1, 1000], 1 with fixed_rk4), plant_integrator and pitch_margin
+/// (in (0, pi/2)).
+void read_plant(const Reader& r, const yaml::Field& root, Scenario& s);
+/// The seed: an integer in [0, 2^64 - 1] (the field only; parse_scenario then calls set_seed).
+std::uint64_t read_seed(const Reader& r, const yaml::Field& root);
+/// Exactly one of `command` (a body velocity) and `route` (LOS waypoints).
+void read_motion(const Reader& r, const yaml::Field& root, Scenario& s);
+/// initial_state's q and qdot, its pitch within pitch_margin of the plant's domain (read after
+/// read_plant).
+void read_initial_state(const Reader& r, const yaml::Field& root, Scenario& s);
+}  // namespace scenario_file
+
 /// A seed given as text (`--seed N`, Python's `seed=`): a decimal integer in [0, 2^64 - 1], or
 /// std::invalid_argument naming `what`; never wrapped around, clamped or read as a float.
 std::uint64_t parse_seed(const std::string& text, const std::string& what = "--seed");
