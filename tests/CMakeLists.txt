@@ -101,6 +101,8 @@ remora_add_test(test_dynamics_cli SOURCES test_dynamics_cli.cpp LIBS remora_orac
 remora_add_test(test_scenario_file SOURCES test_scenario_file.cpp LIBS remora_app RUNS remora)
 # The scenario reader's stages one at a time (scenario.h, namespace scenario_file).
 remora_add_test(test_scenario_stages SOURCES test_scenario_stages.cpp LIBS remora_app)
+# The run's JSON from a result and a scenario set by hand.
+remora_add_test(test_summary_json SOURCES test_summary_json.cpp LIBS remora_app nlohmann_json::nlohmann_json)
 
 remora_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS remora_app)
 remora_add_test(test_closed_loop_stages SOURCES test_closed_loop_stages.cpp LIBS remora_app micro_auv)

@@ -74,6 +74,115 @@ nlohmann::json actuators_json(const RunResult& r) {
           {"lost_dofs", lost(r.final_allocation.lost)}};
 }
 
+// What ran and how it ended: the scenario, controller, vehicle and seed, the time grid and the
+// plant's integrator, and the run's end (its failure when it did not complete, its warnings).
+nlohmann::json run_identity_json(const RunResult& r, const Scenario& s) {
+  nlohmann::json j;
+  j["scenario"] = r.scenario;
+  j["scenario_file"] = s.file;
+  j["controller"] = r.controller;
+  j["vehicle"] = r.vehicle;
+  j["seed"] = r.seed;
+  j["completed"] = r.completed;
+  if (!r.completed) j["failure"] = r.failure;
+  j["duration"] = s.duration;
+  j["step"] = s.step;
+  j["plant_integrator"] = to_string(s.plant_integrator);
+  j["peak_stiffness"] = json_number(r.peak_stiffness);
+  j["warnings"] = r.warnings;
+  j["end_time"] = r.end_time;
+  return j;
+}
+
+// The indicators of the run's JSON (those with a summary field), by key.
+nlohmann::json indicators_json(const RunResult& r) {
+  nlohmann::json indicators = nlohmann::json::object();
+  for (const Indicator* ind : kIndicators)
+    if (ind->summary_field != nullptr) indicators[ind->key] = json_number(ind->of(r));
+  return indicators;
+}
+
+// The state, errors, sliding variables and gains at the run's end.
+nlohmann::json final_state_json(const RunResult& r) {
+  return {{"q", json_list(r.final_q)},         {"qdot", json_list(r.final_qdot)},
+          {"error", json_list(r.final_error)}, {"position_error", r.final_position_error},
+          {"sigma", json_list(r.final_sigma)}, {"K", json_list(r.final_K)}};
+}
+
+// The parametric uncertainty's settings and its draw: each parameter and thruster angle with its
+// nominal value, factor and perturbed value.
+nlohmann::json parameter_draw_json(const RunResult& r, const UncertaintyParams& u) {
+  using nlohmann::json;
+  json draw = json::array();
+  for (const ParameterDraw& d : r.draw)
+    draw.push_back({{"name", d.name},
+                    {"nominal", d.nominal},
+                    {"factor", d.factor},
+                    {"perturbed", d.perturbed},
+                    {"how", to_string(d.how)}});
+  json angles = json::array();
+  for (const AngleDraw& a : r.angles)
+    angles.push_back({{"thruster", a.thruster},
+                      {"nominal_rad", a.nominal},
+                      {"factor", a.factor},
+                      {"perturbed_rad", a.perturbed}});
+  return {{"enabled", u.enabled},
+          {"relative", u.relative},
+          {"mode", to_string(u.mode)},
+          {"draw", u.mode == UncertaintyParams::Mode::uniform_range ? "uniform" : "sign"},
+          {"sign", r.uniform_sign},
+          {"seed", u.seed},
+          {"parameters", draw},
+          {"angles", angles}};
+}
+
+// A wrench axis by its index, "" for none (a negative index).
+const char* axis_name(int axis) {
+  return axis >= 0 ? kWrenchAxisNames[static_cast<std::size_t>(axis)] : "";
+}
+
+// The damping margin of the draw: the smallest, its axis, every axis's, and its prediction.
+nlohmann::json damping_margin_json(const DampingMargin& m) {
+  nlohmann::json per_axis = nlohmann::json::array();
+  for (int a = 0; a < 6; ++a) per_axis.push_back(json_number(m.margin(a)));
+  return {{"min", json_number(m.min)},
+          {"worst_axis", axis_name(m.worst_axis)},
+          {"per_axis", per_axis},
+          {"allocation_gain", json_list(m.allocation_gain)},
+          {"predicts_divergence", m.predicts_divergence()}};
+}
+
+// The divergence prediction's verdict, its growth rates and the frozen loop's escape.
+nlohmann::json divergence_prediction_json(const DivergencePrediction& p) {
+  return {{"verdict", to_string(p.verdict)},
+          {"worst_axis", axis_name(p.worst_axis)},
+          {"rays", p.rays.size()},
+          {"translation_yaw_growth", json_number(p.translation_yaw_growth)},
+          {"attitude_growth", json_number(p.attitude_growth)},
+          {"frozen_loop_escapes", p.frozen.escapes},
+          {"frozen_loop_escape_time", json_number(p.frozen.escape_time)}};
+}
+
+// The water current's settings (eq. 30).
+nlohmann::json current_json(const CurrentParams& c) {
+  return {{"enabled", c.enabled},
+          {"seed", c.seed},
+          {"coupling", to_string(c.coupling)},
+          {"mu_c", c.mu_c},
+          {"w_mean", c.w_mean},
+          {"w_std", c.w_std},
+          {"switch_on_time", c.switch_on_time}};
+}
+
+// Remora's, Eigen's and the compiler's versions.
+nlohmann::json versions_json() {
+  return {
+      {"remora", REMORA_VERSION},
+      {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                    "." + std::to_string(EIGEN_MINOR_VERSION)},
+      {"compiler", __VERSION__}};
+}
+
 }  // namespace
 
 const char* to_string(RunOutcome outcome) {
@@ -105,9 +214,12 @@ FrozenLoopSettings frozen_loop_settings(const Scenario& s) {
 
 std::string fixed_rk4_warning(double peak_stiffness) {
   return fmt::format(
-      "plant_integrator fixed_rk4 takes one classical RK4 step per control step, without "
-      "substeps: it is not accurate for this vehicle, whose damping is stiff (the largest h "
-      "lambda at a step's start was {:.3g}; RK4 is stable only below 2.785 and accurate only "
+      "plant_integrator fixed_rk4 takes one classical RK4 step per control "
+      "step, without "
+      "substeps: it is not accurate for this vehicle, whose damping is stiff "
+      "(the largest h "
+      "lambda at a step's start was {:.3g}; RK4 is stable only below 2.785 and "
+      "accurate only "
       "well below 1); use exponential or rk4 for the vehicle's own dynamics",
       peak_stiffness);
 }
@@ -193,97 +305,30 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
 
 std::string summary_json(const RunResult& r, const Scenario& s) {
   using nlohmann::json;
-  json j;
-  j["scenario"] = r.scenario;
-  j["scenario_file"] = s.file;
-  j["controller"] = r.controller;
-  j["vehicle"] = r.vehicle;
-  j["seed"] = r.seed;
-  j["completed"] = r.completed;
-  if (!r.completed) j["failure"] = r.failure;
-  j["duration"] = s.duration;
-  j["step"] = s.step;
-  j["plant_integrator"] = to_string(s.plant_integrator);
-  j["peak_stiffness"] = json_number(r.peak_stiffness);
-  j["warnings"] = r.warnings;
-  j["end_time"] = r.end_time;
-  json indicators = json::object();
-  for (const Indicator* ind : kIndicators)
-    if (ind->summary_field != nullptr) indicators[ind->key] = json_number(ind->of(r));
-  j["indicators"] = indicators;
-  j["final"] = {{"q", json_list(r.final_q)},         {"qdot", json_list(r.final_qdot)},
-                {"error", json_list(r.final_error)}, {"position_error", r.final_position_error},
-                {"sigma", json_list(r.final_sigma)}, {"K", json_list(r.final_K)}};
+  json j = run_identity_json(r, s);
+  j["indicators"] = indicators_json(r);
+  j["final"] = final_state_json(r);
   j["K11_peak"] = {{"value", r.K11_peak}, {"time", r.K11_peak_time}};
   j["sigma_settle_time"] = r.sigma_settle_time;
   if (s.route) {
     j["route"] = {{"finished", r.route_finished},
                   {"distance_to_last_waypoint", r.distance_to_last_waypoint}};
   }
-  json draw = json::array();
-  for (const ParameterDraw& d : r.draw)
-    draw.push_back({{"name", d.name},
-                    {"nominal", d.nominal},
-                    {"factor", d.factor},
-                    {"perturbed", d.perturbed},
-                    {"how", to_string(d.how)}});
-  json angles = json::array();
-  for (const AngleDraw& a : r.angles)
-    angles.push_back({{"thruster", a.thruster},
-                      {"nominal_rad", a.nominal},
-                      {"factor", a.factor},
-                      {"perturbed_rad", a.perturbed}});
-  j["parameter_draw"] = {
-      {"enabled", s.uncertainty.enabled},
-      {"relative", s.uncertainty.relative},
-      {"mode", to_string(s.uncertainty.mode)},
-      {"draw", s.uncertainty.mode == UncertaintyParams::Mode::uniform_range ? "uniform" : "sign"},
-      {"sign", r.uniform_sign},
-      {"seed", s.uncertainty.seed},
-      {"parameters", draw},
-      {"angles", angles}};
+  j["parameter_draw"] = parameter_draw_json(r, s.uncertainty);
   j["outcome"] = to_string(r.outcome);
   j["damping_feedforward"] = to_string(s.damping_feedforward);
   if (s.damping_feedforward == DampingFeedforward::saturated)
     j["damping_saturation_margin"] = s.damping_saturation_margin;
-  json margin = json::array();
-  for (int a = 0; a < 6; ++a) margin.push_back(json_number(r.margin.margin(a)));
-  j["damping_margin"] = {
-      {"min", json_number(r.margin.min)},
-      {"worst_axis", r.margin.worst_axis >= 0
-                         ? kWrenchAxisNames[static_cast<std::size_t>(r.margin.worst_axis)]
-                         : ""},
-      {"per_axis", margin},
-      {"allocation_gain", json_list(r.margin.allocation_gain)},
-      {"predicts_divergence", r.margin.predicts_divergence()}};
-  const DivergencePrediction& p = r.prediction;
-  j["divergence_prediction"] = {
-      {"verdict", to_string(p.verdict)},
-      {"worst_axis",
-       p.worst_axis >= 0 ? kWrenchAxisNames[static_cast<std::size_t>(p.worst_axis)] : ""},
-      {"rays", p.rays.size()},
-      {"translation_yaw_growth", json_number(p.translation_yaw_growth)},
-      {"attitude_growth", json_number(p.attitude_growth)},
-      {"frozen_loop_escapes", p.frozen.escapes},
-      {"frozen_loop_escape_time", json_number(p.frozen.escape_time)}};
+  j["damping_margin"] = damping_margin_json(r.margin);
+  j["divergence_prediction"] = divergence_prediction_json(r.prediction);
   j["early_warning"] = r.early_warning ? json(*r.early_warning) : json();
   j["perturbation_delta"] = {{"max", json_number(r.delta_max)}, {"time", r.delta_max_time}};
   j["current_feedforward"] = to_string(s.current_feedforward);
-  j["current"] = {{"enabled", s.current.enabled},
-                  {"seed", s.current.seed},
-                  {"coupling", to_string(s.current.coupling)},
-                  {"mu_c", s.current.mu_c},
-                  {"w_mean", s.current.w_mean},
-                  {"w_std", s.current.w_std},
-                  {"switch_on_time", s.current.switch_on_time}};
+  j["current"] = current_json(s.current);
   j["thrusters"] = r.thruster_names;
   j["actuators"] = actuators_json(r);
   j["csv"] = r.csv_path;
-  j["versions"] = {
-      {"remora", REMORA_VERSION},
-      {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
-                    "." + std::to_string(EIGEN_MINOR_VERSION)},
-      {"compiler", __VERSION__}};
+  j["versions"] = versions_json();
   return j.dump(2) + "\n";
 }
 
