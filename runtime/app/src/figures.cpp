@@ -2,10 +2,10 @@
 
 #include "remora/app/campaign_figures.h"
 
-#include <fmt/format.h>
-#include <fcntl.h>
-#include <spawn.h>
 #include <csignal>
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -187,7 +187,8 @@ std::vector<Job> disturbance_jobs(const RunResult& r, const Scenario& s) {
   if (s.current.enabled) {
     Job job;
     job.figure = {stem + "current", section_of(s, r),
-                  "The water current the run met (eq. 30): its speed |v_c| and its direction in "
+                  "The water current the run met (eq. 30): its speed |v_c| and its "
+                  "direction in "
                   "the horizontal plane; the same for every controller at this seed.",
                   ""};
     job.script = "current.gp";
@@ -197,7 +198,8 @@ std::vector<Job> disturbance_jobs(const RunResult& r, const Scenario& s) {
   if (s.route) {
     Job job;
     job.figure = {stem + "heading", section_of(s, r),
-                  "Heading ψ against the LOS heading ψ + e_ψ (e_ψ = r_d / K_ψ, eqs. 76–79), with "
+                  "Heading ψ against the LOS heading ψ + e_ψ (e_ψ = r_d / K_ψ, "
+                  "eqs. 76–79), with "
                   "the active waypoint.",
                   ""};
     job.script = "heading.gp";
@@ -234,7 +236,8 @@ std::string route_note(const RunResult& r, const Scenario& s) {
 std::string write_waypoints(const Scenario& s, const Route& route, const std::string& out_dir,
                             OutputTransaction* output = nullptr) {
   std::string text = fmt::format(
-      "# {} route ({}): waypoint positions, NED world frame [m], and speeds [m/s]\nx,y,z,V\n",
+      "# {} route ({}): waypoint positions, NED world frame [m], "
+      "and speeds [m/s]\nx,y,z,V\n",
       s.name, s.file.empty() ? std::string("built in") : fs::path(s.file).filename().string());
   for (const Waypoint& w : route.waypoints)
     text += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g}\n", w.position_w.x(), w.position_w.y(),
@@ -324,130 +327,140 @@ pid_t spawn_gnuplot(const std::string& gnuplot, const std::string& script, const
   return rc == 0 ? pid : -1;
 }
 
-/// Runs the jobs with gnuplot, a few at a time. Each figure is drawn under a temporary name,
-/// checked (PNG signature, complete SVG) and renamed into place; a failed figure leaves no file.
-FigureReport run_jobs_with_gnuplot(const std::vector<Job>& jobs, const std::string& out_dir,
-                                   const std::string& plots_dir, const FigureProgress& progress,
-                                   std::vector<std::string> data_files,
-                                   OutputTransaction* output = nullptr) {
-  FigureReport report;
-  report.data_files = std::move(data_files);
-  // A figure file of this run's: into the transaction, or renamed into place now.
-  auto remove_figure = [&](const std::string& name) {
-    std::error_code ec;
-    if (output)
-      output->remove_at_commit(name);
-    else
-      fs::remove(out_dir + "/" + name, ec);
-  };
-  // Figures left from an earlier run would show another run's data: none survive a skip.
-  auto remove_stale = [&] {
-    for (const Job& job : jobs)
-      for (const char* ext : {".svg", ".png"}) remove_figure(job.figure.stem + ext);
-  };
-  const std::string gnuplot = find_on_path("gnuplot");
-  if (gnuplot.empty()) {
-    remove_stale();
-    report.skipped_reason =
-        fmt::format("gnuplot not found on PATH: figures skipped; the CSV data is in {}", out_dir);
-    return report;
-  }
+/// Why the figures cannot be drawn at all: no gnuplot on PATH, or a script missing from `plots_dir`
+/// (the shared ones, then each job's); "" when they can.
+std::string missing_tools(const std::vector<Job>& jobs, const std::string& gnuplot,
+                          const std::string& plots_dir, const std::string& out_dir) {
+  if (gnuplot.empty())
+    return fmt::format("gnuplot not found on PATH: figures skipped; the CSV data is in {}",
+                       out_dir);
   std::vector<std::string> scripts(kSharedScripts.begin(), kSharedScripts.end());
   for (const Job& job : jobs) scripts.push_back(job.script);
   for (const std::string& s : scripts)
-    if (!fs::is_regular_file(fs::path(plots_dir) / s)) {
-      remove_stale();
-      report.skipped_reason =
-          fmt::format("gnuplot script {} not found in {}: figures skipped; the CSV data is in {}",
-                      s, plots_dir, out_dir);
-      return report;
-    }
+    if (!fs::is_regular_file(fs::path(plots_dir) / s))
+      return fmt::format(
+          "gnuplot script {} not found in {}: figures skipped; "
+          "the CSV data is in {}",
+          s, plots_dir, out_dir);
+  return {};
+}
 
-  std::vector<std::string> failures(jobs.size());
-  // Each job draws into <base>.svg and <base>.png, base a unique temporary of the folder.
-  std::vector<std::string> bases(jobs.size());
-  std::vector<bool> timed_out(jobs.size(), false);
-  const double timeout = gnuplot_timeout_seconds();
-  auto temporary = [&](std::size_t i) {
-    if (bases[i].empty()) bases[i] = make_temporary(out_dir);
-    return bases[i];
-  };
-  auto finish = [&](std::size_t i, int status) {
-    const std::string tmp = temporary(i), svg = tmp + ".svg", png = tmp + ".png",
-                      log = tmp + ".log";
-    const std::string final_stem = out_dir + "/" + jobs[i].figure.stem;
+/// A gnuplot that failed, from its exit status and its output `log`: how it ended, and the last
+/// line it wrote.
+std::string gnuplot_failure(int status, std::string log) {
+  while (!log.empty() && (log.back() == '\n' || log.back() == ' ')) log.pop_back();
+  const auto last_line = log.rfind('\n');
+  return fmt::format("gnuplot {} ({})",
+                     WIFEXITED(status) ? fmt::format("exited with status {}", WEXITSTATUS(status))
+                                       : std::string("was killed"),
+                     last_line == std::string::npos ? log : log.substr(last_line + 1));
+}
+
+/// The jobs of one draw_with_gnuplot: each draws under a temporary base of the folder, is checked
+/// when its gnuplot ends and moved into place, or leaves no file and a failure.
+class GnuplotBatch {
+ public:
+  GnuplotBatch(const std::vector<Job>& jobs, const std::string& out_dir, OutputTransaction* output)
+      : jobs_(jobs),
+        out_dir_(out_dir),
+        output_(output),
+        failures_(jobs.size()),
+        bases_(jobs.size()),
+        timed_out_(jobs.size(), false),
+        timeout_(gnuplot_timeout_seconds()) {}
+
+  /// Figures left from an earlier run would show another run's data: none survive a skip.
+  void remove_stale() {
+    for (const Job& job : jobs_)
+      for (const char* ext : {".svg", ".png"}) remove_figure(job.figure.stem + ext);
+  }
+
+  /// Runs every job, at most `parallel` gnuplot processes at a time.
+  void run(const std::string& gnuplot, const std::string& plots_dir,
+           const FigureProgress& progress) {
+    const unsigned parallel = std::clamp(std::thread::hardware_concurrency(), 1u, kMaxParallel);
+    std::vector<Running> running;
+    std::size_t next = 0, finished = 0;
+    if (progress) progress("figures", 0.0);
+    while (finished < jobs_.size()) {
+      for (; next < jobs_.size() && running.size() < parallel; ++next)
+        if (!start(next, gnuplot, plots_dir, running)) ++finished;
+      if (running.empty()) continue;
+      if (!reap(running, finished, progress))
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+
+  /// The figures drawn, their files, and what went wrong with the others.
+  void collect(FigureReport& report) const {
+    std::vector<std::string> problems;
+    for (std::size_t i = 0; i < jobs_.size(); ++i) {
+      if (!failures_[i].empty()) {
+        problems.push_back(failures_[i]);
+        continue;
+      }
+      report.figures.push_back(jobs_[i].figure);
+      for (const char* ext : {".svg", ".png"})
+        report.files.push_back(out_dir_ + "/" + jobs_[i].figure.stem + ext);
+    }
+    report.made = problems.empty();
+    if (!problems.empty())
+      report.skipped_reason = fmt::format("{} of {} figures failed: {}", problems.size(),
+                                          jobs_.size(), fmt::join(problems, "; "));
+  }
+
+ private:
+  /// A figure file of this run's: into the transaction, or removed from the folder now.
+  void remove_figure(const std::string& name) {
     std::error_code ec;
-    std::string problem;
-    if (timed_out[i]) {
-      problem = fmt::format(
-          "gnuplot did not finish within {:g} s and was killed "
-          "(REMORA_GNUPLOT_TIMEOUT sets the limit)",
-          timeout);
-    } else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      std::string message = read_text(log);
-      while (!message.empty() && (message.back() == '\n' || message.back() == ' '))
-        message.pop_back();
-      const auto last_line = message.rfind('\n');
-      problem =
-          fmt::format("gnuplot {} ({})",
-                      WIFEXITED(status) ? fmt::format("exited with status {}", WEXITSTATUS(status))
-                                        : std::string("was killed"),
-                      last_line == std::string::npos ? message : message.substr(last_line + 1));
-    } else {
-      problem = check_figure(svg, png);
-    }
-    if (problem.empty()) {
-      if (output) {
-        output->adopt(svg, jobs[i].figure.stem + ".svg");
-        output->adopt(png, jobs[i].figure.stem + ".png");
-      } else {
-        fs::rename(svg, final_stem + ".svg", ec);
-        if (!ec) fs::rename(png, final_stem + ".png", ec);
-        if (ec) problem = "cannot rename into place: " + ec.message();
-      }
-    }
-    if (!problem.empty()) {
-      failures[i] = jobs[i].figure.stem + ": " + problem;
-      for (const std::string& f : {svg, png}) fs::remove(f, ec);  // no half-written figure
-      for (const char* ext : {".svg", ".png"}) remove_figure(jobs[i].figure.stem + ext);
-    }
-    fs::remove(log, ec);
-    fs::remove(tmp, ec);
-  };
+    if (output_)
+      output_->remove_at_commit(name);
+    else
+      fs::remove(out_dir_ + "/" + name, ec);
+  }
 
-  const unsigned parallel = std::clamp(std::thread::hardware_concurrency(), 1u, kMaxParallel);
-  std::vector<Running> running;
-  std::size_t next = 0, finished = 0;
-  if (progress) progress("figures", 0.0);
-  while (finished < jobs.size()) {
-    while (next < jobs.size() && running.size() < parallel) {
-      const std::string tmp = temporary(next);
-      const pid_t pid = spawn_gnuplot(gnuplot, (fs::path(plots_dir) / jobs[next].script).string(),
-                                      assignments(jobs[next], plots_dir, tmp), tmp + ".log");
-      if (pid < 0) {
-        finish(next, -1);
-        failures[next] = jobs[next].figure.stem + ": cannot start " + gnuplot;
-        ++finished;
-      } else {
-        running.push_back({pid, next, std::chrono::steady_clock::now()});
-      }
-      ++next;
+  /// Job i draws into <base>.svg and <base>.png, base a unique temporary of the folder.
+  const std::string& temporary(std::size_t i) {
+    if (bases_[i].empty()) bases_[i] = make_temporary(out_dir_);
+    return bases_[i];
+  }
+
+  /// Starts gnuplot for job i; a job that cannot start is finished as failed (false).
+  bool start(std::size_t i, const std::string& gnuplot, const std::string& plots_dir,
+             std::vector<Running>& running) {
+    const std::string tmp = temporary(i);
+    const pid_t pid = spawn_gnuplot(gnuplot, (fs::path(plots_dir) / jobs_[i].script).string(),
+                                    assignments(jobs_[i], plots_dir, tmp), tmp + ".log");
+    if (pid < 0) {
+      finish(i, -1);
+      failures_[i] = jobs_[i].figure.stem + ": cannot start " + gnuplot;
+      return false;
     }
-    if (running.empty()) continue;
-    // Wait for any of them, a bounded time: a hung gnuplot is killed (its process group).
+    running.push_back({pid, i, std::chrono::steady_clock::now()});
+    return true;
+  }
+
+  /// waitpid without blocking: 0 while it runs; past the timeout its process group is killed.
+  pid_t wait_or_kill(const Running& r, int& status) {
+    pid_t done = waitpid(r.pid, &status, WNOHANG);
+    if (done == 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - r.start).count() >
+            timeout_) {
+      ::kill(-r.pid, SIGKILL);
+      ::kill(r.pid, SIGKILL);
+      done = waitpid(r.pid, &status, 0);
+      timed_out_[r.job] = true;
+    }
+    return done;
+  }
+
+  /// Finishes the jobs whose gnuplot has ended (or was killed); false when none has.
+  bool reap(std::vector<Running>& running, std::size_t& finished, const FigureProgress& progress) {
     bool any = false;
     for (std::size_t k = 0; k < running.size();) {
       const Running r = running[k];
       int status = 0;
-      pid_t done = waitpid(r.pid, &status, WNOHANG);
-      if (done == 0 &&
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - r.start).count() >
-              timeout) {
-        ::kill(-r.pid, SIGKILL);
-        ::kill(r.pid, SIGKILL);
-        done = waitpid(r.pid, &status, 0);
-        timed_out[r.job] = true;
-      }
+      const pid_t done = wait_or_kill(r, status);
       if (done == 0) {
         ++k;
         continue;
@@ -458,26 +471,301 @@ FigureReport run_jobs_with_gnuplot(const std::vector<Job>& jobs, const std::stri
       ++finished;
       any = true;
       if (progress)
-        progress("figures", static_cast<double>(finished) / static_cast<double>(jobs.size()));
+        progress("figures", static_cast<double>(finished) / static_cast<double>(jobs_.size()));
     }
-    if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return any;
   }
 
-  std::vector<std::string> problems;
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (!failures[i].empty()) {
-      problems.push_back(failures[i]);
-      continue;
-    }
-    report.figures.push_back(jobs[i].figure);
-    for (const char* ext : {".svg", ".png"})
-      report.files.push_back(out_dir + "/" + jobs[i].figure.stem + ext);
+  /// What went wrong with job i, its gnuplot ended with `status`; "" when its files are good.
+  std::string problem_of(std::size_t i, int status, const std::string& svg, const std::string& png,
+                         const std::string& log) const {
+    if (timed_out_[i])
+      return fmt::format(
+          "gnuplot did not finish within {:g} s and was killed "
+          "(REMORA_GNUPLOT_TIMEOUT sets the limit)",
+          timeout_);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+      return gnuplot_failure(status, read_text(log));
+    return check_figure(svg, png);
   }
-  report.made = problems.empty();
-  if (!problems.empty())
-    report.skipped_reason = fmt::format("{} of {} figures failed: {}", problems.size(), jobs.size(),
-                                        fmt::join(problems, "; "));
+
+  /// Moves job i's checked files into place: into the transaction, or renamed into the folder.
+  std::string place(std::size_t i, const std::string& svg, const std::string& png) {
+    if (output_) {
+      output_->adopt(svg, jobs_[i].figure.stem + ".svg");
+      output_->adopt(png, jobs_[i].figure.stem + ".png");
+      return {};
+    }
+    const std::string final_stem = out_dir_ + "/" + jobs_[i].figure.stem;
+    std::error_code ec;
+    fs::rename(svg, final_stem + ".svg", ec);
+    if (!ec) fs::rename(png, final_stem + ".png", ec);
+    return ec ? "cannot rename into place: " + ec.message() : std::string();
+  }
+
+  /// Job i ended with `status`: its figure into place, or its failure recorded and no file left.
+  void finish(std::size_t i, int status) {
+    const std::string tmp = temporary(i), svg = tmp + ".svg", png = tmp + ".png",
+                      log = tmp + ".log";
+    std::string problem = problem_of(i, status, svg, png, log);
+    if (problem.empty()) problem = place(i, svg, png);
+    std::error_code ec;
+    if (!problem.empty()) {
+      failures_[i] = jobs_[i].figure.stem + ": " + problem;
+      for (const std::string& f : {svg, png}) fs::remove(f, ec);  // no half-written figure
+      for (const char* ext : {".svg", ".png"}) remove_figure(jobs_[i].figure.stem + ext);
+    }
+    fs::remove(log, ec);
+    fs::remove(tmp, ec);
+  }
+
+  const std::vector<Job>& jobs_;
+  const std::string& out_dir_;
+  OutputTransaction* output_;
+  std::vector<std::string> failures_;
+  std::vector<std::string> bases_;
+  std::vector<bool> timed_out_;
+  double timeout_;
+};
+
+/// Runs the jobs with gnuplot, a few at a time. Each figure is drawn under a temporary name,
+/// checked (PNG signature, complete SVG) and renamed into place; a failed figure leaves no file.
+FigureReport run_jobs_with_gnuplot(const std::vector<Job>& jobs, const std::string& out_dir,
+                                   const std::string& plots_dir, const FigureProgress& progress,
+                                   std::vector<std::string> data_files,
+                                   OutputTransaction* output = nullptr) {
+  FigureReport report;
+  report.data_files = std::move(data_files);
+  GnuplotBatch batch(jobs, out_dir, output);
+  const std::string gnuplot = find_on_path("gnuplot");
+  report.skipped_reason = missing_tools(jobs, gnuplot, plots_dir, out_dir);
+  if (!report.skipped_reason.empty()) {
+    batch.remove_stale();
+    return report;
+  }
+  batch.run(gnuplot, plots_dir, progress);
+  batch.collect(report);
   return report;
+}
+
+/// Per run, the paper's order: S1a, S1b, S2, S3, ASMC first (the paper shows only ASMC); beside
+/// ASMC's, the current it met and, on a route, its heading against the LOS heading.
+std::vector<Job> per_run_jobs(const PaperResults& results) {
+  std::vector<Job> jobs;
+  for (ControllerKind kind : kControllerKinds)
+    for (const PaperRun& run : results.runs)
+      if (run.scenario.controller == kind) {
+        for (Job& job : run_jobs(run.result, run.scenario, true)) jobs.push_back(std::move(job));
+        if (kind != ControllerKind::asmc || run.result.csv_path.empty()) continue;
+        for (Job& job : disturbance_jobs(run.result, run.scenario)) jobs.push_back(std::move(job));
+      }
+  return jobs;
+}
+
+/// The paper's run of scenario `name` with controller `kind` that wrote a CSV, or null.
+const PaperRun* find_run(const PaperResults& results, const std::string& name,
+                         ControllerKind kind) {
+  for (const PaperRun& r : results.runs)
+    if (r.scenario.name == name && r.scenario.controller == kind && !r.result.csv_path.empty())
+      return &r;
+  return nullptr;
+}
+
+using LegendedRuns = std::vector<std::pair<const RunResult*, std::string>>;
+
+/// Scenario `name`'s runs (those that wrote a CSV), the paper's controller order, each with its
+/// legend.
+LegendedRuns all_controllers(const PaperResults& results, const std::string& name) {
+  LegendedRuns runs;
+  for (ControllerKind kind : kControllerKinds)
+    if (const PaperRun* r = find_run(results, name, kind))
+      runs.emplace_back(&r->result, legend(r->result, display_name(kind)));
+  return runs;
+}
+
+/// Figure 7: S1a and S1b (ASMC) in 3-D.
+void add_s1_trajectory(const PaperResults& results, std::vector<Job>& jobs) {
+  const PaperRun* s1a = find_run(results, "S1a", ControllerKind::asmc);
+  const PaperRun* s1b = find_run(results, "S1b", ControllerKind::asmc);
+  if (!s1a || !s1b) return;
+  Job job;
+  job.figure = {"S1_asmc_trajectory_3d", "S1a and S1b — surge 1 m/s without and with disturbances",
+                "3-D trajectories of S1a (nominal) and S1b (±15 % parameters, "
+                "current), ASMC.",
+                "Figure 7"};
+  job.script = "trajectory_3d.gp";
+  job.strings = {{"figtitle", fmt::format("S1a and S1b · ASMC · seed {} / {} — 3-D trajectory",
+                                          s1a->result.seed, s1b->result.seed)},
+                 {"waypoints", ""}};
+  add_runs(job, {{&s1a->result, legend(s1a->result, "S1a (nominal, no current)")},
+                 {&s1b->result, legend(s1b->result, "S1b (±15 %, current)")}});
+  jobs.push_back(std::move(job));
+}
+
+/// Figure 9: S2 in the horizontal plane, the three controllers (the paper shows ASMC).
+void add_s2_trajectory(const PaperResults& results, std::vector<Job>& jobs) {
+  const LegendedRuns runs = all_controllers(results, "S2");
+  if (runs.empty()) return;
+  Job job;
+  job.figure = {"S2_trajectory_xy", "S2 — hold position, current switched on at t = 1 s",
+                "Horizontal-plane trajectories of S2 for the three controllers "
+                "(the paper shows "
+                "ASMC only).",
+                "Figure 9"};
+  job.script = "trajectory_xy.gp";
+  job.strings = {{"figtitle", fmt::format("S2 · ASMC, SMC, CTC-PD · seed {} — xy trajectory",
+                                          runs.front().first->seed)},
+                 {"waypoints", ""}};
+  add_runs(job, runs);
+  jobs.push_back(std::move(job));
+}
+
+constexpr const char* kS3Section = "S3 — path following, the three controllers";
+
+/// S3's legends, with the distance left for a run that completed without finishing the route.
+LegendedRuns routed_legends(const LegendedRuns& runs) {
+  LegendedRuns routed;
+  routed.reserve(runs.size());
+  for (const auto& [r, name] : runs)
+    routed.emplace_back(r, r->completed && !r->route_finished
+                               ? name + fmt::format(" (route not finished, {:.3g} m to go)",
+                                                    r->distance_to_last_waypoint)
+                               : name);
+  return routed;
+}
+
+/// Figure 13: S3's 3-D trajectories with the route's waypoints (the file `waypoints`).
+Job s3_trajectory_job(std::uint64_t seed, const std::string& waypoints,
+                      const LegendedRuns& routed) {
+  Job job;
+  job.figure = {"S3_trajectory_3d", kS3Section,
+                "3-D trajectories of S3 for the three controllers, with the route's "
+                "waypoints (dashed).",
+                "Figure 13"};
+  job.script = "trajectory_3d.gp";
+  job.strings = {{"figtitle", fmt::format("S3 · ASMC, SMC, CTC-PD · seed {} — 3-D "
+                                          "trajectory and waypoints",
+                                          seed)},
+                 {"waypoints", waypoints}};
+  add_runs(job, routed);
+  return job;
+}
+
+/// S3's route from above, with the LOS sphere of `radius` around each waypoint.
+Job s3_route_job(std::uint64_t seed, const std::string& waypoints, double radius,
+                 const LegendedRuns& routed) {
+  Job job;
+  job.figure = {"S3_route_xy", kS3Section,
+                "S3's route from above for the three controllers: the waypoints, and "
+                "the LOS sphere of radius R around each, where the guidance switches to "
+                "the next segment.",
+                ""};
+  job.script = "trajectory_xy.gp";
+  job.strings = {{"figtitle", fmt::format("S3 · ASMC, SMC, CTC-PD · seed {} — the route "
+                                          "from above",
+                                          seed)},
+                 {"waypoints", waypoints}};
+  job.numbers = {{"radius", radius}};
+  add_runs(job, routed);
+  return job;
+}
+
+/// Figures 14 and 15: the norms of S3's thrusts ‖τ‖ and of its sliding variable ‖σ‖ (log axis).
+void add_s3_norms(std::uint64_t seed, const LegendedRuns& runs, std::vector<Job>& jobs) {
+  const auto [horizontal, vertical] = thruster_groups(*runs.front().first);
+  std::vector<std::string> thrusters = horizontal;
+  thrusters.insert(thrusters.end(), vertical.begin(), vertical.end());
+  Job tau;
+  tau.figure = {"S3_tau_norm", kS3Section,
+                "Norm of the control signal ‖τ‖ (all thrusts) for the three controllers.",
+                "Figure 14"};
+  tau.script = "norm_compare.gp";
+  tau.strings = {{"figtitle", fmt::format("S3 · ASMC, SMC, CTC-PD · seed {} — ‖τ‖", seed)},
+                 {"normcols", joined(thrusters, "tau_")},
+                 {"ylabeltext", "‖τ‖ (2-norm of the thrusts) [N]"}};
+  tau.numbers = {{"logy", 0.0}};
+  add_runs(tau, runs);
+  jobs.push_back(std::move(tau));
+
+  Job sigma;
+  sigma.figure = {"S3_sigma_norm", kS3Section,
+                  "Norm of the sliding variable ‖σ‖ for the three controllers, log axis.",
+                  "Figure 15"};
+  sigma.script = "norm_compare.gp";
+  sigma.strings = {{"figtitle", fmt::format("S3 · ASMC, SMC, CTC-PD · seed {} — ‖σ‖", seed)},
+                   {"normcols", "sigma_1 sigma_2 sigma_3 sigma_4 sigma_5 sigma_6"},
+                   {"ylabeltext", "‖σ‖ (2-norm; m/s and rad/s components)"}};
+  sigma.numbers = {{"logy", 1.0}};
+  add_runs(sigma, runs);
+  jobs.push_back(std::move(sigma));
+}
+
+/// Figures 13–15: S3, the three controllers; the route's waypoints written beside them.
+void add_s3_comparison(const PaperResults& results, const std::string& out_dir,
+                       std::vector<Job>& jobs, std::vector<std::string>& data_files) {
+  const LegendedRuns runs = all_controllers(results, "S3");
+  if (runs.empty()) return;
+  const PaperRun* first = nullptr;
+  for (ControllerKind kind : kControllerKinds)
+    if (first == nullptr) first = find_run(results, "S3", kind);
+  const Route* route =
+      first != nullptr && first->scenario.route ? &first->scenario.route.value() : nullptr;
+  std::string waypoints;
+  if (route != nullptr) {
+    waypoints = write_waypoints(first->scenario, *route, out_dir);
+    data_files.push_back(waypoints);
+  }
+  const std::uint64_t seed = runs.front().first->seed;
+  const LegendedRuns routed = routed_legends(runs);
+  jobs.push_back(s3_trajectory_job(seed, waypoints, routed));
+  jobs.push_back(s3_route_job(seed, waypoints, route != nullptr ? route->los.radius : 0.0, routed));
+  add_s3_norms(seed, runs, jobs);
+}
+
+/// The per_parameter finding: S1b with ASMC at the files' seed, each parameter its own sign.
+void add_per_parameter_finding(const PaperResults& results, std::vector<Job>& jobs) {
+  for (const PaperRun& r : results.other_runs)
+    if (r.scenario.name == "S1b" && r.scenario.controller == ControllerKind::asmc &&
+        r.scenario.uncertainty.mode == UncertaintyParams::Mode::per_parameter)
+      for (Job& job : run_jobs(r.result, r.scenario, false))
+        if (job.figure.stem == "S1b_asmc_velocity_angular") {
+          job.figure.stem = "S1b_asmc_per_parameter_velocity_angular";
+          for (auto& [name, value] : job.strings)
+            if (name == "figtitle") value = "per_parameter reading · " + value;
+          job.figure.section = kPerParameterFindingSection;
+          job.figure.caption = fmt::format(
+              "S1b with ASMC at the files' seed {} in the per_parameter "
+              "reading: body angular "
+              "velocities; {}.",
+              r.result.seed,
+              r.result.completed ? std::string("the run completes")
+                                 : fmt::format("the yaw rate runs away and the run stops at "
+                                               "t = {:.3g} s",
+                                               r.result.end_time));
+          jobs.push_back(std::move(job));
+        }
+}
+
+/// The campaigns' own figures (`remora campaign --plot`), drawn in their folders, added to the
+/// report with their stems relative to `out_dir`.
+void add_campaign_figures(const PaperResults& results, const std::string& out_dir,
+                          const std::string& plots_dir, const FigureProgress& progress,
+                          FigureReport& report) {
+  for (const PaperCampaign& c : results.campaigns) {
+    if (c.dir.empty()) continue;
+    const FigureReport drawn = make_campaign_figures(c.dir, plots_dir, progress);
+    const std::string prefix = fs::path(c.dir).lexically_relative(out_dir).generic_string() + "/";
+    for (Figure f : drawn.figures) {
+      f.stem = prefix + f.stem;
+      f.section = fmt::format(
+          "Campaign of {}, {} reading ({} draws)", c.scenario, to_string(c.mode),
+          c.mode == UncertaintyParams::Mode::uniform ? results.uniform_draws : results.draws);
+      report.figures.push_back(std::move(f));
+    }
+    report.files.insert(report.files.end(), drawn.files.begin(), drawn.files.end());
+    report.made = report.made && drawn.made;
+    if (report.skipped_reason.empty()) report.skipped_reason = drawn.skipped_reason;
+  }
 }
 
 }  // namespace
@@ -506,177 +794,15 @@ FigureReport draw_with_gnuplot(const std::vector<GnuplotFigure>& figures,
 
 FigureReport make_paper_figures(const PaperResults& results, const std::string& out_dir,
                                 const std::string& plots_dir, const FigureProgress& progress) {
-  std::vector<Job> jobs;
+  std::vector<Job> jobs = per_run_jobs(results);
   std::vector<std::string> data_files;
-  // Per run, the paper's order: S1a, S1b, S2, S3, ASMC first (the paper shows only ASMC); beside
-  // ASMC's, the current it met and, on a route, its heading against the LOS heading.
-  for (ControllerKind kind : kControllerKinds)
-    for (const PaperRun& run : results.runs)
-      if (run.scenario.controller == kind) {
-        for (Job& job : run_jobs(run.result, run.scenario, true)) jobs.push_back(std::move(job));
-        if (kind != ControllerKind::asmc || run.result.csv_path.empty()) continue;
-        for (Job& job : disturbance_jobs(run.result, run.scenario)) jobs.push_back(std::move(job));
-      }
-
-  auto find = [&](const std::string& name, ControllerKind kind) -> const PaperRun* {
-    for (const PaperRun& r : results.runs)
-      if (r.scenario.name == name && r.scenario.controller == kind && !r.result.csv_path.empty())
-        return &r;
-    return nullptr;
-  };
-  const std::array<ControllerKind, 3>& controllers = kControllerKinds;
-  auto all_controllers = [&](const std::string& name) {
-    std::vector<std::pair<const RunResult*, std::string>> runs;
-    for (ControllerKind kind : controllers)
-      if (const PaperRun* r = find(name, kind))
-        runs.emplace_back(&r->result, legend(r->result, display_name(kind)));
-    return runs;
-  };
-
-  // Figure 7: S1a and S1b (ASMC) in 3-D.
-  const PaperRun* s1a = find("S1a", ControllerKind::asmc);
-  const PaperRun* s1b = find("S1b", ControllerKind::asmc);
-  if (s1a && s1b) {
-    Job job;
-    job.figure = {
-        "S1_asmc_trajectory_3d", "S1a and S1b — surge 1 m/s without and with disturbances",
-        "3-D trajectories of S1a (nominal) and S1b (±15 % parameters, current), ASMC.", "Figure 7"};
-    job.script = "trajectory_3d.gp";
-    job.strings = {{"figtitle", fmt::format("S1a and S1b · ASMC · seed {} / {} — 3-D trajectory",
-                                            s1a->result.seed, s1b->result.seed)},
-                   {"waypoints", ""}};
-    add_runs(job, {{&s1a->result, legend(s1a->result, "S1a (nominal, no current)")},
-                   {&s1b->result, legend(s1b->result, "S1b (±15 %, current)")}});
-    jobs.push_back(std::move(job));
-  }
-  // Figure 9: S2 in the horizontal plane, the three controllers (the paper shows ASMC).
-  if (const auto runs = all_controllers("S2"); !runs.empty()) {
-    Job job;
-    job.figure = {"S2_trajectory_xy", "S2 — hold position, current switched on at t = 1 s",
-                  "Horizontal-plane trajectories of S2 for the three controllers (the paper shows "
-                  "ASMC only).",
-                  "Figure 9"};
-    job.script = "trajectory_xy.gp";
-    job.strings = {{"figtitle", fmt::format("S2 · ASMC, SMC, CTC-PD · seed {} — xy trajectory",
-                                            runs.front().first->seed)},
-                   {"waypoints", ""}};
-    add_runs(job, runs);
-    jobs.push_back(std::move(job));
-  }
-  // Figures 13–15: S3, the three controllers.
-  if (const auto runs = all_controllers("S3"); !runs.empty()) {
-    const PaperRun* first = nullptr;
-    for (ControllerKind kind : controllers)
-      if (first == nullptr) first = find("S3", kind);
-    const std::string section = "S3 — path following, the three controllers";
-    const std::uint64_t seed = runs.front().first->seed;
-    std::string waypoints;
-    if (first != nullptr && first->scenario.route) {
-      waypoints = write_waypoints(first->scenario, *first->scenario.route, out_dir);
-      data_files.push_back(waypoints);
-    }
-    Job trajectory;
-    trajectory.figure = {"S3_trajectory_3d", section,
-                         "3-D trajectories of S3 for the three controllers, with the route's "
-                         "waypoints (dashed).",
-                         "Figure 13"};
-    trajectory.script = "trajectory_3d.gp";
-    trajectory.strings = {{"figtitle", fmt::format("S3 · ASMC, SMC, CTC-PD · seed {} — 3-D "
-                                                   "trajectory and waypoints",
-                                                   seed)},
-                          {"waypoints", waypoints}};
-    std::vector<std::pair<const RunResult*, std::string>> routed;
-    routed.reserve(runs.size());
-    for (const auto& [r, name] : runs)
-      routed.emplace_back(r, r->completed && !r->route_finished
-                                 ? name + fmt::format(" (route not finished, {:.3g} m to go)",
-                                                      r->distance_to_last_waypoint)
-                                 : name);
-    add_runs(trajectory, routed);
-    jobs.push_back(std::move(trajectory));
-
-    Job from_above;
-    from_above.figure = {"S3_route_xy", section,
-                         "S3's route from above for the three controllers: the waypoints, and "
-                         "the LOS sphere of radius R around each, where the guidance switches to "
-                         "the next segment.",
-                         ""};
-    from_above.script = "trajectory_xy.gp";
-    from_above.strings = {{"figtitle", fmt::format("S3 · ASMC, SMC, CTC-PD · seed {} — the route "
-                                                   "from above",
-                                                   seed)},
-                          {"waypoints", waypoints}};
-    from_above.numbers = {{"radius", first != nullptr && first->scenario.route
-                                         ? first->scenario.route->los.radius
-                                         : 0.0}};
-    add_runs(from_above, routed);
-    jobs.push_back(std::move(from_above));
-
-    const auto [horizontal, vertical] = thruster_groups(*runs.front().first);
-    std::vector<std::string> thrusters = horizontal;
-    thrusters.insert(thrusters.end(), vertical.begin(), vertical.end());
-    Job tau;
-    tau.figure = {"S3_tau_norm", section,
-                  "Norm of the control signal ‖τ‖ (all thrusts) for the three controllers.",
-                  "Figure 14"};
-    tau.script = "norm_compare.gp";
-    tau.strings = {{"figtitle", fmt::format("S3 · ASMC, SMC, CTC-PD · seed {} — ‖τ‖", seed)},
-                   {"normcols", joined(thrusters, "tau_")},
-                   {"ylabeltext", "‖τ‖ (2-norm of the thrusts) [N]"}};
-    tau.numbers = {{"logy", 0.0}};
-    add_runs(tau, runs);
-    jobs.push_back(std::move(tau));
-
-    Job sigma;
-    sigma.figure = {"S3_sigma_norm", section,
-                    "Norm of the sliding variable ‖σ‖ for the three controllers, log axis.",
-                    "Figure 15"};
-    sigma.script = "norm_compare.gp";
-    sigma.strings = {{"figtitle", fmt::format("S3 · ASMC, SMC, CTC-PD · seed {} — ‖σ‖", seed)},
-                     {"normcols", "sigma_1 sigma_2 sigma_3 sigma_4 sigma_5 sigma_6"},
-                     {"ylabeltext", "‖σ‖ (2-norm; m/s and rad/s components)"}};
-    sigma.numbers = {{"logy", 1.0}};
-    add_runs(sigma, runs);
-    jobs.push_back(std::move(sigma));
-  }
-  // The per_parameter finding: S1b with ASMC at the files' seed, each parameter its own sign.
-  for (const PaperRun& r : results.other_runs)
-    if (r.scenario.name == "S1b" && r.scenario.controller == ControllerKind::asmc &&
-        r.scenario.uncertainty.mode == UncertaintyParams::Mode::per_parameter)
-      for (Job& job : run_jobs(r.result, r.scenario, false))
-        if (job.figure.stem == "S1b_asmc_velocity_angular") {
-          job.figure.stem = "S1b_asmc_per_parameter_velocity_angular";
-          for (auto& [name, value] : job.strings)
-            if (name == "figtitle") value = "per_parameter reading · " + value;
-          job.figure.section = kPerParameterFindingSection;
-          job.figure.caption = fmt::format(
-              "S1b with ASMC at the files' seed {} in the per_parameter reading: body angular "
-              "velocities; {}.",
-              r.result.seed,
-              r.result.completed ? std::string("the run completes")
-                                 : fmt::format("the yaw rate runs away and the run stops at "
-                                               "t = {:.3g} s",
-                                               r.result.end_time));
-          jobs.push_back(std::move(job));
-        }
+  add_s1_trajectory(results, jobs);
+  add_s2_trajectory(results, jobs);
+  add_s3_comparison(results, out_dir, jobs, data_files);
+  add_per_parameter_finding(results, jobs);
   FigureReport report =
       run_jobs_with_gnuplot(jobs, out_dir, plots_dir, progress, std::move(data_files));
-  // The campaigns' own figures (`remora campaign --plot`), in their folders.
-  for (const PaperCampaign& c : results.campaigns) {
-    if (c.dir.empty()) continue;
-    const FigureReport drawn = make_campaign_figures(c.dir, plots_dir, progress);
-    const std::string prefix = fs::path(c.dir).lexically_relative(out_dir).generic_string() + "/";
-    for (Figure f : drawn.figures) {
-      f.stem = prefix + f.stem;
-      f.section = fmt::format(
-          "Campaign of {}, {} reading ({} draws)", c.scenario, to_string(c.mode),
-          c.mode == UncertaintyParams::Mode::uniform ? results.uniform_draws : results.draws);
-      report.figures.push_back(std::move(f));
-    }
-    report.files.insert(report.files.end(), drawn.files.begin(), drawn.files.end());
-    report.made = report.made && drawn.made;
-    if (report.skipped_reason.empty()) report.skipped_reason = drawn.skipped_reason;
-  }
+  add_campaign_figures(results, out_dir, plots_dir, progress, report);
   return report;
 }
 
