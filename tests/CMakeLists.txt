@@ -101,6 +101,10 @@ remora_add_test(test_generator_templates SOURCES test_generator_templates.cpp LI
 remora_add_test(test_dynamics_cli SOURCES test_dynamics_cli.cpp LIBS remora_oracle nlohmann_json::nlohmann_json RUNS remora)
 
 remora_add_test(test_scenario_file SOURCES test_scenario_file.cpp LIBS remora_app RUNS remora)
+# The scenario reader's stages one at a time (scenario.h, namespace scenario_file).
+remora_add_test(test_scenario_stages SOURCES test_scenario_stages.cpp LIBS remora_app)
+# The run's JSON from a result and a scenario set by hand.
+remora_add_test(test_summary_json SOURCES test_summary_json.cpp LIBS remora_app nlohmann_json::nlohmann_json)
 
 remora_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS remora_app)
 remora_add_test(test_closed_loop_stages SOURCES test_closed_loop_stages.cpp LIBS remora_app micro_auv)
@@ -265,6 +269,8 @@ remora_add_test(test_figures SOURCES test_figures.cpp LIBS remora_app nlohmann_j
 # The campaign figures: valid files, and the data drawn against runs.csv.
 remora_add_test(test_campaign_figures SOURCES test_campaign_figures.cpp
                 LIBS remora_app nlohmann_json::nlohmann_json RUNS remora)
+# The stages of the campaign figures' plan one at a time, against values worked out by hand.
+remora_add_test(test_campaign_figures_stages SOURCES test_campaign_figures_stages.cpp LIBS remora_app)
 
 # --- BlueROV2 Heavy ---
 # The second real vehicle (generator/vehicles/bluerov2_heavy.yaml, built at the top level with the
