@@ -12,9 +12,9 @@
 
 namespace {
 
-using remora::CampaignGroup;
 using remora::CampaignRow;
 using remora::ControllerKind;
+using remora::FigureGroup;
 
 CampaignRow row(const std::string& controller, const std::string& mode, int sign,
                 const std::string& outcome = "completed", double indicator = 0.0) {
@@ -30,10 +30,10 @@ CampaignRow row(const std::string& controller, const std::string& mode, int sign
 // A group of completed rows holding `values` as their first box indicator.
 struct Box {
   std::vector<CampaignRow> rows;
-  std::vector<CampaignGroup> groups;
+  std::vector<FigureGroup> groups;
   explicit Box(const std::vector<double>& values) {
     for (double v : values) rows.push_back(row("asmc", "per_parameter", 0, "completed", v));
-    CampaignGroup g;
+    FigureGroup g;
     g.controller = "asmc";
     g.label = "per_parameter";
     g.kind = 1;
@@ -53,7 +53,7 @@ TEST(CampaignGroups, ModesInTheirOrderControllersInThePapersOrderAGapBetweenMode
   const std::vector<ControllerKind> kinds = remora::campaign_controllers(rows);
   EXPECT_EQ(kinds, (std::vector<ControllerKind>{ControllerKind::asmc, ControllerKind::pd}));
 
-  const std::vector<CampaignGroup> groups = remora::campaign_groups(rows, labels, kinds);
+  const std::vector<FigureGroup> groups = remora::campaign_groups(rows, labels, kinds);
   ASSERT_EQ(groups.size(), 3U);
   // x: 1 and 2 in the first mode, then half a slot of gap; the empty (asmc, uniform+) takes none.
   EXPECT_EQ(groups[0].controller, "asmc");
@@ -76,12 +76,12 @@ TEST(CampaignGroups, ModesInTheirOrderControllersInThePapersOrderAGapBetweenMode
 TEST(CampaignTicks, NameTheControllerAndTheModeAndTheCountOnTheirLines) {
   const std::vector<CampaignRow> rows = {row("asmc", "uniform", 1), row("smc", "uniform", 1),
                                          row("smc", "uniform", -1)};
-  const std::vector<CampaignGroup> groups = remora::campaign_groups(
+  const std::vector<FigureGroup> groups = remora::campaign_groups(
       rows, remora::campaign_mode_labels(rows), remora::campaign_controllers(rows));
   EXPECT_EQ(remora::campaign_ticks(groups, false, {}), R"("ASMC" 1, "SMC" 2, "SMC" 3.5)");
   EXPECT_EQ(remora::campaign_ticks(
                 groups, true,
-                [](const CampaignGroup& g) { return "n = " + std::to_string(g.rows.size()); }),
+                [](const FigureGroup& g) { return "n = " + std::to_string(g.rows.size()); }),
             R"("ASMC\nuniform+\nn = 1" 1, "SMC\nuniform+\nn = 1" 2, "SMC\nuniform-\nn = 1" 3.5)");
 }
 
@@ -93,7 +93,7 @@ TEST(CompletedValues, OnlyTheFiniteValuesOfCompletedRunsInIncreasingOrder) {
                                          row("asmc", "per_parameter", 0, "completed", -2.0),
                                          row("asmc", "per_parameter", 0, "warned", 0.5),
                                          row("asmc", "per_parameter", 0, "completed", 2.5)};
-  CampaignGroup g;
+  FigureGroup g;
   for (const CampaignRow& r : rows) g.rows.push_back(&r);
   EXPECT_EQ(remora::completed_values(g, 0), (std::vector<double>{-2.0, 2.5, 3.0}));
 }

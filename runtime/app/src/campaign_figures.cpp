@@ -77,11 +77,11 @@ int kind_number(ControllerKind k) {
 }
 
 // The gnuplot labels of the extremes beyond a box plot's y range [lo, hi], written at its edge.
-std::string edge_labels(const std::vector<CampaignGroup>& groups, std::size_t indicator, double lo,
+std::string edge_labels(const std::vector<FigureGroup>& groups, std::size_t indicator, double lo,
                         double hi) {
   std::string labels;
   int label = 10;
-  for (const CampaignGroup& g : groups) {
+  for (const FigureGroup& g : groups) {
     double min = HUGE_VAL, max = -HUGE_VAL;
     for (const CampaignRow* r : g.rows)
       if (r->outcome == "completed" && std::isfinite(r->indicators[indicator])) {
@@ -138,13 +138,13 @@ std::string campaign_title(const json& identity, const std::string& identity_pat
 // What the figures share: the title, the report's section, the groups' x axis and the legend.
 struct FigureFrame {
   std::string dir, campaign, section;
-  const std::vector<CampaignGroup>* groups = nullptr;
+  const std::vector<FigureGroup>* groups = nullptr;
   bool several_modes = false;
   std::string kinds;  // the kind numbers of the controllers drawn, space-separated
   std::string names;  // every controller's display name, space-separated (the legend)
   double x_max = 1.0;
   // The x tick labels: the controller, the mode (when several), and a count (when given).
-  std::string ticks(const std::function<std::string(const CampaignGroup&)>& count) const {
+  std::string ticks(const std::function<std::string(const FigureGroup&)>& count) const {
     return campaign_ticks(*groups, several_modes, count);
   }
   // The lines of one tick label.
@@ -153,7 +153,7 @@ struct FigureFrame {
   }
 };
 
-FigureFrame figure_frame(const CampaignFiles& files, const std::vector<CampaignGroup>& groups,
+FigureFrame figure_frame(const CampaignFiles& files, const std::vector<FigureGroup>& groups,
                          bool several_modes, const std::vector<ControllerKind>& kinds) {
   FigureFrame frame;
   frame.dir = files.dir;
@@ -173,8 +173,7 @@ FigureFrame figure_frame(const CampaignFiles& files, const std::vector<CampaignG
 // completed runs `completed` as runs.csv does: its 95 % Wilson interval of the completion rate.
 std::pair<double, double> summary_wilson_interval(const json& summary_groups,
                                                   const std::string& summary_path,
-                                                  const CampaignGroup& g, long runs,
-                                                  long completed) {
+                                                  const FigureGroup& g, long runs, long completed) {
   const json* found = nullptr;
   for (const json& s : summary_groups)
     if (s.value("controller", "") == g.controller && s.value("mode", "") == g.label) found = &s;
@@ -197,7 +196,7 @@ std::pair<double, double> summary_wilson_interval(const json& summary_groups,
 }
 
 // (a) Completion per controller and mode, the Wilson interval from summary.json.
-void plan_completion_figure(const CampaignFiles& files, const std::vector<CampaignGroup>& groups,
+void plan_completion_figure(const CampaignFiles& files, const std::vector<FigureGroup>& groups,
                             const FigureFrame& frame, CampaignFigurePlan& plan) {
   std::string text = data_header("runs.csv and summary.json",
                                  "completion per controller and mode, 95 % Wilson "
@@ -206,7 +205,7 @@ void plan_completion_figure(const CampaignFiles& files, const std::vector<Campai
   const json& summary = files.summary;
   if (!summary.contains("groups") || !summary["groups"].is_array())
     fail(files.summary_path, "field 'groups' missing or not an array");
-  for (const CampaignGroup& g : groups) {
+  for (const FigureGroup& g : groups) {
     const long runs = static_cast<long>(g.rows.size());
     long completed = 0;
     for (const CampaignRow* r : g.rows) completed += r->outcome == "completed";
@@ -236,13 +235,13 @@ void plan_completion_figure(const CampaignFiles& files, const std::vector<Campai
 }
 
 // A box plot's data: per group the number of completed runs, min, p5, q1, median, q3, p95, max.
-std::string box_data(const std::vector<CampaignGroup>& groups, std::size_t indicator) {
+std::string box_data(const std::vector<FigureGroup>& groups, std::size_t indicator) {
   std::string text = data_header(
       "runs.csv", fmt::format("{} over the completed runs per controller and mode; quantiles "
                               "linear between order statistics (type 7)",
                               kCampaignBoxIndicators[indicator]));
   text += "x,kind,controller,mode,n,min,p5,q1,median,q3,p95,max\n";
-  for (const CampaignGroup& g : groups) {
+  for (const FigureGroup& g : groups) {
     const std::vector<double> v = completed_values(g, indicator);
     const double nan = std::numeric_limits<double>::quiet_NaN();
     auto q = [&](double p) { return v.empty() ? nan : quantile_of_sorted(v, p); };
@@ -255,7 +254,7 @@ std::string box_data(const std::vector<CampaignGroup>& groups, std::size_t indic
 }
 
 // (b) Box plots over the completed runs: quartiles, median, p5 / p95 whiskers, min and max.
-void plan_box_figure(const std::vector<CampaignGroup>& groups, std::size_t indicator,
+void plan_box_figure(const std::vector<FigureGroup>& groups, std::size_t indicator,
                      const FigureFrame& frame, CampaignFigurePlan& plan) {
   const Indicator& shown = *kCampaignHeadlineIndicators[indicator];
   const BoxPlotRange range = box_plot_range(groups, indicator);
@@ -272,7 +271,7 @@ void plan_box_figure(const std::vector<CampaignGroup>& groups, std::size_t indic
   f.script = "campaign_box.gp";
   f.strings = {{"figtitle", frame.campaign + " — " + shown.name + " (completed runs)"},
                {"datafile", frame.dir + "/" + stem + ".dat"},
-               {"ticks", frame.ticks([&](const CampaignGroup& g) {
+               {"ticks", frame.ticks([&](const FigureGroup& g) {
                   return fmt::format("n = {}", completed_values(g, indicator).size());
                 })},
                {"kinds", frame.kinds},
@@ -440,14 +439,14 @@ std::vector<ControllerKind> campaign_controllers(const std::vector<CampaignRow>&
   return kinds;
 }
 
-std::vector<CampaignGroup> campaign_groups(const std::vector<CampaignRow>& rows,
-                                           const std::vector<std::string>& labels,
-                                           const std::vector<ControllerKind>& kinds) {
-  std::vector<CampaignGroup> groups;
+std::vector<FigureGroup> campaign_groups(const std::vector<CampaignRow>& rows,
+                                         const std::vector<std::string>& labels,
+                                         const std::vector<ControllerKind>& kinds) {
+  std::vector<FigureGroup> groups;
   double x = 0.0;
   for (const std::string& label : labels) {
     for (ControllerKind k : kinds) {
-      CampaignGroup g;
+      FigureGroup g;
       g.controller = to_string(k);
       g.label = label;
       g.kind = kind_number(k);
@@ -462,10 +461,10 @@ std::vector<CampaignGroup> campaign_groups(const std::vector<CampaignRow>& rows,
   return groups;
 }
 
-std::string campaign_ticks(const std::vector<CampaignGroup>& groups, bool several_modes,
-                           const std::function<std::string(const CampaignGroup&)>& count) {
+std::string campaign_ticks(const std::vector<FigureGroup>& groups, bool several_modes,
+                           const std::function<std::string(const FigureGroup&)>& count) {
   std::string t;
-  for (const CampaignGroup& g : groups) {
+  for (const FigureGroup& g : groups) {
     std::string text = display_name(controller_kind_from_string(g.controller));
     if (several_modes) text += "\\n" + g.label;
     if (count) text += "\\n" + count(g);
@@ -474,7 +473,7 @@ std::string campaign_ticks(const std::vector<CampaignGroup>& groups, bool severa
   return t;
 }
 
-std::vector<double> completed_values(const CampaignGroup& group, std::size_t indicator) {
+std::vector<double> completed_values(const FigureGroup& group, std::size_t indicator) {
   std::vector<double> v;
   for (const CampaignRow* r : group.rows)
     if (r->outcome == "completed" && std::isfinite(r->indicators[indicator]))
@@ -483,10 +482,10 @@ std::vector<double> completed_values(const CampaignGroup& group, std::size_t ind
   return v;
 }
 
-BoxPlotRange box_plot_range(const std::vector<CampaignGroup>& groups, std::size_t indicator) {
+BoxPlotRange box_plot_range(const std::vector<FigureGroup>& groups, std::size_t indicator) {
   BoxPlotRange range;
   double whisker_lo = HUGE_VAL, whisker_hi = -HUGE_VAL, lo = HUGE_VAL, hi = -HUGE_VAL;
-  for (const CampaignGroup& g : groups) {
+  for (const FigureGroup& g : groups) {
     const std::vector<double> v = completed_values(g, indicator);
     if (v.empty()) continue;
     range.empty = false;
@@ -522,7 +521,7 @@ CampaignFigurePlan plan_campaign_figures(const std::string& dir) {
   const CampaignFiles files = read_campaign_files(dir);
   const std::vector<std::string> labels = campaign_mode_labels(files.rows);
   const std::vector<ControllerKind> kinds = campaign_controllers(files.rows);
-  const std::vector<CampaignGroup> groups = campaign_groups(files.rows, labels, kinds);
+  const std::vector<FigureGroup> groups = campaign_groups(files.rows, labels, kinds);
   const FigureFrame frame = figure_frame(files, groups, labels.size() > 1, kinds);
 
   CampaignFigurePlan plan;

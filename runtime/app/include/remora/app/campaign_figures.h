@@ -38,7 +38,7 @@ std::vector<CampaignRow> parse_campaign_rows(const std::string& runs_csv_text,
                                              const std::string& where);
 
 /// One box of a box plot, or one bar of the completion figure: a controller in a mode.
-struct CampaignGroup {
+struct FigureGroup {
   std::string controller, label;  // label: the mode as summary.json names it
   int kind = 0;                   // 1, 2, 3: ASMC, SMC, CTC-PD (the figures' colours)
   double x = 0.0;                 // position on the figures' x axis
@@ -52,16 +52,16 @@ std::vector<ControllerKind> campaign_controllers(const std::vector<CampaignRow>&
 /// The figures' groups: for each mode label in turn, each controller with rows in that mode. On the
 /// x axis one slot per group, the first at 1, and a gap of half a slot between modes. The groups
 /// point into `rows`.
-std::vector<CampaignGroup> campaign_groups(const std::vector<CampaignRow>& rows,
-                                           const std::vector<std::string>& labels,
-                                           const std::vector<ControllerKind>& kinds);
+std::vector<FigureGroup> campaign_groups(const std::vector<CampaignRow>& rows,
+                                         const std::vector<std::string>& labels,
+                                         const std::vector<ControllerKind>& kinds);
 /// The x tick labels (gnuplot's `set xtics (...)` list): per group its controller's display name,
 /// its mode when `several_modes`, and `count(group)` when given, lines joined by "\n".
-std::string campaign_ticks(const std::vector<CampaignGroup>& groups, bool several_modes,
-                           const std::function<std::string(const CampaignGroup&)>& count);
+std::string campaign_ticks(const std::vector<FigureGroup>& groups, bool several_modes,
+                           const std::function<std::string(const FigureGroup&)>& count);
 /// The finite values of box indicator `indicator` (kCampaignBoxIndicators) over the group's
 /// completed runs, in increasing order.
-std::vector<double> completed_values(const CampaignGroup& group, std::size_t indicator);
+std::vector<double> completed_values(const FigureGroup& group, std::size_t indicator);
 
 /// A box plot's y range: the whiskers (p5, p95) over all groups, widened to the extremes up to 60 %
 /// of the whiskers' span beyond them, padded by 8 %; the extremes further out get a gnuplot label
@@ -72,7 +72,7 @@ struct BoxPlotRange {
   bool empty = true;
   std::string edge_labels;
 };
-BoxPlotRange box_plot_range(const std::vector<CampaignGroup>& groups, std::size_t indicator);
+BoxPlotRange box_plot_range(const std::vector<FigureGroup>& groups, std::size_t indicator);
 
 /// The x range of the margin figures: every finite margin_min and 0 (the sign's boundary), padded
 /// by 5 % of the span, at least 1e-3, on each side.
