@@ -222,6 +222,9 @@ set_tests_properties(slurm_campaign PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
 
 # --- figures and report ---
 remora_add_test(test_figures SOURCES test_figures.cpp LIBS remora_app nlohmann_json::nlohmann_json RUNS remora)
+# The report's templates (templates/report/): each parses, errors name the template, and
+# hand-made data renders to the expected text.
+remora_add_test(test_report_templates SOURCES test_report_templates.cpp LIBS remora_app)
 # The campaign figures: valid files, and the data drawn against runs.csv.
 remora_add_test(test_campaign_figures SOURCES test_campaign_figures.cpp
                 LIBS remora_app nlohmann_json::nlohmann_json RUNS remora)

@@ -8,7 +8,22 @@ pkg_check_modules(MD4C_HTML REQUIRED IMPORTED_TARGET md4c-html)
 add_library(remora_app STATIC
   src/vehicle_registry.cpp src/scenario.cpp src/shortest_decimal.cpp src/time_series.cpp src/runner.cpp src/campaign_summary.cpp src/paper.cpp src/paper_explanations.cpp
   src/figures.cpp src/report.cpp src/progress.cpp src/dynamics_command.cpp src/mat_file.cpp
-  src/statistics.cpp src/campaign.cpp src/campaign_figures.cpp src/indicators.cpp src/reading.cpp)
+  src/statistics.cpp src/campaign.cpp src/campaign_figures.cpp src/indicators.cpp src/reading.cpp
+  src/report_templates.cpp ${CMAKE_CURRENT_BINARY_DIR}/report_templates_embedded.cpp)
+# The report's prose: templates/report/*.mustache, embedded as string literals at build time
+# (cmake/EmbedReportTemplates.cmake), so that `remora` reads no template file when it runs.
+file(GLOB _report_templates CONFIGURE_DEPENDS RELATIVE "${PROJECT_SOURCE_DIR}"
+     "${PROJECT_SOURCE_DIR}/templates/report/*.mustache")
+list(TRANSFORM _report_templates PREPEND "${PROJECT_SOURCE_DIR}/" OUTPUT_VARIABLE _report_template_paths)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report_templates_embedded.cpp
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/report_templates_embedded.cpp
+          "-DTEMPLATES=${_report_templates}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedReportTemplates.cmake
+  DEPENDS ${_report_template_paths} ${PROJECT_SOURCE_DIR}/cmake/EmbedReportTemplates.cmake
+  COMMENT "Embedding the report's templates (templates/report)" VERBATIM)
+target_include_directories(remora_app PUBLIC ${MUSTACHE_INCLUDE_DIR})
 # The Python module (runtime/python) links it into a shared library.
 set_target_properties(remora_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(remora_app PRIVATE REMORA_VERSION="${PROJECT_VERSION}")

@@ -14,18 +14,28 @@
 
 #include "remora/app/campaign_figures.h"
 #include "remora/app/indicators.h"
+#include "remora/app/report_templates.h"
 #include "remora/app/statistics.h"
 #include "remora/app/time_series.h"
 
 namespace remora {
 
 namespace fs = std::filesystem;
+namespace mu = kainjow::mustache;
 using nlohmann::json;
 
 namespace {
 
 constexpr std::array<const char*, 4> kScenarios = {"S1a", "S1b", "S2", "S3"};
 constexpr const std::array<ControllerKind, 3>& kControllers = kControllerKinds;
+
+// The controllers' names, in kControllers' order: the header cells of a table per controller.
+std::vector<std::string> controller_names() {
+  std::vector<std::string> names;
+  names.reserve(kControllers.size());
+  for (ControllerKind k : kControllers) names.emplace_back(display_name(k));
+  return names;
+}
 
 }  // namespace
 
@@ -314,38 +324,53 @@ const std::array<Table3Row, 9> kTable3Rows = {{
     {&kMaxActiveLineDistance, nullptr},
 }};
 
-// Table 3 under every reading: per indicator one row per reading, our three values (a diverged
-// run has none) and the paper's.
-std::string table3(const PaperResults& results) {
-  std::string out =
-      "| indicator | reading | ASMC | SMC | CTC-PD | paper ASMC | paper SMC | paper CTC-PD |\n"
-      "|---|---|---|---|---|---|---|---|\n";
+// Table 3 under every reading, the cells of its rows: per indicator one row per reading, our
+// three values (a diverged run has none) and the paper's.
+mu::data table3_rows(const PaperResults& results) {
+  std::vector<mu::data> rows;
+  const auto add = [&](const std::vector<std::string>& cells) {
+    rows.emplace_back(mu::object{{"cells", template_strings(cells)}});
+  };
   for (const Reading& reading : results.readings()) {
-    out += "| outcome | " + reading_label(reading) + " ";
+    std::vector<std::string> cells = {"outcome", reading_label(reading)};
     for (ControllerKind k : kControllers)
-      out += "| " + short_outcome(results.get("S3", k, reading).result) + " ";
-    out += "| completed | completed | completed |\n";
+      cells.push_back(short_outcome(results.get("S3", k, reading).result));
+    cells.insert(cells.end(), {"completed", "completed", "completed"});
+    add(cells);
   }
   for (const Table3Row& row : kTable3Rows)
     for (const Reading& reading : results.readings()) {
-      out += fmt::format("| {} | {} ", row.indicator->labelled(), reading_label(reading));
+      std::vector<std::string> cells = {row.indicator->labelled(), reading_label(reading)};
       for (ControllerKind k : kControllers) {
         const RunResult& r = results.get("S3", k, reading).result;
-        out += r.completed ? fmt::format("| {:.4g} ", row.indicator->of(r)) : std::string("| – ");
+        cells.push_back(r.completed ? fmt::format("{:.4g}", row.indicator->of(r)) : "–");
       }
       for (std::size_t i = 0; i < 3; ++i)
-        out += row.paper ? fmt::format("| {:.3g} ", (*row.paper)[i]) : std::string("| – ");
-      out += "|\n";
+        cells.push_back(row.paper ? fmt::format("{:.3g}", (*row.paper)[i]) : "–");
+      add(cells);
     }
-  return out;
+  return template_list(rows);
 }
 
-std::string claims_text(const Table3Claims& c) {
-  return fmt::format(
-      "about equal control effort — spread of ∫‖τ‖ dt {:.1f} %; ASMC has the smallest ∫‖σ‖ dt — "
-      "{}; ASMC has the smallest kurtosis of ‖τ‖ — {}",
-      100 * c.effort_spread, c.asmc_smallest_sigma_integral ? "holds" : "does NOT hold",
-      c.asmc_smallest_kurtosis ? "holds" : "does NOT hold");
+// The paper's claims on Table 3 under each reading, or why they are not computable.
+mu::data table3_claims(const PaperResults& results) {
+  std::vector<mu::data> claims;
+  for (const Reading& reading : results.readings()) {
+    const Table3Claims c = check_table3(results, reading);
+    mu::data claim = mu::object{{"reading", reading_label(reading)},
+                                {"computable", c.computable},
+                                {"effort_spread", fmt::format("{:.1f}", 100 * c.effort_spread)},
+                                {"sigma_holds", c.asmc_smallest_sigma_integral},
+                                {"kurtosis_holds", c.asmc_smallest_kurtosis}};
+    std::vector<mu::data> outcomes;
+    outcomes.reserve(kControllers.size());
+    for (ControllerKind k : kControllers)
+      outcomes.emplace_back(mu::object{{"controller", display_name(k)},
+                                       {"outcome", outcome(results.get("S3", k, reading).result)}});
+    claim.set("outcomes", template_list(outcomes));
+    claims.push_back(std::move(claim));
+  }
+  return template_list(claims);
 }
 
 // The section-5 observation of one scenario (ASMC) under one reading, for a table cell (a bar
@@ -388,55 +413,38 @@ std::string spread_cell(const Distribution& d) {
                      summary_number(d.p95));
 }
 
-std::string campaign_section(const PaperResults& results) {
-  const std::string heading =
-      results.draws == results.uniform_draws
-          ? fmt::format("{} draws per scenario and reading", results.draws)
-          : fmt::format("{} draws per scenario in the per_parameter reading, {} in the uniform one",
-                        results.draws, results.uniform_draws);
-  const std::string command =
-      results.draws == results.uniform_draws
-          ? fmt::format("`remora campaign SCENARIO.yaml --runs {} --uncertainty MODE`",
-                        results.draws)
-          : fmt::format(
-                "`remora campaign SCENARIO.yaml --runs N --uncertainty MODE` (N = {} for "
-                "per_parameter, {} for uniform)",
-                results.draws, results.uniform_draws);
-  std::string out = fmt::format(
-      "\n## Campaign: {}\n\n"
-      "`remora campaign` (docs/campaign.md) run in-process: draw i of a scenario has its own "
-      "±15 % parameter draw and its own current, derived from the scenario file's seed and i "
-      "only, and the three controllers meet the same ones (paired). The per_parameter reading "
-      "draws a sign per parameter; the uniform reading runs every draw with s = +1 and s = −1 "
-      "(one sign for all parameters, so only the current differs between its draws, and fewer "
-      "draws serve: `--uniform-draws`). Completion "
-      "with its Wilson 95 % interval; ∫‖σ‖ dt, ∫‖τ‖ dt and the plain kurtosis of ‖τ‖ (Table 3's "
-      "indicators) as median [p5, p95] over the completed runs; the damping margin's sign "
-      "against the outcome. Each campaign's rows and summary are in "
-      "campaign/SCENARIO/MODE/ (runs.csv, summary.json, campaign.json), the same bytes as "
-      "{} writes.\n\n"
-      "| scenario | reading | controller | completed [95 % CI] | ∫‖σ‖ dt | ∫‖τ‖ dt [N s] | "
-      "kurtosis of ‖τ‖ | margin's sign right |\n|---|---|---|---|---|---|---|---|\n",
-      heading, command);
-  std::string paired =
-      "\nPaired differences over the draws all three controllers completed (mean and "
-      "percentile-bootstrap 95 % interval of ASMC minus the other; negative: ASMC smaller):\n\n"
-      "| scenario | reading | difference | pairs | Δ∫‖σ‖ dt | Δ∫‖τ‖ dt [N s] | Δ kurtosis of "
-      "‖τ‖ |\n|---|---|---|---|---|---|---|\n";
-  for (const PaperCampaign& c : results.campaigns) {
+// A campaign group's completion: "k/n = x % [low, high]" with the Wilson 95 % interval.
+std::string completion_cell(const CampaignGroup& g) {
+  return fmt::format("{}/{} = {:.1f} % [{:.1f}, {:.1f}]", g.completed, g.runs,
+                     100.0 * g.completion_rate, 100.0 * g.completion_wilson95.first,
+                     100.0 * g.completion_wilson95.second);
+}
+
+// The rows of the campaign section's table, one per group of every campaign.
+mu::data campaign_groups(const PaperResults& results) {
+  std::vector<mu::data> rows;
+  for (const PaperCampaign& c : results.campaigns)
     for (const CampaignGroup& g : c.result.summary.groups) {
       const auto spread = [&](const Indicator* ind) {
         return spread_cell(g.indicators.at(ind->key));
       };
-      out += fmt::format(
-          "| {} | {} | {} | {}/{} = {:.1f} % [{:.1f}, {:.1f}] | {} | {} | {} | {:.1f} % |\n",
-          c.scenario, reading_label_of_mode_label(g.mode),
-          display_name(controller_kind_from_string(g.controller)), g.completed, g.runs,
-          100.0 * g.completion_rate, 100.0 * g.completion_wilson95.first,
-          100.0 * g.completion_wilson95.second, spread(kCampaignHeadlineIndicators[0]),
-          spread(kCampaignHeadlineIndicators[1]), spread(kCampaignHeadlineIndicators[2]),
-          100.0 * g.margin_prediction.accuracy);
+      rows.emplace_back(
+          mu::object{{"scenario", c.scenario},
+                     {"reading", reading_label_of_mode_label(g.mode)},
+                     {"controller", display_name(controller_kind_from_string(g.controller))},
+                     {"completed", completion_cell(g)},
+                     {"sigma", spread(kCampaignHeadlineIndicators[0])},
+                     {"effort", spread(kCampaignHeadlineIndicators[1])},
+                     {"kurtosis", spread(kCampaignHeadlineIndicators[2])},
+                     {"margin", fmt::format("{:.1f} %", 100.0 * g.margin_prediction.accuracy)}});
     }
+  return template_list(rows);
+}
+
+// The rows of the paired differences, ASMC minus each other controller, of every campaign.
+mu::data campaign_pairs(const PaperResults& results) {
+  std::vector<mu::data> rows;
+  for (const PaperCampaign& c : results.campaigns)
     for (const CampaignPairs& p : c.result.summary.paired) {
       const auto cell = [&](const Indicator* ind) {
         const PairedDifference& d = p.indicators.at(ind->key);
@@ -445,32 +453,30 @@ std::string campaign_section(const PaperResults& results) {
                            summary_number(d.bootstrap95.first),
                            summary_number(d.bootstrap95.second));
       };
-      const std::string other = p.difference.substr(5);
-      paired += fmt::format(
-          "| {} | {} | ASMC − {} | {} | {} | {} | {} |\n", c.scenario,
-          reading_label_of_mode_label(p.mode), display_name(controller_kind_from_string(other)),
-          p.pairs, cell(kCampaignHeadlineIndicators[0]), cell(kCampaignHeadlineIndicators[1]),
-          cell(kCampaignHeadlineIndicators[2]));
+      rows.emplace_back(
+          mu::object{{"scenario", c.scenario},
+                     {"reading", reading_label_of_mode_label(p.mode)},
+                     {"other", display_name(controller_kind_from_string(p.difference.substr(5)))},
+                     {"pairs", std::to_string(p.pairs)},
+                     {"sigma", cell(kCampaignHeadlineIndicators[0])},
+                     {"effort", cell(kCampaignHeadlineIndicators[1])},
+                     {"kurtosis", cell(kCampaignHeadlineIndicators[2])}});
     }
-  }
-  return out + paired;
+  return template_list(rows);
+}
+
+std::string campaign_section(const PaperResults& results) {
+  return render_report_template("campaign",
+                                mu::object{{"same_draws", results.draws == results.uniform_draws},
+                                           {"draws", std::to_string(results.draws)},
+                                           {"uniform_draws", std::to_string(results.uniform_draws)},
+                                           {"groups", campaign_groups(results)},
+                                           {"paired", campaign_pairs(results)}});
 }
 
 // The per_parameter campaigns under the repaired law beside the paper's, group by group.
 std::string repaired_law_section(const PaperResults& results) {
-  const char* form = to_string(kRepairedDampingFeedforward);
-  std::string out = fmt::format(
-      "\n## The repaired law on the per_parameter draws\n\n"
-      "The same draws (the same parameters and currents) with `controller.damping_feedforward: "
-      "{}`: the damping eq. (43) feeds forward is the nominal damping of the reference "
-      "velocity ν_r = J (q̇_d − λ e), D_n(ν_r) ν_r, not D_n(ν) ν: it does not grow with the "
-      "measured velocity at all, so the plant's own quadratic damping wins at high speed "
-      "(docs/campaign.md, \"Damping feed-forwards that cannot blow up\", where it completes "
-      "every draw and costs nothing on the nominal plant). Rows and summaries in "
-      "campaign/SCENARIO/per_parameter_{}/.\n\n"
-      "| scenario | controller | paper's law completed | repaired completed [95 % CI] | "
-      "∫‖σ‖ dt, paper's law | ∫‖σ‖ dt, repaired |\n|---|---|---|---|---|---|\n",
-      form, form);
+  std::vector<mu::data> rows;
   for (const PaperCampaign& r : results.repaired) {
     const PaperCampaign* paper = nullptr;
     for (const PaperCampaign& c : results.campaigns)
@@ -484,14 +490,18 @@ std::string repaired_law_section(const PaperResults& results) {
                 fmt::format("{}/{} = {:.1f} %", o.completed, o.runs, 100.0 * o.completion_rate);
             before_sigma = spread_cell(o.indicators.at(kSigmaNormIntegral.key));
           }
-      out += fmt::format("| {} | {} | {} | {}/{} = {:.1f} % [{:.1f}, {:.1f}] | {} | {} |\n",
-                         r.scenario, display_name(controller_kind_from_string(g.controller)),
-                         before, g.completed, g.runs, 100.0 * g.completion_rate,
-                         100.0 * g.completion_wilson95.first, 100.0 * g.completion_wilson95.second,
-                         before_sigma, spread_cell(g.indicators.at(kSigmaNormIntegral.key)));
+      rows.emplace_back(
+          mu::object{{"scenario", r.scenario},
+                     {"controller", display_name(controller_kind_from_string(g.controller))},
+                     {"paper_completed", before},
+                     {"completed", completion_cell(g)},
+                     {"paper_sigma", before_sigma},
+                     {"sigma", spread_cell(g.indicators.at(kSigmaNormIntegral.key))}});
     }
   }
-  return out;
+  return render_report_template("repaired_law",
+                                mu::object{{"form", to_string(kRepairedDampingFeedforward)},
+                                           {"groups", template_list(rows)}});
 }
 
 // --- the summary: the paper's claims, checked per reading ---
@@ -539,85 +549,91 @@ std::string range_text(std::vector<double> values, const char* unit = "") {
                      quantile_of_sorted(values, 0.025), quantile_of_sorted(values, 0.975), unit);
 }
 
+constexpr double kWarningBy = 0.05;  // [s] when the early warning counts as given
+
+// The runs of one controller in a campaign's mode: by the predictor's verdict, and by whether
+// the early warning fired by kWarningBy; each split into [failed, completed].
+struct PredictorCounts {
+  std::map<std::string, std::array<long, 2>> verdict;
+  std::array<std::array<long, 2>, 2> warned{};  // [fired by][failed, completed]
+
+  long of(const char* v, std::size_t completed) const {
+    const auto it = verdict.find(v);
+    return it == verdict.end() ? 0L : it->second[completed];
+  }
+};
+
+std::array<PredictorCounts, 3> predictor_counts(const std::vector<CampaignRow>& rows,
+                                                const std::string& mode) {
+  std::array<PredictorCounts, 3> counts{};
+  for (const CampaignRow& r : rows) {
+    if (r.mode_label() != mode) continue;
+    PredictorCounts& n =
+        counts[static_cast<std::size_t>(controller_kind_from_string(r.controller))];
+    const std::size_t completed = r.outcome == "completed" ? 1 : 0;
+    ++n.verdict[r.prediction.empty() ? "–" : r.prediction][completed];
+    const bool fired = r.early_warning <= kWarningBy;  // NaN: not fired
+    ++n.warned[fired ? 0 : 1][completed];
+  }
+  return counts;
+}
+
+// "right; marginal x %" of the non-marginal verdicts.
+std::string predictor_right(const PredictorCounts& n) {
+  const long right = n.of("diverges", 0) + n.of("survives", 1);
+  const long all = right + n.of("diverges", 1) + n.of("survives", 0);
+  const long marginal = n.of("marginal", 0) + n.of("marginal", 1);
+  if (all + marginal == 0) return "–";
+  return fmt::format("{}; marginal {:.0f} %", fraction_text(right, all),
+                     100.0 * static_cast<double>(marginal) / static_cast<double>(all + marginal));
+}
+
+// One table of the predictor section: its rows, each a cell per controller.
+mu::data predictor_table(const PaperCampaign& c, const std::string& mode) {
+  const std::array<PredictorCounts, 3> counts = predictor_counts(c.result.rows, mode);
+  const auto cells = [&](const std::function<std::string(const PredictorCounts&)>& cell) {
+    std::vector<std::string> out;
+    out.reserve(counts.size());
+    for (const PredictorCounts& n : counts) out.push_back(cell(n));
+    return template_strings(out);
+  };
+  const auto failed_completed = [](const std::array<long, 2>& v) {
+    return fmt::format("{} / {}", v[0], v[1]);
+  };
+  mu::data table = mu::object{{"scenario", c.scenario},
+                              {"reading", reading_label_of_mode_label(mode)},
+                              {"controllers", template_strings(controller_names())}};
+  for (const char* verdict : {"diverges", "survives", "marginal"})
+    table.set(verdict, cells([&](const PredictorCounts& n) {
+                return failed_completed({n.of(verdict, 0), n.of(verdict, 1)});
+              }));
+  table.set("right", cells(predictor_right));
+  table.set("warned",
+            cells([&](const PredictorCounts& n) { return failed_completed(n.warned[0]); }));
+  table.set("not_warned",
+            cells([&](const PredictorCounts& n) { return failed_completed(n.warned[1]); }));
+  table.set("warning_right", cells([](const PredictorCounts& n) {
+              return fraction_text(
+                  n.warned[0][0] + n.warned[1][1],
+                  n.warned[0][0] + n.warned[0][1] + n.warned[1][0] + n.warned[1][1]);
+            }));
+  return table;
+}
+
 // The divergence predictor's verdicts and early warnings against the outcomes of the campaigns'
 // draws, per scenario and reading: 2x2 tables (plus the marginal row) per controller.
 std::string predictor_section(const PaperResults& results) {
-  constexpr double kWarningBy = 0.05;  // [s]
-  std::string out = fmt::format(
-      "\n## The divergence predictor on the campaigns' draws\n\n"
-      "Before each run, the divergence prediction (docs/campaign.md, \"A predictor and an early "
-      "warning\") gives the draw a verdict from its finite-escape rays and its frozen loop: "
-      "`diverges`, `survives`, or `marginal` (only roll or pitch rays, which a route's turn or the "
-      "current's fluctuation may or may not kick the run into). During the run, its early warning "
-      "fires at the first step of a `diverges` draw, or when the state's balance along a ray "
-      "reaches the threshold. Each table counts the campaign's runs (runs.csv's `prediction` and "
-      "`early_warning` against `outcome`: failed is any outcome but completed); right "
-      "(non-marginal) counts the `diverges` that failed and the `survives` that completed; the "
-      "warning is right by t = {:g} s when it fired by then in a run that failed, or did not in "
-      "one "
-      "that completed.\n",
-      kWarningBy);
+  std::vector<mu::data> tables;
   for (const PaperCampaign& c : results.campaigns) {
-    const std::vector<CampaignRow>& rows = c.result.rows;
     std::vector<std::string> modes;
-    for (const CampaignRow& r : rows)
+    for (const CampaignRow& r : c.result.rows)
       if (std::find(modes.begin(), modes.end(), r.mode_label()) == modes.end())
         modes.push_back(r.mode_label());
-    for (const std::string& mode : modes) {
-      out += fmt::format("\n**{}, {}** (runs failed / completed)\n\n| |", c.scenario,
-                         reading_label_of_mode_label(mode));
-      for (ControllerKind k : kControllers) out += fmt::format(" {} |", display_name(k));
-      out += "\n|---|";
-      for (std::size_t i = 0; i < kControllers.size(); ++i) out += "---|";
-      out += "\n";
-      struct Counts {
-        std::map<std::string, std::array<long, 2>> verdict;  // verdict -> [failed, completed]
-        std::array<std::array<long, 2>, 2> warned{};         // [fired by][failed, completed]
-      };
-      std::array<Counts, 3> counts{};
-      for (const CampaignRow& r : rows) {
-        if (r.mode_label() != mode) continue;
-        Counts& n = counts[static_cast<std::size_t>(controller_kind_from_string(r.controller))];
-        const std::size_t completed = r.outcome == "completed" ? 1 : 0;
-        ++n.verdict[r.prediction.empty() ? "–" : r.prediction][completed];
-        const bool fired = r.early_warning <= kWarningBy;  // NaN: not fired
-        ++n.warned[fired ? 0 : 1][completed];
-      }
-      const auto row = [&](const std::string& label, const auto& cell) {
-        out += "| " + label + " |";
-        for (const Counts& n : counts) out += " " + cell(n) + " |";
-        out += "\n";
-      };
-      for (const char* verdict : {"diverges", "survives", "marginal"})
-        row(fmt::format("predicted `{}`", verdict), [&](const Counts& n) {
-          const auto it = n.verdict.find(verdict);
-          const std::array<long, 2> v = it == n.verdict.end() ? std::array<long, 2>{} : it->second;
-          return fmt::format("{} / {}", v[0], v[1]);
-        });
-      row("right (non-marginal)", [&](const Counts& n) {
-        const auto get = [&](const char* v, std::size_t i) {
-          const auto it = n.verdict.find(v);
-          return it == n.verdict.end() ? 0L : it->second[i];
-        };
-        const long right = get("diverges", 0) + get("survives", 1);
-        const long all = right + get("diverges", 1) + get("survives", 0);
-        const long marginal = get("marginal", 0) + get("marginal", 1);
-        return all + marginal == 0 ? std::string("–")
-                                   : fmt::format("{}; marginal {:.0f} %", fraction_text(right, all),
-                                                 100.0 * static_cast<double>(marginal) /
-                                                     static_cast<double>(all + marginal));
-      });
-      row(fmt::format("warned by t = {:g} s", kWarningBy),
-          [&](const Counts& n) { return fmt::format("{} / {}", n.warned[0][0], n.warned[0][1]); });
-      row("not warned",
-          [&](const Counts& n) { return fmt::format("{} / {}", n.warned[1][0], n.warned[1][1]); });
-      row("warning right", [&](const Counts& n) {
-        return fraction_text(n.warned[0][0] + n.warned[1][1],
-                             n.warned[0][0] + n.warned[0][1] + n.warned[1][0] + n.warned[1][1]);
-      });
-    }
+    for (const std::string& mode : modes) tables.push_back(predictor_table(c, mode));
   }
-  return out;
+  return render_report_template("predictor",
+                                mu::object{{"warning_by", fmt::format("{:g}", kWarningBy)},
+                                           {"tables", template_list(tables)}});
 }
 
 // The campaign rows of a scenario under a reading, by (scenario, mode label); parsed once.
@@ -709,107 +725,146 @@ constexpr double kPaperS2SettleTime = 5.0;  // [s] §5.2.2, Figure 8
 constexpr double kPaperS2AxisError = 1e-2;  // [m] §5.2.2, Figure 9
 constexpr double kEffortSpread = 0.10;      // "about equal": the paper's own spread is 5 %
 
-std::string summary_section(const PaperResults& results) {
-  const CampaignRows campaigns(results);
-  const std::vector<Reading> readings = results.readings();
-  const RunResult& s1a = results.get("S1a", ControllerKind::asmc).result;
-  const double K_min = results.get("S1a", ControllerKind::asmc).scenario.gains_asmc.K_min;
-  const std::optional<Route>& s3_route = results.get("S3", ControllerKind::asmc).scenario.route;
-  const double R = s3_route ? s3_route->los.radius : 1.0;
-
-  std::string out =
-      "## The paper's claims, checked\n\n"
-      "One row per claim of the paper's section 5 and Table 3: the paper's statement, the "
-      "criterion Remora applies to it (the paper's \"≈\" read as stated), and per reading of the "
-      "±15 % Remora's number for ASMC at the scenario files' seed and over the campaign's draws "
-      "(median [2.5 %, 97.5 %] over the completed draws) with the share of draws in which the "
-      "claim holds (a diverged draw fails it; Wilson 95 % interval). A claim holds when that "
-      "interval lies above one half, is refuted when below, and is undecided otherwise; S1a has "
-      "no draw, so its one run decides.\n\n"
-      "| claim | the paper | criterion |";
-  for (const Reading& reading : readings) out += " " + reading_label(reading) + " |";
-  out += " verdict |\n|---|---|---|";
-  for (std::size_t i = 0; i < readings.size(); ++i) out += "---|";
-  out += "---|\n";
-  const auto add_row = [&](const std::string& claim, const std::string& paper,
-                           const std::string& criterion,
-                           const std::function<Cell(const Reading&)>& measure) {
-    out += fmt::format("| {} | {} | {} |", claim, paper, criterion);
+// The summary's data: per claim (its key in summary.mustache) a cell per reading and the
+// verdict over the readings.
+class SummaryClaims {
+ public:
+  explicit SummaryClaims(const std::vector<Reading>& readings) : readings_(readings) {
+    std::vector<std::string> labels;
+    labels.reserve(readings.size());
+    for (const Reading& reading : readings) labels.push_back(reading_label(reading));
+    data_.set("readings", template_strings(labels));
+  }
+  void add(const char* key, const std::function<Cell(const Reading&)>& measure) {
+    std::vector<mu::data> cells;
     std::vector<Verdict> verdicts;
-    for (const Reading& reading : readings) {
+    for (const Reading& reading : readings_) {
       const Cell c = measure(reading);
       verdicts.push_back(c.verdict);
-      out += fmt::format(" {} — **{}** |", c.text, verdict_text(c.verdict));
+      cells.emplace_back(mu::object{{"text", c.text}, {"verdict", verdict_text(c.verdict)}});
     }
     const bool same = std::all_of(verdicts.begin(), verdicts.end(),
                                   [&](Verdict v) { return v == verdicts.front(); });
-    out += fmt::format(" {} |\n", same ? verdict_text(verdicts.front()) : "depends on the reading");
-  };
+    data_.set(key, mu::object{{"cells", template_list(cells)},
+                              {"overall",
+                               same ? verdict_text(verdicts.front()) : "depends on the reading"}});
+  }
+  mu::data& data() { return data_; }
 
-  // S1a: one deterministic run for every reading.
-  add_row("S1a: K₁₁'s peak",
-          "K_11 rises from K_min to ≈ 4.7 within t ∈ [0, 0.6] s, then decays "
-          "to K_min",
-          "peak within ±20 % of 4.7 at t ≤ 0.6 s; K_11(end) = K_min", [&](const Reading&) {
-            const bool ok = std::abs(s1a.K11_peak / kPaperK11Peak - 1.0) <= 0.2 &&
-                            s1a.K11_peak_time <= 0.6 && s1a.final_K(0) <= K_min * (1 + 1e-9);
-            return Cell{fmt::format("peak {:.3g} at t = {:.3g} s; K_11(end) = {:.3g}", s1a.K11_peak,
-                                    s1a.K11_peak_time, s1a.final_K(0)),
-                        s1a.completed && ok ? Verdict::holds : Verdict::refuted};
-          });
-  const QuantityClaim deviation{
-      "S1b", " m",
-      [&](const RunResult& r) { return (r.final_q.head<2>() - s1a.final_q.head<2>()).norm(); },
-      [&](const CampaignRow& r) {
-        return std::hypot(r.number(kFinalX.key) - s1a.final_q(0),
-                          r.number(kFinalY.key) - s1a.final_q(1));
-      },
-      [](double v) { return v >= 0.5 * kPaperS1bDeviation && v <= 2 * kPaperS1bDeviation; }};
-  add_row("S1b: deviation from S1a",
-          "the xy trajectories with and without disturbance deviate by "
-          "≈ 0.2 m",
-          "xy distance of the end points within [0.1, 0.4] m",
-          [&](const Reading& r) { return quantity_cell(results, campaigns, deviation, r); });
-  const QuantityClaim settle{"S2", " s", [](const RunResult& r) { return kSigmaSettleTime.of(r); },
-                             [](const CampaignRow& r) { return r.number(kSigmaSettleTime.key); },
-                             [](double v) { return v <= 1.2 * kPaperS2SettleTime; }};
-  add_row("S2: settling", "steady state again by t ≈ 5 s after the current starts at 1 s",
-          "max_i \\|σ_i\\| below 10 μ from t ≤ 6 s on",
-          [&](const Reading& r) { return quantity_cell(results, campaigns, settle, r); });
-  const QuantityClaim final_error{
-      "S2", " m", [](const RunResult& r) { return kFinalPositionError.of(r); },
-      [](const CampaignRow& r) { return r.number(kFinalPositionError.key); },
-      [](double v) { return v <= 2 * kPaperS2AxisError * std::sqrt(3.0); }};
-  add_row("S2: final error", "final position error ≈ 1e-2 m in each direction",
-          "‖e(end)‖ ≤ 2e-2 √3 m",
-          [&](const Reading& r) { return quantity_cell(results, campaigns, final_error, r); });
-  const QuantityClaim tracking{
-      "S3", " m", [](const RunResult& r) { return kMaxCrossTrackError.of(r); },
-      [](const CampaignRow& r) { return r.number(kMaxCrossTrackError.key); },
-      [R](double v) { return v <= R; }};
-  add_row("S3: tracking", "ASMC keeps the AUV on the route at constant speed despite the current",
-          fmt::format("max distance to the route ≤ R = {:g} m", R),
-          [&](const Reading& r) { return quantity_cell(results, campaigns, tracking, r); });
-  add_row("Table 3: ∫‖σ‖ dt", "ASMC 4.0e6 < SMC 4.83e6 < CTC-PD 16.7e6",
-          "ASMC's the smallest of the three", [&](const Reading& r) {
-            return ordering_cell(
-                results, campaigns,
-                [](const Table3Claims& c) { return c.asmc_smallest_sigma_integral; }, r);
-          });
-  add_row("Table 3: kurtosis of ‖τ‖", "ASMC 3.01 < CTC-PD 5.03 < SMC 10.87",
-          "ASMC's the smallest of the three", [&](const Reading& r) {
-            return ordering_cell(
-                results, campaigns, [](const Table3Claims& c) { return c.asmc_smallest_kurtosis; },
-                r);
-          });
-  add_row("Table 3: ∫‖τ‖ dt", "about equal: 5.67e8, 5.58e8, 5.4e8 (spread 5 %)",
-          fmt::format("spread (max − min) / min ≤ {:.0f} %", 100 * kEffortSpread),
-          [&](const Reading& r) {
-            return ordering_cell(
-                results, campaigns,
-                [](const Table3Claims& c) { return c.effort_spread <= kEffortSpread; }, r);
-          });
-  return out;
+ private:
+  std::vector<Reading> readings_;
+  mu::data data_;
+};
+
+// S1a's claim: one deterministic run for every reading.
+Cell s1a_peak_cell(const PaperResults& results) {
+  const RunResult& s1a = results.get("S1a", ControllerKind::asmc).result;
+  const double K_min = results.get("S1a", ControllerKind::asmc).scenario.gains_asmc.K_min;
+  const bool ok = std::abs(s1a.K11_peak / kPaperK11Peak - 1.0) <= 0.2 && s1a.K11_peak_time <= 0.6 &&
+                  s1a.final_K(0) <= K_min * (1 + 1e-9);
+  return Cell{fmt::format("peak {:.3g} at t = {:.3g} s; K_11(end) = {:.3g}", s1a.K11_peak,
+                          s1a.K11_peak_time, s1a.final_K(0)),
+              s1a.completed && ok ? Verdict::holds : Verdict::refuted};
+}
+
+// The claims on a quantity of one scenario's ASMC run: S1b's deviation, S2's settling and final
+// error, S3's tracking.
+void add_quantity_claims(const PaperResults& results, const CampaignRows& campaigns,
+                         double route_radius, SummaryClaims& claims) {
+  const RunResult& s1a = results.get("S1a", ControllerKind::asmc).result;
+  const std::array<std::pair<const char*, QuantityClaim>, 4> quantities = {{
+      {"s1b_deviation",
+       {"S1b", " m",
+        [&](const RunResult& r) { return (r.final_q.head<2>() - s1a.final_q.head<2>()).norm(); },
+        [&](const CampaignRow& r) {
+          return std::hypot(r.number(kFinalX.key) - s1a.final_q(0),
+                            r.number(kFinalY.key) - s1a.final_q(1));
+        },
+        [](double v) { return v >= 0.5 * kPaperS1bDeviation && v <= 2 * kPaperS1bDeviation; }}},
+      {"s2_settling",
+       {"S2", " s", [](const RunResult& r) { return kSigmaSettleTime.of(r); },
+        [](const CampaignRow& r) { return r.number(kSigmaSettleTime.key); },
+        [](double v) { return v <= 1.2 * kPaperS2SettleTime; }}},
+      {"s2_final_error",
+       {"S2", " m", [](const RunResult& r) { return kFinalPositionError.of(r); },
+        [](const CampaignRow& r) { return r.number(kFinalPositionError.key); },
+        [](double v) { return v <= 2 * kPaperS2AxisError * std::sqrt(3.0); }}},
+      {"s3_tracking",
+       {"S3", " m", [](const RunResult& r) { return kMaxCrossTrackError.of(r); },
+        [](const CampaignRow& r) { return r.number(kMaxCrossTrackError.key); },
+        [route_radius](double v) { return v <= route_radius; }}},
+  }};
+  for (const auto& q : quantities)
+    claims.add(q.first,
+               [&](const Reading& r) { return quantity_cell(results, campaigns, q.second, r); });
+}
+
+// Table 3's claims on S3's three controllers.
+void add_ordering_claims(const PaperResults& results, const CampaignRows& campaigns,
+                         SummaryClaims& claims) {
+  const std::array<std::pair<const char*, bool (*)(const Table3Claims&)>, 3> orderings = {{
+      {"table3_sigma", [](const Table3Claims& c) { return c.asmc_smallest_sigma_integral; }},
+      {"table3_kurtosis", [](const Table3Claims& c) { return c.asmc_smallest_kurtosis; }},
+      {"table3_effort", [](const Table3Claims& c) { return c.effort_spread <= kEffortSpread; }},
+  }};
+  for (const auto& o : orderings)
+    claims.add(o.first,
+               [&](const Reading& r) { return ordering_cell(results, campaigns, o.second, r); });
+}
+
+std::string summary_section(const PaperResults& results) {
+  const CampaignRows campaigns(results);
+  const std::optional<Route>& s3_route = results.get("S3", ControllerKind::asmc).scenario.route;
+  const double R = s3_route ? s3_route->los.radius : 1.0;
+  SummaryClaims claims(results.readings());
+  claims.add("s1a_peak", [&](const Reading&) { return s1a_peak_cell(results); });
+  add_quantity_claims(results, campaigns, R, claims);
+  add_ordering_claims(results, campaigns, claims);
+  claims.data().set("route_radius", fmt::format("{:g}", R));
+  claims.data().set("effort_spread", fmt::format("{:.0f}", 100 * kEffortSpread));
+  return render_report_template("summary", claims.data());
+}
+
+}  // namespace
+
+namespace {
+
+std::string table3_section(const PaperResults& results) {
+  return render_report_template(
+      "table3",
+      mu::object{{"seed", std::to_string(results.get("S3", ControllerKind::asmc).scenario.seed)},
+                 {"files_reading", reading_label(results.readings().front())},
+                 {"rows", table3_rows(results)},
+                 {"claims", table3_claims(results)}});
+}
+
+std::string observations_section(const PaperResults& results) {
+  std::vector<std::string> readings;
+  for (const Reading& reading : results.readings()) readings.push_back(reading_label(reading));
+  mu::data data = mu::object{{"readings", template_strings(readings)}};
+  for (const char* scenario : {"S1a", "S1b", "S2"}) {
+    std::vector<std::string> cells;
+    for (const Reading& reading : results.readings())
+      cells.push_back(observed(results, scenario, reading));
+    data.set(scenario, template_strings(cells));
+  }
+  return render_report_template("observations", data);
+}
+
+std::string runs_section(const PaperResults& results) {
+  std::vector<mu::data> rows;
+  for (const std::vector<PaperRun>* list : {&results.runs, &results.other_runs})
+    for (const PaperRun& r : *list)
+      rows.emplace_back(mu::object{
+          {"scenario", r.scenario.name},
+          {"reading", r.scenario.uncertainty.enabled ? reading_label(reading_of(r)) : "no draw"},
+          {"controller", display_name(r.scenario.controller)},
+          {"outcome", outcome(r.result)},
+          {"position_error", fmt::format("{:.3g}", r.result.final_position_error)},
+          {"effort", fmt::format("{:.4g}", r.result.indicators.tau_norm_integral)},
+          {"sigma", fmt::format("{:.4g}", r.result.indicators.sigma_norm_integral)},
+          {"kurtosis", fmt::format("{:.4g}", r.result.indicators.tau_norm_kurtosis_pearson)}});
+  return render_report_template("runs", mu::object{{"runs", template_list(rows)}});
 }
 
 }  // namespace
@@ -817,78 +872,13 @@ std::string summary_section(const PaperResults& results) {
 PaperReportParts paper_report_parts(const PaperResults& results) {
   PaperReportParts parts;
   parts.summary = summary_section(results);
-  const std::vector<Reading> readings = results.readings();
-  const PaperRun& s3a = results.get("S3", ControllerKind::asmc);
-  std::string& t3 = parts.table3;
-  t3 += fmt::format(
-      "## Table 3 — S3 path following at the scenario files' seed ({}), under both readings of "
-      "the ±15 %\n\n"
-      "The paper: \"all the parameters in Table 1 have been increased or decreased arbitrarily "
-      "by 15 %\". {} is the scenario files' reading. uniform: one sign s for every parameter, "
-      "s = +1 and s = −1 (the plant's damping and the controller's nominal feed-forward then "
-      "scale together); per_parameter: each parameter its own sign, drawn from the seed. The "
-      "paper's absolute values are not reproducible from its text (units unstated, equations.md "
-      "§7); "
-      "its claim is the ordering. A run that diverged has no value.\n\n",
-      s3a.scenario.seed, reading_label(readings.front()));
-  t3 += table3(results);
-  t3 += "\nThe paper's claims on these numbers:\n\n";
-  for (const Reading& reading : readings) {
-    const Table3Claims claims = check_table3(results, reading);
-    t3 += "- " + reading_label(reading) + ": ";
-    if (claims.computable) {
-      t3 += claims_text(claims) + ".\n";
-    } else {
-      t3 += "not computable:";
-      for (ControllerKind k : kControllers)
-        t3 +=
-            fmt::format(" {} {};", display_name(k), outcome(results.get("S3", k, reading).result));
-      t3 += "\n";
-    }
-  }
-
-  std::string& obs = parts.observations;
-  obs +=
-      "## Section 5 observations (ASMC, at the scenario files' seeds, under both "
-      "readings)\n\n| scenario | the paper |";
-  for (const Reading& reading : readings) obs += " " + reading_label(reading) + " |";
-  obs += "\n|---|---|";
-  for (std::size_t i = 0; i < readings.size(); ++i) obs += "---|";
-  obs += "\n";
-  const std::array<std::pair<const char*, const char*>, 3> claims = {{
-      {"S1a", "K_11 rises from K_min to ≈ 4.7 within t ∈ [0, 0.6] s, then decays to K_min"},
-      {"S1b",
-       "gains settle at non-zero values that cancel the current; xy deviation from S1a "
-       "≈ 0.2 m"},
-      {"S2", "steady state again by t ≈ 5 s; final position error ≈ 1e-2 m in each direction"},
-  }};
-  for (const auto& [scenario, paper] : claims) {
-    obs += fmt::format("| {} | {} |", scenario, paper);
-    for (const Reading& reading : readings)
-      obs += " " + observed(results, scenario, reading) + " |";
-    obs += "\n";
-  }
-
-  if (!results.campaigns.empty()) parts.campaign = campaign_section(results);
-  if (!results.campaigns.empty()) parts.campaign += predictor_section(results);
+  parts.table3 = table3_section(results);
+  parts.observations = observations_section(results);
+  if (!results.campaigns.empty())
+    parts.campaign = campaign_section(results) + predictor_section(results);
   if (!results.repaired.empty()) parts.campaign += repaired_law_section(results);
   parts.explanations = paper_explanations_section(results);
-
-  std::string& out = parts.runs;
-  out +=
-      "\n## Every run at the scenario files' seeds\n\n"
-      "| scenario | reading | controller | outcome | final position error [m] | ∫‖τ‖ dt | "
-      "∫‖σ‖ dt | kurtosis ‖τ‖ |\n|---|---|---|---|---|---|---|---|\n";
-  const auto row = [&](const PaperRun& r) {
-    out += fmt::format(
-        "| {} | {} | {} | {} | {:.3g} | {:.4g} | {:.4g} | {:.4g} |\n", r.scenario.name,
-        r.scenario.uncertainty.enabled ? reading_label(reading_of(r)) : "no draw",
-        display_name(r.scenario.controller), outcome(r.result), r.result.final_position_error,
-        r.result.indicators.tau_norm_integral, r.result.indicators.sigma_norm_integral,
-        r.result.indicators.tau_norm_kurtosis_pearson);
-  };
-  for (const PaperRun& r : results.runs) row(r);
-  for (const PaperRun& r : results.other_runs) row(r);
+  parts.runs = runs_section(results);
   return parts;
 }
 

@@ -18,10 +18,13 @@
 #include "remora/app/campaign_figures.h"
 #include "remora/app/indicators.h"
 #include "remora/app/paper.h"
+#include "remora/app/report_templates.h"
 #include "remora/app/statistics.h"
 #include "remora/app/time_series.h"
 
 namespace remora {
+
+namespace mu = kainjow::mustache;
 
 namespace {
 
@@ -184,6 +187,64 @@ Measured smc_over_asmc(const S3Triples& t, bool has_draws) {
           near(m)};
 }
 
+// One explanation's row: the eight cells of the table, each with whether it is as the paper's.
+std::array<Measured, 8> explanation_cells(const PaperExplanation& e, bool has_draws) {
+  const auto rows = rows_of(e);
+  const RunResult& s1a = e.get("S1a", ControllerKind::asmc).result;
+  const S3Triples triples = s3_triples(e, rows);
+  return {
+      completion_at_seed(e),
+      has_draws ? completion_over_draws(rows) : Measured{"–", false},
+      asmc_quantity(
+          e, rows, "S1b", " m",
+          [&](const RunResult& r) { return (r.final_q.head<2>() - s1a.final_q.head<2>()).norm(); },
+          [&](const CampaignRow& r) {
+            return std::hypot(r.number(kFinalX.key) - s1a.final_q(0),
+                              r.number(kFinalY.key) - s1a.final_q(1));
+          },
+          [](double v) { return v >= 0.5 * kPaperS1bDeviation && v <= 2 * kPaperS1bDeviation; }),
+      asmc_quantity(
+          e, rows, "S2", " m", [](const RunResult& r) { return kFinalPositionError.of(r); },
+          [](const CampaignRow& r) { return r.number(kFinalPositionError.key); },
+          [](double v) { return v <= 2 * kPaperS2AxisError * std::sqrt(3.0); }),
+      ordering(triples, has_draws,
+               [](const Table3Claims& c) { return c.asmc_smallest_sigma_integral; }),
+      ordering(triples, has_draws, [](const Table3Claims& c) { return c.asmc_smallest_kurtosis; }),
+      ordering(triples, has_draws,
+               [](const Table3Claims& c) { return c.effort_spread <= kEffortSpread; }),
+      smc_over_asmc(triples, has_draws)};
+}
+
+// The table's rows, one per explanation, and the names of those as the paper in the most
+// columns (every one of a tie, quoted).
+struct ExplanationRows {
+  mu::data rows{mu::data::type::list};
+  std::string closest;
+  int best = 0;
+};
+
+ExplanationRows explanation_rows(const PaperResults& results, std::size_t columns) {
+  ExplanationRows out;
+  std::vector<std::pair<int, std::string>> scores;
+  for (const PaperExplanation& e : results.explanations) {
+    int score = 0;
+    std::vector<mu::data> cells;
+    for (const Measured& m : explanation_cells(e, results.explanation_draws > 0)) {
+      cells.emplace_back(mu::object{{"text", m.text}, {"as_paper", m.as_paper}});
+      score += m.as_paper;
+    }
+    out.rows.push_back(mu::object{{"name", e.explanation.name},
+                                  {"cells", template_list(cells)},
+                                  {"score", std::to_string(score)},
+                                  {"columns", std::to_string(columns)}});
+    scores.emplace_back(score, e.explanation.name);
+  }
+  out.best = std::max_element(scores.begin(), scores.end())->first;
+  for (const auto& [score, name] : scores)
+    if (score == out.best) out.closest += (out.closest.empty() ? "" : ", ") + ("\"" + name + "\"");
+  return out;
+}
+
 }  // namespace
 
 const PaperRun& PaperExplanation::get(const std::string& scenario,
@@ -267,80 +328,22 @@ std::vector<PaperExplanation> run_paper_explanations(
 
 std::string paper_explanations_section(const PaperResults& results) {
   if (results.explanations.empty()) return {};
-  const bool has_draws = results.explanation_draws > 0;
-  std::string out = fmt::format(
-      "## The paper's success, explained\n\n"
-      "The paper's figures show no divergence. Each row below is one explanation of why, run on "
-      "the same scenarios: the one-sign reading of the ±15 % (`uncertainty.mode: uniform`; its "
-      "seed runs with s = +1, its draws with both signs), a fixed-step solver "
-      "(`plant_integrator: fixed_rk4`, one RK4 step per 1 ms control step as Simulink's ode4 "
-      "would take) and the current acting through the damping only (`current.coupling: "
-      "damping_only`), alone and combined; \"none\" is the default reading (per_parameter, "
-      "exponential RK4, eq. 29 as written). Each cell gives the value at the scenario files' "
-      "seed{}. A cell in **bold** is as the paper's: completion of {:.0f} % of the runs or more; "
-      "S1b's xy deviation from S1a in [0.1, 0.4] m; S2's ‖e(end)‖ ≤ 2e-2 √3 m; an ordering that "
-      "holds (in more than half of the draws where all three controllers completed); SMC's "
-      "∫‖σ‖ dt over ASMC's within a factor {:g} of the paper's {:.2f}. ASMC's numbers, S3's for "
-      "the ratio and the orderings.\n\n"
-      "| explanation | completed at the seed (S1b, S2, S3 × 3) | completed over the draws | "
-      "S1b xy deviation | S2 ‖e(end)‖ | Table 3: ASMC's ∫‖σ‖ dt the smallest | ASMC's "
-      "kurtosis the smallest | ∫‖τ‖ dt within {:.0f} % | SMC / ASMC ∫‖σ‖ dt (S3) | as the "
-      "paper |\n|---|---|---|---|---|---|---|---|---|---|\n"
-      "| the paper | no divergence shown | – | ≈ {:g} m | ≈ {:g} m per axis | yes | yes | yes "
-      "(5 %) | {:.2f} | |\n",
-      has_draws ? fmt::format(", then over {} draws per scenario (medians over the completed "
-                              "ones)",
-                              results.explanation_draws)
-                : std::string(" (no draws: `--explanation-draws 0`)"),
-      100 * kCompletionShare, kRatioFactor, kPaperSmcOverAsmc, 100 * kEffortSpread,
-      kPaperS1bDeviation, kPaperS2AxisError, kPaperSmcOverAsmc);
-  std::vector<std::pair<int, std::string>> scores;
-  for (const PaperExplanation& e : results.explanations) {
-    const auto rows = rows_of(e);
-    const RunResult& s1a = e.get("S1a", ControllerKind::asmc).result;
-    const S3Triples triples = s3_triples(e, rows);
-    const std::array<Measured, 8> cells = {
-        completion_at_seed(e),
-        has_draws ? completion_over_draws(rows) : Measured{"–", false},
-        asmc_quantity(
-            e, rows, "S1b", " m",
-            [&](const RunResult& r) {
-              return (r.final_q.head<2>() - s1a.final_q.head<2>()).norm();
-            },
-            [&](const CampaignRow& r) {
-              return std::hypot(r.number(kFinalX.key) - s1a.final_q(0),
-                                r.number(kFinalY.key) - s1a.final_q(1));
-            },
-            [](double v) { return v >= 0.5 * kPaperS1bDeviation && v <= 2 * kPaperS1bDeviation; }),
-        asmc_quantity(
-            e, rows, "S2", " m", [](const RunResult& r) { return kFinalPositionError.of(r); },
-            [](const CampaignRow& r) { return r.number(kFinalPositionError.key); },
-            [](double v) { return v <= 2 * kPaperS2AxisError * std::sqrt(3.0); }),
-        ordering(triples, has_draws,
-                 [](const Table3Claims& c) { return c.asmc_smallest_sigma_integral; }),
-        ordering(triples, has_draws,
-                 [](const Table3Claims& c) { return c.asmc_smallest_kurtosis; }),
-        ordering(triples, has_draws,
-                 [](const Table3Claims& c) { return c.effort_spread <= kEffortSpread; }),
-        smc_over_asmc(triples, has_draws)};
-    int score = 0;
-    out += fmt::format("| {} |", e.explanation.name);
-    for (const Measured& m : cells) {
-      out += m.as_paper ? fmt::format(" **{}** |", m.text) : fmt::format(" {} |", m.text);
-      score += m.as_paper;
-    }
-    out += fmt::format(" {}/{} |\n", score, cells.size());
-    scores.emplace_back(score, e.explanation.name);
-  }
-  const int best = std::max_element(scores.begin(), scores.end())->first;
-  std::string names;
-  for (const auto& [score, name] : scores)
-    if (score == best) names += (names.empty() ? "" : ", ") + ("\"" + name + "\"");
-  out += fmt::format(
-      "\nClosest to the paper: {}, as the paper in {} of the {} columns (from these numbers; a "
-      "tie names every one).\n",
-      names, best, 8);
-  return out;
+  constexpr std::size_t kColumns = 8;  // explanation_cells()
+  const ExplanationRows rows = explanation_rows(results, kColumns);
+  return render_report_template(
+      "explanations",
+      mu::object{{"has_draws", results.explanation_draws > 0},
+                 {"draws", std::to_string(results.explanation_draws)},
+                 {"completion_share", fmt::format("{:.0f}", 100 * kCompletionShare)},
+                 {"ratio_factor", fmt::format("{:g}", kRatioFactor)},
+                 {"smc_over_asmc", fmt::format("{:.2f}", kPaperSmcOverAsmc)},
+                 {"effort_spread", fmt::format("{:.0f}", 100 * kEffortSpread)},
+                 {"s1b_deviation", fmt::format("{:g}", kPaperS1bDeviation)},
+                 {"s2_axis_error", fmt::format("{:g}", kPaperS2AxisError)},
+                 {"explanations", rows.rows},
+                 {"closest", rows.closest},
+                 {"best", std::to_string(rows.best)},
+                 {"columns", std::to_string(kColumns)}});
 }
 
 }  // namespace remora
