@@ -152,8 +152,9 @@ install(EXPORT RemoraTargets NAMESPACE Remora:: DESTINATION "${REMORA_INSTALL_CM
 
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/runtime/control/include/remora"
         DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}" FILES_MATCHING PATTERN "*.h")
+# The generator's templates; the report's (templates/report/) are embedded in `remora`.
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/templates/" DESTINATION "${REMORA_INSTALL_TEMPLATESDIR}"
-        FILES_MATCHING PATTERN "*.mustache")
+        FILES_MATCHING PATTERN "*.mustache" PATTERN "report" EXCLUDE)
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/runtime/app/scenarios/"
         DESTINATION "${REMORA_INSTALL_DATADIR}/scenarios" FILES_MATCHING PATTERN "*.yaml")
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/runtime/app/plots/"

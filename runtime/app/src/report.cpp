@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "remora/app/figures.h"
+#include "remora/app/report_templates.h"
 #include "remora/app/time_series.h"
 
 #ifndef REMORA_VERSION
@@ -23,6 +24,7 @@
 namespace remora {
 
 namespace fs = std::filesystem;
+namespace mu = kainjow::mustache;
 
 namespace {
 
@@ -84,27 +86,33 @@ std::string url(const std::string& name) {
   return out;
 }
 
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-};
+// A table row for the report's templates: its cells as they are (for the HTML, which escapes
+// them) and with each bar written \| (for the Markdown).
+mu::data table_row(const std::vector<std::string>& cells) {
+  std::vector<std::string> md;
+  for (const std::string& c : cells) {
+    std::string escaped;
+    for (char ch : c) escaped += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    md.push_back(escaped);
+  }
+  return mu::object{{"cells", template_strings(cells)}, {"md_cells", template_strings(md)}};
+}
 
-/// The seeds of every scenario, and the parameter draws (one table per distinct draw).
-Table seeds_table(const PaperResults& results) {
-  Table t;
-  t.header = {"scenario", "seed", "current", "current seed", "parameters", "uncertainty seed"};
+/// The seeds of every scenario: a row per scenario.
+mu::data seeds_rows(const PaperResults& results) {
+  std::vector<mu::data> rows;
   std::set<std::string> seen;
   for (const PaperRun& r : results.runs) {
     if (!seen.insert(r.scenario.name).second) continue;
     const Scenario& s = r.scenario;
-    t.rows.push_back(
+    rows.push_back(table_row(
         {s.name, std::to_string(s.seed),
          s.current.enabled ? fmt::format("on from t = {:g} s", s.current.switch_on_time) : "off",
          s.current.enabled ? std::to_string(s.current.seed) : "–",
          s.uncertainty.enabled ? fmt::format("±{:g} %", 100 * s.uncertainty.relative) : "nominal",
-         s.uncertainty.enabled ? std::to_string(s.uncertainty.seed) : "–"});
+         s.uncertainty.enabled ? std::to_string(s.uncertainty.seed) : "–"}));
   }
-  return t;
+  return template_list(rows);
 }
 
 struct Draw {
@@ -137,14 +145,15 @@ std::vector<Draw> distinct_draws(const PaperResults& results) {
   return draws;
 }
 
-Table draw_table(const Draw& d) {
-  Table t;
-  t.header = {"parameter", "nominal (controller)", "factor", "plant"};
+// The parameters a draw changes: a row each.
+mu::data draw_rows(const Draw& d) {
+  std::vector<mu::data> rows;
   for (const ParameterDraw& p : *d.draw)
     if (p.factor != 1.0)
-      t.rows.push_back({p.name, fmt::format("{:.6g}", p.nominal), fmt::format("{:g}", p.factor),
-                        fmt::format("{:.6g}", p.perturbed)});
-  return t;
+      rows.push_back(
+          table_row({p.name, fmt::format("{:.6g}", p.nominal), fmt::format("{:g}", p.factor),
+                     fmt::format("{:.6g}", p.perturbed)}));
+  return template_list(rows);
 }
 
 std::string join_names(const std::vector<std::string>& names) {
@@ -152,35 +161,6 @@ std::string join_names(const std::vector<std::string>& names) {
   for (std::size_t i = 0; i < names.size(); ++i)
     s += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
   return s;
-}
-
-std::string markdown_table(const Table& t) {
-  auto row = [](const std::vector<std::string>& cells) {
-    std::string s;
-    for (const std::string& c : cells) {
-      std::string escaped;
-      for (char ch : c) escaped += ch == '|' ? std::string("\\|") : std::string(1, ch);
-      s += "| " + escaped + " ";
-    }
-    return s + "|\n";
-  };
-  std::string s = row(t.header);
-  for (std::size_t i = 0; i < t.header.size(); ++i) s += "|---";
-  s += "|\n";
-  for (const auto& r : t.rows) s += row(r);
-  return s;
-}
-
-std::string html_table(const Table& t) {
-  std::string s = "<table>\n<thead><tr>";
-  for (const std::string& h : t.header) s += "<th>" + html_escape(h) + "</th>";
-  s += "</tr></thead>\n<tbody>\n";
-  for (const auto& r : t.rows) {
-    s += "<tr>";
-    for (const std::string& c : r) s += "<td>" + html_escape(c) + "</td>";
-    s += "</tr>\n";
-  }
-  return s + "</tbody>\n</table>\n";
 }
 
 /// Figures grouped by section, in the order they were drawn.
@@ -209,27 +189,6 @@ std::vector<std::string> paper_says(const std::vector<const Figure*>& figures) {
 std::string figure_label(const Figure& f) {
   return f.paper.empty() ? f.caption : "cf. paper " + f.paper + ": " + f.caption;
 }
-
-constexpr const char* kCss = R"(
-body { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; max-width: 1250px;
-       margin: 2em auto; padding: 0 1em; color: #222; line-height: 1.45; }
-h1 { border-bottom: 2px solid #1f5fbf; padding-bottom: .2em; }
-h2 { border-bottom: 1px solid #ccc; padding-bottom: .15em; margin-top: 2em; }
-table { border-collapse: collapse; margin: 1em 0; font-size: 0.92em; }
-th, td { border: 1px solid #bbb; padding: .3em .6em; text-align: left; vertical-align: top; }
-th { background: #eef2fa; }
-tr:nth-child(even) td { background: #fafafa; }
-pre { background: #f4f4f4; padding: .8em; overflow-x: auto; border: 1px solid #ddd; }
-code { background: #f4f4f4; padding: 0 .2em; }
-.notice { background: #fff4e0; border: 1px solid #e0a040; padding: .6em 1em; }
-.paper { color: #444; border-left: 4px solid #1f5fbf; padding-left: .8em; font-style: italic; }
-.figures { display: flex; flex-wrap: wrap; gap: 1em; }
-figure { margin: 0; flex: 1 1 560px; max-width: 100%; }
-figure img { width: 100%; height: auto; border: 1px solid #ddd; }
-figcaption { font-size: 0.9em; color: #333; }
-details { margin: 1em 0; }
-summary { cursor: pointer; font-weight: bold; }
-)";
 
 }  // namespace
 
@@ -300,22 +259,88 @@ std::string figure_label_of(const Figure& f) {
   return f.stem.rfind("campaign/", 0) == 0 ? f.section + ": " + f.caption : figure_label(f);
 }
 
-std::string md_figures(const std::vector<const Figure*>& figs) {
-  std::string md;
+// A block's figures: each its label and its files' stem as a URL.
+mu::data figures_data(const std::vector<const Figure*>& figs) {
+  std::vector<mu::data> out;
+  out.reserve(figs.size());
   for (const Figure* f : figs)
-    md += fmt::format("![{0}]({1}.png)\n\n*{0}* ([SVG]({1}.svg))\n\n", figure_label_of(*f),
-                      url(f->stem));
-  return md;
+    out.emplace_back(mu::object{{"label", figure_label_of(*f)}, {"url", url(f->stem)}});
+  return template_list(out);
 }
 
-std::string html_figures(const std::vector<const Figure*>& figs) {
-  std::string html = "<div class=\"figures\">\n";
-  for (const Figure* f : figs)
-    html += fmt::format(
-        "<figure><a href=\"{0}.svg\"><img src=\"{0}.png\" alt=\"{1}\" loading=\"lazy\"></a>"
-        "<figcaption>{1} (<a href=\"{0}.svg\">SVG</a>)</figcaption></figure>\n",
-        url(f->stem), html_escape(figure_label_of(*f)));
-  return html + "</div>\n";
+// Blocks of figures under a heading each: the section, what the paper says of them, the figures.
+mu::data blocks_data(
+    const std::vector<std::pair<std::string, std::vector<const Figure*>>>& blocks) {
+  std::vector<mu::data> out;
+  out.reserve(blocks.size());
+  for (const auto& block : blocks)
+    out.emplace_back(mu::object{{"section", block.first},
+                                {"said", template_strings(paper_says(block.second))},
+                                {"figures", figures_data(block.second)}});
+  return template_list(out);
+}
+
+// The data files of the report's last section: every run's CSV and JSON, the figures' data and
+// the campaigns' folders.
+void add_data_files(const PaperResults& results, const FigureReport& figures, mu::data& data) {
+  std::vector<mu::data> runs;
+  for (const std::vector<PaperRun>* list : {&results.runs, &results.other_runs})
+    for (const PaperRun& r : *list) {
+      if (r.result.csv_path.empty()) continue;
+      const std::string csv = file_name(r.result.csv_path), json = file_name(r.result.json_path);
+      const std::string name =
+          fmt::format("{} with {} ({})", r.scenario.name, display_name(r.scenario.controller),
+                      r.scenario.uncertainty.enabled ? reading_label(reading_of(r)) : "no draw");
+      runs.emplace_back(mu::object{{"name", name},
+                                   {"csv", csv},
+                                   {"csv_url", url(csv)},
+                                   {"json", json},
+                                   {"json_url", url(json)}});
+    }
+  std::vector<mu::data> figure_data;
+  figure_data.reserve(figures.data_files.size());
+  for (const std::string& f : figures.data_files)
+    figure_data.emplace_back(mu::object{{"file", file_name(f)}, {"url", url(file_name(f))}});
+  std::vector<mu::data> campaigns;
+  for (const PaperCampaign& c : results.campaigns)
+    if (!c.dir.empty())
+      campaigns.emplace_back(mu::object{{"scenario", c.scenario}, {"mode", to_string(c.mode)}});
+  data.set("runs_data", template_list(runs));
+  data.set("figure_data", template_list(figure_data));
+  data.set("campaigns", template_list(campaigns));
+}
+
+// The report's data but for its sections' texts: the headings' values, the figures, the seeds,
+// the draws and the files.
+mu::data report_data(const PaperResults& results, const FigureReport& figures,
+                     const std::string& command) {
+  const FigureBlocks blocks = blocks_of(figures);
+  const std::string files_reading = reading_label(results.readings().front());
+  mu::data data = mu::object{
+      {"title", "Remora: the paper's section 5 reproduced"},
+      {"intro", render_report_line("report_intro", mu::object{{"version", REMORA_VERSION},
+                                                              {"files_reading", files_reading}})},
+      {"files_reading", files_reading},
+      {"any_figures", !figures.figures.empty()},
+      {"paper_blocks", blocks_data(blocks.paper)},
+      {"finding_section", kPerParameterFindingSection},
+      {"finding_text",
+       render_report_line("report_finding",
+                          mu::object{{"draws", std::to_string(results.draws)},
+                                     {"uniform_draws", std::to_string(results.uniform_draws)}})},
+      {"finding", figures_data(blocks.finding)},
+      {"boxes", figures_data(blocks.boxes)},
+      {"other_blocks", blocks_data(blocks.other)},
+      {"seeds", seeds_rows(results)},
+      {"command", command}};
+  if (!figures.skipped_reason.empty())
+    data.set("no_figures", "Figures: " + figures.skipped_reason + ".");
+  std::vector<mu::data> draws;
+  for (const Draw& d : distinct_draws(results))
+    draws.emplace_back(mu::object{{"scenarios", join_names(d.scenarios)}, {"rows", draw_rows(d)}});
+  data.set("draws", template_list(draws));
+  add_data_files(results, figures, data);
+  return data;
 }
 
 }  // namespace
@@ -323,150 +348,22 @@ std::string html_figures(const std::vector<const Figure*>& figs) {
 void write_paper_report(const PaperResults& results, const FigureReport& figures,
                         const std::string& out_dir, const std::string& command) {
   const PaperReportParts parts = paper_report_parts(results);
-  const Table seeds = seeds_table(results);
-  const std::vector<Draw> draws = distinct_draws(results);
-  const FigureBlocks blocks = blocks_of(figures);
-  const std::string files_reading = reading_label(results.readings().front());
-  const std::string title = "Remora: the paper's section 5 reproduced";
-  const std::string intro = fmt::format(
-      "remora {} · the adaptive sliding-mode controller (ASMC) of the seed paper against SMC "
-      "and CTC-PD on scenarios S1a, S1b, S2 and S3 (equations.md §6). First the paper's claims "
-      "checked, "
-      "then its figures from runs that complete ({}: the scenario files' reading of the ±15 %), "
-      "then the per_parameter reading, where the paper's law diverges. Every file named here is "
-      "in this folder; each figure is drawn from the run CSV files by gnuplot (scripts in "
-      "runtime/app/plots).",
-      REMORA_VERSION, files_reading);
-  const std::string no_figures =
-      figures.skipped_reason.empty() ? std::string() : "Figures: " + figures.skipped_reason + ".";
-  const std::string finding_text = fmt::format(
-      "Under the per_parameter reading each parameter of Table 1 gets its own sign. A draw that "
-      "lowers the plant's yaw damping N_rr leaves the paper's law (eq. 43) feeding forward more "
-      "damping than the plant dissipates, and the yaw rate runs away (docs/closed-loop.md). "
-      "Below: the files' seed under that reading, then each campaign's completion rate with its "
-      "Wilson 95 % interval ({} draws per_parameter, {} uniform), and each run's outcome against "
-      "its damping margin.",
-      results.draws, results.uniform_draws);
-
-  // --- report.md ---
-  std::string md = "# " + title + "\n\n" + intro + "\n\n";
-  if (!no_figures.empty()) md += "> **" + no_figures + "**\n\n";
-  md += parts.summary + "\n";
-  md += "## Figures 5–15: the paper's experiment (" + files_reading + ")\n\n";
-  if (figures.figures.empty()) md += "No figures were drawn.\n\n";
-  for (const auto& [section, figs] : blocks.paper) {
-    md += "### " + section + "\n\n";
-    for (const std::string& said : paper_says(figs)) md += "> The paper, " + said + "\n\n";
-    md += md_figures(figs);
-  }
-  md += "## " + std::string(kPerParameterFindingSection) + "\n\n" + finding_text + "\n\n" +
-        md_figures(blocks.finding);
-  md += parts.table3 + "\n" + parts.observations + "\n";
-  if (!parts.campaign.empty() || !blocks.boxes.empty())
-    md += parts.campaign + "\n### Campaign box plots\n\n" + md_figures(blocks.boxes);
-  if (!parts.explanations.empty()) md += parts.explanations + "\n";
-  md += "## Every run, seeds, draws and data\n\n";
-  md += parts.runs + "\n";
-  for (const auto& [section, figs] : blocks.other)
-    md += "### " + section + "\n\n" + md_figures(figs);
-  md += "## Seeds and the parameter draw\n\n" + markdown_table(seeds) + "\n";
-  for (const Draw& d : draws)
-    md +=
-        "Plant parameters of " + join_names(d.scenarios) +
-        " (the controller keeps the nominal values; the parameters not listed are unchanged):\n\n" +
-        markdown_table(draw_table(d)) + "\n";
-  md += "## Data\n\n";
-  const auto data_runs = [&](const std::function<void(const PaperRun&)>& each) {
-    for (const std::vector<PaperRun>* list : {&results.runs, &results.other_runs})
-      for (const PaperRun& r : *list)
-        if (!r.result.csv_path.empty()) each(r);
+  mu::data data = report_data(results, figures, command);
+  const bool has_campaign = !parts.campaign.empty() || !blocks_of(figures).boxes.empty();
+  data.set("has_campaign", has_campaign);
+  data.set("has_explanations", !parts.explanations.empty());
+  const auto set_parts = [&](const std::function<std::string(const std::string&)>& form) {
+    data.set("summary", form(parts.summary));
+    data.set("table3", form(parts.table3));
+    data.set("observations", form(parts.observations));
+    data.set("campaign", form(parts.campaign));
+    data.set("explanations", form(parts.explanations));
+    data.set("runs", form(parts.runs));
   };
-  const auto run_name = [](const PaperRun& r) {
-    return fmt::format("{} with {} ({})", r.scenario.name, display_name(r.scenario.controller),
-                       r.scenario.uncertainty.enabled ? reading_label(reading_of(r)) : "no draw");
-  };
-  data_runs([&](const PaperRun& r) {
-    md += fmt::format("- {}: [{}]({}), [{}]({})\n", run_name(r), file_name(r.result.csv_path),
-                      url(file_name(r.result.csv_path)), file_name(r.result.json_path),
-                      url(file_name(r.result.json_path)));
-  });
-  for (const std::string& f : figures.data_files)
-    md += fmt::format("- figure data: [{}]({})\n", file_name(f), url(file_name(f)));
-  for (const PaperCampaign& c : results.campaigns)
-    if (!c.dir.empty())
-      md += fmt::format(
-          "- campaign of {}, {} reading: `campaign/{}/{}/` (runs.csv, summary.json, "
-          "campaign.json)\n",
-          c.scenario, to_string(c.mode), c.scenario, to_string(c.mode));
-  md +=
-      "- this report: report.md, report.html; `remora paper`'s own summary: [paper.md](paper.md)\n";
-  md += "\n## Reproduce\n\n```\n" + command + "\n```\n";
-
-  // --- report.html ---
-  std::string html =
-      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-      "<title>" +
-      html_escape(title) + "</title>\n<style>" + kCss + "</style>\n</head>\n<body>\n";
-  html += "<h1>" + html_escape(title) + "</h1>\n<p>" + html_escape(intro) + "</p>\n";
-  if (!no_figures.empty()) html += "<p class=\"notice\">" + html_escape(no_figures) + "</p>\n";
-  html += "<section id=\"summary\">\n" + markdown_to_html(parts.summary) + "</section>\n";
-  html += "<section id=\"paper-figures\">\n<h2>Figures 5–15: the paper's experiment (" +
-          html_escape(files_reading) + ")</h2>\n";
-  if (figures.figures.empty()) html += "<p>No figures were drawn.</p>\n";
-  for (const auto& [section, figs] : blocks.paper) {
-    html += "<h3>" + html_escape(section) + "</h3>\n";
-    for (const std::string& said : paper_says(figs))
-      html += "<p class=\"paper\">The paper, " + html_escape(said) + "</p>\n";
-    html += html_figures(figs);
-  }
-  html += "</section>\n<section id=\"per-parameter\">\n<h2>" +
-          html_escape(kPerParameterFindingSection) + "</h2>\n<p>" + html_escape(finding_text) +
-          "</p>\n" + html_figures(blocks.finding) + "</section>\n";
-  html += "<section id=\"table3\">\n" + markdown_to_html(parts.table3) +
-          markdown_to_html(parts.observations) + "</section>\n";
-  if (!parts.campaign.empty() || !blocks.boxes.empty())
-    html += "<section id=\"campaigns\">\n" + markdown_to_html(parts.campaign) +
-            "<h3>Campaign box plots</h3>\n" + html_figures(blocks.boxes) + "</section>\n";
-  if (!parts.explanations.empty())
-    html +=
-        "<section id=\"explanations\">\n" + markdown_to_html(parts.explanations) + "</section>\n";
-  html += "<h2>Every run, seeds, draws and data</h2>\n";
-  html += "<details>\n<summary>Every run at the scenario files' seeds</summary>\n" +
-          markdown_to_html(parts.runs) + "</details>\n";
-  for (const auto& [section, figs] : blocks.other)
-    html += "<details>\n<summary>" + html_escape(section) + "</summary>\n" + html_figures(figs) +
-            "</details>\n";
-  html +=
-      "<details>\n<summary>Seeds and the parameter draw</summary>\n<h3>Seeds and the "
-      "parameter draw</h3>\n" +
-      html_table(seeds);
-  for (const Draw& d : draws)
-    html += "<p>Plant parameters of " + html_escape(join_names(d.scenarios)) +
-            " (the controller keeps the nominal values; the parameters not listed are "
-            "unchanged):</p>\n" +
-            html_table(draw_table(d));
-  html += "</details>\n<details>\n<summary>Data</summary>\n<ul>\n";
-  data_runs([&](const PaperRun& r) {
-    html += fmt::format(
-        "<li>{}: <a href=\"{}\">{}</a>, <a href=\"{}\">{}</a></li>\n", html_escape(run_name(r)),
-        url(file_name(r.result.csv_path)), html_escape(file_name(r.result.csv_path)),
-        url(file_name(r.result.json_path)), html_escape(file_name(r.result.json_path)));
-  });
-  for (const std::string& f : figures.data_files)
-    html += fmt::format("<li>figure data: <a href=\"{}\">{}</a></li>\n", url(file_name(f)),
-                        html_escape(file_name(f)));
-  for (const PaperCampaign& c : results.campaigns)
-    if (!c.dir.empty())
-      html += fmt::format(
-          "<li>campaign of {0}, {1} reading: <code>campaign/{0}/{1}/</code> "
-          "(runs.csv, summary.json, campaign.json)</li>\n",
-          html_escape(c.scenario), to_string(c.mode));
-  html +=
-      "<li><code>remora paper</code>'s own summary: <a href=\"paper.md\">paper.md</a></li>\n"
-      "</ul>\n</details>\n";
-  html += "<h2>Reproduce</h2>\n<pre>" + html_escape(command) + "</pre>\n</body>\n</html>\n";
-
+  set_parts([](const std::string& md) { return md; });
+  const std::string md = render_report_template("report_md", data);
+  set_parts(markdown_to_html);
+  const std::string html = render_report_template("report_html", data, TemplateEscape::html);
   write_file_atomically(out_dir + "/report.md", md);
   write_file_atomically(out_dir + "/report.html", html);
 }
