@@ -7,6 +7,8 @@
 #include <cctype>
 #include <string>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 namespace remora::gen {
 
@@ -60,15 +62,20 @@ std::string ordering_key(const std::string& text) {
   return key;
 }
 
-// natural_less of the ordering keys.
-bool ordered_before(const std::string& a, const std::string& b) {
-  return natural_less(ordering_key(a), ordering_key(b));
-}
-
 struct Text {
   std::string s;
   long ops = 0;
 };
+
+// Sorts texts by natural_less of their ordering keys, each key computed once.
+void sort_by_ordering_key(std::vector<Text>& texts) {
+  std::vector<std::pair<std::string, Text>> keyed;
+  keyed.reserve(texts.size());
+  for (Text& t : texts) keyed.emplace_back(ordering_key(t.s), std::move(t));
+  std::sort(keyed.begin(), keyed.end(),
+            [](const auto& a, const auto& b) { return natural_less(a.first, b.first); });
+  for (std::size_t i = 0; i < keyed.size(); ++i) texts[i] = std::move(keyed[i].second);
+}
 
 class Printer {
  public:
@@ -116,22 +123,24 @@ class Printer {
     struct Term {
       bool negative;
       Text text;
+      std::string key;  // ordering_key(text.s)
     };
     std::vector<Term> terms;
     for (int c : n.children) {
       const Node& cn = g_.node(c);
       if (inline_node(c) && cn.kind == NodeKind::mul) {
         MulText m = print_mul(cn, /*absorb_sign=*/true);
-        terms.push_back({m.negative, m.text});
+        terms.push_back({m.negative, m.text, {}});
       } else if (cn.kind == NodeKind::number && cn.value < 0) {
-        terms.push_back({true, {scalar_literal(-cn.value), 0}});
+        terms.push_back({true, {scalar_literal(-cn.value), 0}, {}});
       } else {
-        terms.push_back({false, print(c)});
+        terms.push_back({false, print(c), {}});
       }
+      terms.back().key = ordering_key(terms.back().text.s);
     }
     std::sort(terms.begin(), terms.end(), [](const Term& a, const Term& b) {
       if (a.negative != b.negative) return !a.negative;
-      return ordered_before(a.text.s, b.text.s);
+      return natural_less(a.key, b.key);
     });
     Text out;
     for (std::size_t i = 0; i < terms.size(); ++i) {
@@ -172,9 +181,8 @@ class Printer {
     const bool negative = coefficient < 0;
     out.negative = absorb_sign && negative;
     const double magnitude = negative ? -coefficient : coefficient;
-    auto by_text = [](const Text& a, const Text& b) { return ordered_before(a.s, b.s); };
-    std::sort(numerator.begin(), numerator.end(), by_text);
-    std::sort(denominator.begin(), denominator.end(), by_text);
+    sort_by_ordering_key(numerator);
+    sort_by_ordering_key(denominator);
     std::vector<Text> parts;
     if (magnitude != 1.0 || numerator.empty()) parts.push_back({scalar_literal(magnitude), 0});
     for (auto& t : numerator) parts.push_back(t);
