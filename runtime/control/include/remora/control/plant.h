@@ -21,6 +21,7 @@
 
 #include "remora/control/current.h"
 #include "remora/control/damping_feedforward.h"
+#include "remora/control/exponential_rk4.h"
 #include "remora/control/finite.h"
 #include "remora/control/kinematics.h"
 #include "remora/control/model_trig.h"
@@ -193,6 +194,40 @@ inline PhiFunctions phi_functions(double x) noexcept {
   return f;
 }
 }  // namespace detail
+
+/// The coefficients of one exponential RK4 substep of length h from the per-axis damping rates
+/// at its start (Plant::exponential_rk4): e^x, e^{x/2}, h/2 phi1(x/2), h f1, h f2, h f3 at
+/// x = -lambda_i h, and 1, 1, h/2, h/6, h/6, h/6 with lambda_i = 0 for an axis whose lambda h
+/// is below 0.05 (classical RK4 for it: its RK4 error, of order (lambda h)^5 / 120 < 3e-9
+/// relative per step, is below the rest's; it needs no phi functions).
+inline ExponentialCoefficients<double> exponential_coefficients(const Vector6& rates,
+                                                                double h) noexcept {
+  constexpr double kExactFrom = 0.05;
+  ExponentialCoefficients<double> c;
+  c.h = h;
+  c.lambda = rates;
+  c.e = Vector6::Ones();
+  c.e_half = Vector6::Ones();
+  c.q_half = Vector6::Constant(0.5 * h);
+  c.f1 = Vector6::Constant(h / 6.0);
+  c.f2 = c.f1;
+  c.f3 = c.f1;
+  for (int i = 0; i < 6; ++i) {
+    if (!(c.lambda(i) * h >= kExactFrom)) {
+      c.lambda(i) = 0.0;
+      continue;
+    }
+    const detail::PhiFunctions full = detail::phi_functions(-c.lambda(i) * h);
+    const detail::PhiFunctions half = detail::phi_functions(-0.5 * c.lambda(i) * h);
+    c.e(i) = full.exp;
+    c.e_half(i) = half.exp;
+    c.q_half(i) = 0.5 * h * half.phi1;
+    c.f1(i) = h * (full.phi1 - 3.0 * full.phi2 + 4.0 * full.phi3);
+    c.f2(i) = h * (full.phi2 - 2.0 * full.phi3);
+    c.f3(i) = h * (4.0 * full.phi3 - full.phi2);
+  }
+  return c;
+}
 
 /// The plant left its domain: a non-finite state, or theta within pitch_margin of the Euler
 /// singularity ±pi/2, where W (hence the model) is singular. Carries the time [s] at the end of
@@ -487,65 +522,17 @@ class Plant {
   //   u+ = e^x u + h [f1 N(u) + 2 f2 (N(a) + N(b)) + f3 N(c)],
   //   f1 = phi1 - 3 phi2 + 4 phi3, f2 = phi2 - 2 phi3, f3 = -phi2 + 4 phi3 at x.
   // At lambda = 0 (every q component) this is classical RK4. Four forward_dynamics calls.
-  // `start` holds J(q0), z(0) = nu_r and the damping rates there. An axis whose
-  // lambda h is below kExactFrom keeps rate 0 (classical RK4 for it: its RK4 error, of order
-  // (lambda h)^5 / 120 < 3e-9 relative per step, is below the rest's) and needs no phi functions.
+  // `start` holds J(q0), z(0) = nu_r and the damping rates there; exponential_coefficients
+  // gives the per-axis coefficients, exponential_rk4_stages (exponential_rk4.h) the stages.
   void exponential_rk4(const ThrustVector& tau, const Eigen::Vector3d& v_c_w, double h,
                        const SubstepStart& start) {
-    constexpr double kExactFrom = 0.05;
-    const AttitudeFrame& frame = start.frame;
-    Vector6 lambda = start.rates;
-    const Vector6 q0 = state_.q;
-    const Vector6 v0 = state_.qdot;
-    const auto to_rates = [&](const Vector6& z) {  // J0^-1 z + [v_c_w; 0]
-      Vector6 y = frame.from_body(z);
-      y.head<3>() += v_c_w;
-      return y;
-    };
-    const Vector6& z0 = start.nu_r;
-    // e^x, e^{x/2}, h/2 phi1(x/2), h f1, h f2, h f3 per component (x = -lambda h); at rate 0
-    // 1, 1, h/2, h/6, h/6, h/6.
-    Vector6 e = Vector6::Ones(), e_half = Vector6::Ones(), q_half = Vector6::Constant(0.5 * h);
-    Vector6 f1 = Vector6::Constant(h / 6.0), f2 = f1, f3 = f1;
-    for (int i = 0; i < 6; ++i) {
-      if (!(lambda(i) * h >= kExactFrom)) {
-        lambda(i) = 0.0;
-        continue;
-      }
-      const detail::PhiFunctions full = detail::phi_functions(-lambda(i) * h);
-      const detail::PhiFunctions half = detail::phi_functions(-0.5 * lambda(i) * h);
-      e(i) = full.exp;
-      e_half(i) = half.exp;
-      q_half(i) = 0.5 * h * half.phi1;
-      f1(i) = h * (full.phi1 - 3.0 * full.phi2 + 4.0 * full.phi3);
-      f2(i) = h * (full.phi2 - 2.0 * full.phi3);
-      f3(i) = h * (4.0 * full.phi3 - full.phi2);
-    }
-    // N_z at a stage: J0 qddot + Lambda z. The first stage is at q0, whose sines and cosines
-    // the frame holds.
-    const auto remainder = [&](const Vector6& q, const Vector6& qdot, const Vector6& z,
-                               const AttitudeFrame* frame_of_q = nullptr) {
-      Vector6 qddot;
-      acceleration(q, frame_of_q, qdot, v_c_w, tau, &qddot);
-      return Vector6(frame.to_body(qddot) + lambda.cwiseProduct(z));
-    };
-    const Vector6 n_u = remainder(q0, v0, z0, &frame);
-    const Vector6 q_a = q0 + 0.5 * h * v0;
-    const Vector6 z_a = e_half.cwiseProduct(z0) + q_half.cwiseProduct(n_u);
-    const Vector6 v_a = to_rates(z_a);
-    const Vector6 n_a = remainder(q_a, v_a, z_a);
-    const Vector6 q_b = q0 + 0.5 * h * v_a;
-    const Vector6 z_b = e_half.cwiseProduct(z0) + q_half.cwiseProduct(n_a);
-    const Vector6 v_b = to_rates(z_b);
-    const Vector6 n_b = remainder(q_b, v_b, z_b);
-    const Vector6 q_c = q0 + h * v_b;
-    const Vector6 z_c = e_half.cwiseProduct(z_a) + q_half.cwiseProduct(2.0 * n_b - n_u);
-    const Vector6 v_c = to_rates(z_c);
-    const Vector6 n_c = remainder(q_c, v_c, z_c);
-    state_.q = q0 + (h / 6.0) * (v0 + 2.0 * v_a + 2.0 * v_b + v_c);
-    const Vector6 z1 = e.cwiseProduct(z0) + f1.cwiseProduct(n_u) +
-                       2.0 * f2.cwiseProduct(n_a + n_b) + f3.cwiseProduct(n_c);
-    state_.qdot = to_rates(z1);
+    const SubstepEnd<double> end = exponential_rk4_stages(
+        exponential_coefficients(start.rates, h), start.frame, state_.q, state_.qdot, start.nu_r,
+        v_c_w, [&](const Vector6& q, bool first, const Vector6& qdot, Vector6* qddot) {
+          acceleration(q, first ? &start.frame : nullptr, qdot, v_c_w, tau, qddot);
+        });
+    state_.q = end.q;
+    state_.qdot = end.qdot;
   }
 
   Params params_;
