@@ -326,42 +326,60 @@ class ClosedLoop {
     long k = 0;
     try {
       for (; k < schedule_.steps; ++k) {
-        if (!step(k, result)) {
+        begin_step(k, result);
+        (void)plant_.step(thrust(), current());
+        if (!end_step(k, result)) {
           ++k;  // the step is done: the run ends after it
           break;
         }
       }
     } catch (const PlantDiverged& e) {
-      files_.write_stop(k);  // the CSV ends at the state the plant failed from
-      result.completed = false;
-      result.failure = e.what();
-      result.outcome = outcome_of(e.kind());
+      diverged(k, e, result);
     }
     finish(k, result);
   }
 
- private:
-  /// Step k (t = k h): the failures due, guidance, current, controller (its adaptation uses the
-  /// anti-windup flag of step k − 1), thrusters, the flag for step k + 1, indicators, the sample,
-  /// the plant, the early warning. False: the run stops at its warning.
-  bool step(long k, RunResult& result) {
+  // ---- The run in parts, for a caller that steps the plants of several loops together (SIMD
+  // lanes, closed_loop_lanes.h): for each step k < steps(), begin_step, the plant's step of
+  // thrust() and current() (Plant::step, or its parts), end_step; diverged at a PlantDiverged;
+  // finish. run() is the same parts.
+
+  /// The number of steps of the scenario.
+  long steps() const noexcept { return schedule_.steps; }
+  /// The plant (its state, its parts of a step).
+  Plant<Model>& plant() noexcept { return plant_; }
+  /// The thrust the plant is to apply over the step begun.
+  const Thrusts& thrust() const noexcept { return *tau_applied_; }
+  /// The world current held over the step begun [m/s].
+  const Eigen::Vector3d& current() const noexcept { return v_c_; }
+
+  /// Step k (t = k h) up to the plant: the failures due, guidance, current, controller (its
+  /// adaptation uses the anti-windup flag of step k − 1), thrusters, the flag for step k + 1,
+  /// indicators, the sample.
+  void begin_step(long k, RunResult& result) {
     const double h = s_.step, t = static_cast<double>(k) * h;
     failures_.apply_due(k, t, thrusters_, controller_, names_, result.failures);
     const PlantState& x = plant_.state();
     const AttitudeFrame& frame = plant_.frame();  // A and W at x.q, computed by the plant
     const GuidanceStep g = guidance_step(s_, guidance_, x.q.template head<3>(), frame.A);
-    const Eigen::Vector3d v_c = current_.update(t, h);  // held over the step
+    v_c_ = current_.update(t, h);  // held over the step
     if (s_.current_feedforward == CurrentFeedforward::measured)
-      controller_.set_measured_current(v_c);
+      controller_.set_measured_current(v_c_);
     const ControllerOutput<Model>& u = controller_.update(x.q, x.qdot, g.V_d, h, frame);
     perturbation_.add(t, h, u.sigma, u.u_a);
     const Thrusts& tau_applied = thrusters_.update(u.tau, h);
+    tau_applied_ = &tau_applied;
     if (s_.thrusters.anti_windup) controller_.set_actuators_saturated(thrusters_.saturated());
     const double error = allocation_error(controller_.allocation(), frame, tau_applied, u.tau);
     record_step(result, t, h, u, error, thrusters_.saturated(), settle_threshold_);
     indicators_.add(t, h, u.tau, u.sigma, g.cross_track, g.active_line);
-    if (files_.writing()) sample(k, t, x, u, g, v_c, tau_applied, error);
-    const PlantState& next = plant_.step(tau_applied, v_c);
+    if (files_.writing()) sample(k, t, x, u, g, v_c_, tau_applied, error);
+  }
+
+  /// Step k after the plant's: the early warning, the observer, the progress. False: the run
+  /// stops at its warning.
+  bool end_step(long k, RunResult& result) {
+    const PlantState& next = plant_.state();
     if (!result.early_warning)
       result.early_warning = warning_.update_body(plant_.time(), plant_.frame().to_body(next.qdot));
     if (options_.observe_plant) options_.observe_plant(plant_.time(), next);
@@ -379,24 +397,12 @@ class ClosedLoop {
     return true;
   }
 
-  /// The time series' values of step k; written every sample_every steps and at a stop.
-  void sample(long k, double t, const PlantState& x, const ControllerOutput<Model>& u,
-              const GuidanceStep& g, const Eigen::Vector3d& v_c, const Thrusts& tau_applied,
-              double allocation_error) {
-    TimeSeriesSample<Thrusts>& row = files_.sample();
-    row.t = t;
-    row.q = x.q;
-    row.qdot = x.qdot;
-    row.tau_commanded = u.tau;
-    row.sigma = u.sigma;
-    row.K = u.K;
-    row.v_c = v_c;
-    row.V_d = g.V_d;
-    row.waypoint = g.waypoint;
-    row.tau_applied = tau_applied;
-    row.allocation_rank = controller_.allocation_status().rank;
-    row.allocation_error = allocation_error;
-    files_.sample_step(k, schedule_.sample_every);
+  /// The plant diverged in step k: the CSV ends at the state it failed from.
+  void diverged(long k, const PlantDiverged& e, RunResult& result) {
+    files_.write_stop(k);
+    result.completed = false;
+    result.failure = e.what();
+    result.outcome = outcome_of(e.kind());
   }
 
   /// The end figures after k steps, the progress at 1, the files.
@@ -422,6 +428,27 @@ class ClosedLoop {
     files_.commit(result, s_, options_.mat);
   }
 
+ private:
+  /// The time series' values of step k; written every sample_every steps and at a stop.
+  void sample(long k, double t, const PlantState& x, const ControllerOutput<Model>& u,
+              const GuidanceStep& g, const Eigen::Vector3d& v_c, const Thrusts& tau_applied,
+              double allocation_error) {
+    TimeSeriesSample<Thrusts>& row = files_.sample();
+    row.t = t;
+    row.q = x.q;
+    row.qdot = x.qdot;
+    row.tau_commanded = u.tau;
+    row.sigma = u.sigma;
+    row.K = u.K;
+    row.v_c = v_c;
+    row.V_d = g.V_d;
+    row.waypoint = g.waypoint;
+    row.tau_applied = tau_applied;
+    row.allocation_rank = controller_.allocation_status().rank;
+    row.allocation_error = allocation_error;
+    files_.sample_step(k, schedule_.sample_every);
+  }
+
   const Scenario& s_;
   const RunOptions& options_;
   const std::vector<std::string>& names_;
@@ -437,7 +464,9 @@ class ClosedLoop {
   RunSchedule schedule_;
   RunFiles<Thrusts> files_;
   PerturbationPeak perturbation_;
-  double settle_threshold_;  // σ settles below it: 10 μ
+  double settle_threshold_;                        // σ settles below it: 10 μ
+  const Thrusts* tau_applied_ = nullptr;           // the thrusters' output of the step begun
+  Eigen::Vector3d v_c_ = Eigen::Vector3d::Zero();  // the current of the step begun
 };
 
 // ----------------------------------------------------------------------------------------------

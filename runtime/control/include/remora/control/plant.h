@@ -276,6 +276,18 @@ class Plant {
   using Params = typename Model::Params;
   using ThrustVector = typename Model::ThrustVector;
 
+  /// A substep's start: J(q0), the relative body velocity nu_r = J(q0)(qdot - [v_c_w; 0]) and
+  /// its per-axis damping rates.
+  struct SubstepStart {
+    AttitudeFrame frame;
+    Vector6 nu_r, rates;
+  };
+  /// A substep's start and its exponential RK4 coefficients (exponential_substep).
+  struct ExponentialSubstep {
+    SubstepStart start;
+    ExponentialCoefficients<double> coefficients;
+  };
+
   /// A plant at time 0 in `initial`.
   /// @param params the plant's own vehicle parameters (a draw's, or the nominal ones).
   /// @param settings step, integrator, substeps, pitch margin and current coupling.
@@ -336,6 +348,47 @@ class Plant {
     } else {
       substep(tau, v_c_w);
     }
+    return end_step(tau, v_c_w);
+  }
+
+  // ---- A step in parts, for a caller that runs the substeps itself (SIMD lanes,
+  // remora/simd/plant_lanes.h): begin_step, then for each of its substeps exponential_substep,
+  // the stages (exponential_rk4_stages on any scalar) and end_substep, then end_step. step() is
+  // the same parts run here.
+
+  /// Whether the parts apply: the exponential integrator with the relative coupling (the other
+  /// settings step only through step()).
+  bool steps_in_parts() const noexcept {
+    return settings_.integrator == Integrator::exponential &&
+           settings_.current_coupling == CurrentCoupling::relative;
+  }
+
+  /// The start of a step under current v_c_w: its stiffness, its substeps (returned), the first
+  /// substep's start. Throws PlantDiverged (too_stiff) as step() does, the state unchanged.
+  int begin_step(const Eigen::Vector3d& v_c_w) {
+    start_ = substep_start(v_c_w, frame_);
+    substeps_ = substeps_for(start_.rates.maxCoeff());
+    return substeps_;
+  }
+
+  /// Substep i's start (i = 0: begin_step's; after that at the state end_substep left) and its
+  /// coefficients, for the step length h / begin_step's substeps.
+  ExponentialSubstep exponential_substep(int i, const Eigen::Vector3d& v_c_w) const {
+    ExponentialSubstep s;
+    s.start = i == 0 ? start_ : substep_start(v_c_w, attitude_frame(state_.q));
+    s.coefficients = exponential_coefficients(s.start.rates, settings_.step / substeps_);
+    return s;
+  }
+
+  /// The state a substep reached.
+  void end_substep(const SubstepEnd<double>& end) noexcept {
+    state_.q = end.q;
+    state_.qdot = end.qdot;
+  }
+
+  /// The end of a step after its substeps: the counters, the next frame, the divergence checks
+  /// (PlantDiverged, non_finite or singular, as step() throws them).
+  const PlantState& end_step(const ThrustVector& tau, const Eigen::Vector3d& v_c_w) {
     ++step_count_;
     substep_count_ += substeps_;
     frame_ = attitude_frame(state_.q);  // the next step's start, the next controller update's
@@ -395,10 +448,6 @@ class Plant {
 
   // At the current state: J(q0), the relative body velocity nu_r = J(q0)(qdot - [v_c_w; 0]) and
   // its damping rates. The substep rule and the exponential RK4 start from them.
-  struct SubstepStart {
-    AttitudeFrame frame;
-    Vector6 nu_r, rates;
-  };
   SubstepStart substep_start(const Eigen::Vector3d& v_c_w,
                              const AttitudeFrame& frame) const noexcept {
     SubstepStart s;
@@ -431,7 +480,22 @@ class Plant {
     // The frame and the damping rates at the step's start: they give the substeps, and the
     // exponential RK4's first substep starts from them.
     SubstepStart start = substep_start(v_c_w, frame_);
-    const double lambda = start.rates.maxCoeff();
+    substeps_ = substeps_for(start.rates.maxCoeff());
+    const double h = settings_.step / substeps_;
+    if (settings_.integrator == Integrator::rk4) {
+      for (int i = 0; i < substeps_; ++i) rk4(tau, v_c_w, h);
+    } else {
+      for (int i = 0; i < substeps_; ++i) {
+        if (i > 0) start = substep_start(v_c_w, attitude_frame(state_.q));
+        exponential_rk4(tau, v_c_w, h, start);
+      }
+    }
+  }
+
+  // The substeps of a step whose largest damping rate at its start is lambda (see
+  // PlantSettings), after noting its stiffness; throws PlantDiverged (too_stiff) when the state
+  // needs more than max_substeps.
+  int substeps_for(double lambda) {
     peak_stiffness_ = std::max(peak_stiffness_, settings_.step * lambda);
     // Too stiff: h lambda > max_substeps, i.e. more than max_substeps substeps at |lambda h_sub|
     // <= 1, whatever the integrator (the verdict does not move with the bound).
@@ -449,17 +513,8 @@ class Plant {
           PlantDiverged::Kind::too_stiff);
     }
     const double wanted = std::ceil(settings_.step * lambda / bound_);
-    substeps_ = std::max(settings_.substeps,
-                         static_cast<int>(std::min<double>(wanted, settings_.max_substeps)));
-    const double h = settings_.step / substeps_;
-    if (settings_.integrator == Integrator::rk4) {
-      for (int i = 0; i < substeps_; ++i) rk4(tau, v_c_w, h);
-    } else {
-      for (int i = 0; i < substeps_; ++i) {
-        if (i > 0) start = substep_start(v_c_w, attitude_frame(state_.q));
-        exponential_rk4(tau, v_c_w, h, start);
-      }
-    }
+    return std::max(settings_.substeps,
+                    static_cast<int>(std::min<double>(wanted, settings_.max_substeps)));
   }
 
   // qddot at (q, qdot) under thrust tau and current v_c_w, coupled as the settings say:
@@ -544,6 +599,7 @@ class Plant {
   std::int64_t step_count_ = 0;
   std::int64_t substep_count_ = 0;
   int substeps_ = 1;
+  SubstepStart start_;           // begin_step's
   double peak_stiffness_ = 0.0;  // see peak_stiffness()
   double bound_ = 1.0;           // effective_stiffness_bound(settings_)
 };
