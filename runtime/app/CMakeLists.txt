@@ -9,7 +9,15 @@ add_library(remora_app STATIC
   src/vehicle_registry.cpp src/scenario.cpp src/shortest_decimal.cpp src/time_series.cpp src/runner.cpp src/campaign_summary.cpp src/paper.cpp src/paper_explanations.cpp
   src/figures.cpp src/report.cpp src/progress.cpp src/dynamics_command.cpp src/mat_file.cpp
   src/statistics.cpp src/campaign.cpp src/campaign_figures.cpp src/indicators.cpp src/reading.cpp
-  src/report_templates.cpp ${CMAKE_CURRENT_BINARY_DIR}/report_templates_embedded.cpp)
+  src/report_templates.cpp src/lane_engines.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/report_templates_embedded.cpp)
+# Campaigns on SIMD lanes (closed_loop_lanes.h): the built-in vehicles' engines are compiled for
+# AVX2 in their own file, which runs only where the processor has it (src/lane_engines.cpp).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_sources(remora_app PRIVATE src/lanes_avx2.cpp)
+  set_source_files_properties(src/lanes_avx2.cpp PROPERTIES COMPILE_OPTIONS "${REMORA_SIMD_FLAGS}")
+  target_compile_definitions(remora_app PRIVATE REMORA_LANES_AVX2)
+endif()
 # The report's prose: templates/report/*.mustache, embedded as string literals at build time
 # (cmake/EmbedReportTemplates.cmake), so that `remora` reads no template file when it runs.
 file(GLOB _report_templates CONFIGURE_DEPENDS RELATIVE "${PROJECT_SOURCE_DIR}"
@@ -31,7 +39,7 @@ target_include_directories(remora_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 find_package(Threads REQUIRED)
 target_link_libraries(remora_app PUBLIC remora_control remora_vehicle_file remora_io
                                         nlohmann_json::nlohmann_json Threads::Threads
-                      PRIVATE ${REMORA_BUILT_IN_VEHICLES} remora_warnings PkgConfig::MATIO
+                      PRIVATE ${REMORA_BUILT_IN_VEHICLES} remora_simd remora_warnings PkgConfig::MATIO
                               PkgConfig::MD4C_HTML)
 
 add_executable(remora cli/main.cpp)

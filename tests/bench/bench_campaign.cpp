@@ -5,8 +5,10 @@
 // runs.csv (one draw × one controller). `runs_per_s` is runs per second of wall time;
 // `runs_per_cpu_s` runs per second of the process's CPU time (all threads: what one core gives
 // when the machine is shared); `completed` the share of runs that completed (the others stop
-// where they fail). The 2-thread / 1-thread scaling is the ratio of the wall-time medians
-// printed after the table. `s3_campaign_summary` times what runs on one thread after the runs.
+// where they fail). The campaigns run their draws in SIMD lanes (CampaignOptions::simd, the
+// default); the `_simd_off` ones one at a time, the reference path, for the same-run ratio. The
+// 2-thread / 1-thread scaling is the ratio of the wall-time medians printed after the table.
+// `s3_campaign_summary` times what runs on one thread after the runs.
 //
 //   ./build/tests/bench/remora_bench_campaign --benchmark_repetitions=5
 //       --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
@@ -49,10 +51,10 @@ double completed_share(const std::string& runs_csv) {
   return rows > 0 ? static_cast<double>(completed) / static_cast<double>(rows) : 0.0;
 }
 
-void s3_campaign(benchmark::State& st, int jobs) {
+void s3_campaign(benchmark::State& st, int jobs, bool simd = true) {
   const fs::path out =
-      fs::temp_directory_path() /
-      ("remora_bench_campaign_" + std::to_string(::getpid()) + "_" + std::to_string(jobs));
+      fs::temp_directory_path() / ("remora_bench_campaign_" + std::to_string(::getpid()) + "_" +
+                                   std::to_string(jobs) + (simd ? "_simd" : ""));
   remora::CampaignOptions o;
   o.scenario_file = std::string(REMORA_SOURCE_DIR) + "/runtime/app/scenarios/S3.yaml";
   o.runs = kDraws;
@@ -60,6 +62,7 @@ void s3_campaign(benchmark::State& st, int jobs) {
   o.shards = kShards;
   o.mode = remora::UncertaintyParams::Mode::per_parameter;
   o.jobs = jobs;
+  o.simd = simd;
   o.out_dir = out.string();
   long rows = 0;
   double cpu = 0.0, completed = 0.0;
@@ -106,6 +109,8 @@ void s3_campaign_summary(benchmark::State& st) {
 
 void s3_campaign_1_thread(benchmark::State& st) { s3_campaign(st, 1); }
 void s3_campaign_2_threads(benchmark::State& st) { s3_campaign(st, 2); }
+void s3_campaign_1_thread_simd_off(benchmark::State& st) { s3_campaign(st, 1, false); }
+void s3_campaign_2_threads_simd_off(benchmark::State& st) { s3_campaign(st, 2, false); }
 
 // One campaign per iteration; the CPU column is the whole process's (every worker thread).
 BENCHMARK(s3_campaign_1_thread)
@@ -118,12 +123,25 @@ BENCHMARK(s3_campaign_2_threads)
     ->UseRealTime()
     ->MeasureProcessCPUTime()
     ->Iterations(1);
+BENCHMARK(s3_campaign_1_thread_simd_off)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Iterations(1);
+BENCHMARK(s3_campaign_2_threads_simd_off)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Iterations(1);
 BENCHMARK(s3_campaign_summary)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  remora::bench::run_with_ratios(&argc, argv, {{"s3_campaign_2_threads", "s3_campaign_1_thread"}});
+  remora::bench::run_with_ratios(&argc, argv,
+                                 {{"s3_campaign_2_threads", "s3_campaign_1_thread"},
+                                  {"s3_campaign_1_thread", "s3_campaign_1_thread_simd_off"},
+                                  {"s3_campaign_2_threads", "s3_campaign_2_threads_simd_off"}});
   benchmark::Shutdown();
   return 0;
 }

@@ -417,6 +417,12 @@ Subcommand add_campaign_command(CLI::App& app, const std::shared_ptr<std::string
   campaign->add_option("--jobs", s->options.jobs, "worker threads (default: all cores)")
       ->check(integer_in(1, remora::kMaxCampaignJobs));
   campaign
+      ->add_option_function<std::string>(
+          "--simd", [s](const std::string& v) { s->options.simd = v == "on"; },
+          "on: each worker runs several draws at once in SIMD lanes where the processor has "
+          "them (AVX2: 4), the same rows bit for bit; off: one at a time (default: on)")
+      ->check(CLI::IsMember({"on", "off"}));
+  campaign
       ->add_option("--shard", s->shard,
                    "run only the K-th of N deterministic slices of the runs, K/N")
       ->capture_default_str();

@@ -76,6 +76,7 @@ struct Campaign {
   std::vector<std::string> columns;
   json identity;           // campaign.json without the shard
   RunOptions run_options;  // each run's: stop_on_warning
+  bool simd = true;        // CampaignOptions::simd
 };
 
 std::vector<std::string> campaign_columns(const DrawPreview& draw) {
@@ -252,6 +253,7 @@ Campaign prepare(const CampaignOptions& o) {
   if (o.current_feedforward) c.identity["current_feedforward"] = to_string(*o.current_feedforward);
   if (o.stop_on_warning) c.identity["stop_on_warning"] = true;
   c.run_options.stop_on_warning = o.stop_on_warning;
+  c.simd = o.simd;
   return c;
 }
 
@@ -480,27 +482,59 @@ long execute(const Campaign& c, const TaskPlan& plan,
   std::atomic<bool> stop{false};
   const long size = plan.size();
   const auto already = static_cast<long>(kept.size());
+  // A finished (or failed) run's row to the sink, then the progress.
+  const auto deliver = [&](const Task& t, const RowFields& fields) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (!sink(t, fields)) stop = true;
+    }
+    const long n = ++finished;
+    if (progress) progress(n + already, size);
+  };
+  const auto failed_row = [](const Task& t, const Scenario& s, const std::exception& e) {
+    RunResult failed;  // a failed run never stops the campaign
+    failed.completed = false;
+    failed.outcome = RunOutcome::diverged;
+    failed.failure = std::string("run failed: ") + e.what();
+    return row_fields(t, s, failed);
+  };
+  // The next task to run (skipping the kept ones), or none.
+  const auto next_task = [&]() -> std::optional<long> {
+    for (long i = next++; i < size && !stop; i = next++)
+      if (kept.count(key_of(plan.at(i))) == 0) return i;
+    return std::nullopt;
+  };
+  // Several runs at once in SIMD lanes; false when there are none here.
+  const auto lane_worker = [&]() {
+    return run_scenarios_in_lanes(
+        c.scenario.vehicle,
+        [&]() -> std::optional<LaneTask> {
+          const std::optional<long> i = next_task();
+          if (!i) return std::nullopt;
+          return LaneTask{*i, scenario_of(c, plan.at(*i))};
+        },
+        [&](const LaneTask& lt, RunResult&& r) {
+          const Task t = plan.at(lt.tag);
+          deliver(t, row_fields(t, lt.scenario, r));
+        },
+        [&](const LaneTask& lt, const std::exception& e) {
+          const Task t = plan.at(lt.tag);
+          deliver(t, failed_row(t, lt.scenario, e));
+        },
+        c.run_options);
+  };
   const auto worker = [&]() {
-    for (long i = next++; i < size && !stop; i = next++) {
-      const Task t = plan.at(i);
-      if (kept.count(key_of(t)) != 0) continue;
+    if (c.simd && lane_worker()) return;
+    for (std::optional<long> i = next_task(); i; i = next_task()) {
+      const Task t = plan.at(*i);
       const Scenario s = scenario_of(c, t);
       RowFields fields;
       try {
         fields = row_fields(t, s, run_scenario(s, c.run_options));
-      } catch (const std::exception& e) {  // a failed run never stops the campaign
-        RunResult failed;
-        failed.completed = false;
-        failed.outcome = RunOutcome::diverged;
-        failed.failure = std::string("run failed: ") + e.what();
-        fields = row_fields(t, s, failed);
+      } catch (const std::exception& e) {
+        fields = failed_row(t, s, e);
       }
-      {
-        const std::lock_guard<std::mutex> lock(mutex);
-        if (!sink(t, fields)) stop = true;
-      }
-      const long n = ++finished;
-      if (progress) progress(n + already, size);
+      deliver(t, fields);
     }
   };
   unsigned jobs =

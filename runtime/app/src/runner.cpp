@@ -303,6 +303,11 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   return built_in_vehicle(s.vehicle).run(s, options);
 }
 
+bool run_scenarios_in_lanes(std::string_view vehicle, const LaneSource& next, const LaneSink& done,
+                            const LaneFailure& failed, const RunOptions& options) {
+  return built_in_vehicle(vehicle).run_lanes(next, done, failed, options);
+}
+
 std::string summary_json(const RunResult& r, const Scenario& s) {
   using nlohmann::json;
   json j = run_identity_json(r, s);

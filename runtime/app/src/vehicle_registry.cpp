@@ -7,6 +7,7 @@
 #include "bluerov2_heavy/model.hpp"
 #include "micro_auv/model.hpp"
 #include "remora/app/closed_loop.h"
+#include "remora/app/closed_loop_lanes.h"
 #include "remora/app/dynamics_command.h"
 #include "remora/app/runner.h"
 
@@ -40,6 +41,15 @@ DrawPreview draw_of(const Scenario& s) {
 }
 
 template <class Model>
+bool run_lanes_of(const LaneSource& next, const LaneSink& done, const LaneFailure& failed,
+                  const RunOptions& options) {
+  const std::unique_ptr<LaneSubsteps<Model>> engine = make_lane_substeps<Model>();
+  if (!engine) return false;
+  run_in_lanes<Model>(*engine, next, done, failed, options);
+  return true;
+}
+
+template <class Model>
 BuiltInVehicle entry() {
   return BuiltInVehicle{Model::name,
                         Model::vehicle_sha256,
@@ -49,7 +59,8 @@ BuiltInVehicle entry() {
                         &evaluate_dynamics_lines<Model>,
                         &draw_of<Model>,
                         &describe_model<Model>,
-                        &check_vehicle_file_for<Model>};
+                        &check_vehicle_file_for<Model>,
+                        &run_lanes_of<Model>};
 }
 
 }  // namespace

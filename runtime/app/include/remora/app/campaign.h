@@ -58,7 +58,11 @@ struct CampaignOptions {
   /// Each run stops at its early warning (`--stop-on-warning`; RunOptions::stop_on_warning);
   /// campaign.json records `stop_on_warning` when set.
   bool stop_on_warning = false;
-  int jobs = 0;               // worker threads; 0: every core
+  int jobs = 0;  // worker threads; 0: every core
+  /// Each worker runs several draws at once in SIMD lanes where the build and the processor
+  /// have them (`--simd on`, closed_loop_lanes.h); false: one at a time (`--simd off`, the
+  /// reference). The rows are the same bit for bit either way.
+  bool simd = true;
   int shard = 1, shards = 1;  // run only shard K of N
   bool resume = false;        // keep the whole rows of DIR/runs.csv and run only what is missing
   /// A folder that holds another campaign (campaign.json of other settings) is refused unless

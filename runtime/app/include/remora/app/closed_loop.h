@@ -182,6 +182,7 @@ class PerturbationPeak {
 template <class InputMatrix, class Thrusts>
 double allocation_error(const InputMatrix& B, const AttitudeFrame& frame, const Thrusts& applied,
                         const Thrusts& commanded) {
+  if (applied == commanded) return 0.0;  // every thruster gave what it was asked: B 0 = 0
   const Vector6 wrench_error_b = B * (applied - commanded);
   Vector6 error_q;
   error_q.head<3>() = frame.A.transpose() * wrench_error_b.head<3>();
@@ -486,17 +487,31 @@ RunResult run_closed_loop(const Scenario& s, const typename Model::Params& nomin
   return result;
 }
 
+/// What a scenario's vehicle file gives a run: the nominal parameters and the thrusters' limits
+/// (the built-in vehicle's parameters and ideal thrusters without one).
 template <class Model>
-RunResult run_vehicle(const Scenario& s, const RunOptions& options) {
+struct VehicleSetup {
   typename Model::Params nominal;
   std::vector<ThrusterLimits> limits;  // none: ideal thrusters
+};
+
+/// The scenario's vehicle: its vehicle file read and checked, or the built-in one.
+template <class Model>
+VehicleSetup<Model> vehicle_setup(const Scenario& s) {
+  VehicleSetup<Model> v;
   if (!s.vehicle_file.empty()) {
     const VehicleDescription vehicle = read_vehicle_file(s.vehicle_file);
-    nominal = params_from_vehicle<Model>(vehicle);
-    check_thrusters_span_six_axes<Model>(vehicle, nominal);
-    limits = thruster_limits_from_vehicle(vehicle);
+    v.nominal = params_from_vehicle<Model>(vehicle);
+    check_thrusters_span_six_axes<Model>(vehicle, v.nominal);
+    v.limits = thruster_limits_from_vehicle(vehicle);
   }
-  return run_closed_loop<Model>(s, nominal, thruster_names_of<Model>(), options, limits);
+  return v;
+}
+
+template <class Model>
+RunResult run_vehicle(const Scenario& s, const RunOptions& options) {
+  const VehicleSetup<Model> v = vehicle_setup<Model>(s);
+  return run_closed_loop<Model>(s, v.nominal, thruster_names_of<Model>(), options, v.limits);
 }
 
 }  // namespace remora

@@ -15,6 +15,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <exception>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -210,6 +212,26 @@ std::vector<std::string> thruster_names_of() {
 /// std::invalid_argument for an unknown vehicle; the plant's divergence is reported in the result,
 /// not thrown.
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options);
+
+/// A scenario to run in a SIMD lane (closed_loop_lanes.h), with the caller's tag.
+struct LaneTask {
+  long tag = 0;
+  Scenario scenario;
+};
+/// The next scenario to run, or none: the source is exhausted (it is not called again).
+using LaneSource = std::function<std::optional<LaneTask>()>;
+/// A finished run (in the order the runs finish).
+using LaneSink = std::function<void(const LaneTask&, RunResult&&)>;
+/// A run that threw (anything but the plant's divergence, which its result reports).
+using LaneFailure = std::function<void(const LaneTask&, const std::exception&)>;
+
+/// Runs the scenarios `next` gives, all on the built-in vehicle `vehicle`, several at once in
+/// SIMD lanes (closed_loop_lanes.h run_in_lanes): each finished run to `done`, each that threw
+/// to `failed`. Returns false, before calling `next`, when this build or processor has no lanes
+/// for the vehicle (run the scenarios one at a time, run_scenario). Throws
+/// std::invalid_argument for an unknown vehicle.
+bool run_scenarios_in_lanes(std::string_view vehicle, const LaneSource& next, const LaneSink& done,
+                            const LaneFailure& failed, const RunOptions& options);
 
 /// The JSON summary of a run.
 std::string summary_json(const RunResult& result, const Scenario& scenario);

@@ -40,6 +40,9 @@ struct BuiltInVehicle {
   /// Reads a vehicle file meant for this model and checks that it fits (same thrusters) and that
   /// its thrusters span the six wrench axes; throws VehicleFileError (vehicle_params.h).
   void (*check_vehicle_file)(const std::string& path);
+  /// Scenarios on this vehicle several at once in SIMD lanes (runner.h run_scenarios_in_lanes).
+  bool (*run_lanes)(const LaneSource& next, const LaneSink& done, const LaneFailure& failed,
+                    const RunOptions& options);
 };
 
 /// Every built-in vehicle, the paper's micro-AUV first.
