@@ -4,8 +4,8 @@
 #                                       by the generator and the application
 #   control/       remora_control       the control library a user links (Eigen and fmt only;
 #                                       Remora::control, the only installed headers)
-#   simd/          remora_simd          draws in SIMD lanes (xsimd, header only; the tests and
-#                                       benchmarks use it)
+#   simd/          remora_simd          draws in SIMD lanes (xsimd, header only; the app's
+#                                       campaign lanes, the tests and benchmarks use it)
 #   app/           remora_app, remora   the application: scenarios, runs, the paper, figures
 #   python/        remora_python        the Python module `remora` (pybind11, NumPy) on the app
 add_subdirectory(vehicle_file)

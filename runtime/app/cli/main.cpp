@@ -389,7 +389,7 @@ Subcommand add_paper_command(CLI::App& app, const std::shared_ptr<std::string>& 
 Subcommand add_campaign_command(CLI::App& app, const std::shared_ptr<std::string>& scenarios_dir) {
   struct State {
     remora::CampaignOptions options;
-    std::string controllers = "asmc,smc,pd", mode, shard = "1/1", seed;
+    std::string controllers = "asmc,smc,pd", mode, shard = "1/1", seed, simd = "on";
     CLI::Option* seed_option = nullptr;
     bool quiet = false, plot = false;
   };
@@ -417,10 +417,10 @@ Subcommand add_campaign_command(CLI::App& app, const std::shared_ptr<std::string
   campaign->add_option("--jobs", s->options.jobs, "worker threads (default: all cores)")
       ->check(integer_in(1, remora::kMaxCampaignJobs));
   campaign
-      ->add_option_function<std::string>(
-          "--simd", [s](const std::string& v) { s->options.simd = v == "on"; },
-          "on: each worker runs several draws at once in SIMD lanes where the processor has "
-          "them (AVX2: 4), the same rows bit for bit; off: one at a time (default: on)")
+      ->add_option("--simd", s->simd,
+                   "on: each worker runs several draws at once in SIMD lanes where the processor "
+                   "has them (AVX2: 4), the same rows bit for bit; off: one at a time")
+      ->capture_default_str()
       ->check(CLI::IsMember({"on", "off"}));
   campaign
       ->add_option("--shard", s->shard,
@@ -445,6 +445,7 @@ Subcommand add_campaign_command(CLI::App& app, const std::shared_ptr<std::string
             if (*s->seed_option) o.seed = remora::parse_seed(s->seed);
             o.scenario_file = scenario_argument(o.scenario_file, *scenarios_dir);
             if (!s->mode.empty()) o.mode = parse_mode(s->mode);
+            o.simd = s->simd == "on";
             const std::optional<remora::Shard> shard = remora::parse_shard(s->shard);
             if (!shard)
               throw std::invalid_argument("--shard must be K/N with 1 <= K <= N, e.g. 1/4, got '" +

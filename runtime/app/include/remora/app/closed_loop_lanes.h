@@ -52,7 +52,8 @@ struct LaneRun {
         models(draw_models<Model>(task.scenario, vehicle.nominal)),
         result(run_identity<Model>(task.scenario, models, names)) {
     predict_draw<Model>(task.scenario, models, result);
-    loop.emplace(task.scenario, models, result.prediction, names, options, vehicle.limits);
+    loop = std::make_unique<ClosedLoop<Model>>(task.scenario, models, result.prediction, names,
+                                               options, vehicle.limits);
     result.thruster_limits.assign(loop->limits().begin(), loop->limits().end());
     result.anti_windup = task.scenario.thrusters.anti_windup;
   }
@@ -64,9 +65,9 @@ struct LaneRun {
   std::vector<std::string> names;
   DrawModels<Model> models;
   RunResult result;
-  std::optional<ClosedLoop<Model>> loop;
-  long k = 0;        // the step under way
-  int substeps = 0;  // its substeps
+  std::unique_ptr<ClosedLoop<Model>> loop;  // never null
+  long k = 0;                               // the step under way
+  int substeps = 0;                         // its substeps
 };
 
 /// Runs the scenarios `next` gives in the lanes of `engine` until it gives none, handing each
