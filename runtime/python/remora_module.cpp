@@ -244,9 +244,10 @@ py::dict run(const std::string& source, bool is_file, const std::string& overrid
 py::dict campaign(const std::string& scenario_file, const std::string& runs,
                   const std::vector<std::string>& controllers, const std::string& mode,
                   const std::string& seed, const std::string& jobs, const std::string& shard,
-                  bool resume, const std::string& out_dir) {
+                  bool resume, const std::string& out_dir, bool simd) {
   remora::CampaignOptions o;
   o.scenario_file = scenario_file;
+  o.simd = simd;
   o.runs = remora::parse_integer<long>(runs, "runs", 1, remora::kMaxCampaignRuns);
   o.controllers.clear();
   for (const std::string& c : controllers)
@@ -316,7 +317,7 @@ PYBIND11_MODULE(_remora, m) {
   m.def("read_csv", &read_csv, py::arg("path"));
   m.def("campaign", &campaign, py::arg("scenario_file"), py::arg("runs"), py::arg("controllers"),
         py::arg("mode"), py::arg("seed"), py::arg("jobs"), py::arg("shard"), py::arg("resume"),
-        py::arg("out_dir"));
+        py::arg("out_dir"), py::arg("simd") = true);
   m.def(
       "find_scenario_file",
       [](const std::string& name_or_path, const std::string& built_in_dir) {

@@ -129,6 +129,25 @@ def test_campaign_equals_the_cli(tmp_path, remora_exe, scenarios_dir):
         remora.campaign(scenario, runs=1, uncertainty="sometimes")
 
 
+def test_campaign_with_and_without_simd_lanes_and_the_cli_give_the_same_rows(
+        tmp_path, remora_exe, scenarios_dir):
+    scenario = os.path.join(scenarios_dir, "S3.yaml")
+    done = run_cli(remora_exe, "campaign", scenario, "--runs", "5", "--simd", "off",
+                   "--uncertainty", "per_parameter", "--quiet", "--out", str(tmp_path / "cli"))
+    assert done.returncode == 0, done.stderr
+    for simd in (True, False):
+        remora.campaign(scenario, runs=5, uncertainty="per_parameter", simd=simd,
+                        out_dir=tmp_path / str(simd))
+        with open(tmp_path / "cli" / "runs.csv", encoding="utf-8") as a, \
+                open(tmp_path / str(simd) / "runs.csv", encoding="utf-8") as b:
+            assert a.read() == b.read()
+    with pytest.raises(ValueError, match="simd"):
+        remora.campaign(scenario, runs=1, simd="on")
+    bad = run_cli(remora_exe, "campaign", scenario, "--runs", "1", "--simd", "sometimes",
+                  "--quiet", "--out", str(tmp_path / "bad"))
+    assert bad.returncode != 0 and "--simd" in bad.stderr
+
+
 def test_integers_have_the_cli_bounds_and_seeds_all_64_bits(tmp_path, remora_exe, scenarios_dir):
     scenario = os.path.join(scenarios_dir, "S1b.yaml")
     for bad in ({"runs": 10**8 + 1}, {"jobs": 2**40}, {"jobs": -1}, {"seed": 2**64},

@@ -264,13 +264,14 @@ def run(scenario, *, out_dir=None, mat=False, **overrides):
 
 
 def campaign(scenario, *, runs=100, controllers=("asmc", "smc", "pd"), uncertainty=None,
-             seed=None, jobs=0, shard=(1, 1), resume=False, out_dir=None):
+             seed=None, jobs=0, shard=(1, 1), resume=False, out_dir=None, simd=True):
     """Runs `remora campaign` (docs/campaign.md) and returns (rows, summary).
 
     scenario: a scenario file's path or a built-in scenario's name ("S1b"). rows: runs.csv as a
     dict of column name -> 1-D array (float64 for numbers, str for run outcome, controller, mode,
     cause and axis names); summary: summary.json as a dict. out_dir: keep the campaign's files
-    there (needed for resume); by default a temporary folder."""
+    there (needed for resume); by default a temporary folder. simd: `--simd on` (True, several
+    draws at once in SIMD lanes where the processor has them) or `off`; the rows are the same."""
     if isinstance(scenario, os.PathLike):
         scenario = os.fspath(scenario)
     if not isinstance(scenario, str):
@@ -285,12 +286,15 @@ def campaign(scenario, *, runs=100, controllers=("asmc", "smc", "pd"), uncertain
     if not isinstance(shard, (tuple, list)) or len(shard) != 2 or any(
             isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)) for v in shard):
         raise ValueError(f"shard: expected (K, N), two integers, got {shard!r}")
+    if not isinstance(simd, (bool, np.bool_)):
+        raise ValueError(f"simd: expected True or False, got {simd!r}")
     import csv
     with tempfile.TemporaryDirectory(prefix="remora-campaign-") as tmp:
         where = tmp if out_dir is None else os.fspath(out_dir)
         files = _remora.campaign(scenario, str(int(runs)), list(controllers), uncertainty or "",
                                  "" if seed is None else str(int(seed)), str(int(jobs)),
-                                 f"{int(shard[0])}/{int(shard[1])}", bool(resume), where)
+                                 f"{int(shard[0])}/{int(shard[1])}", bool(resume), where,
+                                 bool(simd))
         with open(files["runs_csv"], newline="", encoding="utf-8") as f:
             table = list(csv.reader(f))
         with open(files["summary_json"], encoding="utf-8") as f:

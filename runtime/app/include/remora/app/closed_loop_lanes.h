@@ -71,15 +71,23 @@ struct LaneRun {
 };
 
 /// Runs the scenarios `next` gives in the lanes of `engine` until it gives none, handing each
-/// finished run to `done` and each that threw to `failed`. A scenario whose plant does not step
-/// in parts (Plant::steps_in_parts: the rk4 or fixed_rk4 integrator, the damping-only coupling)
-/// runs on its own, as run_closed_loop runs it.
+/// finished run to `done` and each that threw to `failed`. Each round runs the next substep of
+/// every lane at once; a lane whose step has no substep left ends it and begins its next step
+/// (its controller, guidance, current: in doubles), so a stiff lane's many substeps do not hold
+/// the others. With fewer than kLeastBusy lanes busy (the campaign's last runs) the substeps run
+/// in doubles, one lane at a time. A scenario whose plant does not step in parts
+/// (Plant::steps_in_parts: the rk4 or fixed_rk4 integrator, the damping-only coupling) runs on
+/// its own, as run_closed_loop runs it.
 template <class Model>
 void run_in_lanes(LaneSubsteps<Model>& engine, const LaneSource& next, const LaneSink& done,
                   const LaneFailure& failed, const RunOptions& options) {
   constexpr int kThrusters = Model::num_thrusters;
+  // Below it, a batch costs more than the busy lanes' substeps one at a time (4 lanes: a batch
+  // costs about 2.5 substeps in doubles).
+  constexpr std::size_t kLeastBusy = 3;
   const std::size_t n = engine.lanes();
   std::vector<std::unique_ptr<LaneRun<Model>>> lanes(n);
+  std::vector<int> substep(n, 0);  // each lane's next substep in its step
   std::vector<LaneSubstepInput<kThrusters>> in(n);
   std::vector<LaneSubstepOutput> out(n);
   bool open = true;
@@ -94,6 +102,46 @@ void run_in_lanes(LaneSubsteps<Model>& engine, const LaneSource& next, const Lan
     }
     lanes[i].reset();
   };
+  // Runs `part` on lane i's run; a divergence of its plant ends the run, any other exception
+  // fails it. False: the lane is empty.
+  const auto guarded = [&](std::size_t i, auto&& part) {
+    LaneRun<Model>& r = *lanes[i];
+    try {
+      part(r);
+      return true;
+    } catch (const PlantDiverged& e) {
+      r.loop->diverged(r.k, e, r.result);
+      end_lane(i);
+    } catch (const std::exception& e) {
+      failed(r.task, e);
+      lanes[i].reset();
+    }
+    return false;
+  };
+  // Step r.k up to the plant's substeps.
+  const auto begin = [&](std::size_t i) {
+    substep[i] = 0;
+    return guarded(i, [&](LaneRun<Model>& r) {
+      r.loop->begin_step(r.k, r.result);
+      r.substeps = r.loop->plant().begin_step(r.loop->current());
+    });
+  };
+  // The end of lane i's step after its substeps; then its next step's beginning.
+  const auto end = [&](std::size_t i) {
+    bool ended = false;
+    if (!guarded(i, [&](LaneRun<Model>& r) {
+          (void)r.loop->plant().end_step(r.loop->thrust(), r.loop->current());
+          const bool go_on = r.loop->end_step(r.k, r.result);
+          ++r.k;
+          ended = !go_on || r.k == r.loop->steps();
+        }))
+      return;
+    if (ended)
+      end_lane(i);
+    else
+      begin(i);
+  };
+  // Lane i, empty, refilled with the next run that begins a step (or left empty: none left).
   const auto fill = [&](std::size_t i) {
     while (open && !lanes[i]) {
       std::optional<LaneTask> task = next();
@@ -112,65 +160,40 @@ void run_in_lanes(LaneSubsteps<Model>& engine, const LaneSource& next, const Lan
         lanes[i] = std::move(run);
       } catch (const std::exception& e) {
         failed(*task, e);
+        continue;
       }
-    }
-  };
-  // Runs `step` on lane i's run; a divergence of its plant ends the run, any other exception
-  // fails it.
-  const auto guarded = [&](std::size_t i, auto&& step) {
-    LaneRun<Model>& r = *lanes[i];
-    try {
-      step(r);
-    } catch (const PlantDiverged& e) {
-      r.loop->diverged(r.k, e, r.result);
-      end_lane(i);
-    } catch (const std::exception& e) {
-      failed(r.task, e);
-      lanes[i].reset();
+      begin(i);
     }
   };
 
   for (;;) {
     for (std::size_t i = 0; i < n; ++i)
       if (!lanes[i]) fill(i);
-    int most = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!lanes[i]) continue;
-      guarded(i, [&](LaneRun<Model>& r) {
-        r.loop->begin_step(r.k, r.result);
-        r.substeps = r.loop->plant().begin_step(r.loop->current());
-        most = std::max(most, r.substeps);
-      });
-    }
-    if (std::none_of(lanes.begin(), lanes.end(), [](const auto& r) { return r != nullptr; }))
-      return;
-    for (int j = 0; j < most; ++j) {
-      // A lane without a substep j keeps its last input: its result is not read.
+    const auto busy = static_cast<std::size_t>(
+        std::count_if(lanes.begin(), lanes.end(), [](const auto& r) { return r != nullptr; }));
+    if (busy == 0) return;
+    if (busy < kLeastBusy) {
       for (std::size_t i = 0; i < n; ++i) {
-        if (!lanes[i] || j >= lanes[i]->substeps) continue;
+        if (!lanes[i]) continue;
+        ClosedLoop<Model>& loop = *lanes[i]->loop;
+        loop.plant().run_substep(substep[i], loop.thrust(), loop.current());
+      }
+    } else {
+      // An empty lane keeps its last input: its result is not read.
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!lanes[i]) continue;
         ClosedLoop<Model>& loop = *lanes[i]->loop;
         const Plant<Model>& plant = loop.plant();
-        const auto substep = plant.exponential_substep(j, loop.current());
-        lane_substep_input<kThrusters>(substep.coefficients, substep.start.frame,
-                                       substep.start.nu_r, plant.state().q, plant.state().qdot,
-                                       loop.current(), loop.thrust(), in[i]);
+        const auto s = plant.exponential_substep(substep[i], loop.current());
+        lane_substep_input<kThrusters>(s.coefficients, s.start.frame, s.start.nu_r, plant.state().q,
+                                       plant.state().qdot, loop.current(), loop.thrust(), in[i]);
       }
       engine.run(in.data(), out.data());
       for (std::size_t i = 0; i < n; ++i)
-        if (lanes[i] && j < lanes[i]->substeps)
-          lanes[i]->loop->plant().end_substep(substep_end_of(out[i]));
+        if (lanes[i]) lanes[i]->loop->plant().end_substep(substep_end_of(out[i]));
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!lanes[i]) continue;
-      bool ended = false;
-      guarded(i, [&](LaneRun<Model>& r) {
-        (void)r.loop->plant().end_step(r.loop->thrust(), r.loop->current());
-        const bool go_on = r.loop->end_step(r.k, r.result);
-        ++r.k;
-        ended = !go_on || r.k == r.loop->steps();
-      });
-      if (ended) end_lane(i);
-    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (lanes[i] && ++substep[i] == lanes[i]->substeps) end(i);
   }
 }
 

@@ -386,6 +386,16 @@ class Plant {
     state_.qdot = end.qdot;
   }
 
+  /// Substep i run here, in doubles: exponential_substep, the stages, end_substep.
+  void run_substep(int i, const ThrustVector& tau, const Eigen::Vector3d& v_c_w) {
+    if (i == 0) {
+      exponential_rk4(tau, v_c_w, settings_.step / substeps_, start_);
+    } else {
+      exponential_rk4(tau, v_c_w, settings_.step / substeps_,
+                      substep_start(v_c_w, attitude_frame(state_.q)));
+    }
+  }
+
   /// The end of a step after its substeps: the counters, the next frame, the divergence checks
   /// (PlantDiverged, non_finite or singular, as step() throws them).
   const PlantState& end_step(const ThrustVector& tau, const Eigen::Vector3d& v_c_w) {
