@@ -73,6 +73,8 @@ TARGETS = [
      ("counter", "s3_campaign_1_thread", "runs_per_cpu_s"), ">=", 100.0, "runs/CPU-s", False),
     ("campaign: scaling, 2 threads / 1 thread (wall time)", "remora_bench_campaign",
      ("ratio", [("s3_campaign_1_thread", "s3_campaign_2_threads")]), ">=", 1.8, "×", False),
+    ("campaign: the 1000-draw S3 campaign (3 controllers) on 2 threads, 20 × shard 1/20",
+     "remora_bench_campaign", ("time", "s3_campaign_2_threads", 20.0), "<=", 20.0, "s", False),
     ("`remora-gen` on the seed vehicle, wall", "remora_bench",
      ("time", "generator_wall_time"), "<=", 300.0, "ms", False),
     ("`remora-gen` on 100 thrusters, wall", "remora_bench",
@@ -144,11 +146,13 @@ def measured(results, program, quantity, unit, cpu=False):
     r = results.get(program)
     if r is None:
         return None, f"`{program}` did not run"
-    if quantity[0] == "time":
+    if quantity[0] == "time":  # ("time", name) or ("time", name, factor): factor × the median
         b = median(r["runs"].get(quantity[1], {}))
         if b is None:
             return None, f"no `{quantity[1]}` in the run"
-        return time_in(b, "cpu_time" if cpu else "real_time", unit), f"`{quantity[1]}`, median"
+        factor = quantity[2] if len(quantity) > 2 else 1.0
+        what = f"`{quantity[1]}`, median" + (f" × {factor:g}" if factor != 1.0 else "")
+        return factor * time_in(b, "cpu_time" if cpu else "real_time", unit), what
     if quantity[0] == "counter":
         b = median(r["runs"].get(quantity[1], {}))
         if b is None or quantity[2] not in b:

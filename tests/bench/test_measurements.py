@@ -72,6 +72,10 @@ class MeasurementsPage(unittest.TestCase):
         self.assertEqual(self.row("| campaign: S3 runs per CPU-second")[2:4],
                          ["62.7 runs/CPU-s", "missed by 1.59×"])
         self.assertEqual(self.row("| campaign: scaling")[2:4], ["1.94×", "met"])
+        # a time target of a multiple of a benchmark: the whole campaign from its twentieth
+        cells = self.row("| campaign: the 1000-draw S3 campaign")
+        self.assertEqual(cells[2:4], ["24.6 s", "missed by 1.23×"])
+        self.assertIn("`s3_campaign_2_threads`, median × 20", cells[6])
 
     def test_a_program_that_did_not_run_is_not_measured(self):
         self.assertEqual(self.row("| `remora-gen` on the seed vehicle")[3], "not measured")
