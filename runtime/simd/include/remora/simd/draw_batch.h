@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace Eigen {
@@ -43,10 +44,18 @@ namespace remora::simd {
 template <class Batch>
 inline constexpr std::size_t kLanes = Batch::size;
 
-/// A batch from one value per lane.
+namespace detail {
+template <class Batch, std::size_t... I>
+Batch batch_of_lanes(const std::array<double, kLanes<Batch>>& lanes, std::index_sequence<I...>) {
+  return Batch{lanes[I]...};
+}
+}  // namespace detail
+
+/// A batch from one value per lane, set lane by lane (not loaded from the array as one vector:
+/// a vector load of values just stored one by one waits for the stores to drain).
 template <class Batch>
 Batch batch_of(const std::array<double, kLanes<Batch>>& lanes) {
-  return Batch::load_unaligned(lanes.data());
+  return detail::batch_of_lanes<Batch>(lanes, std::make_index_sequence<kLanes<Batch>>());
 }
 
 /// Lane i of a batch.

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstddef>
+#include <utility>
 
 #include "remora/control/exponential_rk4.h"
 #include "remora/control/lane_substep.h"
@@ -15,12 +16,17 @@
 
 namespace remora::simd {
 
-/// A batch from one field of each lane's input.
+namespace detail {
+template <class Batch, class Lanes, class Field, std::size_t... I>
+Batch gather_lanes(const Lanes& in, Field field, std::size_t k, std::index_sequence<I...>) {
+  return Batch{(in[I].*field)[k]...};
+}
+}  // namespace detail
+
+/// A batch from element k of one field of each lane's input, set lane by lane.
 template <class Batch, class Lanes, class Field>
 Batch gather(const Lanes& in, Field field, std::size_t k) {
-  std::array<double, kLanes<Batch>> values{};
-  for (std::size_t i = 0; i < values.size(); ++i) values[i] = (in[i].*field)[k];
-  return batch_of<Batch>(values);
+  return detail::gather_lanes<Batch>(in, field, k, std::make_index_sequence<kLanes<Batch>>());
 }
 
 template <class Batch, int Rows, class Lanes, class Field>
@@ -74,11 +80,15 @@ void exponential_substep_lanes(const Prepared& prepared, const LaneSubstepInput<
         else
           forward_dynamics(prepared, q, lane_euler_trig<Trig>(q), qdot, v_c, tau, qddot);
       });
-  for (std::size_t i = 0; i < kLanes<Batch>; ++i)
-    for (int k = 0; k < 6; ++k) {
-      out[i].q[static_cast<std::size_t>(k)] = lane(end.q(k), i);
-      out[i].qdot[static_cast<std::size_t>(k)] = lane(end.qdot(k), i);
+  alignas(64) std::array<double, kLanes<Batch>> q{}, qdot{};
+  for (std::size_t k = 0; k < 6; ++k) {  // each batch stored once, then read lane by lane
+    end.q(static_cast<Eigen::Index>(k)).store_aligned(q.data());
+    end.qdot(static_cast<Eigen::Index>(k)).store_aligned(qdot.data());
+    for (std::size_t i = 0; i < kLanes<Batch>; ++i) {
+      out[i].q[k] = q[i];
+      out[i].qdot[k] = qdot[i];
     }
+  }
 }
 
 }  // namespace remora::simd
