@@ -108,7 +108,8 @@ remora_add_test(test_summary_json SOURCES test_summary_json.cpp LIBS remora_app 
 
 remora_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS remora_app)
 remora_add_test(test_closed_loop_stages SOURCES test_closed_loop_stages.cpp LIBS remora_app micro_auv)
-remora_add_test(test_closed_loop_lanes SOURCES test_closed_loop_lanes.cpp LIBS remora_app micro_auv)
+remora_add_test(test_closed_loop_lanes SOURCES test_closed_loop_lanes.cpp
+                LIBS remora_app micro_auv bluerov2_heavy)
 remora_add_test(test_campaign_summary SOURCES test_campaign_summary.cpp LIBS remora_app)
 remora_add_test(test_time_series SOURCES test_time_series.cpp LIBS remora_app)
 

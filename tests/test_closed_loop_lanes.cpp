@@ -1,8 +1,9 @@
 // Closed loops in SIMD lanes (closed_loop_lanes.h) against the same runs one at a time: a lane
 // engine's substep against the plant's own, bit for bit; run_in_lanes' results (every field of
 // the run's JSON summary, the final state's bits) against run_closed_loop's, with lanes that
-// end early and are refilled, and a scenario that cannot step in parts; a campaign's files with
-// `simd` on and off, on one and two threads. Skipped where the processor has no lanes.
+// end early and are refilled, and a scenario that cannot step in parts, for both built-in
+// vehicles; a campaign's files with `simd` on and off, on one and two threads. Skipped where the
+// processor has no lanes.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bluerov2_heavy/model.hpp"
 #include "micro_auv/model.hpp"
 #include "random_pose.h"
 #include "remora/app/campaign.h"
@@ -145,14 +147,16 @@ std::vector<remora::Scenario> mixed_scenarios() {
   return scenarios;
 }
 
-TEST_F(Lanes, EveryRunIsRunClosedLoopsBitForBit) {
-  const std::vector<remora::Scenario> scenarios = mixed_scenarios();
-  remora::RunOptions options;
-  options.stop_on_warning = false;
+// Runs `scenarios` through run_in_lanes on `engine` and checks each against run_closed_loop;
+// returns how many ended each way.
+template <class Model>
+std::map<remora::RunOutcome, int> expect_lanes_match_runs_one_at_a_time(
+    remora::LaneSubsteps<Model>& engine, const std::vector<remora::Scenario>& scenarios) {
+  const remora::RunOptions options;
   std::map<long, remora::RunResult> got;
   std::size_t next = 0;
-  remora::run_in_lanes<Micro>(
-      *engine_,
+  remora::run_in_lanes<Model>(
+      engine,
       [&]() -> std::optional<remora::LaneTask> {
         if (next == scenarios.size()) return std::nullopt;
         const long tag = static_cast<long>(next);
@@ -163,12 +167,12 @@ TEST_F(Lanes, EveryRunIsRunClosedLoopsBitForBit) {
         ADD_FAILURE() << "run " << t.tag << " threw: " << e.what();
       },
       options);
-  ASSERT_EQ(got.size(), scenarios.size());
+  EXPECT_EQ(got.size(), scenarios.size());
   std::map<remora::RunOutcome, int> outcomes;
-  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+  for (std::size_t i = 0; i < scenarios.size() && i < got.size(); ++i) {
     SCOPED_TRACE("scenario " + std::to_string(i));
-    const remora::RunResult want = remora::run_closed_loop<Micro>(
-        scenarios[i], Micro::Params{}, remora::thruster_names_of<Micro>(), options, {});
+    const remora::RunResult want = remora::run_closed_loop<Model>(
+        scenarios[i], typename Model::Params{}, remora::thruster_names_of<Model>(), options, {});
     const remora::RunResult& r = got.at(static_cast<long>(i));
     EXPECT_EQ(remora::summary_json(r, scenarios[i]), remora::summary_json(want, scenarios[i]));
     expect_same_bits(r.final_q, want.final_q, "final_q");
@@ -176,7 +180,30 @@ TEST_F(Lanes, EveryRunIsRunClosedLoopsBitForBit) {
     EXPECT_EQ(r.rk4_substeps, want.rk4_substeps);
     ++outcomes[r.outcome];
   }
+  return outcomes;
+}
+
+TEST_F(Lanes, EveryRunIsRunClosedLoopsBitForBit) {
+  const auto outcomes = expect_lanes_match_runs_one_at_a_time<Micro>(*engine_, mixed_scenarios());
   EXPECT_GE(outcomes.size(), 2u) << "every run ended the same way: no lane was refilled early";
+}
+
+// The other built-in vehicle's engine: its S3, shortened to 6 s, two seeds × three controllers.
+TEST_F(Lanes, TheBlueRov2sRunsAreTheirsBitForBitToo) {
+  using BlueRov2 = remora::bluerov2_heavy::Model;
+  const auto engine = remora::make_lane_substeps<BlueRov2>();
+  ASSERT_NE(engine, nullptr);
+  std::vector<remora::Scenario> scenarios;
+  const remora::Scenario file = remora::read_scenario_file(kScenarios + "bluerov2_S3.yaml");
+  for (std::uint64_t seed = 1; seed <= 2; ++seed)
+    for (const remora::ControllerKind controller : remora::kControllerKinds) {
+      remora::Scenario s = file;
+      s.duration = 6.0;
+      s.controller = controller;
+      s.set_seed(seed);
+      scenarios.push_back(s);
+    }
+  EXPECT_FALSE(expect_lanes_match_runs_one_at_a_time<BlueRov2>(*engine, scenarios).empty());
 }
 
 std::string read_file(const fs::path& p) {
