@@ -94,10 +94,10 @@ TEST_F(Lanes, TheEnginesSubstepIsThePlantsBitForBit) {
     for (int j = 0; j < most; ++j) {
       for (std::size_t i = 0; i < n; ++i) {
         if (j >= substeps[i]) continue;
-        const auto s = parts[i].exponential_substep(j, v_c[i]);
+        const auto s = parts[i].substep_start_of(j, v_c[i]);
         remora::lane_substep_input<Micro::num_thrusters>(
-            s.coefficients, s.start.frame, s.start.nu_r, parts[i].state().q, parts[i].state().qdot,
-            v_c[i], tau[i], in[i]);
+            parts[i].substep_length(), s.rates, s.frame, s.nu_r, parts[i].state().q,
+            parts[i].state().qdot, v_c[i], tau[i], in[i]);
       }
       engine_->run(in.data(), out.data());
       for (std::size_t i = 0; i < n; ++i)

@@ -184,9 +184,11 @@ void run_in_lanes(LaneSubsteps<Model>& engine, const LaneSource& next, const Lan
         if (!lanes[i]) continue;
         ClosedLoop<Model>& loop = *lanes[i]->loop;
         const Plant<Model>& plant = loop.plant();
-        const auto s = plant.exponential_substep(substep[i], loop.current());
-        lane_substep_input<kThrusters>(s.coefficients, s.start.frame, s.start.nu_r, plant.state().q,
-                                       plant.state().qdot, loop.current(), loop.thrust(), in[i]);
+        const typename Plant<Model>::SubstepStart start =
+            plant.substep_start_of(substep[i], loop.current());
+        lane_substep_input<kThrusters>(plant.substep_length(), start.rates, start.frame, start.nu_r,
+                                       plant.state().q, plant.state().qdot, loop.current(),
+                                       loop.thrust(), in[i]);
       }
       engine.run(in.data(), out.data());
       for (std::size_t i = 0; i < n; ++i)

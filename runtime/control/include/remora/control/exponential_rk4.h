@@ -32,6 +32,49 @@ struct SubstepFrame {
 
 namespace detail {
 
+// phi_0..phi_3 of the exponential integrators at x <= 0 (plant.h phi_functions): e^x,
+// phi1 = (e^x - 1)/x, phi2 = (e^x - 1 - x)/x^2, phi3 = (e^x - 1 - x - x^2/2)/x^3.
+template <class S>
+struct Phi {
+  S exp, phi1, phi2, phi3;
+};
+
+// 1/(j+3)! for j = 0 to 17.
+// clang-format off
+inline constexpr double kInverseFactorialFrom3[18] = {
+    1.0 / 6.0,          1.0 / 24.0,         1.0 / 120.0,        1.0 / 720.0,
+    1.0 / 5040.0,       1.0 / 40320.0,      1.0 / 362880.0,     1.0 / 3628800.0,
+    1.0 / 39916800.0,   1.0 / 479001600.0,  1.0 / 6227020800.0, 1.0 / 87178291200.0,
+    1.0 / 1307674368000.0,     1.0 / 20922789888000.0,   1.0 / 355687428096000.0,
+    1.0 / 6402373705728000.0,  1.0 / 121645100408832000.0,
+    1.0 / 2432902008176640000.0};
+// clang-format on
+
+// For |x| < 1: phi3 as its Taylor series sum_j x^j / (j+3)! (18 terms: below 1e-19 there), the
+// others from phi_k = 1/k! + x phi_{k+1}, free of the closed forms' cancellation.
+template <class S>
+Phi<S> phi_taylor(const S& x) {
+  S s = S(kInverseFactorialFrom3[17]);
+  for (int j = 16; j >= 0; --j) s = s * x + S(kInverseFactorialFrom3[j]);
+  Phi<S> f;
+  f.phi3 = s;
+  f.phi2 = S(0.5) + x * f.phi3;
+  f.phi1 = S(1.0) + x * f.phi2;
+  f.exp = S(1.0) + x * f.phi1;
+  return f;
+}
+
+// The closed forms from e^x (beyond |x| = 1, where their cancellation costs at most a factor 6).
+template <class S>
+Phi<S> phi_closed(const S& exp_x, const S& x) {
+  Phi<S> f;
+  f.exp = exp_x;
+  f.phi1 = (f.exp - S(1.0)) / x;
+  f.phi2 = (f.phi1 - S(1.0)) / x;
+  f.phi3 = (f.phi2 - S(0.5)) / x;
+  return f;
+}
+
 // y = M x (transpose: y = Mᵀ x) over one 3-block, summed in the order in which Eigen evaluates
 // Matrix3d * Vector3d for doubles (rows 0 and 1 as one packet, ((m0 x0 + m1 x1) + m2 x2); row
 // 2 on its own, m0 x0 + (m1 x1 + m2 x2)) and Matrix3d::transpose() * Vector3d (every row

@@ -15,12 +15,14 @@
 
 namespace remora {
 
-/// One substep of one plant: its coefficients, its frame J(q0) and sines and cosines at q0, its
-/// start (q0, v0) and z0 = J(q0)(v0 − [v_c; 0]), the current and the thrust held over it.
+/// One substep of one plant: its length h and the per-axis damping rates at its start (whose
+/// coefficients the lanes compute, as exponential_coefficients does), its frame J(q0) and sines
+/// and cosines at q0, its start (q0, v0) and z0 = J(q0)(v0 − [v_c; 0]), the current and the
+/// thrust held over it.
 template <int Thrusters>
 struct LaneSubstepInput {
   double h = 0.0;
-  std::array<double, 6> lambda{}, e{}, e_half{}, q_half{}, f1{}, f2{}, f3{};
+  std::array<double, 6> rates{};
   std::array<double, 9> A{}, W{}, W_inv{};  // column-major
   std::array<double, 6> trig{};             // sin φ, cos φ, sin θ, cos θ, sin ψ, cos ψ at q0
   std::array<double, 6> q0{}, v0{}, z0{};
@@ -41,21 +43,16 @@ void copy_to(const Matrix& m, std::array<double, N>& out) {
 }  // namespace detail
 
 /// A substep's input from the plant's parts, written into `in`.
-/// @param c the substep's coefficients and @param frame its frame (Plant::exponential_substep).
-/// @param z0 the relative body velocity at its start; @param q0, v0 its state.
+/// @param h the substep's length and @param rates the damping rates at its start; @param frame
+/// its frame and @param z0 the relative body velocity there (Plant::substep_start_of);
+/// @param q0, v0 its state.
 template <int Thrusters, class Thrusts>
-void lane_substep_input(const ExponentialCoefficients<double>& c, const AttitudeFrame& frame,
+void lane_substep_input(double h, const Vector6& rates, const AttitudeFrame& frame,
                         const Vector6& z0, const Vector6& q0, const Vector6& v0,
                         const Eigen::Vector3d& v_c_w, const Thrusts& tau,
                         LaneSubstepInput<Thrusters>& in) {
-  in.h = c.h;
-  detail::copy_to(c.lambda, in.lambda);
-  detail::copy_to(c.e, in.e);
-  detail::copy_to(c.e_half, in.e_half);
-  detail::copy_to(c.q_half, in.q_half);
-  detail::copy_to(c.f1, in.f1);
-  detail::copy_to(c.f2, in.f2);
-  detail::copy_to(c.f3, in.f3);
+  in.h = h;
+  detail::copy_to(rates, in.rates);
   detail::copy_to(frame.A, in.A);
   detail::copy_to(frame.W, in.W);
   detail::copy_to(frame.W_inv, in.W_inv);

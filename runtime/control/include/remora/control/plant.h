@@ -158,40 +158,11 @@ inline std::string format_vector(const Vector6& v) {
                      v(4), v(5));
 }
 
-// phi_0..phi_3 of the exponential integrators at x <= 0: phi0 = e^x, phi1 = (e^x - 1)/x,
-// phi2 = (e^x - 1 - x)/x^2, phi3 = (e^x - 1 - x - x^2/2)/x^3 (1, 1/2, 1/6 at x = 0). For
-// |x| < 1 phi3 is its Taylor series sum_j x^j / (j+3)! (18 terms: below 1e-19 there) and the
-// others follow from phi_k = 1/k! + x phi_{k+1}, free of the cancellation of the closed forms;
-// beyond, the closed forms (their cancellation costs at most a factor 6 there).
-struct PhiFunctions {
-  double exp, phi1, phi2, phi3;
-};
+// phi_0..phi_3 at x <= 0 (exponential_rk4.h): the Taylor forms for |x| < 1, else the closed
+// forms from std::exp.
+using PhiFunctions = Phi<double>;
 inline PhiFunctions phi_functions(double x) noexcept {
-  PhiFunctions f{};
-  if (std::abs(x) < 1.0) {
-    // 1/(j+3)! for j = 17 down to 0.
-    // clang-format off
-    constexpr double kInverseFactorial[18] = {
-        1.0 / 6.0,          1.0 / 24.0,         1.0 / 120.0,        1.0 / 720.0,
-        1.0 / 5040.0,       1.0 / 40320.0,      1.0 / 362880.0,     1.0 / 3628800.0,
-        1.0 / 39916800.0,   1.0 / 479001600.0,  1.0 / 6227020800.0, 1.0 / 87178291200.0,
-        1.0 / 1307674368000.0,     1.0 / 20922789888000.0,   1.0 / 355687428096000.0,
-        1.0 / 6402373705728000.0,  1.0 / 121645100408832000.0,
-        1.0 / 2432902008176640000.0};
-    // clang-format on
-    double s = kInverseFactorial[17];
-    for (int j = 16; j >= 0; --j) s = s * x + kInverseFactorial[j];
-    f.phi3 = s;
-    f.phi2 = 0.5 + x * f.phi3;
-    f.phi1 = 1.0 + x * f.phi2;
-    f.exp = 1.0 + x * f.phi1;
-  } else {
-    f.exp = std::exp(x);
-    f.phi1 = (f.exp - 1.0) / x;
-    f.phi2 = (f.phi1 - 1.0) / x;
-    f.phi3 = (f.phi2 - 0.5) / x;
-  }
-  return f;
+  return std::abs(x) < 1.0 ? phi_taylor(x) : phi_closed(std::exp(x), x);
 }
 }  // namespace detail
 
@@ -375,10 +346,16 @@ class Plant {
   /// coefficients, for the step length h / begin_step's substeps.
   ExponentialSubstep exponential_substep(int i, const Eigen::Vector3d& v_c_w) const {
     ExponentialSubstep s;
-    s.start = i == 0 ? start_ : substep_start(v_c_w, attitude_frame(state_.q));
-    s.coefficients = exponential_coefficients(s.start.rates, settings_.step / substeps_);
+    s.start = substep_start_of(i, v_c_w);
+    s.coefficients = exponential_coefficients(s.start.rates, substep_length());
     return s;
   }
+  /// Substep i's start alone (for a caller that computes the coefficients itself).
+  SubstepStart substep_start_of(int i, const Eigen::Vector3d& v_c_w) const {
+    return i == 0 ? start_ : substep_start(v_c_w, attitude_frame(state_.q));
+  }
+  /// The length of each substep of the step begun [s]: h / begin_step's substeps.
+  double substep_length() const noexcept { return settings_.step / substeps_; }
 
   /// The state a substep reached.
   void end_substep(const SubstepEnd<double>& end) noexcept {
