@@ -127,22 +127,29 @@ TEST_F(Lanes, TheEnginesSubstepIsThePlantsBitForBit) {
   EXPECT_GT(with_substeps, 5) << "too few steps of several substeps";
 }
 
+// `base` at seeds 1 to `seeds`, each with every controller.
+std::vector<remora::Scenario> seeds_by_controllers(const remora::Scenario& base,
+                                                   std::uint64_t seeds) {
+  std::vector<remora::Scenario> scenarios;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed)
+    for (const remora::ControllerKind controller : remora::kControllerKinds) {
+      remora::Scenario s = base;
+      s.controller = controller;
+      s.set_seed(seed);
+      scenarios.push_back(s);
+    }
+  return scenarios;
+}
+
 // S3 shortened to 12 s, 6 seeds × 3 controllers: runs that end at different steps (too stiff
 // after 0.1–0.2 s, completed at 12 s), so that lanes retire and refill; one run on the classical
 // RK4, which cannot step in parts and runs on its own.
 std::vector<remora::Scenario> mixed_scenarios() {
-  std::vector<remora::Scenario> scenarios;
-  const remora::Scenario s3 = remora::read_scenario_file(kScenarios + "S3.yaml");
-  for (std::uint64_t seed = 1; seed <= 6; ++seed)
-    for (const remora::ControllerKind controller : remora::kControllerKinds) {
-      remora::Scenario s = s3;
-      s.duration = 12.0;
-      s.controller = controller;
-      s.uncertainty.enabled = true;
-      s.uncertainty.mode = remora::UncertaintyParams::Mode::per_parameter;
-      s.set_seed(seed);
-      scenarios.push_back(s);
-    }
+  remora::Scenario s3 = remora::read_scenario_file(kScenarios + "S3.yaml");
+  s3.duration = 12.0;
+  s3.uncertainty.enabled = true;
+  s3.uncertainty.mode = remora::UncertaintyParams::Mode::per_parameter;
+  std::vector<remora::Scenario> scenarios = seeds_by_controllers(s3, 6);
   scenarios[5].plant_integrator = remora::Integrator::rk4;
   return scenarios;
 }
@@ -193,16 +200,9 @@ TEST_F(Lanes, TheBlueRov2sRunsAreTheirsBitForBitToo) {
   using BlueRov2 = remora::bluerov2_heavy::Model;
   const auto engine = remora::make_lane_substeps<BlueRov2>();
   ASSERT_NE(engine, nullptr);
-  std::vector<remora::Scenario> scenarios;
-  const remora::Scenario file = remora::read_scenario_file(kScenarios + "bluerov2_S3.yaml");
-  for (std::uint64_t seed = 1; seed <= 2; ++seed)
-    for (const remora::ControllerKind controller : remora::kControllerKinds) {
-      remora::Scenario s = file;
-      s.duration = 6.0;
-      s.controller = controller;
-      s.set_seed(seed);
-      scenarios.push_back(s);
-    }
+  remora::Scenario file = remora::read_scenario_file(kScenarios + "bluerov2_S3.yaml");
+  file.duration = 6.0;
+  const std::vector<remora::Scenario> scenarios = seeds_by_controllers(file, 2);
   EXPECT_FALSE(expect_lanes_match_runs_one_at_a_time<BlueRov2>(*engine, scenarios).empty());
 }
 

@@ -67,7 +67,8 @@ struct LaneRun {
   RunResult result;
   std::unique_ptr<ClosedLoop<Model>> loop;  // never null
   long k = 0;                               // the step under way
-  int substeps = 0;                         // its substeps
+  int substeps = 0;                         // its substeps (Plant::begin_step)
+  int substep = 0;                          // the next of them
 };
 
 /// Runs the scenarios `next` gives in the lanes of `engine` until it gives none, handing each
@@ -87,7 +88,6 @@ void run_in_lanes(LaneSubsteps<Model>& engine, const LaneSource& next, const Lan
   constexpr std::size_t kLeastBusy = 3;
   const std::size_t n = engine.lanes();
   std::vector<std::unique_ptr<LaneRun<Model>>> lanes(n);
-  std::vector<int> substep(n, 0);  // each lane's next substep in its step
   std::vector<LaneSubstepInput<kThrusters>> in(n);
   std::vector<LaneSubstepOutput> out(n);
   bool open = true;
@@ -120,8 +120,8 @@ void run_in_lanes(LaneSubsteps<Model>& engine, const LaneSource& next, const Lan
   };
   // Step r.k up to the plant's substeps.
   const auto begin = [&](std::size_t i) {
-    substep[i] = 0;
     return guarded(i, [&](LaneRun<Model>& r) {
+      r.substep = 0;
       r.loop->begin_step(r.k, r.result);
       r.substeps = r.loop->plant().begin_step(r.loop->current());
     });
@@ -176,7 +176,7 @@ void run_in_lanes(LaneSubsteps<Model>& engine, const LaneSource& next, const Lan
       for (std::size_t i = 0; i < n; ++i) {
         if (!lanes[i]) continue;
         ClosedLoop<Model>& loop = *lanes[i]->loop;
-        loop.plant().run_substep(substep[i], loop.thrust(), loop.current());
+        loop.plant().run_substep(lanes[i]->substep, loop.thrust(), loop.current());
       }
     } else {
       // An empty lane keeps its last input: its result is not read.
@@ -185,7 +185,7 @@ void run_in_lanes(LaneSubsteps<Model>& engine, const LaneSource& next, const Lan
         ClosedLoop<Model>& loop = *lanes[i]->loop;
         const Plant<Model>& plant = loop.plant();
         const typename Plant<Model>::SubstepStart start =
-            plant.substep_start_of(substep[i], loop.current());
+            plant.substep_start_of(lanes[i]->substep, loop.current());
         lane_substep_input<kThrusters>(plant.substep_length(), start.rates, start.frame, start.nu_r,
                                        plant.state().q, plant.state().qdot, loop.current(),
                                        loop.thrust(), in[i]);
@@ -195,7 +195,7 @@ void run_in_lanes(LaneSubsteps<Model>& engine, const LaneSource& next, const Lan
         if (lanes[i]) lanes[i]->loop->plant().end_substep(substep_end_of(out[i]));
     }
     for (std::size_t i = 0; i < n; ++i)
-      if (lanes[i] && ++substep[i] == lanes[i]->substeps) end(i);
+      if (lanes[i] && ++lanes[i]->substep == lanes[i]->substeps) end(i);
   }
 }
 

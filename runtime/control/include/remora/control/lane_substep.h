@@ -1,6 +1,6 @@
 // One plant's exponential RK4 substep as plain numbers: what a caller that runs the substeps of
 // several plants together (SIMD lanes, remora/simd/plant_lanes.h) hands over and gets back
-// (Plant::begin_step, exponential_substep, end_substep).
+// (Plant::begin_step, substep_start_of, end_substep).
 //
 // Runtime code: Eigen only.
 #pragma once

@@ -253,11 +253,6 @@ class Plant {
     AttitudeFrame frame;
     Vector6 nu_r, rates;
   };
-  /// A substep's start and its exponential RK4 coefficients (exponential_substep).
-  struct ExponentialSubstep {
-    SubstepStart start;
-    ExponentialCoefficients<double> coefficients;
-  };
 
   /// A plant at time 0 in `initial`.
   /// @param params the plant's own vehicle parameters (a draw's, or the nominal ones).
@@ -323,9 +318,9 @@ class Plant {
   }
 
   // ---- A step in parts, for a caller that runs the substeps itself (SIMD lanes,
-  // remora/simd/plant_lanes.h): begin_step, then for each of its substeps exponential_substep,
-  // the stages (exponential_rk4_stages on any scalar) and end_substep, then end_step. step() is
-  // the same parts run here.
+  // remora/simd/plant_lanes.h): begin_step, then for each of its substeps substep_start_of, the
+  // coefficients and stages (exponential_rk4_stages on any scalar) and end_substep, or
+  // run_substep; then end_step. step() is the same parts run here.
 
   /// Whether the parts apply: the exponential integrator with the relative coupling (the other
   /// settings step only through step()).
@@ -342,15 +337,8 @@ class Plant {
     return substeps_;
   }
 
-  /// Substep i's start (i = 0: begin_step's; after that at the state end_substep left) and its
-  /// coefficients, for the step length h / begin_step's substeps.
-  ExponentialSubstep exponential_substep(int i, const Eigen::Vector3d& v_c_w) const {
-    ExponentialSubstep s;
-    s.start = substep_start_of(i, v_c_w);
-    s.coefficients = exponential_coefficients(s.start.rates, substep_length());
-    return s;
-  }
-  /// Substep i's start alone (for a caller that computes the coefficients itself).
+  /// Substep i's start: i = 0 begin_step's, after that at the state end_substep left (its
+  /// coefficients are exponential_coefficients(rates, substep_length())).
   SubstepStart substep_start_of(int i, const Eigen::Vector3d& v_c_w) const {
     return i == 0 ? start_ : substep_start(v_c_w, attitude_frame(state_.q));
   }
@@ -363,14 +351,13 @@ class Plant {
     state_.qdot = end.qdot;
   }
 
-  /// Substep i run here, in doubles: exponential_substep, the stages, end_substep.
+  /// Exponential RK4 substep i run here, in doubles (what step() runs): its start, its
+  /// coefficients, the stages, the state reached.
   void run_substep(int i, const ThrustVector& tau, const Eigen::Vector3d& v_c_w) {
-    if (i == 0) {
-      exponential_rk4(tau, v_c_w, settings_.step / substeps_, start_);
-    } else {
-      exponential_rk4(tau, v_c_w, settings_.step / substeps_,
-                      substep_start(v_c_w, attitude_frame(state_.q)));
-    }
+    if (i == 0)
+      exponential_rk4(tau, v_c_w, substep_length(), start_);  // no copy of the step's start
+    else
+      exponential_rk4(tau, v_c_w, substep_length(), substep_start_of(i, v_c_w));
   }
 
   /// The end of a step after its substeps: the counters, the next frame, the divergence checks
@@ -464,18 +451,12 @@ class Plant {
   // The n substeps of a step of the rk4 or exponential integrator (see PlantSettings): throws
   // PlantDiverged (too_stiff) when the state needs more than max_substeps.
   void substep(const ThrustVector& tau, const Eigen::Vector3d& v_c_w) {
-    // The frame and the damping rates at the step's start: they give the substeps, and the
-    // exponential RK4's first substep starts from them.
-    SubstepStart start = substep_start(v_c_w, frame_);
-    substeps_ = substeps_for(start.rates.maxCoeff());
-    const double h = settings_.step / substeps_;
+    const int n = begin_step(v_c_w);
     if (settings_.integrator == Integrator::rk4) {
-      for (int i = 0; i < substeps_; ++i) rk4(tau, v_c_w, h);
+      const double h = substep_length();
+      for (int i = 0; i < n; ++i) rk4(tau, v_c_w, h);
     } else {
-      for (int i = 0; i < substeps_; ++i) {
-        if (i > 0) start = substep_start(v_c_w, attitude_frame(state_.q));
-        exponential_rk4(tau, v_c_w, h, start);
-      }
+      for (int i = 0; i < n; ++i) run_substep(i, tau, v_c_w);
     }
   }
 
